@@ -1,0 +1,73 @@
+// Fractional-derivative engine (shared/reference/fractional.md; paper Definition 1).
+//
+// D^alpha x at sample n is the Gruenwald-Letnikov sum h^-alpha sum_k w_k x_(n-k),
+// w_0 = 1, w_k = w_(k-1) (1 - (alpha+1)/k), with x = 0 before the first sample (the
+// Riemann-Liouville derivative with lower terminal 0).  D^(1+alpha) comes from the same
+// history by differencing, (y_n - y_(n-1)) / h with y = D^alpha x, which equals GL of
+// order 1+alpha exactly in exact arithmetic (w^(1+a)_k = w^(a)_k - w^(a)_(k-1)).
+//
+// Two methods share one exact window of the last W samples:
+//   GL  -- the window is all there is (W = `memory` taps; older samples are forgotten).
+//   SOE -- full memory: samples older than W are carried by K decaying exponentials,
+//          w_k ~= sum_j c_j r_j^k for k >= W, from the integral representation
+//          w_k = -(sin(pi alpha)/pi) int_0^inf e^(-k s) (e^s - 1)^alpha ds
+//          discretised by the trapezoid rule in u = ln s (nodes designed at init from
+//          alpha, the horizon and the tolerance).  Cost per sample O(W + K), fixed.
+#ifndef FOP_FRACTIONAL_HPP
+#define FOP_FRACTIONAL_HPP
+
+#include "foptsmc.h"
+
+namespace fop {
+
+constexpr int kFracMaxChannels = 64;
+constexpr int kFracDefaultWindow = 64;         // SOE exact window M0
+constexpr int kFracDefaultGlMemory = 1000;     // GL taps
+constexpr double kFracDefaultHorizon = 3600.0; // s
+constexpr double kFracDefaultTolerance = 1e-10;
+constexpr int kFracMaxTerms = 2000;
+constexpr long long kFracMaxGlMemory = 10000000;
+
+class FracEngine {
+  public:
+    FracEngine() = default;
+    FracEngine(const FracEngine &) = delete;
+    FracEngine &operator=(const FracEngine &) = delete;
+    ~FracEngine() { release(); }
+
+    // Validates and allocates; FOP_OK or an error with fop_last_error() set.
+    int init(double alpha, double dt, int channels, const fop_frac_config &cfg);
+    void release();
+
+    // Compute D^alpha / D^(1+alpha) at a new sample x without changing the state
+    // (either output may be NULL).  commit() then accepts the sample.
+    void evaluate(const double *x, double *d_alpha, double *d_1alpha);
+    void commit();
+    void reset();
+
+    int channels() const { return channels_; }
+    int window() const { return window_; }
+    int terms() const { return terms_; }
+    long long samples() const { return samples_; }
+
+  private:
+    int design_soe_nodes(double horizon, double tolerance);
+
+    double alpha_ = 0, dt_ = 0, scale_ = 0;  // scale_ = dt^-alpha
+    int channels_ = 0, window_ = 0, terms_ = 0, head_ = 0;
+    long long samples_ = 0;
+    double *weights_ = nullptr;    // [window_]            w_0 .. w_(W-1)
+    double *history_ = nullptr;    // [channels_][2 W]     mirrored ring, newest at head_
+    double *coef_ = nullptr;       // [terms_]             c_j
+    double *decay_ = nullptr;      // [terms_]             r_j
+    double *decay_w_ = nullptr;    // [terms_]             r_j^W
+    double *tail_ = nullptr;       // [channels_][terms_]  committed tail sums
+    double *tail_next_ = nullptr;  // [channels_][terms_]  pending tail sums
+    double *y_prev_ = nullptr;     // [channels_]          committed D^alpha
+    double *y_next_ = nullptr;     // [channels_]          pending D^alpha
+    double *x_next_ = nullptr;     // [channels_]          pending sample
+};
+
+}  // namespace fop
+
+#endif

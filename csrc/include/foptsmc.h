@@ -1,0 +1,183 @@
+/*
+ * foptsmc.h -- public C API of the foptsmc library.
+ *
+ * Predefined-time fractional-order terminal sliding mode control (FoPtSMC) of the PUMA 560
+ * three-joint arm, after Ahmed et al., "Predefined-time fractional-order terminal SMC for
+ * robot dynamics".  The model and the law are generated from symbolic/ (CasADi) into
+ * generated/; this library wraps them with the fractional-derivative engine, controller
+ * state, plant integration and a fixed-rate closed loop.
+ *
+ * Real-time contract: every *_create function allocates all the memory the object will
+ * ever use; *_step, *_reset and fop_loop_run never allocate, lock, print or do I/O.
+ * Errors come back as fop_status codes; a readable message is available from
+ * fop_last_error() (creation and validation, per thread) or from the object's *_error()
+ * function (steps).  A failed step leaves the object's state exactly as it was.
+ *
+ * Arrays: vectors are double[3] (joints 1..3); 3x3 matrices are double[9], column-major.
+ *
+ * The block between the "cffi" markers is plain C that Python's cffi parses directly:
+ * no preprocessor directives inside it.
+ */
+#ifndef FOPTSMC_H
+#define FOPTSMC_H
+
+#include <stddef.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* --- cffi-begin --- */
+
+/* Status codes returned by every fallible call. */
+typedef enum fop_status {
+    FOP_OK = 0,
+    FOP_ERR_NULL = 1,        /* a required pointer argument is NULL */
+    FOP_ERR_NONFINITE = 2,   /* an input contains NaN or Inf */
+    FOP_ERR_PARAM = 3,       /* a parameter is outside its valid range */
+    FOP_ERR_DT = 4,          /* time step not positive and finite, or inconsistent */
+    FOP_ERR_NOMEM = 5,       /* allocation failed (only at create) */
+    FOP_ERR_SIZE = 6,        /* a caller-provided buffer is too small */
+    FOP_ERR_NUMERIC = 7,     /* a computed value is not finite, or M is not positive definite */
+    FOP_ERR_GENERATED = 8,   /* the generated code returned an error */
+    FOP_ERR_CONFIG = 9       /* an invalid configuration (method, memory, channels, ...) */
+} fop_status;
+
+/* Library version, e.g. "0.1.0". */
+const char *fop_version(void);
+/* CasADi version that produced the generated code, e.g. "3.8.2". */
+const char *fop_generated_casadi_version(void);
+/* Short fixed description of a status code. */
+const char *fop_status_string(int status);
+/* Detailed message of the last failed create/validate call in this thread ("" if none). */
+const char *fop_last_error(void);
+
+/* ---------------------------------------------------------------------------------------
+ * Fractional-derivative engine: D^alpha and D^(1+alpha) of a multichannel sampled signal,
+ * Riemann-Liouville with lower terminal 0 (zero history before the first sample), both
+ * orders from one history: D^(1+alpha) x_n = (y_n - y_(n-1)) / dt with y = D^alpha x.
+ */
+typedef enum fop_frac_method {
+    FOP_FRAC_SOE = 0,  /* full memory: exact window + sum of exponentials (default) */
+    FOP_FRAC_GL = 1    /* Gruenwald-Letnikov truncated to a ring buffer of `memory` taps */
+} fop_frac_method;
+
+typedef struct fop_frac_config {
+    int method;        /* fop_frac_method */
+    int memory;        /* GL: taps L (>= 1). SOE: exact window M0 (>= 2). 0: default */
+    double horizon;    /* SOE: longest run (s) the nodes are designed for. 0: default */
+    double tolerance;  /* SOE: target relative accuracy of the kernel. 0: default */
+} fop_frac_config;
+
+/* Defaults: SOE, M0 = 64, horizon 3600 s, tolerance 1e-10 (see docs in fractional.hpp). */
+void fop_frac_config_default(fop_frac_config *cfg);
+
+typedef struct fop_frac fop_frac;
+
+/* alpha in (0, 1), dt > 0, 1 <= channels <= 64.  cfg may be NULL (defaults). */
+int fop_frac_create(double alpha, double dt, int channels, const fop_frac_config *cfg,
+                    fop_frac **out);
+/* Feed one sample x[channels]; write D^alpha and/or D^(1+alpha) at it (either may be NULL). */
+int fop_frac_step(fop_frac *f, const double *x, double *d_alpha, double *d_1alpha);
+void fop_frac_reset(fop_frac *f);
+void fop_frac_destroy(fop_frac *f);
+/* Samples consumed since create/reset. */
+long long fop_frac_samples(const fop_frac *f);
+/* Number of exponential terms K (0 for GL) and of exact-window taps. */
+int fop_frac_terms(const fop_frac *f);
+int fop_frac_window(const fop_frac *f);
+const char *fop_frac_error(const fop_frac *f);
+
+/* ---------------------------------------------------------------------------------------
+ * FoPtSMC parameters (paper Table 1 and the bound rho = phi1 + phi2 |x| + phi3 |xd|^2).
+ * Valid ranges (paper, Section 5): a1, a2, a3, b1, b2 > 0; 0 < eta, mu, alpha < 1;
+ * phi1, phi2, phi3 >= 0; e_min >= 0 (0: the paper's rule |e|^(-eta/2) = 0 at e = 0).
+ */
+typedef struct fop_foptsmc_params {
+    double a1, a2, a3, b1, b2;
+    double eta, mu, alpha;
+    double phi1, phi2, phi3;
+    double e_min;
+} fop_foptsmc_params;
+
+void fop_foptsmc_params_default(fop_foptsmc_params *p);
+/* FOP_OK, or FOP_ERR_PARAM / FOP_ERR_NONFINITE with fop_last_error() naming the field. */
+int fop_foptsmc_params_check(const fop_foptsmc_params *p);
+
+/* ---------------------------------------------------------------------------------------
+ * Controller: call step once per sample period dt (the fractional memory assumes it).
+ */
+typedef struct fop_controller fop_controller;
+
+/* frac may be NULL (default engine). */
+int fop_controller_create_foptsmc(const fop_foptsmc_params *p, double dt,
+                                  const fop_frac_config *frac, fop_controller **out);
+/* tau[3] is required; sigma[3] may be NULL. */
+int fop_controller_step(fop_controller *c, const double *q, const double *qd,
+                        const double *q_des, const double *qd_des, const double *qdd_des,
+                        double *tau, double *sigma);
+void fop_controller_reset(fop_controller *c);
+void fop_controller_destroy(fop_controller *c);
+double fop_controller_dt(const fop_controller *c);
+const char *fop_controller_error(const fop_controller *c);
+
+/* The paper's desired trajectory (Section 4) and its derivatives at time t. */
+int fop_paper_trajectory(double t, double *q_des, double *qd_des, double *qdd_des);
+
+/* ---------------------------------------------------------------------------------------
+ * Plant: M qdd + C qd + G = tau + v_d + v_u (paper eq. 3, Section 4 uncertainty), integrated
+ * with fixed-step RK4, tau held constant over the step (zero-order hold).
+ */
+typedef struct fop_plant fop_plant;
+
+int fop_plant_create(fop_plant **out);
+/* Advance (q, qd) in place by dt, in `substeps` RK4 steps of dt/substeps. */
+int fop_plant_step(fop_plant *p, double *q, double *qd, const double *tau, double dt,
+                   int substeps);
+/* qdd = M^-1 (tau + v_d + v_u - C qd - G) at one state. */
+int fop_plant_acceleration(fop_plant *p, const double *q, const double *qd,
+                           const double *tau, double *qdd);
+void fop_plant_destroy(fop_plant *p);
+const char *fop_plant_error(const fop_plant *p);
+
+/* ---------------------------------------------------------------------------------------
+ * Closed loop: controller at 1/dt with zero-order hold on the paper's trajectory, plant by
+ * RK4.  Sample k (t_k = k dt, k = 0..n_steps) logs the state, the desired values, the error
+ * and the torque applied over [t_k, t_k + dt).  n_steps = round(t_final / dt).
+ * Every log pointer is optional (NULL: not logged); each non-NULL one must hold
+ * `capacity` samples (t: capacity doubles; the others: 3 * capacity, row-major).
+ */
+typedef struct fop_loop_config {
+    double t_final;
+    int substeps;      /* RK4 substeps per controller period (>= 1) */
+    double q0[3];
+    double qd0[3];
+} fop_loop_config;
+
+typedef struct fop_log {
+    long long capacity;
+    double *t, *q, *qd, *q_des, *e, *tau, *sigma;
+} fop_log;
+
+void fop_loop_config_default(fop_loop_config *cfg);
+/* Number of samples a run of cfg at controller period dt produces (n_steps + 1), or -1. */
+long long fop_loop_samples(const fop_loop_config *cfg, double dt);
+/* Runs from the controller's current state (reset it first for a fresh run); *n_written
+ * receives the number of samples logged (also on error: the log is valid up to there). */
+int fop_loop_run(fop_controller *c, fop_plant *p, const fop_loop_config *cfg, fop_log *log,
+                 long long *n_written);
+
+/* ---------------------------------------------------------------------------------------
+ * Model (generated code): PUMA 560 M(q), C(q, qd), G(q).
+ */
+int fop_model_mass(const double *q, double *m);
+int fop_model_coriolis(const double *q, const double *qd, double *c);
+int fop_model_gravity(const double *q, double *g);
+
+/* --- cffi-end --- */
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* FOPTSMC_H */

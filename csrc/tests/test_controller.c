@@ -1,0 +1,100 @@
+/* Controller and loop: error codes for bad input, no state change on a rejected step,
+ * reset reproducibility, bit-identical repeated runs. */
+#include <stdlib.h>
+#include <string.h>
+
+#include "check.h"
+#include "foptsmc.h"
+
+static void trajectory(double t, double *q, double *qd, double *qdd) {
+    if (fop_paper_trajectory(t, q, qd, qdd) != FOP_OK) ++check_failures;
+}
+
+int main(void) {
+    fop_foptsmc_params p;
+    fop_foptsmc_params_default(&p);
+    CHECK_STATUS(fop_foptsmc_params_check(&p), FOP_OK);
+
+    /* Invalid parameters name the field. */
+    fop_foptsmc_params bad = p;
+    bad.eta = 1.2;
+    CHECK_STATUS(fop_foptsmc_params_check(&bad), FOP_ERR_PARAM);
+    CHECK(strstr(fop_last_error(), "eta") != NULL);
+    bad = p;
+    bad.a1 = -1;
+    fop_controller *none = NULL;
+    CHECK_STATUS(fop_controller_create_foptsmc(&bad, 1e-4, NULL, &none), FOP_ERR_PARAM);
+    CHECK(none == NULL);
+    CHECK(strstr(fop_last_error(), "a1") != NULL);
+    bad = p;
+    bad.b2 = NAN;
+    CHECK_STATUS(fop_controller_create_foptsmc(&bad, 1e-4, NULL, &none), FOP_ERR_NONFINITE);
+    CHECK_STATUS(fop_controller_create_foptsmc(&p, 0.0, NULL, &none), FOP_ERR_DT);
+    CHECK_STATUS(fop_controller_create_foptsmc(&p, -1.0, NULL, &none), FOP_ERR_DT);
+    CHECK_STATUS(fop_controller_create_foptsmc(&p, INFINITY, NULL, &none), FOP_ERR_DT);
+
+    fop_controller *c = NULL, *ref = NULL;
+    CHECK_STATUS(fop_controller_create_foptsmc(&p, 1e-4, NULL, &c), FOP_OK);
+    CHECK_STATUS(fop_controller_create_foptsmc(&p, 1e-4, NULL, &ref), FOP_OK);
+    double q[3] = {-0.2, -0.2, -0.2}, qd[3] = {0, 0, 0};
+    double qs[3], qds[3], qdds[3], tau[3], tau_ref[3], sigma[3];
+    trajectory(0.0, qs, qds, qdds);
+
+    /* NaN / Inf / NULL: rejected with a message, outputs and state untouched. */
+    double qnan[3] = {-0.2, NAN, -0.2}, qdinf[3] = {0, INFINITY, 0};
+    tau[0] = 123.0;
+    CHECK_STATUS(fop_controller_step(c, qnan, qd, qs, qds, qdds, tau, sigma), FOP_ERR_NONFINITE);
+    CHECK(strstr(fop_controller_error(c), "q contains") != NULL);
+    CHECK(tau[0] == 123.0);
+    CHECK_STATUS(fop_controller_step(c, q, qdinf, qs, qds, qdds, tau, sigma), FOP_ERR_NONFINITE);
+    CHECK(strstr(fop_controller_error(c), "qd contains") != NULL);
+    CHECK_STATUS(fop_controller_step(c, q, qd, NULL, qds, qdds, tau, sigma), FOP_ERR_NULL);
+    CHECK_STATUS(fop_controller_step(c, q, qd, qs, qds, qdds, NULL, sigma), FOP_ERR_NULL);
+    CHECK_STATUS(fop_controller_step(NULL, q, qd, qs, qds, qdds, tau, sigma), FOP_ERR_NULL);
+    /* The rejected calls did not advance the fractional memory: same output as a fresh one. */
+    for (int k = 0; k < 50; ++k) {
+        trajectory(k * 1e-4, qs, qds, qdds);
+        CHECK_STATUS(fop_controller_step(c, q, qd, qs, qds, qdds, tau, sigma), FOP_OK);
+        CHECK_STATUS(fop_controller_step(ref, q, qd, qs, qds, qdds, tau_ref, NULL), FOP_OK);
+        for (int i = 0; i < 3; ++i) CHECK(tau[i] == tau_ref[i]);
+    }
+
+    /* Closed loop: twice from reset gives the same bits; bad configurations are refused. */
+    fop_plant *plant = NULL;
+    CHECK_STATUS(fop_plant_create(&plant), FOP_OK);
+    fop_loop_config cfg;
+    fop_loop_config_default(&cfg);
+    cfg.t_final = 0.5;
+    long long n = fop_loop_samples(&cfg, 1e-4);
+    CHECK(n == 5001);
+    double *e1 = calloc(3 * n, sizeof(double)), *e2 = calloc(3 * n, sizeof(double));
+    fop_log log1 = {n, NULL, NULL, NULL, NULL, e1, NULL, NULL};
+    fop_log log2 = {n, NULL, NULL, NULL, NULL, e2, NULL, NULL};
+    long long written = 0;
+    CHECK_STATUS(fop_loop_run(c, plant, &cfg, &log1, &written), FOP_OK);
+    CHECK(written == n);
+    CHECK_STATUS(fop_loop_run(c, plant, &cfg, &log2, &written), FOP_OK);
+    CHECK(memcmp(e1, e2, sizeof(double) * 3 * n) == 0);
+    fop_log small = {n - 1, NULL, NULL, NULL, NULL, e1, NULL, NULL};
+    CHECK_STATUS(fop_loop_run(c, plant, &cfg, &small, &written), FOP_ERR_SIZE);
+    fop_loop_config nanq = cfg;
+    nanq.q0[1] = NAN;
+    CHECK_STATUS(fop_loop_run(c, plant, &nanq, &log1, &written), FOP_ERR_NONFINITE);
+    fop_loop_config sub0 = cfg;
+    sub0.substeps = 0;
+    CHECK_STATUS(fop_loop_run(c, plant, &sub0, &log1, &written), FOP_ERR_CONFIG);
+
+    /* Plant: bad input rejected, state untouched. */
+    double pq[3] = {0.1, 0.2, 0.3}, pqd[3] = {0, 0, 0}, ptau[3] = {0, NAN, 0};
+    CHECK_STATUS(fop_plant_step(plant, pq, pqd, ptau, 1e-4, 1), FOP_ERR_NONFINITE);
+    CHECK(pq[0] == 0.1 && pq[1] == 0.2 && pq[2] == 0.3);
+    ptau[1] = 0;
+    CHECK_STATUS(fop_plant_step(plant, pq, pqd, ptau, 0.0, 1), FOP_ERR_DT);
+
+    free(e1);
+    free(e2);
+    fop_plant_destroy(plant);
+    fop_controller_destroy(c);
+    fop_controller_destroy(ref);
+    return CHECK_REPORT("test_controller");
+}

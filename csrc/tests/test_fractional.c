@@ -1,0 +1,90 @@
+/* Fractional engine: analytic Riemann-Liouville values, SOE against the full GL sum,
+ * the differencing identity, errors. */
+#include <stdlib.h>
+#include <string.h>
+
+#include "check.h"
+#include "foptsmc.h"
+
+/* D^q of samples f(k h), k = 0..n, at t = n h, through the engine. */
+static double run(double alpha, int want_1alpha, const fop_frac_config *cfg, double h,
+                  long n, double (*f)(double)) {
+    fop_frac *e = NULL;
+    if (fop_frac_create(alpha, h, 1, cfg, &e) != FOP_OK) {
+        fprintf(stderr, "create failed: %s\n", fop_last_error());
+        ++check_failures;
+        return NAN;
+    }
+    double da = 0, d1a = 0;
+    for (long k = 0; k <= n; ++k) {
+        double x = f(k * h);
+        fop_frac_step(e, &x, &da, &d1a);
+    }
+    fop_frac_destroy(e);
+    return want_1alpha ? d1a : da;
+}
+
+static double step_fn(double t) { (void)t; return 1.0; }
+static double sq_fn(double t) { return t * t; }
+
+int main(void) {
+    fop_frac_config soe;
+    fop_frac_config_default(&soe);
+    const double h = 1e-4;
+    /* shared/reference/fractional.md: D^0.01 H(1) = 0.9941622992, D^1.01 t^2 (1) = 2.0084086853.
+     * GL is first order: relative error ~ C h / t; at h = 1e-4, t = 1 the reference reports
+     * ~1e-6 (q = 0.01) and ~1e-4 (q = 1.01); tolerances are 5x those. */
+    CHECK_CLOSE(run(0.01, 0, &soe, h, 10000, step_fn), 0.9941622992, 5e-6);
+    CHECK_CLOSE(run(0.01, 1, &soe, h, 10000, sq_fn), 2.0084086853, 5e-4);
+
+    /* SOE against the direct full-memory sum (GL with memory >= samples) on a chattering
+     * sign sequence with a long constant stretch. */
+    const long n = 30000;
+    double *x = malloc(sizeof(double) * n);
+    unsigned s = 12345u;
+    for (long k = 0; k < n; ++k) {
+        s = s * 1103515245u + 12345u;
+        x[k] = (k > 5000 && k < 20000) ? 1.0 : (((s >> 16) & 1u) ? 1.0 : -1.0);
+    }
+    fop_frac_config full = {FOP_FRAC_GL, (int)n, 0, 0};
+    fop_frac *a = NULL, *b = NULL;
+    CHECK_STATUS(fop_frac_create(0.01, h, 1, &soe, &a), FOP_OK);
+    CHECK_STATUS(fop_frac_create(0.01, h, 1, &full, &b), FOP_OK);
+    double err_a = 0, err_1a = 0;
+    for (long k = 0; k < n; ++k) {
+        double ya, y1a, za, z1a;
+        fop_frac_step(a, &x[k], &ya, &y1a);
+        fop_frac_step(b, &x[k], &za, &z1a);
+        if (fabs(ya - za) > err_a) err_a = fabs(ya - za);
+        if (fabs(y1a - z1a) > err_1a) err_1a = fabs(y1a - z1a);
+    }
+    printf("soe vs full GL over %ld samples: max |err| D^a = %.3g, D^(1+a) = %.3g (K = %d)\n",
+           n, err_a, err_1a, fop_frac_terms(a));
+    CHECK(err_a < 1e-9);  /* designed for 1e-10 relative kernel accuracy */
+    CHECK(fop_frac_samples(a) == n);
+    fop_frac_reset(a);
+    CHECK(fop_frac_samples(a) == 0);
+
+    /* Bad input: state unchanged after a rejected sample. */
+    double nan_x = NAN, y;
+    CHECK_STATUS(fop_frac_step(a, &nan_x, &y, NULL), FOP_ERR_NONFINITE);
+    CHECK(fop_frac_samples(a) == 0);
+    CHECK(strlen(fop_frac_error(a)) > 0);
+    fop_frac_destroy(a);
+    fop_frac_destroy(b);
+    free(x);
+
+    fop_frac *bad = NULL;
+    CHECK_STATUS(fop_frac_create(1.0, h, 1, NULL, &bad), FOP_ERR_PARAM);
+    CHECK(bad == NULL);
+    CHECK(strstr(fop_last_error(), "alpha") != NULL);
+    CHECK_STATUS(fop_frac_create(0.5, 0.0, 1, NULL, &bad), FOP_ERR_DT);
+    CHECK_STATUS(fop_frac_create(0.5, -1e-4, 1, NULL, &bad), FOP_ERR_DT);
+    CHECK_STATUS(fop_frac_create(0.5, h, 0, NULL, &bad), FOP_ERR_CONFIG);
+    fop_frac_config wrong = {7, 0, 0, 0};
+    CHECK_STATUS(fop_frac_create(0.5, h, 1, &wrong, &bad), FOP_ERR_CONFIG);
+    fop_frac_config neg = {FOP_FRAC_GL, -3, 0, 0};
+    CHECK_STATUS(fop_frac_create(0.5, h, 1, &neg, &bad), FOP_ERR_CONFIG);
+    CHECK_STATUS(fop_frac_create(0.5, h, 1, NULL, NULL), FOP_ERR_NULL);
+    return CHECK_REPORT("test_fractional");
+}

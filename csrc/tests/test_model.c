@@ -1,0 +1,27 @@
+/* Model values of shared/reference/puma560-akb.md through the public API. */
+#include "check.h"
+#include "foptsmc.h"
+
+int main(void) {
+    const double q0[3] = {0, 0, 0}, ones[3] = {1, 1, 1};
+    double m[9], c[9], g[3];
+    const double m_ref[9] = {3.928, -0.110631, -0.134431, -0.110631, 6.7735,
+                             0.3245, -0.134431, 0.3245, 1.1625};
+    CHECK_STATUS(fop_model_mass(q0, m), FOP_OK);
+    for (int i = 0; i < 9; ++i) CHECK_CLOSE(m[i], m_ref[i], 1e-12);
+    CHECK_STATUS(fop_model_gravity(q0, g), FOP_OK);
+    CHECK_CLOSE(g[0], 0.0, 1e-12);
+    CHECK_CLOSE(g[1], -36.951, 1e-12);
+    CHECK_CLOSE(g[2], 0.249, 1e-12);
+    CHECK_STATUS(fop_model_coriolis(q0, ones, c), FOP_OK);
+    const double h_ref[3] = {2.110768, 0.764288, -0.735772};
+    for (int i = 0; i < 3; ++i) {
+        double h = 0;
+        for (int j = 0; j < 3; ++j) h += c[i + 3 * j] * ones[j]; /* column-major */
+        CHECK_CLOSE(h, h_ref[i], 1e-6);
+    }
+    const double bad[3] = {0, NAN, 0};
+    CHECK_STATUS(fop_model_mass(bad, m), FOP_ERR_NONFINITE);
+    CHECK_STATUS(fop_model_mass(NULL, m), FOP_ERR_NULL);
+    return CHECK_REPORT("test_model");
+}

@@ -1,0 +1,108 @@
+"""The FoPtSMC law: sliding surface (paper eq. 6) and control law (eq. 10, corrected).
+
+Notation (elementwise on R^3)::
+
+    e = x - x_d,  edot = xd - xd_d,  sig(z)^p = |z|^p sign(z)
+
+Sliding surface, eq. (6), as printed::
+
+    sigma = a1 sig(e)^(1+eta/2) + a2 sig(e)^(1-eta/2) + a3 D^alpha sign(e) + edot
+
+Control law, eq. (10) with the corrections of ``foptsmc-notes.md`` (``a2 (1 - eta/2)`` in
+the fourth row, and ``C xd + G`` outside the M bracket), which gives the closed loop of
+eq. (12)::
+
+    v = C xd + G + M ( xdd_d - a1 (1+eta/2) |e|^(eta/2) edot - a2 (1-eta/2) |e|^(-eta/2) edot
+                       - a3 D^(alpha+1) sign(e) - rho sign(sigma)
+                       - b1 sig(sigma)^(1+mu/2) - b2 sig(sigma)^(1-mu/2) )
+    rho = phi1 + phi2 ||x|| + phi3 ||xd||^2
+
+The fractional terms D^alpha sign(e) and D^(alpha+1) sign(e) are *inputs*: they carry the
+memory of the whole run and are computed by the fractional-derivative engine (``csrc/``
+in C, ``foptsmc.reference`` in Python) from ``sign(e)``, which :func:`switching_signal`
+provides.  The gains are a runtime parameter vector laid out as :data:`PARAM_NAMES`.
+
+The singular term ``|e|^(-eta/2) edot`` (paper: "= 0 if e = 0") is controlled by the
+parameter ``e_min``: ``e_min = 0`` is the paper's rule (0 at e = 0 exactly, |e|^(-eta/2)
+otherwise); ``e_min > 0`` floors |e| at e_min, so the factor never exceeds e_min^(-eta/2).
+"""
+from __future__ import annotations
+
+import math
+
+import casadi as ca
+
+from . import puma560
+
+#: Order of the runtime parameter vector ``p`` of the generated law.
+PARAM_NAMES = ("a1", "a2", "a3", "b1", "b2", "eta", "mu", "phi1", "phi2", "phi3", "e_min")
+
+
+def param_symbols() -> tuple[ca.SX, dict[str, ca.SX]]:
+    """The parameter vector and a name -> element mapping."""
+    p = ca.SX.sym("p", len(PARAM_NAMES))
+    return p, {name: p[i] for i, name in enumerate(PARAM_NAMES)}
+
+
+def sig(z: ca.SX, power) -> ca.SX:
+    """sig(z)^p = |z|^p sign(z), elementwise (0 at z = 0 for p > 0)."""
+    return ca.fabs(z) ** power * ca.sign(z)
+
+
+def singular_factor(e: ca.SX, eta, e_min) -> ca.SX:
+    """|e|^(-eta/2) with the behaviour at e = 0 made explicit (see module docstring)."""
+    abs_e = ca.fabs(e)
+    floored = ca.fmax(abs_e, e_min)
+    # Guard the base so that no branch evaluates 0^(-eta/2) = inf.
+    safe = ca.if_else(floored > 0, floored, 1)
+    return ca.if_else(floored > 0, safe ** (-eta / 2), 0)
+
+
+def switching_signal(q: ca.SX, q_des: ca.SX) -> ca.SX:
+    """sign(e), e = x - x_d: the signal whose fractional derivatives the law needs."""
+    return ca.sign(q - q_des)
+
+
+def sliding_surface(e, edot, d_alpha_sign_e, k) -> ca.SX:
+    """sigma(t) of eq. (6)."""
+    eta = k["eta"]
+    return (k["a1"] * sig(e, 1 + eta / 2) + k["a2"] * sig(e, 1 - eta / 2)
+            + k["a3"] * d_alpha_sign_e + edot)
+
+
+def robust_gain(q, qd, k) -> ca.SX:
+    """rho = phi1 + phi2 ||x|| + phi3 ||xd||^2, the bound on M^-1 (v_u + v_d) (after eq. 9)."""
+    return k["phi1"] + k["phi2"] * ca.norm_2(q) + k["phi3"] * ca.sumsqr(qd)
+
+
+def control_law(q, qd, q_des, qd_des, qdd_des, d_alpha_sign_e, d_1alpha_sign_e, k):
+    """(tau, sigma) of eq. (10) corrected, with sigma from eq. (6)."""
+    e = q - q_des
+    edot = qd - qd_des
+    eta, mu = k["eta"], k["mu"]
+    sigma = sliding_surface(e, edot, d_alpha_sign_e, k)
+    rho = robust_gain(q, qd, k)
+    bracket = (
+        qdd_des
+        - k["a1"] * (1 + eta / 2) * ca.fabs(e) ** (eta / 2) * edot
+        - k["a2"] * (1 - eta / 2) * singular_factor(e, eta, k["e_min"]) * edot
+        - k["a3"] * d_1alpha_sign_e
+        - rho * ca.sign(sigma)
+        - k["b1"] * sig(sigma, 1 + mu / 2)
+        - k["b2"] * sig(sigma, 1 - mu / 2)
+    )
+    m = puma560.mass_matrix(q)
+    c = puma560.coriolis_matrix(q, qd)
+    g = puma560.gravity(q)
+    tau = ca.mtimes(c, qd) + g + ca.mtimes(m, bracket)
+    return tau, sigma
+
+
+def predefined_time_bound(a1, a2, b1, b2, eta, mu, n=3) -> tuple[float, float]:
+    """(T1, T2): sliding-phase bound of eq. (20) and reaching-phase bound of eq. (28).
+
+    T1 = pi / (eta sqrt(a1 a2 n^(-eta/4))),  T2 = pi / (mu sqrt(b1 b2 n^(-mu/4))).
+    """
+    t1 = math.pi / (eta * math.sqrt(a1 * a2 * n ** (-eta / 4)))
+    t2 = math.pi / (mu * math.sqrt(b1 * b2 * n ** (-mu / 4)))
+    return t1, t2
