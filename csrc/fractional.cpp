@@ -156,10 +156,12 @@ void FracEngine::evaluate(const double *x, double *d_alpha, double *d_1alpha) {
         if (K > 0) {
             // The sample at lag W-1 now moves to lag W: it leaves the window for the tail.
             const double leaving = hist[W - 1];
-            const double *tail = tail_ + static_cast<long long>(K) * c;
-            double *next = tail_next_ + static_cast<long long>(K) * c;
-            for (int j = 0; j < K; ++j) next[j] = decay_[j] * tail[j] + decay_w_[j] * leaving;
-            sum += dot(coef_, next, K);
+            using Arr = Eigen::Map<Eigen::ArrayXd>;
+            using CArr = Eigen::Map<const Eigen::ArrayXd>;
+            Arr next(tail_next_ + static_cast<long long>(K) * c, K);
+            next = CArr(decay_, K) * CArr(tail_ + static_cast<long long>(K) * c, K) +
+                   CArr(decay_w_, K) * leaving;
+            sum += dot(coef_, next.data(), K);
         }
         const double y = scale_ * sum;
         x_next_[c] = x[c];
@@ -233,6 +235,24 @@ int fop_frac_step(fop_frac *f, const double *x, double *d_alpha, double *d_1alph
     }
     f->engine.evaluate(x, d_alpha, d_1alpha);
     f->engine.commit();
+    return FOP_OK;
+}
+
+int fop_frac_run(fop_frac *f, const double *x, long long n, double *d_alpha, double *d_1alpha,
+                 long long *n_done) {
+    if (n_done) *n_done = 0;
+    if (!f) return FOP_ERR_NULL;
+    if (n < 0) {
+        f->error = "fop_frac_run: n is negative";
+        return FOP_ERR_SIZE;
+    }
+    const long long ch = f->engine.channels();
+    for (long long k = 0; k < n; ++k) {
+        int s = fop_frac_step(f, x ? x + k * ch : nullptr, d_alpha ? d_alpha + k * ch : nullptr,
+                              d_1alpha ? d_1alpha + k * ch : nullptr);
+        if (s != FOP_OK) return s;
+        if (n_done) *n_done = k + 1;
+    }
     return FOP_OK;
 }
 

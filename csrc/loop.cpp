@@ -42,9 +42,10 @@ int fop_loop_run(fop_controller *c, fop_plant *p, const fop_loop_config *cfg, fo
                          cfg->substeps);
     if (!fop::all_finite(cfg->q0, 3) || !fop::all_finite(cfg->qd0, 3))
         return fop::fail(FOP_ERR_NONFINITE, "fop_loop_run: q0 or qd0 contains NaN or Inf");
-    fop_log none = {0, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr};
+    fop_log none = {0, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr};
     const fop_log &lg = log ? *log : none;
-    const bool any = lg.t || lg.q || lg.qd || lg.q_des || lg.e || lg.tau || lg.sigma;
+    const bool any =
+        lg.t || lg.q || lg.qd || lg.q_des || lg.qd_des || lg.e || lg.tau || lg.sigma;
     if (any && lg.capacity < n)
         return fop::fail(FOP_ERR_SIZE, "fop_loop_run: log capacity %lld < %lld samples",
                          lg.capacity, n);
@@ -70,6 +71,7 @@ int fop_loop_run(fop_controller *c, fop_plant *p, const fop_loop_config *cfg, fo
             if (lg.q) lg.q[r + i] = q[i];
             if (lg.qd) lg.qd[r + i] = qd[i];
             if (lg.q_des) lg.q_des[r + i] = q_des[i];
+            if (lg.qd_des) lg.qd_des[r + i] = qd_des[i];
             if (lg.e) lg.e[r + i] = q[i] - q_des[i];
             if (lg.tau) lg.tau[r + i] = tau[i];
             if (lg.sigma) lg.sigma[r + i] = sigma[i];

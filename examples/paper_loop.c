@@ -30,7 +30,7 @@ int main(int argc, char **argv) {
     double *t = malloc(sizeof(double) * n), *e = malloc(sizeof(double) * 3 * n),
            *tau = malloc(sizeof(double) * 3 * n);
     if (!t || !e || !tau) return 2;
-    fop_log log = {n, t, NULL, NULL, NULL, e, tau, NULL};
+    fop_log log = {n, t, NULL, NULL, NULL, NULL, e, tau, NULL};
     long long written = 0;
     int status = fop_loop_run(c, plant, &cfg, &log, &written);
     if (status != FOP_OK) {

@@ -79,6 +79,11 @@ int fop_frac_create(double alpha, double dt, int channels, const fop_frac_config
                     fop_frac **out);
 /* Feed one sample x[channels]; write D^alpha and/or D^(1+alpha) at it (either may be NULL). */
 int fop_frac_step(fop_frac *f, const double *x, double *d_alpha, double *d_1alpha);
+/* Feed n samples x[n][channels] (row-major) in one call; outputs [n][channels] (either may
+ * be NULL).  Stops at the first invalid sample and returns its status (the samples before
+ * it are consumed; *n_done, if given, receives how many). */
+int fop_frac_run(fop_frac *f, const double *x, long long n, double *d_alpha, double *d_1alpha,
+                 long long *n_done);
 void fop_frac_reset(fop_frac *f);
 void fop_frac_destroy(fop_frac *f);
 /* Samples consumed since create/reset. */
@@ -156,7 +161,7 @@ typedef struct fop_loop_config {
 
 typedef struct fop_log {
     long long capacity;
-    double *t, *q, *qd, *q_des, *e, *tau, *sigma;
+    double *t, *q, *qd, *q_des, *qd_des, *e, *tau, *sigma;
 } fop_log;
 
 void fop_loop_config_default(fop_loop_config *cfg);

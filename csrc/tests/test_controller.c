@@ -68,14 +68,14 @@ int main(void) {
     long long n = fop_loop_samples(&cfg, 1e-4);
     CHECK(n == 5001);
     double *e1 = calloc(3 * n, sizeof(double)), *e2 = calloc(3 * n, sizeof(double));
-    fop_log log1 = {n, NULL, NULL, NULL, NULL, e1, NULL, NULL};
-    fop_log log2 = {n, NULL, NULL, NULL, NULL, e2, NULL, NULL};
+    fop_log log1 = {n, NULL, NULL, NULL, NULL, NULL, e1, NULL, NULL};
+    fop_log log2 = {n, NULL, NULL, NULL, NULL, NULL, e2, NULL, NULL};
     long long written = 0;
     CHECK_STATUS(fop_loop_run(c, plant, &cfg, &log1, &written), FOP_OK);
     CHECK(written == n);
     CHECK_STATUS(fop_loop_run(c, plant, &cfg, &log2, &written), FOP_OK);
     CHECK(memcmp(e1, e2, sizeof(double) * 3 * n) == 0);
-    fop_log small = {n - 1, NULL, NULL, NULL, NULL, e1, NULL, NULL};
+    fop_log small = {n - 1, NULL, NULL, NULL, NULL, NULL, e1, NULL, NULL};
     CHECK_STATUS(fop_loop_run(c, plant, &cfg, &small, &written), FOP_ERR_SIZE);
     fop_loop_config nanq = cfg;
     nanq.q0[1] = NAN;

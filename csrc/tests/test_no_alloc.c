@@ -71,7 +71,7 @@ int main(void) {
     cfg.t_final = 1.0;
     long long n = fop_loop_samples(&cfg, 1e-4);
     double *e = calloc(3 * n, sizeof(double)), *tau = calloc(3 * n, sizeof(double));
-    fop_log log = {n, NULL, NULL, NULL, NULL, e, tau, NULL};
+    fop_log log = {n, NULL, NULL, NULL, NULL, NULL, e, tau, NULL};
     long long written = 0;
 
     double q[3] = {-0.2, -0.2, -0.2}, qd[3] = {0, 0, 0}, qs[3], qds[3], qdds[3], u[3], sg[3];

@@ -1,0 +1,110 @@
+"""Python reference simulation: the oracle the C loop is tested against.
+
+Independent of ``csrc/`` in everything that is hand-written -- its own fractional
+derivative (the direct full-memory Gruenwald-Letnikov sum, O(n) per sample), its own RK4
+and LAPACK's solve -- while the equations come from the same CasADi functions of
+``symbolic/`` that the C code is generated from (no second copy of the model or the law).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+try:  # installed package
+    from .symbolic import functions as _functions
+except ImportError:  # pragma: no cover - source tree
+    from symbolic import functions as _functions
+
+
+def gl_weights(alpha: float, n: int) -> np.ndarray:
+    """w_0 .. w_(n-1) of GL order alpha: w_0 = 1, w_k = w_(k-1) (1 - (alpha+1)/k)."""
+    w = np.empty(n)
+    w[0] = 1.0
+    if n > 1:
+        k = np.arange(1, n, dtype=np.float64)
+        w[1:] = np.cumprod(1.0 - (alpha + 1.0) / k)
+    return w
+
+
+class FullMemoryGL:
+    """D^alpha and D^(1+alpha) (by differencing) with the whole history, for up to
+    ``n_max`` samples of ``channels`` signals."""
+
+    def __init__(self, alpha: float, dt: float, channels: int, n_max: int):
+        self.dt = dt
+        self.scale = dt ** (-alpha)
+        self.w = gl_weights(alpha, n_max)
+        # Samples stored newest-first at the end of the row: rev[:, N-1-n] = x_n, so the
+        # history of sample n is the contiguous slice rev[:, N-1-n:] against w[:n+1].
+        self.rev = np.zeros((channels, n_max))
+        self.n = 0
+        self.y_prev = np.zeros(channels)
+
+    def step(self, x) -> tuple[np.ndarray, np.ndarray]:
+        n_max = self.w.size
+        if self.n >= n_max:
+            raise IndexError(f"FullMemoryGL sized for {n_max} samples")
+        start = n_max - 1 - self.n
+        self.rev[:, start] = x
+        y = self.scale * (self.rev[:, start:] @ self.w[: self.n + 1])
+        d1 = (y - self.y_prev) / self.dt
+        self.y_prev = y
+        self.n += 1
+        return y, d1
+
+
+class ReferencePlant:
+    """M qdd = tau + v_d + v_u - C qd - G (eq. 3 with Section 4's v_u, v_d), RK4 with ZOH."""
+
+    def __init__(self):
+        self._plant = _functions.get("plant")
+
+    def acceleration(self, q, qd, tau) -> np.ndarray:
+        m, force = self._plant(q, qd, tau)
+        return np.linalg.solve(np.asarray(m), np.asarray(force).ravel())
+
+    def rk4(self, q, qd, tau, h):
+        k1q, k1v = qd, self.acceleration(q, qd, tau)
+        k2q = qd + 0.5 * h * k1v
+        k2v = self.acceleration(q + 0.5 * h * k1q, k2q, tau)
+        k3q = qd + 0.5 * h * k2v
+        k3v = self.acceleration(q + 0.5 * h * k2q, k3q, tau)
+        k4q = qd + h * k3v
+        k4v = self.acceleration(q + h * k3q, k4q, tau)
+        return (q + h / 6.0 * (k1q + 2 * k2q + 2 * k3q + k4q),
+                qd + h / 6.0 * (k1v + 2 * k2v + 2 * k3v + k4v))
+
+
+def _col(x) -> np.ndarray:
+    return np.asarray(x).ravel()
+
+
+def simulate_foptsmc(params, dt: float, n: int, q0, qd0, substeps: int = 1,
+                     progress=None) -> dict[str, np.ndarray]:
+    """Closed loop of FoPtSMC on the paper's scenario, n samples t_k = k dt.
+
+    Same sampling convention as ``fop_loop_run``: sample k logs the state at t_k and the
+    torque held over [t_k, t_k + dt).
+    """
+    traj = _functions.get("paper_trajectory")
+    switch = _functions.get("foptsmc_switch")
+    law = _functions.get("foptsmc_law")
+    plant = ReferencePlant()
+    frac = FullMemoryGL(params.alpha, dt, 3, n)
+    p = params.law_vector()
+    out = {name: np.zeros((n, 3)) for name in ("q", "qd", "q_des", "qd_des", "e", "tau", "sigma")}
+    out["t"] = np.arange(n) * dt
+    q, qd = np.array(q0, dtype=float), np.array(qd0, dtype=float)
+    h = dt / substeps
+    for k in range(n):
+        q_des, qd_des, qdd_des = (_col(v) for v in traj(out["t"][k]))
+        d_alpha, d_1alpha = frac.step(_col(switch(q, q_des)))
+        tau, sigma = law(q, qd, q_des, qd_des, qdd_des, d_alpha, d_1alpha, p)
+        tau, sigma = _col(tau), _col(sigma)
+        out["q"][k], out["qd"][k], out["q_des"][k], out["qd_des"][k] = q, qd, q_des, qd_des
+        out["e"][k], out["tau"][k], out["sigma"][k] = q - q_des, tau, sigma
+        if k + 1 < n:
+            for _ in range(substeps):
+                q, qd = plant.rk4(q, qd, tau, h)
+        if progress is not None:
+            progress.update(1)
+    return out

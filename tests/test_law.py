@@ -1,0 +1,59 @@
+"""The generated FoPtSMC law in C equals its CasADi form; predefined-time bounds."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+import foptsmc
+from foptsmc.symbolic import functions
+
+RNG = np.random.default_rng(7)
+
+
+@pytest.mark.parametrize("trial", range(10))
+def test_first_step_matches_casadi_law(trial):
+    """On a fresh controller the fractional inputs are known exactly: the first GL sample
+    gives D^alpha sign(e) = dt^-alpha sign(e) and D^(1+alpha) sign(e) = dt^-(1+alpha) sign(e)."""
+    params = foptsmc.FoPtSMCParams(
+        a1=RNG.uniform(1, 10), a2=RNG.uniform(1, 10), a3=RNG.uniform(1e-4, 1e-2),
+        b1=RNG.uniform(5, 50), b2=RNG.uniform(5, 50), eta=RNG.uniform(0.1, 0.9),
+        mu=RNG.uniform(0.05, 0.9), alpha=RNG.uniform(0.01, 0.9), e_min=[0.0, 1e-6][trial % 2])
+    dt = 1e-4
+    q, qd = RNG.uniform(-1, 1, 3), RNG.uniform(-1, 1, 3)
+    q_des, qd_des, qdd_des = RNG.uniform(-1, 1, 3), RNG.uniform(-1, 1, 3), RNG.uniform(-1, 1, 3)
+    ctl = foptsmc.Controller(params, dt=dt)
+    tau_c = ctl.step(0.0, q, qd, q_des, qd_des, qdd_des)
+    sign_e = np.sign(q - q_des)
+    da = dt ** -params.alpha * sign_e
+    tau, sigma = functions.get("foptsmc_law")(q, qd, q_des, qd_des, qdd_des, da, da / dt,
+                                              params.law_vector())
+    np.testing.assert_allclose(tau_c, np.asarray(tau).ravel(), rtol=1e-12, atol=1e-9)
+    np.testing.assert_allclose(ctl.sigma, np.asarray(sigma).ravel(), rtol=1e-12, atol=1e-12)
+
+
+def test_singular_term_rule_at_zero_error():
+    """e = 0 exactly: the paper's rule (e_min = 0) drops |e|^(-eta/2) edot; a floor keeps it
+    finite at e_min^(-eta/2) edot."""
+    law = functions.get("foptsmc_law")
+    z = np.zeros(3)
+    qd = np.array([0.3, -0.2, 0.1])
+    paper = foptsmc.FoPtSMCParams(e_min=0.0)
+    floored = foptsmc.FoPtSMCParams(e_min=1e-8)
+    tau0, _ = law(z, qd, z, z, z, z, z, paper.law_vector())
+    tau1, _ = law(z, qd, z, z, z, z, z, floored.law_vector())
+    assert np.all(np.isfinite(np.asarray(tau0)))
+    m = foptsmc.model.mass_matrix(z)
+    extra = -m @ (floored.a2 * (1 - floored.eta / 2) * 1e-8 ** (-floored.eta / 2) * qd)
+    np.testing.assert_allclose(np.asarray(tau1).ravel() - np.asarray(tau0).ravel(), extra,
+                               rtol=1e-10)
+
+
+def test_predefined_time_bound_values():
+    """foptsmc-notes.md: T1 = 1.8187 s, T2 = 1.0617 s for Table 1, n = 3."""
+    t1, t2 = foptsmc.predefined_time_bound()
+    assert t1 == pytest.approx(1.8187, abs=5e-5)
+    assert t2 == pytest.approx(1.0617, abs=5e-5)
+    p = foptsmc.FoPtSMCParams()
+    assert t1 == pytest.approx(math.pi / (p.eta * math.sqrt(p.a1 * p.a2 * 3 ** (-p.eta / 4))))
