@@ -18,9 +18,9 @@ void fop_foptsmc_params_default(fop_foptsmc_params *p) {
     p->mu = 0.1;
     p->alpha = 0.01;
     // Bound on |M^-1 (v_u + v_d)|, not in the paper; derivation in README ("phi bound").
-    p->phi1 = 3.6;
+    p->phi1 = 3.7;
     p->phi2 = 0.0;
-    p->phi3 = 0.6;
+    p->phi3 = 0.61;
     // The paper's rule for |e|^(-eta/2) at e = 0.
     p->e_min = 0.0;
 }
