@@ -7,10 +7,15 @@
 #include "fractional.hpp"
 #include "workspace.hpp"
 
+constexpr int kMaxParams =
+    FOPGEN_FOPTSMC_NP > FOPGEN_BASELINE_NP ? FOPGEN_FOPTSMC_NP : FOPGEN_BASELINE_NP;
+
 struct fop_controller {
+    int kind = FOP_CONTROLLER_FOPTSMC;
     double dt = 0;
-    double p[FOPGEN_FOPTSMC_NP] = {};  // law parameter vector, layout from generated code
-    fop::FracEngine frac;             // D^alpha sign(e), D^(1+alpha) sign(e), 3 channels
+    double p[kMaxParams] = {};  // law parameter vector, layout from generated code
+    double khat[3] = {};        // baseline: adaptive gain (state)
+    fop::FracEngine frac;       // FoPtSMC: D^a sign(e), D^(1+a) sign(e); baseline: D^a sign(s)
     fop::Workspace ws;
     const char *error = "";
 };

@@ -25,15 +25,42 @@ void fop_foptsmc_params_default(fop_foptsmc_params *p) {
     p->e_min = 0.0;
 }
 
+}  // extern "C"
+
+namespace {
+
+struct Field {
+    const char *name;
+    double value;
+    double lo, hi;  // open interval (lo, hi), or [lo, hi) if closed_lo
+    bool closed_lo;
+};
+
+template <size_t N>
+int check_fields(const Field (&fields)[N]) {
+    for (const Field &f : fields) {
+        if (!std::isfinite(f.value))
+            return fop::fail(FOP_ERR_NONFINITE, "parameter %s = %g is not finite", f.name,
+                             f.value);
+        const bool above = f.closed_lo ? f.value >= f.lo : f.value > f.lo;
+        if (!above || !(f.value < f.hi)) {
+            if (f.hi == INFINITY)
+                return fop::fail(FOP_ERR_PARAM, "parameter %s = %g must be %s %g", f.name,
+                                 f.value, f.closed_lo ? ">=" : ">", f.lo);
+            return fop::fail(FOP_ERR_PARAM, "parameter %s = %g must lie in (%g, %g)", f.name,
+                             f.value, f.lo, f.hi);
+        }
+    }
+    return FOP_OK;
+}
+
+}  // namespace
+
+extern "C" {
+
 int fop_foptsmc_params_check(const fop_foptsmc_params *p) {
     fop::clear_last_error();
     if (!p) return fop::fail(FOP_ERR_NULL, "parameters pointer is NULL");
-    struct Field {
-        const char *name;
-        double value;
-        double lo, hi;  // open interval (lo, hi) or half-open [lo, hi) if closed_lo
-        bool closed_lo;
-    };
     const Field fields[] = {
         {"a1", p->a1, 0.0, INFINITY, false},   {"a2", p->a2, 0.0, INFINITY, false},
         {"a3", p->a3, 0.0, INFINITY, false},   {"b1", p->b1, 0.0, INFINITY, false},
@@ -42,20 +69,33 @@ int fop_foptsmc_params_check(const fop_foptsmc_params *p) {
         {"phi1", p->phi1, 0.0, INFINITY, true}, {"phi2", p->phi2, 0.0, INFINITY, true},
         {"phi3", p->phi3, 0.0, INFINITY, true}, {"e_min", p->e_min, 0.0, INFINITY, true},
     };
-    for (const Field &f : fields) {
-        if (!std::isfinite(f.value))
-            return fop::fail(FOP_ERR_NONFINITE, "parameter %s = %g is not finite", f.name,
-                             f.value);
-        const bool above = f.closed_lo ? f.value >= f.lo : f.value > f.lo;
-        if (!above || !(f.value < f.hi)) {
-            if (f.hi == INFINITY)
-                return fop::fail(FOP_ERR_PARAM, "parameter %s = %g must be %s 0", f.name,
-                                 f.value, f.closed_lo ? ">=" : ">");
-            return fop::fail(FOP_ERR_PARAM, "parameter %s = %g must lie in (0, 1)", f.name,
-                             f.value);
-        }
-    }
-    return FOP_OK;
+    return check_fields(fields);
+}
+
+void fop_baseline_params_default(fop_baseline_params *p) {
+    if (!p) return;
+    // shared/reference/baseline-controller.md starting values; README "comparison".
+    p->k1 = 1.0;
+    p->k2 = 0.2;
+    p->g1 = 1.8;
+    p->g2 = 1.5;
+    p->kappa0 = 0.5;
+    p->kappa1 = 5.0;
+    p->rho_a = 5.0;
+    p->alpha = 0.01;
+}
+
+int fop_baseline_params_check(const fop_baseline_params *p) {
+    fop::clear_last_error();
+    if (!p) return fop::fail(FOP_ERR_NULL, "parameters pointer is NULL");
+    const double g2 = std::isfinite(p->g2) ? p->g2 : 0.0;
+    const Field fields[] = {
+        {"k1", p->k1, 0.0, INFINITY, false},       {"k2", p->k2, 0.0, INFINITY, false},
+        {"g2", p->g2, 1.0, 2.0, false},            {"g1", p->g1, g2, INFINITY, false},
+        {"kappa0", p->kappa0, 0.0, INFINITY, true}, {"kappa1", p->kappa1, 0.0, INFINITY, false},
+        {"rho_a", p->rho_a, 0.0, INFINITY, true},  {"alpha", p->alpha, 0.0, 1.0, false},
+    };
+    return check_fields(fields);
 }
 
 }  // extern "C"

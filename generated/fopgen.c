@@ -36,12 +36,15 @@ extern "C" {
 #define casadi_f4 CASADI_PREFIX(f4)
 #define casadi_f5 CASADI_PREFIX(f5)
 #define casadi_f6 CASADI_PREFIX(f6)
+#define casadi_f7 CASADI_PREFIX(f7)
+#define casadi_f8 CASADI_PREFIX(f8)
 #define casadi_fabs CASADI_PREFIX(fabs)
 #define casadi_fmax CASADI_PREFIX(fmax)
 #define casadi_s0 CASADI_PREFIX(s0)
 #define casadi_s1 CASADI_PREFIX(s1)
 #define casadi_s2 CASADI_PREFIX(s2)
 #define casadi_s3 CASADI_PREFIX(s3)
+#define casadi_s4 CASADI_PREFIX(s4)
 #define casadi_sign CASADI_PREFIX(sign)
 #define casadi_sq CASADI_PREFIX(sq)
 
@@ -95,6 +98,7 @@ static const casadi_int casadi_s0[3] = {3, 1, 1};
 static const casadi_int casadi_s1[3] = {3, 3, 1};
 static const casadi_int casadi_s2[3] = {1, 1, 1};
 static const casadi_int casadi_s3[3] = {11, 1, 1};
+static const casadi_int casadi_s4[3] = {7, 1, 1};
 
 /* fopgen_mass:(q[3])->(M[3x3]) */
 static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
@@ -2108,6 +2112,752 @@ CASADI_SYMBOL_EXPORT int fopgen_foptsmc_law_work(casadi_int *sz_arg, casadi_int*
 CASADI_SYMBOL_EXPORT int fopgen_foptsmc_law_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
   if (sz_arg) *sz_arg = 8*sizeof(const casadi_real*);
   if (sz_res) *sz_res = 2*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* fopgen_baseline_switch:(q[3],qd[3],q_des[3],qd_des[3],p[7])->(sign_s[3]) */
+static int casadi_f7(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a0, a1, a2, a3, a4, a5, a6;
+  a0=arg[0]? arg[0][0] : 0;
+  a1=arg[2]? arg[2][0] : 0;
+  a0=(a0-a1);
+  a1=arg[4]? arg[4][0] : 0;
+  a2=casadi_fabs(a0);
+  a3=arg[4]? arg[4][2] : 0;
+  a2=pow(a2,a3);
+  a4=casadi_sign(a0);
+  a2=(a2*a4);
+  a2=(a1*a2);
+  a0=(a0+a2);
+  a2=arg[4]? arg[4][1] : 0;
+  a4=arg[1]? arg[1][0] : 0;
+  a5=arg[3]? arg[3][0] : 0;
+  a4=(a4-a5);
+  a5=casadi_fabs(a4);
+  a6=arg[4]? arg[4][3] : 0;
+  a5=pow(a5,a6);
+  a4=casadi_sign(a4);
+  a5=(a5*a4);
+  a5=(a2*a5);
+  a0=(a0+a5);
+  a0=casadi_sign(a0);
+  if (res[0]!=0) res[0][0]=a0;
+  a0=arg[0]? arg[0][1] : 0;
+  a5=arg[2]? arg[2][1] : 0;
+  a0=(a0-a5);
+  a5=casadi_fabs(a0);
+  a5=pow(a5,a3);
+  a4=casadi_sign(a0);
+  a5=(a5*a4);
+  a5=(a1*a5);
+  a0=(a0+a5);
+  a5=arg[1]? arg[1][1] : 0;
+  a4=arg[3]? arg[3][1] : 0;
+  a5=(a5-a4);
+  a4=casadi_fabs(a5);
+  a4=pow(a4,a6);
+  a5=casadi_sign(a5);
+  a4=(a4*a5);
+  a4=(a2*a4);
+  a0=(a0+a4);
+  a0=casadi_sign(a0);
+  if (res[0]!=0) res[0][1]=a0;
+  a0=arg[0]? arg[0][2] : 0;
+  a4=arg[2]? arg[2][2] : 0;
+  a0=(a0-a4);
+  a4=casadi_fabs(a0);
+  a4=pow(a4,a3);
+  a3=casadi_sign(a0);
+  a4=(a4*a3);
+  a1=(a1*a4);
+  a0=(a0+a1);
+  a1=arg[1]? arg[1][2] : 0;
+  a4=arg[3]? arg[3][2] : 0;
+  a1=(a1-a4);
+  a4=casadi_fabs(a1);
+  a4=pow(a4,a6);
+  a1=casadi_sign(a1);
+  a4=(a4*a1);
+  a2=(a2*a4);
+  a0=(a0+a2);
+  a0=casadi_sign(a0);
+  if (res[0]!=0) res[0][2]=a0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int fopgen_baseline_switch(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f7(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int fopgen_baseline_switch_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void fopgen_baseline_switch_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void fopgen_baseline_switch_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void fopgen_baseline_switch_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int fopgen_baseline_switch_n_in(void) { return 5;}
+
+CASADI_SYMBOL_EXPORT casadi_int fopgen_baseline_switch_n_out(void) { return 1;}
+
+CASADI_SYMBOL_EXPORT casadi_real fopgen_baseline_switch_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* fopgen_baseline_switch_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "q";
+    case 1: return "qd";
+    case 2: return "q_des";
+    case 3: return "qd_des";
+    case 4: return "p";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* fopgen_baseline_switch_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "sign_s";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* fopgen_baseline_switch_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s0;
+    case 2: return casadi_s0;
+    case 3: return casadi_s0;
+    case 4: return casadi_s4;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* fopgen_baseline_switch_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int fopgen_baseline_switch_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 5;
+  if (sz_res) *sz_res = 1;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int fopgen_baseline_switch_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 5*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 1*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* fopgen_baseline_law:(q[3],qd[3],q_des[3],qd_des[3],qdd_des[3],d_alpha_sign_s[3],khat[3],p[7])->(tau[3],s[3],khat_dot[3]) */
+static int casadi_f8(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
+  casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
+  casadi_real a24, a25, a26, a27, a28, a29, a30, a31, a32, a33, a34, a35;
+  casadi_real a36, a37, a38, a39, a40, a41, a42, a43, a44, a45, a46, a47;
+  a00=5.0000000000000000e-01;
+  a01=2.9799999999999999e-01;
+  a02=arg[0]? arg[0][1] : 0;
+  a03=arg[0]? arg[0][2] : 0;
+  a04=(a02+a03);
+  a05=sin(a04);
+  a06=(2.*a05);
+  a07=cos(a04);
+  a08=(a06*a07);
+  a08=(a01*a08);
+  a09=1.3799999999999999e+00;
+  a10=cos(a02);
+  a11=(2.*a10);
+  a12=sin(a02);
+  a11=(a11*a12);
+  a11=(a09*a11);
+  a08=(a08-a11);
+  a11=(a02+a03);
+  a13=cos(a11);
+  a14=-2.1299999999999999e-02;
+  a15=(a14*a07);
+  a15=(a13*a15);
+  a16=(a14*a05);
+  a17=sin(a11);
+  a18=(a16*a17);
+  a15=(a15-a18);
+  a08=(a08+a15);
+  a15=-1.4200000000000001e-02;
+  a18=cos(a02);
+  a19=(a15*a18);
+  a19=(a10*a19);
+  a20=sin(a02);
+  a20=(a15*a20);
+  a20=(a20*a12);
+  a19=(a19-a20);
+  a08=(a08+a19);
+  a19=-1.0000000000000000e-04;
+  a20=(2.*a05);
+  a21=(a20*a07);
+  a21=(a19*a21);
+  a08=(a08+a21);
+  a21=3.7200000000000000e-01;
+  a22=(a21*a10);
+  a23=(a22*a07);
+  a24=(a21*a12);
+  a24=(a05*a24);
+  a23=(a23-a24);
+  a24=-1.0999999999999999e-02;
+  a25=(a24*a12);
+  a25=(a13*a25);
+  a26=(a24*a10);
+  a27=(a26*a17);
+  a25=(a25+a27);
+  a23=(a23-a25);
+  a25=1.2500000000000000e-03;
+  a27=(2.*a05);
+  a28=(a27*a07);
+  a28=(a25*a28);
+  a23=(a23+a28);
+  a28=1.2400000000000000e-03;
+  a10=(a28*a10);
+  a29=(a10*a07);
+  a30=(a28*a12);
+  a30=(a05*a30);
+  a29=(a29-a30);
+  a23=(a23+a29);
+  a29=-5.8000000000000000e-05;
+  a30=(a29*a07);
+  a30=(a13*a30);
+  a05=(a29*a05);
+  a31=(a05*a17);
+  a30=(a30-a31);
+  a23=(a23+a30);
+  a23=(2.*a23);
+  a08=(a08+a23);
+  a23=(a00*a08);
+  a30=arg[1]? arg[1][1] : 0;
+  a23=(a23*a30);
+  a06=(a06*a07);
+  a06=(a01*a06);
+  a31=(a14*a07);
+  a31=(a13*a31);
+  a16=(a16*a17);
+  a31=(a31-a16);
+  a06=(a06+a31);
+  a20=(a20*a07);
+  a20=(a19*a20);
+  a06=(a06+a20);
+  a22=(a22*a07);
+  a26=(a26*a17);
+  a22=(a22-a26);
+  a27=(a27*a07);
+  a27=(a25*a27);
+  a22=(a22+a27);
+  a10=(a10*a07);
+  a22=(a22+a10);
+  a10=(a29*a07);
+  a13=(a13*a10);
+  a05=(a05*a17);
+  a13=(a13-a05);
+  a22=(a22+a13);
+  a22=(2.*a22);
+  a06=(a06+a22);
+  a22=(a00*a06);
+  a13=arg[1]? arg[1][2] : 0;
+  a22=(a22*a13);
+  a23=(a23+a22);
+  a22=arg[1]? arg[1][0] : 0;
+  a23=(a23*a22);
+  a05=(a00*a08);
+  a05=(a05*a22);
+  a10=6.8999999999999995e-01;
+  a27=cos(a02);
+  a27=(a10*a27);
+  a26=-1.3400000000000001e-01;
+  a20=sin(a11);
+  a31=(a26*a20);
+  a27=(a27-a31);
+  a31=2.3800000000000002e-02;
+  a16=sin(a02);
+  a16=(a31*a16);
+  a27=(a27-a16);
+  a16=-3.7900000000000000e-03;
+  a32=cos(a04);
+  a33=(a16*a32);
+  a27=(a27+a33);
+  a33=4.3100000000000001e-04;
+  a34=(a33*a20);
+  a27=(a27+a34);
+  a34=(a27*a30);
+  a05=(a05+a34);
+  a32=(a16*a32);
+  a34=(a26*a20);
+  a32=(a32-a34);
+  a20=(a33*a20);
+  a32=(a32+a20);
+  a04=cos(a04);
+  a20=(a16*a04);
+  a11=sin(a11);
+  a34=(a26*a11);
+  a20=(a20-a34);
+  a34=(a33*a11);
+  a20=(a20+a34);
+  a34=(a32+a20);
+  a34=(a00*a34);
+  a34=(a34*a13);
+  a05=(a05+a34);
+  a05=(a05*a30);
+  a23=(a23+a05);
+  a05=(a00*a06);
+  a05=(a05*a22);
+  a34=(a20+a32);
+  a34=(a00*a34);
+  a34=(a34*a30);
+  a05=(a05+a34);
+  a04=(a16*a04);
+  a34=(a26*a11);
+  a04=(a04-a34);
+  a11=(a33*a11);
+  a04=(a04+a11);
+  a11=(a04*a13);
+  a05=(a05+a11);
+  a05=(a05*a13);
+  a23=(a23+a05);
+  a05=2.5699999999999998e+00;
+  a11=cos(a02);
+  a34=casadi_sq(a11);
+  a09=(a09*a34);
+  a05=(a05+a09);
+  a09=(a02+a03);
+  a09=sin(a09);
+  a34=casadi_sq(a09);
+  a01=(a01*a34);
+  a05=(a05+a01);
+  a14=(a14*a09);
+  a01=(a02+a03);
+  a01=cos(a01);
+  a14=(a14*a01);
+  a05=(a05+a14);
+  a14=sin(a02);
+  a15=(a15*a14);
+  a15=(a15*a11);
+  a05=(a05+a15);
+  a15=casadi_sq(a09);
+  a19=(a19*a15);
+  a05=(a05+a19);
+  a19=(a21*a11);
+  a19=(a19*a09);
+  a15=(a24*a11);
+  a15=(a15*a01);
+  a19=(a19+a15);
+  a15=casadi_sq(a09);
+  a15=(a25*a15);
+  a19=(a19+a15);
+  a15=(a28*a11);
+  a15=(a15*a09);
+  a19=(a19+a15);
+  a29=(a29*a09);
+  a29=(a29*a01);
+  a19=(a19+a29);
+  a19=(2.*a19);
+  a05=(a05+a19);
+  a19=arg[4]? arg[4][0] : 0;
+  a29=arg[3]? arg[3][0] : 0;
+  a29=(a22-a29);
+  a15=casadi_fabs(a29);
+  a34=2.;
+  a35=arg[7]? arg[7][3] : 0;
+  a34=(a34-a35);
+  a15=pow(a15,a34);
+  a36=casadi_sign(a29);
+  a15=(a15*a36);
+  a36=arg[7]? arg[7][1] : 0;
+  a37=(a36*a35);
+  a15=(a15/a37);
+  a38=1.;
+  a39=arg[7]? arg[7][0] : 0;
+  a40=arg[7]? arg[7][2] : 0;
+  a41=(a39*a40);
+  a42=arg[0]? arg[0][0] : 0;
+  a43=arg[2]? arg[2][0] : 0;
+  a42=(a42-a43);
+  a43=casadi_fabs(a42);
+  a44=(a40-a38);
+  a43=pow(a43,a44);
+  a43=(a41*a43);
+  a43=(a38+a43);
+  a15=(a15*a43);
+  a19=(a19-a15);
+  a15=arg[6]? arg[6][0] : 0;
+  a43=arg[7]? arg[7][4] : 0;
+  a15=(a15+a43);
+  a45=arg[5]? arg[5][0] : 0;
+  a15=(a15*a45);
+  a19=(a19-a15);
+  a15=arg[7]? arg[7][5] : 0;
+  a45=casadi_fabs(a42);
+  a45=pow(a45,a40);
+  a46=casadi_sign(a42);
+  a45=(a45*a46);
+  a45=(a39*a45);
+  a42=(a42+a45);
+  a45=casadi_fabs(a29);
+  a45=pow(a45,a35);
+  a29=casadi_sign(a29);
+  a45=(a45*a29);
+  a45=(a36*a45);
+  a42=(a42+a45);
+  a45=(a15*a42);
+  a19=(a19-a45);
+  a05=(a05*a19);
+  a14=(a10*a14);
+  a45=(a26*a01);
+  a14=(a14+a45);
+  a11=(a31*a11);
+  a14=(a14+a11);
+  a11=(a16*a09);
+  a14=(a14+a11);
+  a11=(a33*a01);
+  a14=(a14-a11);
+  a11=arg[4]? arg[4][1] : 0;
+  a45=arg[3]? arg[3][1] : 0;
+  a45=(a30-a45);
+  a29=casadi_fabs(a45);
+  a29=pow(a29,a34);
+  a46=casadi_sign(a45);
+  a29=(a29*a46);
+  a29=(a29/a37);
+  a46=arg[2]? arg[2][1] : 0;
+  a46=(a02-a46);
+  a47=casadi_fabs(a46);
+  a47=pow(a47,a44);
+  a47=(a41*a47);
+  a47=(a38+a47);
+  a29=(a29*a47);
+  a11=(a11-a29);
+  a29=arg[6]? arg[6][1] : 0;
+  a29=(a29+a43);
+  a47=arg[5]? arg[5][1] : 0;
+  a29=(a29*a47);
+  a11=(a11-a29);
+  a29=casadi_fabs(a46);
+  a29=pow(a29,a40);
+  a47=casadi_sign(a46);
+  a29=(a29*a47);
+  a29=(a39*a29);
+  a46=(a46+a29);
+  a29=casadi_fabs(a45);
+  a29=pow(a29,a35);
+  a45=casadi_sign(a45);
+  a29=(a29*a45);
+  a29=(a36*a29);
+  a46=(a46+a29);
+  a29=(a15*a46);
+  a11=(a11-a29);
+  a29=(a14*a11);
+  a05=(a05+a29);
+  a29=(a26*a01);
+  a09=(a16*a09);
+  a29=(a29+a09);
+  a01=(a33*a01);
+  a29=(a29-a01);
+  a01=arg[4]? arg[4][2] : 0;
+  a09=arg[3]? arg[3][2] : 0;
+  a09=(a13-a09);
+  a45=casadi_fabs(a09);
+  a45=pow(a45,a34);
+  a34=casadi_sign(a09);
+  a45=(a45*a34);
+  a45=(a45/a37);
+  a37=arg[2]? arg[2][2] : 0;
+  a37=(a03-a37);
+  a34=casadi_fabs(a37);
+  a34=pow(a34,a44);
+  a41=(a41*a34);
+  a38=(a38+a41);
+  a45=(a45*a38);
+  a01=(a01-a45);
+  a45=arg[6]? arg[6][2] : 0;
+  a45=(a45+a43);
+  a43=arg[5]? arg[5][2] : 0;
+  a45=(a45*a43);
+  a01=(a01-a45);
+  a45=casadi_fabs(a37);
+  a45=pow(a45,a40);
+  a40=casadi_sign(a37);
+  a45=(a45*a40);
+  a39=(a39*a45);
+  a37=(a37+a39);
+  a39=casadi_fabs(a09);
+  a39=pow(a39,a35);
+  a09=casadi_sign(a09);
+  a39=(a39*a09);
+  a36=(a36*a39);
+  a37=(a37+a36);
+  a15=(a15*a37);
+  a01=(a01-a15);
+  a15=(a29*a01);
+  a05=(a05+a15);
+  a23=(a23+a05);
+  if (res[0]!=0) res[0][0]=a23;
+  a10=(a10*a18);
+  a18=(a26*a17);
+  a10=(a10-a18);
+  a31=(a31*a12);
+  a10=(a10-a31);
+  a31=(a16*a07);
+  a10=(a10+a31);
+  a31=(a33*a17);
+  a10=(a10+a31);
+  a10=(a10-a27);
+  a10=(a00*a10);
+  a10=(a10*a30);
+  a08=(a00*a08);
+  a08=(a08*a22);
+  a10=(a10-a08);
+  a08=(a16*a07);
+  a27=(a26*a17);
+  a08=(a08-a27);
+  a27=(a33*a17);
+  a08=(a08+a27);
+  a20=(a08-a20);
+  a20=(a00*a20);
+  a20=(a20*a13);
+  a10=(a10+a20);
+  a10=(a10*a22);
+  a20=cos(a03);
+  a27=(a21*a20);
+  a31=sin(a03);
+  a12=(a24*a31);
+  a27=(a27-a12);
+  a12=(a28*a20);
+  a27=(a27+a12);
+  a12=(a27*a13);
+  a12=(a12*a30);
+  a10=(a10+a12);
+  a12=(a16*a07);
+  a18=(a26*a17);
+  a12=(a12-a18);
+  a18=(a33*a17);
+  a12=(a12+a18);
+  a18=(a08-a12);
+  a18=(a00*a18);
+  a18=(a18*a22);
+  a23=(a27*a30);
+  a18=(a18+a23);
+  a23=cos(a03);
+  a05=(a21*a23);
+  a15=sin(a03);
+  a15=(a24*a15);
+  a05=(a05-a15);
+  a23=(a28*a23);
+  a05=(a05+a23);
+  a23=(a05*a13);
+  a18=(a18+a23);
+  a18=(a18*a13);
+  a10=(a10+a18);
+  a18=-3.7200000000000003e+01;
+  a23=cos(a02);
+  a18=(a18*a23);
+  a23=1.0200000000000000e+00;
+  a15=sin(a02);
+  a23=(a23*a15);
+  a18=(a18+a23);
+  a23=-8.4399999999999995e+00;
+  a15=(a02+a03);
+  a15=sin(a15);
+  a23=(a23*a15);
+  a36=2.4900000000000000e-01;
+  a02=(a02+a03);
+  a02=cos(a02);
+  a36=(a36*a02);
+  a23=(a23+a36);
+  a36=-2.8199999999999999e-02;
+  a36=(a36*a15);
+  a23=(a23+a36);
+  a18=(a18+a23);
+  a10=(a10+a18);
+  a14=(a14*a19);
+  a18=6.7930000000000001e+00;
+  a36=sin(a03);
+  a15=(a21*a36);
+  a03=cos(a03);
+  a02=(a24*a03);
+  a15=(a15+a02);
+  a15=(a15+a25);
+  a25=(a28*a36);
+  a15=(a15+a25);
+  a15=(2.*a15);
+  a18=(a18+a15);
+  a18=(a18*a11);
+  a14=(a14+a18);
+  a18=(a21*a36);
+  a15=3.3300000000000002e-01;
+  a18=(a18+a15);
+  a03=(a24*a03);
+  a18=(a18+a03);
+  a36=(a28*a36);
+  a18=(a18+a36);
+  a36=2.5000000000000001e-03;
+  a18=(a18+a36);
+  a36=(a18*a01);
+  a14=(a14+a36);
+  a10=(a10+a14);
+  if (res[0]!=0) res[0][1]=a10;
+  a32=(a12-a32);
+  a32=(a00*a32);
+  a32=(a32*a30);
+  a06=(a00*a06);
+  a06=(a06*a22);
+  a32=(a32-a06);
+  a16=(a16*a07);
+  a26=(a26*a17);
+  a16=(a16-a26);
+  a33=(a33*a17);
+  a16=(a16+a33);
+  a16=(a16-a04);
+  a16=(a00*a16);
+  a16=(a16*a13);
+  a32=(a32+a16);
+  a32=(a32*a22);
+  a12=(a12-a08);
+  a12=(a00*a12);
+  a12=(a12*a22);
+  a27=(a27*a30);
+  a12=(a12-a27);
+  a21=(a21*a20);
+  a24=(a24*a31);
+  a21=(a21-a24);
+  a28=(a28*a20);
+  a21=(a21+a28);
+  a21=(a21-a05);
+  a00=(a00*a21);
+  a00=(a00*a13);
+  a12=(a12+a00);
+  a12=(a12*a30);
+  a32=(a32+a12);
+  a32=(a32+a23);
+  a29=(a29*a19);
+  a18=(a18*a11);
+  a29=(a29+a18);
+  a18=1.1624999999999999e+00;
+  a18=(a18*a01);
+  a29=(a29+a18);
+  a32=(a32+a29);
+  if (res[0]!=0) res[0][2]=a32;
+  if (res[1]!=0) res[1][0]=a42;
+  if (res[1]!=0) res[1][1]=a46;
+  if (res[1]!=0) res[1][2]=a37;
+  a32=arg[7]? arg[7][6] : 0;
+  a42=casadi_fabs(a42);
+  a42=(a32*a42);
+  if (res[2]!=0) res[2][0]=a42;
+  a46=casadi_fabs(a46);
+  a46=(a32*a46);
+  if (res[2]!=0) res[2][1]=a46;
+  a37=casadi_fabs(a37);
+  a32=(a32*a37);
+  if (res[2]!=0) res[2][2]=a32;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int fopgen_baseline_law(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f8(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int fopgen_baseline_law_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void fopgen_baseline_law_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void fopgen_baseline_law_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void fopgen_baseline_law_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int fopgen_baseline_law_n_in(void) { return 8;}
+
+CASADI_SYMBOL_EXPORT casadi_int fopgen_baseline_law_n_out(void) { return 3;}
+
+CASADI_SYMBOL_EXPORT casadi_real fopgen_baseline_law_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* fopgen_baseline_law_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "q";
+    case 1: return "qd";
+    case 2: return "q_des";
+    case 3: return "qd_des";
+    case 4: return "qdd_des";
+    case 5: return "d_alpha_sign_s";
+    case 6: return "khat";
+    case 7: return "p";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* fopgen_baseline_law_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "tau";
+    case 1: return "s";
+    case 2: return "khat_dot";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* fopgen_baseline_law_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s0;
+    case 2: return casadi_s0;
+    case 3: return casadi_s0;
+    case 4: return casadi_s0;
+    case 5: return casadi_s0;
+    case 6: return casadi_s0;
+    case 7: return casadi_s4;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* fopgen_baseline_law_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s0;
+    case 2: return casadi_s0;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int fopgen_baseline_law_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 8;
+  if (sz_res) *sz_res = 3;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int fopgen_baseline_law_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 8*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 3*sizeof(casadi_real*);
   if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
   if (sz_w) *sz_w = 0*sizeof(casadi_real);
   return 0;

@@ -143,6 +143,42 @@ int fopgen_foptsmc_law_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi
 #define fopgen_foptsmc_law_SZ_RES 2
 #define fopgen_foptsmc_law_SZ_IW 0
 #define fopgen_foptsmc_law_SZ_W 0
+int fopgen_baseline_switch(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int fopgen_baseline_switch_checkout(void);
+void fopgen_baseline_switch_release(int mem);
+void fopgen_baseline_switch_incref(void);
+void fopgen_baseline_switch_decref(void);
+casadi_int fopgen_baseline_switch_n_in(void);
+casadi_int fopgen_baseline_switch_n_out(void);
+casadi_real fopgen_baseline_switch_default_in(casadi_int i);
+const char* fopgen_baseline_switch_name_in(casadi_int i);
+const char* fopgen_baseline_switch_name_out(casadi_int i);
+const casadi_int* fopgen_baseline_switch_sparsity_in(casadi_int i);
+const casadi_int* fopgen_baseline_switch_sparsity_out(casadi_int i);
+int fopgen_baseline_switch_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int fopgen_baseline_switch_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define fopgen_baseline_switch_SZ_ARG 5
+#define fopgen_baseline_switch_SZ_RES 1
+#define fopgen_baseline_switch_SZ_IW 0
+#define fopgen_baseline_switch_SZ_W 0
+int fopgen_baseline_law(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int fopgen_baseline_law_checkout(void);
+void fopgen_baseline_law_release(int mem);
+void fopgen_baseline_law_incref(void);
+void fopgen_baseline_law_decref(void);
+casadi_int fopgen_baseline_law_n_in(void);
+casadi_int fopgen_baseline_law_n_out(void);
+casadi_real fopgen_baseline_law_default_in(casadi_int i);
+const char* fopgen_baseline_law_name_in(casadi_int i);
+const char* fopgen_baseline_law_name_out(casadi_int i);
+const casadi_int* fopgen_baseline_law_sparsity_in(casadi_int i);
+const casadi_int* fopgen_baseline_law_sparsity_out(casadi_int i);
+int fopgen_baseline_law_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int fopgen_baseline_law_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define fopgen_baseline_law_SZ_ARG 8
+#define fopgen_baseline_law_SZ_RES 3
+#define fopgen_baseline_law_SZ_IW 0
+#define fopgen_baseline_law_SZ_W 0
 void fopgen_casadi_version(int* major, int* minor, int* patch);
 int fopgen_casadi_int_size(void);
 int fopgen_casadi_real_size(void);

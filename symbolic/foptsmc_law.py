@@ -106,3 +106,11 @@ def predefined_time_bound(a1, a2, b1, b2, eta, mu, n=3) -> tuple[float, float]:
     t1 = math.pi / (eta * math.sqrt(a1 * a2 * n ** (-eta / 4)))
     t2 = math.pi / (mu * math.sqrt(b1 * b2 * n ** (-mu / 4)))
     return t1, t2
+
+
+def gains_for_settling_time(t1, t2, eta, mu, n=3) -> tuple[float, float]:
+    """(a, b) with a1 = a2 = a and b1 = b2 = b whose bounds (eq. 20, 28) are (t1, t2):
+    a = pi / (eta t1 n^(-eta/8)),  b = pi / (mu t2 n^(-mu/8))."""
+    a = math.pi / (eta * t1 * n ** (-eta / 8))
+    b = math.pi / (mu * t2 * n ** (-mu / 8))
+    return a, b

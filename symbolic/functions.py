@@ -10,7 +10,7 @@ import functools
 
 import casadi as ca
 
-from . import foptsmc_law, puma560, scenario
+from . import baseline_law, foptsmc_law, puma560, scenario
 
 N = puma560.N_JOINTS
 
@@ -27,6 +27,8 @@ def all_functions() -> tuple[ca.Function, ...]:
     da, d1a = _vec("d_alpha_sign_e"), _vec("d_1alpha_sign_e")
     t = ca.SX.sym("t")
     p, k = foptsmc_law.param_symbols()
+    pb, kb = baseline_law.param_symbols()
+    ds, khat = _vec("d_alpha_sign_s"), _vec("khat")
 
     # densify: the C side reads every output as a dense, column-major array.
     m = ca.densify(puma560.mass_matrix(q))
@@ -39,6 +41,8 @@ def all_functions() -> tuple[ca.Function, ...]:
     xd, xd_dot, xd_ddot = (ca.densify(v) for v in scenario.desired_trajectory(t))
     law_tau, law_sigma = (ca.densify(v) for v in foptsmc_law.control_law(
         q, qd, q_des, qd_des, qdd_des, da, d1a, k))
+    base_tau, base_s, base_khat_dot = (ca.densify(v) for v in baseline_law.control_law(
+        q, qd, q_des, qd_des, qdd_des, ds, khat, kb))
 
     return (
         ca.Function("fopgen_mass", [q], [m], ["q"], ["M"]),
@@ -55,6 +59,13 @@ def all_functions() -> tuple[ca.Function, ...]:
                     ["q", "qd", "q_des", "qd_des", "qdd_des",
                      "d_alpha_sign_e", "d_1alpha_sign_e", "p"],
                     ["tau", "sigma"]),
+        ca.Function("fopgen_baseline_switch", [q, qd, q_des, qd_des, pb],
+                    [ca.densify(baseline_law.switching_signal(q, qd, q_des, qd_des, kb))],
+                    ["q", "qd", "q_des", "qd_des", "p"], ["sign_s"]),
+        ca.Function("fopgen_baseline_law", [q, qd, q_des, qd_des, qdd_des, ds, khat, pb],
+                    [base_tau, base_s, base_khat_dot],
+                    ["q", "qd", "q_des", "qd_des", "qdd_des", "d_alpha_sign_s", "khat", "p"],
+                    ["tau", "s", "khat_dot"]),
     )
 
 

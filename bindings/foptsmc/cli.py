@@ -1,4 +1,10 @@
-"""Command line: ``foptsmc run`` (the paper's scenario in C) and ``foptsmc bench-fractional``."""
+"""Command line of foptsmc.
+
+  foptsmc reproduce         the paper's Section 4: figures, data and metrics table (main job)
+  foptsmc montecarlo        the predefined-time bound from many initial conditions
+  foptsmc run               one scenario run with a short summary
+  foptsmc bench-fractional  fractional engine: cost per step and accuracy
+"""
 from __future__ import annotations
 
 import argparse
@@ -38,6 +44,34 @@ def _cmd_run(args) -> int:
     return 0
 
 
+def _cmd_reproduce(args) -> int:
+    from . import reproduce
+
+    print(f"reproducing the paper's Section 4 ({args.t_final:g} s at 10 kHz, in C) ...")
+    result = reproduce.reproduce(out=args.out, t_final=args.t_final, match=not args.no_match)
+    md = next(p for p in result["files"] if p.name == "metrics.md")
+    print(md.read_text())
+    for path in result["files"]:
+        print(f"wrote {path}")
+    print(f"output folder: {pathlib.Path(args.out).resolve()}")
+    return 0
+
+
+def _cmd_montecarlo(args) -> int:
+    from . import montecarlo
+
+    report = montecarlo.run(n=args.n, seed=args.seed, band=args.band, t_final=args.t_final)
+    for name, s in report["summary"].items():
+        print(f"{name:8s}: {100 * s['fraction_inside_band_after_bound']:.1f}% of {args.n} "
+              f"inside |e| < {args.band:g} rad from T1 + T2 = {report['bound']:.4f} s on; "
+              f"settling time median {s['settling_time_median']}, max "
+              f"{s['settling_time_max']} s; never settled {s['never_settled']}, "
+              f"failed {s['failed_runs']}")
+    for path in montecarlo.write(report, pathlib.Path(args.out)):
+        print(f"wrote {path}")
+    return 0
+
+
 def _cmd_bench_fractional(args) -> int:
     from . import bench_fractional
 
@@ -58,6 +92,19 @@ def main(argv: list[str] | None = None) -> int:
     r.add_argument("--backend", choices=("c", "python"), default="c")
     r.add_argument("--out", help="folder for the run's data (NPZ)")
     r.set_defaults(func=_cmd_run)
+    rp = sub.add_parser("reproduce", help="the paper's figures 2-4 and a metrics table")
+    rp.add_argument("--out", default="results/reproduce", help="output folder")
+    rp.add_argument("--t-final", type=float, default=10.0, help="duration (s), default 10")
+    rp.add_argument("--no-match", action="store_true",
+                    help="skip the peak-torque-matched baseline")
+    rp.set_defaults(func=_cmd_reproduce)
+    mc = sub.add_parser("montecarlo", help="settling times from random initial conditions")
+    mc.add_argument("--n", type=int, default=200, help="initial conditions, default 200")
+    mc.add_argument("--seed", type=int, default=1)
+    mc.add_argument("--band", type=float, default=1e-3, help="error band (rad), default 1e-3")
+    mc.add_argument("--t-final", type=float, default=6.0, help="duration (s), default 6")
+    mc.add_argument("--out", default="results/montecarlo", help="output folder")
+    mc.set_defaults(func=_cmd_montecarlo)
     b = sub.add_parser("bench-fractional", help="fractional engine: cost and accuracy")
     b.add_argument("--out", default="results", help="output folder, default results/")
     b.add_argument("--quick", action="store_true", help="1e5 steps instead of 1e6")

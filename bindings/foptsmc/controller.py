@@ -3,37 +3,48 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._ffi import NULL, as_ptr, ffi, lib
+from ._ffi import as_ptr, ffi, lib
 from .arrays import positive_dt, vec3
 from .errors import InvalidInputError, check_create, raise_for_status
 from .fractional import frac_config
-from .params import FoPtSMCParams
+from .params import PARAMS_FOR
 
-CONTROLLERS = ("foptsmc",)
+CONTROLLERS = tuple(PARAMS_FOR)
+_CREATE = {"foptsmc": lib.fop_controller_create_foptsmc,
+           "baseline": lib.fop_controller_create_baseline}
+
+
+def checked_params(controller: str, params):
+    """The parameter object for ``controller`` (defaults if None), type-checked."""
+    if controller not in CONTROLLERS:
+        raise InvalidInputError(f"controller = {controller!r} must be one of {CONTROLLERS}")
+    cls = PARAMS_FOR[controller]
+    params = cls() if params is None else params
+    if not isinstance(params, cls):
+        raise InvalidInputError(f"params must be {cls.__name__} for controller "
+                                f"{controller!r}, got {type(params).__name__}")
+    return params
 
 
 def create_c_controller(controller: str, params, dt: float, fractional: dict | None):
     """(cdata fop_controller*, params) for the named controller, owned by the GC."""
-    if controller not in CONTROLLERS:
-        raise InvalidInputError(f"controller = {controller!r} must be one of {CONTROLLERS}")
-    params = FoPtSMCParams() if params is None else params
-    if not isinstance(params, FoPtSMCParams):
-        raise InvalidInputError(
-            f"params must be FoPtSMCParams for controller 'foptsmc', got {type(params).__name__}")
+    params = checked_params(controller, params)
     cfg = frac_config(**(fractional or {}))
     out = ffi.new("fop_controller **")
-    check_create(lib.fop_controller_create_foptsmc(params.to_c(), dt, cfg, out))
+    check_create(_CREATE[controller](params.to_c(), dt, cfg, out))
     return ffi.gc(out[0], lib.fop_controller_destroy), params
 
 
 class Controller:
-    """FoPtSMC (paper eq. 6 and 10) in C.
+    """A controller running in C: ``"foptsmc"`` (paper eq. 6 and 10, :class:`FoPtSMCParams`)
+    or ``"baseline"`` (the restated comparison controller, :class:`BaselineParams`).
+    ``sigma`` holds the last sliding variable (sigma of eq. 6, or s of the baseline).
 
     ``fractional`` selects the fractional-derivative engine, e.g.
     ``{"method": "gl", "memory": 1000}``; default: full memory (SOE).
     """
 
-    def __init__(self, params: FoPtSMCParams | None = None, dt: float = 1e-4,
+    def __init__(self, params=None, dt: float = 1e-4,
                  controller: str = "foptsmc", fractional: dict | None = None):
         self.dt = positive_dt(dt)
         self.name = controller

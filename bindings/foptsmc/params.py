@@ -1,12 +1,13 @@
-"""Controller parameters: the paper's Table 1 plus the values it leaves out.
+"""Controller parameters.
 
-Defaults come from the C library (``fop_foptsmc_params_default``) and validation is the C
-library's (``fop_foptsmc_params_check``), so Python and an embedding C program accept and
-reject exactly the same parameter sets.
+Defaults come from the C library (``fop_*_params_default``) and validation is the C
+library's (``fop_*_params_check``), so Python and an embedding C program accept and reject
+exactly the same parameter sets.
 """
 from __future__ import annotations
 
 import dataclasses
+import math
 
 import numpy as np
 
@@ -14,23 +15,58 @@ from ._ffi import ffi, lib
 from .errors import InvalidInputError, check_create
 
 try:  # installed package
+    from .symbolic import baseline_law as _baseline_law
     from .symbolic import foptsmc_law as _law
 except ImportError:  # pragma: no cover - source tree
+    from symbolic import baseline_law as _baseline_law
     from symbolic import foptsmc_law as _law
 
 
-def _c_defaults():
-    p = ffi.new("fop_foptsmc_params *")
-    lib.fop_foptsmc_params_default(p)
+def _c_defaults(c_type: str, fill):
+    p = ffi.new(c_type + " *")
+    fill(p)
     return p
 
 
-_D = _c_defaults()
+class _CParams:
+    """Shared behaviour: real-number fields, C validation, C struct and law vector."""
+
+    _c_type: str
+    _c_check = None
+    _law_names: tuple[str, ...]
+
+    def __post_init__(self):
+        for field in dataclasses.fields(self):
+            value = getattr(self, field.name)
+            if isinstance(value, bool) or not isinstance(value, (int, float, np.floating,
+                                                                 np.integer)):
+                raise InvalidInputError(
+                    f"parameter {field.name} must be a real number, got {value!r}")
+            object.__setattr__(self, field.name, float(value))
+        check_create(type(self)._c_check(self.to_c()))
+
+    def to_c(self):
+        """The parameters as the C struct (cdata)."""
+        p = ffi.new(self._c_type + " *")
+        for field in dataclasses.fields(self):
+            setattr(p, field.name, getattr(self, field.name))
+        return p
+
+    def law_vector(self) -> np.ndarray:
+        """The runtime parameter vector of the generated law, in the symbolic layout."""
+        return np.array([getattr(self, name) for name in self._law_names])
+
+    def replace(self, **changes):
+        return dataclasses.replace(self, **changes)
+
+
+_D = _c_defaults("fop_foptsmc_params", lib.fop_foptsmc_params_default)
+_B = _c_defaults("fop_baseline_params", lib.fop_baseline_params_default)
 
 
 @dataclasses.dataclass(frozen=True)
-class FoPtSMCParams:
-    """Gains of the sliding surface (eq. 6) and the law (eq. 10).
+class FoPtSMCParams(_CParams):
+    """Gains of the sliding surface (eq. 6) and the law (eq. 10); defaults: Table 1.
 
     a1, a2, a3, b1, b2 > 0 and 0 < eta, mu, alpha < 1 (paper, Section 5);
     phi1, phi2, phi3 >= 0: the bound rho = phi1 + phi2 |x| + phi3 |xd|^2 on
@@ -38,6 +74,10 @@ class FoPtSMCParams:
     e_min >= 0: floor on |e| in the singular term |e|^(-eta/2) (0: the paper's rule,
     the term is 0 at e = 0).
     """
+
+    _c_type = "fop_foptsmc_params"
+    _c_check = staticmethod(lib.fop_foptsmc_params_check)
+    _law_names = _law.PARAM_NAMES
 
     a1: float = _D.a1
     a2: float = _D.a2
@@ -52,35 +92,54 @@ class FoPtSMCParams:
     phi3: float = _D.phi3
     e_min: float = _D.e_min
 
-    def __post_init__(self):
-        for field in dataclasses.fields(self):
-            value = getattr(self, field.name)
-            if isinstance(value, bool) or not isinstance(value, (int, float, np.floating,
-                                                                 np.integer)):
-                raise InvalidInputError(
-                    f"parameter {field.name} must be a real number, got {value!r}")
-            object.__setattr__(self, field.name, float(value))
-        check_create(lib.fop_foptsmc_params_check(self.to_c()))
 
-    def to_c(self):
-        """The parameters as a ``fop_foptsmc_params`` struct (cdata)."""
-        p = ffi.new("fop_foptsmc_params *")
-        for field in dataclasses.fields(self):
-            setattr(p, field.name, getattr(self, field.name))
-        return p
+@dataclasses.dataclass(frozen=True)
+class BaselineParams(_CParams):
+    """The comparison controller, a restatement of the paper's ref. 31 (see
+    ``symbolic/baseline_law.py``; not the original).
 
-    def law_vector(self) -> np.ndarray:
-        """The runtime parameter vector of the generated law, in the symbolic layout."""
-        return np.array([getattr(self, name) for name in _law.PARAM_NAMES])
+    k1, k2, kappa1 > 0; 1 < g2 < 2; g1 > g2; kappa0, rho_a >= 0; 0 < alpha < 1.
+    """
 
-    def replace(self, **changes) -> "FoPtSMCParams":
-        return dataclasses.replace(self, **changes)
+    _c_type = "fop_baseline_params"
+    _c_check = staticmethod(lib.fop_baseline_params_check)
+    _law_names = _baseline_law.PARAM_NAMES
+
+    k1: float = _B.k1
+    k2: float = _B.k2
+    g1: float = _B.g1
+    g2: float = _B.g2
+    kappa0: float = _B.kappa0
+    kappa1: float = _B.kappa1
+    rho_a: float = _B.rho_a
+    alpha: float = _B.alpha
+
+
+PARAMS_FOR = {"foptsmc": FoPtSMCParams, "baseline": BaselineParams}
 
 
 def predefined_time_bound(params: FoPtSMCParams | None = None, n: int = 3
                           ) -> tuple[float, float]:
     """(T1, T2) of eq. (20) and (28): sliding-phase and reaching-phase time bounds."""
     p = params or FoPtSMCParams()
-    if not isinstance(n, int) or n < 1:
+    if not isinstance(p, FoPtSMCParams):
+        raise InvalidInputError("predefined_time_bound needs FoPtSMCParams")
+    if isinstance(n, bool) or not isinstance(n, int) or n < 1:
         raise InvalidInputError(f"n = {n!r} must be a positive integer (number of joints)")
     return _law.predefined_time_bound(p.a1, p.a2, p.b1, p.b2, p.eta, p.mu, n)
+
+
+def gains_for_settling_time(T1: float, T2: float, eta: float = _D.eta, mu: float = _D.mu,
+                            n: int = 3, **others) -> FoPtSMCParams:
+    """FoPtSMC gains whose predefined-time bounds are (T1, T2): eq. (20) and (28) inverted
+    with a1 = a2 and b1 = b2.  ``others`` sets the remaining parameters (a3, alpha, phi...)."""
+    for name, value in (("T1", T1), ("T2", T2)):
+        if isinstance(value, bool) or not isinstance(value, (int, float)) \
+                or not math.isfinite(value) or value <= 0:
+            raise InvalidInputError(f"{name} = {value!r} must be a positive time (s)")
+    if isinstance(n, bool) or not isinstance(n, int) or n < 1:
+        raise InvalidInputError(f"n = {n!r} must be a positive integer (number of joints)")
+    # Validate eta and mu through the parameter check before using them.
+    FoPtSMCParams(eta=eta, mu=mu)
+    a, b = _law.gains_for_settling_time(float(T1), float(T2), eta, mu, n)
+    return FoPtSMCParams(a1=a, a2=a, b1=b, b2=b, eta=eta, mu=mu, **others)

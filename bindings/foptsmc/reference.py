@@ -78,28 +78,60 @@ def _col(x) -> np.ndarray:
     return np.asarray(x).ravel()
 
 
-def simulate_foptsmc(params, dt: float, n: int, q0, qd0, substeps: int = 1,
-                     progress=None) -> dict[str, np.ndarray]:
-    """Closed loop of FoPtSMC on the paper's scenario, n samples t_k = k dt.
+class FoPtSMCReference:
+    """FoPtSMC step: sign(e) -> full-memory GL -> the CasADi law (eq. 6, 10)."""
+
+    def __init__(self, params, dt: float, n: int):
+        self._switch = _functions.get("foptsmc_switch")
+        self._law = _functions.get("foptsmc_law")
+        self._frac = FullMemoryGL(params.alpha, dt, 3, n)
+        self._p = params.law_vector()
+
+    def step(self, q, qd, q_des, qd_des, qdd_des):
+        d_alpha, d_1alpha = self._frac.step(_col(self._switch(q, q_des)))
+        tau, sigma = self._law(q, qd, q_des, qd_des, qdd_des, d_alpha, d_1alpha, self._p)
+        return _col(tau), _col(sigma)
+
+
+class BaselineReference:
+    """Comparison-controller step: sign(s) -> full-memory GL -> the CasADi law; the
+    adaptive gain integrated by forward Euler at the controller rate (as in C)."""
+
+    def __init__(self, params, dt: float, n: int):
+        self._switch = _functions.get("baseline_switch")
+        self._law = _functions.get("baseline_law")
+        self._frac = FullMemoryGL(params.alpha, dt, 3, n)
+        self._p = params.law_vector()
+        self._dt = dt
+        self.khat = np.zeros(3)
+
+    def step(self, q, qd, q_des, qd_des, qdd_des):
+        d_alpha, _ = self._frac.step(_col(self._switch(q, qd, q_des, qd_des, self._p)))
+        tau, s, khat_dot = self._law(q, qd, q_des, qd_des, qdd_des, d_alpha, self.khat, self._p)
+        self.khat = self.khat + self._dt * _col(khat_dot)
+        return _col(tau), _col(s)
+
+
+REFERENCES = {"foptsmc": FoPtSMCReference, "baseline": BaselineReference}
+
+
+def simulate(controller: str, params, dt: float, n: int, q0, qd0, substeps: int = 1,
+             progress=None) -> dict[str, np.ndarray]:
+    """Closed loop on the paper's scenario, n samples t_k = k dt.
 
     Same sampling convention as ``fop_loop_run``: sample k logs the state at t_k and the
     torque held over [t_k, t_k + dt).
     """
     traj = _functions.get("paper_trajectory")
-    switch = _functions.get("foptsmc_switch")
-    law = _functions.get("foptsmc_law")
+    ctl = REFERENCES[controller](params, dt, n)
     plant = ReferencePlant()
-    frac = FullMemoryGL(params.alpha, dt, 3, n)
-    p = params.law_vector()
     out = {name: np.zeros((n, 3)) for name in ("q", "qd", "q_des", "qd_des", "e", "tau", "sigma")}
     out["t"] = np.arange(n) * dt
     q, qd = np.array(q0, dtype=float), np.array(qd0, dtype=float)
     h = dt / substeps
     for k in range(n):
         q_des, qd_des, qdd_des = (_col(v) for v in traj(out["t"][k]))
-        d_alpha, d_1alpha = frac.step(_col(switch(q, q_des)))
-        tau, sigma = law(q, qd, q_des, qd_des, qdd_des, d_alpha, d_1alpha, p)
-        tau, sigma = _col(tau), _col(sigma)
+        tau, sigma = ctl.step(q, qd, q_des, qd_des, qdd_des)
         out["q"][k], out["qd"][k], out["q_des"][k], out["qd_des"][k] = q, qd, q_des, qd_des
         out["e"][k], out["tau"][k], out["sigma"][k] = q - q_des, tau, sigma
         if k + 1 < n:

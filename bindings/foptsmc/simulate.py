@@ -90,12 +90,15 @@ def simulate(controller: str = "foptsmc", backend: str = "c", t_final: float = 1
     elif backend == "python":
         # Same controller/parameter checks as the C path.
         _, params = create_c_controller(controller, params, dt, fractional)
+        if fractional:
+            raise InvalidInputError("the Python reference always uses the full-memory sum; "
+                                    "'fractional' applies to backend='c' only")
         bar = None
         if progress:
             from tqdm import tqdm
             bar = tqdm(total=n, desc=f"python reference ({controller})", unit="step")
         try:
-            out = reference.simulate_foptsmc(params, dt, n, q0, qd0, int(substeps), bar)
+            out = reference.simulate(controller, params, dt, n, q0, qd0, int(substeps), bar)
         finally:
             if bar is not None:
                 bar.close()

@@ -110,14 +110,35 @@ void fop_foptsmc_params_default(fop_foptsmc_params *p);
 int fop_foptsmc_params_check(const fop_foptsmc_params *p);
 
 /* ---------------------------------------------------------------------------------------
+ * Comparison controller: a restatement of the paper's ref. 31 (adaptive fractional-order
+ * nonsingular fast terminal SMC, shared/reference/baseline-controller.md), not the original.
+ * Valid ranges: k1, k2, kappa1 > 0; 1 < g2 < 2; g1 > g2; kappa0, rho_a >= 0; 0 < alpha < 1.
+ */
+typedef struct fop_baseline_params {
+    double k1, k2, g1, g2;
+    double kappa0, kappa1, rho_a;
+    double alpha;
+} fop_baseline_params;
+
+void fop_baseline_params_default(fop_baseline_params *p);
+int fop_baseline_params_check(const fop_baseline_params *p);
+
+/* ---------------------------------------------------------------------------------------
  * Controller: call step once per sample period dt (the fractional memory assumes it).
  */
 typedef struct fop_controller fop_controller;
 
+typedef enum fop_controller_kind { FOP_CONTROLLER_FOPTSMC = 0, FOP_CONTROLLER_BASELINE = 1 }
+    fop_controller_kind;
+
 /* frac may be NULL (default engine). */
 int fop_controller_create_foptsmc(const fop_foptsmc_params *p, double dt,
                                   const fop_frac_config *frac, fop_controller **out);
-/* tau[3] is required; sigma[3] may be NULL. */
+int fop_controller_create_baseline(const fop_baseline_params *p, double dt,
+                                   const fop_frac_config *frac, fop_controller **out);
+int fop_controller_kind_of(const fop_controller *c);
+/* tau[3] is required; sigma[3] may be NULL.  sigma receives the controller's sliding
+ * variable: sigma of eq. (6) for FoPtSMC, s for the baseline. */
 int fop_controller_step(fop_controller *c, const double *q, const double *qd,
                         const double *q_des, const double *qd_des, const double *qdd_des,
                         double *tau, double *sigma);

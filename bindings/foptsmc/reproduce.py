@@ -1,0 +1,199 @@
+"""``foptsmc reproduce``: the paper's Section 4 for FoPtSMC and the comparison controller,
+in C -- Figures 2-4, the data behind them, and a metrics table.
+
+Controllers compared (10 s, 10 kHz, Table 1, x(0) = (-0.2, -0.2, -0.2), xd(0) = 0):
+
+* ``foptsmc`` -- Table 1 gains and the phi bound of the README;
+* ``baseline`` -- the restatement of ref. 31 with the starting gains of
+  ``baseline-controller.md`` (k1 = 1, k2 = 0.2, g1 = 1.8, g2 = 1.5, kappa0 = 0.5,
+  kappa1 = 5, rho_a = 5, alpha = 0.01);
+* ``baseline_matched`` -- the same with kappa1 raised until its largest peak |tau| equals
+  FoPtSMC's (within 2 %, by bisection): the "similar peak torque" criterion of a fair
+  comparison, computed, not chosen by hand.
+"""
+from __future__ import annotations
+
+import dataclasses
+import json
+import pathlib
+
+import numpy as np
+
+from . import metrics
+from .params import BaselineParams, FoPtSMCParams, predefined_time_bound
+from .simulate import LOGGED, simulate
+
+LABELS = {"foptsmc": "FoPtSMC (Table 1)",
+          "baseline": "baseline, restated ref. 31 (reference gains)",
+          "baseline_matched": "baseline, peak-torque matched"}
+
+
+def matched_baseline(target_peak: float, t_final: float, dt: float, tol: float = 0.02,
+                     lo: float = 5.0, hi: float = 5000.0, max_iter: int = 30) -> BaselineParams:
+    """BaselineParams with kappa1 such that max_j peak |tau_j| ~= target_peak (bisection in
+    log kappa1; peak torque grows monotonically with kappa1 over this range)."""
+    def peak(kappa1: float) -> float:
+        p = BaselineParams(kappa1=kappa1)
+        return float(np.abs(simulate("baseline", t_final=t_final, dt=dt, params=p).tau).max())
+
+    for _ in range(max_iter):
+        mid = float(np.sqrt(lo * hi))
+        value = peak(mid)
+        if abs(value - target_peak) <= tol * target_peak:
+            break
+        lo, hi = (mid, hi) if value < target_peak else (lo, mid)
+    return BaselineParams(kappa1=mid)
+
+
+def run_all(t_final: float = 10.0, dt: float = 1e-4, match: bool = True) -> dict:
+    runs = {"foptsmc": simulate("foptsmc", t_final=t_final, dt=dt, params=FoPtSMCParams()),
+            "baseline": simulate("baseline", t_final=t_final, dt=dt, params=BaselineParams())}
+    if match:
+        target = float(np.abs(runs["foptsmc"].tau).max())
+        # The peak happens in the first instants: match it on a short run.
+        params = matched_baseline(target, t_final=min(t_final, 0.5), dt=dt)
+        runs["baseline_matched"] = simulate("baseline", t_final=t_final, dt=dt, params=params)
+    return runs
+
+
+def table(runs: dict, t_bound: float, dt: float) -> dict:
+    rows = {}
+    for name, r in runs.items():
+        rows[name] = {"label": LABELS[name], "params": dataclasses.asdict(r.params),
+                      **metrics.compute(r.t, r.e, r.tau, dt, t_bound)}
+    return rows
+
+
+def _fmt(v, spec=".3g"):
+    if v is None:
+        return "not within run"
+    if isinstance(v, list):
+        return " / ".join(format(x, spec) for x in v)
+    return format(v, spec)
+
+
+def to_markdown(rows: dict, t1: float, t2: float, t_final: float, dt: float) -> str:
+    names = list(rows)
+    lines = [
+        f"Paper scenario, {t_final:g} s at {1 / dt:g} Hz; predefined-time bound "
+        f"T1 + T2 = {t1:.4f} + {t2:.4f} = {t1 + t2:.4f} s. Per-joint values are joint 1 / 2 / 3.",
+        "",
+        "| metric | " + " | ".join(rows[n]["label"] for n in names) + " |",
+        "|---|" + "---|" * len(names),
+    ]
+    spec = [("IAE (rad s)", "iae", ".3e"), ("ISE (rad^2 s)", "ise", ".3e"),
+            ("time until |e|_inf stays < 1e-3 rad (s)", "settling_time_1e-3", ".4f"),
+            ("time until |e|_inf stays < 1e-6 rad (s)", "settling_time_1e-6", ".4f"),
+            ("max |e| for t >= T1 + T2 (rad)", "max_abs_e_after_bound", ".3e"),
+            ("peak |tau| (N m)", "peak_abs_tau", ".1f"), ("RMS tau (N m)", "rms_tau", ".2f"),
+            ("total variation of tau (N m)", "total_variation_tau", ".3e")]
+    for label, key, fmt in spec:
+        lines.append(f"| {label} | " + " | ".join(_fmt(rows[n][key], fmt) for n in names) + " |")
+    bound = {n: (f"{t1 + t2:.4f}" if n == "foptsmc" else "none (finite-time)") for n in names}
+    lines.append("| predefined-time bound T1 + T2 (s) | " + " | ".join(bound[n] for n in names)
+                 + " |")
+    if "baseline_matched" in rows:
+        lines += ["", f"baseline_matched uses kappa1 = "
+                      f"{rows['baseline_matched']['params']['kappa1']:.4g}."]
+    return "\n".join(lines) + "\n"
+
+
+def figures(runs: dict, out: pathlib.Path, t_bound: float) -> list[pathlib.Path]:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    colors = {"foptsmc": "tab:blue", "baseline": "tab:orange", "baseline_matched": "tab:green"}
+    ref = runs["foptsmc"]
+    paths = []
+
+    fig, axes = plt.subplots(3, 1, figsize=(9, 8), sharex=True)
+    for i, ax in enumerate(axes):
+        ax.plot(ref.t, ref.q_des[:, i], "k--", lw=1.5, label="desired $x_d$")
+        for name, r in runs.items():
+            ax.plot(r.t, r.q[:, i], color=colors[name], lw=1, label=LABELS[name])
+        ax.set_ylabel(f"$x_{i + 1}$ (rad)")
+        ax.grid(alpha=0.3)
+    axes[0].legend(loc="upper right", fontsize=8)
+    axes[-1].set_xlabel("time (s)")
+    fig.suptitle("Figure 2: position tracking under uncertain dynamics")
+    fig.tight_layout()
+    paths.append(out / "fig2_position_tracking.png")
+    fig.savefig(paths[-1], dpi=120)
+    plt.close(fig)
+
+    fig, axes = plt.subplots(3, 2, figsize=(12, 8), sharex=True)
+    for i in range(3):
+        for name, r in runs.items():
+            axes[i, 0].plot(r.t, r.e[:, i], color=colors[name], lw=1, label=LABELS[name])
+            axes[i, 1].semilogy(r.t, np.maximum(np.abs(r.e[:, i]), 1e-12), color=colors[name],
+                                lw=0.6, label=LABELS[name])
+        for ax in axes[i]:
+            ax.axvline(t_bound, color="k", ls=":", lw=1)
+            ax.grid(alpha=0.3)
+        axes[i, 0].set_ylabel(f"$\\varepsilon_{i + 1}$ (rad)")
+        axes[i, 1].set_ylabel(f"$|\\varepsilon_{i + 1}|$ (rad)")
+        axes[i, 1].set_ylim(1e-12, 2)
+    axes[0, 0].legend(loc="lower right", fontsize=8)
+    axes[0, 1].text(t_bound, 0.1, " $T_1 + T_2$", fontsize=8)
+    axes[-1, 0].set_xlabel("time (s)")
+    axes[-1, 1].set_xlabel("time (s)")
+    axes[0, 0].set_title("tracking error")
+    axes[0, 1].set_title("|tracking error|, log scale (floor 1e-12)")
+    fig.suptitle("Figure 3: tracking error under uncertain dynamics")
+    fig.tight_layout()
+    paths.append(out / "fig3_tracking_error.png")
+    fig.savefig(paths[-1], dpi=120)
+    plt.close(fig)
+
+    fig, axes = plt.subplots(3, 2, figsize=(12, 8))
+    zoom = (ref.t >= t_bound) & (ref.t <= t_bound + 0.02)
+    for i in range(3):
+        for name, r in runs.items():
+            axes[i, 0].plot(r.t, r.tau[:, i], color=colors[name], lw=0.6, label=LABELS[name])
+            axes[i, 1].plot(r.t[zoom], r.tau[zoom, i], color=colors[name], lw=0.8,
+                            marker=".", ms=2, label=LABELS[name])
+        axes[i, 0].set_ylabel(f"$v_{i + 1}$ (N m)")
+        for ax in axes[i]:
+            ax.grid(alpha=0.3)
+    axes[0, 0].legend(loc="upper right", fontsize=8)
+    axes[0, 0].set_title("control torque, whole run")
+    axes[0, 1].set_title(f"zoom: 20 ms after $T_1 + T_2$ (every sample; chattering and "
+                         "$D^{1+\\alpha}$ impulses)", fontsize=9)
+    axes[-1, 0].set_xlabel("time (s)")
+    axes[-1, 1].set_xlabel("time (s)")
+    fig.suptitle("Figure 4: control input under uncertain dynamics")
+    fig.tight_layout()
+    paths.append(out / "fig4_control_torque.png")
+    fig.savefig(paths[-1], dpi=120)
+    plt.close(fig)
+    return paths
+
+
+def save_data(runs: dict, out: pathlib.Path) -> pathlib.Path:
+    arrays = {"t": runs["foptsmc"].t}
+    for name, r in runs.items():
+        for key in LOGGED:
+            arrays[f"{name}__{key}"] = getattr(r, key)
+    path = out / "reproduce_data.npz"
+    np.savez_compressed(path, **arrays)
+    return path
+
+
+def reproduce(out: str | pathlib.Path = "results/reproduce", t_final: float = 10.0,
+              dt: float = 1e-4, match: bool = True) -> dict:
+    """Run, plot, tabulate; return {"files": [...], "table": rows}."""
+    out = pathlib.Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    t1, t2 = predefined_time_bound()
+    runs = run_all(t_final, dt, match)
+    rows = table(runs, t1 + t2, dt)
+    files = figures(runs, out, t1 + t2)
+    files.append(save_data(runs, out))
+    md = out / "metrics.md"
+    md.write_text(to_markdown(rows, t1, t2, t_final, dt))
+    js = out / "metrics.json"
+    js.write_text(json.dumps({"t_final": t_final, "dt": dt, "T1": t1, "T2": t2,
+                              "controllers": rows}, indent=2))
+    files += [md, js]
+    return {"files": files, "table": rows}
