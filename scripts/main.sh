@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Set-up, then the main job: the paper's scenario (Section 4, Table 1) in C, with a summary
-# and the run's data written to results/.
+# Set-up, then the main job: the paper's Section 4 reproduced in C for FoPtSMC and the
+# comparison controller -- Figures 2-4, the data behind them and the metrics table,
+# written to results/reproduce/ (the folder is printed at the end).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
-.venv/bin/foptsmc run --out results "$@"
+.venv/bin/foptsmc reproduce --out results/reproduce "$@"

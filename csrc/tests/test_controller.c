@@ -91,6 +91,32 @@ int main(void) {
     ptau[1] = 0;
     CHECK_STATUS(fop_plant_step(plant, pq, pqd, ptau, 0.0, 1), FOP_ERR_DT);
 
+    /* The comparison controller: validated parameters, converges in the loop, reset. */
+    fop_baseline_params bp;
+    fop_baseline_params_default(&bp);
+    CHECK_STATUS(fop_baseline_params_check(&bp), FOP_OK);
+    fop_baseline_params bbad = bp;
+    bbad.g1 = 1.2; /* must exceed g2 = 1.5 */
+    CHECK_STATUS(fop_controller_create_baseline(&bbad, 1e-4, NULL, &none), FOP_ERR_PARAM);
+    CHECK(strstr(fop_last_error(), "g1") != NULL);
+    fop_controller *b = NULL;
+    CHECK_STATUS(fop_controller_create_baseline(&bp, 1e-4, NULL, &b), FOP_OK);
+    CHECK(fop_controller_kind_of(b) == FOP_CONTROLLER_BASELINE);
+    CHECK(fop_controller_kind_of(c) == FOP_CONTROLLER_FOPTSMC);
+    fop_loop_config bcfg;
+    fop_loop_config_default(&bcfg);
+    bcfg.t_final = 3.0;
+    long long bn = fop_loop_samples(&bcfg, 1e-4);
+    double *be = calloc(3 * bn, sizeof(double));
+    fop_log blog = {bn, NULL, NULL, NULL, NULL, NULL, be, NULL, NULL};
+    CHECK_STATUS(fop_loop_run(b, plant, &bcfg, &blog, &written), FOP_OK);
+    CHECK(fabs(be[3 * (bn - 1)]) < 1e-4 && fabs(be[3 * (bn - 1) + 1]) < 1e-4);
+    double be_last = be[3 * (bn - 1)];
+    CHECK_STATUS(fop_loop_run(b, plant, &bcfg, &blog, &written), FOP_OK);
+    CHECK(be[3 * (bn - 1)] == be_last); /* reset inside the loop: khat and memory cleared */
+    free(be);
+    fop_controller_destroy(b);
+
     free(e1);
     free(e2);
     fop_plant_destroy(plant);

@@ -65,6 +65,8 @@ int main(void) {
     CHECK_STATUS(fop_controller_create_foptsmc(NULL, 1e-4, NULL, &c), FOP_OK);
     CHECK_STATUS(fop_plant_create(&plant), FOP_OK);
     CHECK_STATUS(fop_frac_create(0.3, 1e-4, 3, &glcfg, &gl), FOP_OK);
+    fop_controller *b = NULL;
+    CHECK_STATUS(fop_controller_create_baseline(NULL, 1e-4, NULL, &b), FOP_OK);
 
     fop_loop_config cfg;
     fop_loop_config_default(&cfg);
@@ -82,13 +84,16 @@ int main(void) {
         fop_controller_step(c, q, qd, qs, qds, qdds, u, sg);
         fop_plant_step(plant, q, qd, u, 1e-4, 2);
         fop_frac_step(gl, x, da, d1a);
+        fop_controller_step(b, q, qd, qs, qds, qdds, u, sg);
     }
     /* Error paths of the steps do not allocate either. */
     double bad[3] = {NAN, 0, 0};
     fop_controller_step(c, bad, qd, qs, qds, qdds, u, sg);
     fop_plant_step(plant, bad, qd, u, 1e-4, 1);
     int status = fop_loop_run(c, plant, &cfg, &log, &written);
+    int status_b = fop_loop_run(b, plant, &cfg, &log, &written);
     counting = 0;
+    CHECK_STATUS(status_b, FOP_OK);
     CHECK_STATUS(status, FOP_OK);
     CHECK(written == n);
     printf("allocations while stepping: %ld, frees: %ld\n", n_alloc, n_free);
@@ -100,5 +105,6 @@ int main(void) {
     fop_frac_destroy(gl);
     fop_plant_destroy(plant);
     fop_controller_destroy(c);
+    fop_controller_destroy(b);
     return CHECK_REPORT("test_no_alloc");
 }
