@@ -40,6 +40,8 @@ set(FOPTSMC_SOURCES
   csrc/plant.cpp
   csrc/loop.cpp
   csrc/model.cpp
+  csrc/bench.cpp
+  csrc/realtime.cpp
   generated/fopgen.c)
 
 add_library(foptsmc_objects OBJECT ${FOPTSMC_SOURCES})
@@ -48,6 +50,10 @@ target_include_directories(foptsmc_objects PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/generated)
 target_link_libraries(foptsmc_objects PUBLIC Eigen3::Eigen)
 target_compile_definitions(foptsmc_objects PRIVATE FOPTSMC_VERSION="${PROJECT_VERSION}")
+string(TOUPPER "${CMAKE_BUILD_TYPE}" _bt)
+string(STRIP "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_bt}}" FOPTSMC_FLAGS)
+configure_file(csrc/build_info.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated_build/foptsmc_build_info.h)
+target_include_directories(foptsmc_objects PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated_build)
 target_compile_options(foptsmc_objects PRIVATE
   $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic>)
 # CasADi's output has unused parameters by design.

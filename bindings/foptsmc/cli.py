@@ -3,7 +3,8 @@
   foptsmc reproduce         the paper's Section 4: figures, data and metrics table (main job)
   foptsmc montecarlo        the predefined-time bound from many initial conditions
   foptsmc run               one scenario run with a short summary
-  foptsmc bench-fractional  fractional engine: cost per step and accuracy
+  foptsmc bench             latency and throughput (C, cffi, Python, CasADi), real-time loop
+  foptsmc bench-fractional  fractional engine only: cost per step and accuracy
 """
 from __future__ import annotations
 
@@ -72,6 +73,16 @@ def _cmd_montecarlo(args) -> int:
     return 0
 
 
+def _cmd_bench(args) -> int:
+    from . import bench
+
+    report = bench.run(quick=args.quick, realtime=args.realtime)
+    for path in bench.write(report, pathlib.Path(args.out)):
+        print(f"wrote {path}")
+    print(bench.to_markdown(report))
+    return 0
+
+
 def _cmd_bench_fractional(args) -> int:
     from . import bench_fractional
 
@@ -105,6 +116,12 @@ def main(argv: list[str] | None = None) -> int:
     mc.add_argument("--t-final", type=float, default=6.0, help="duration (s), default 6")
     mc.add_argument("--out", default="results/montecarlo", help="output folder")
     mc.set_defaults(func=_cmd_montecarlo)
+    bb = sub.add_parser("bench", help="timing benchmarks, written as JSON and Markdown")
+    bb.add_argument("--out", default="results/bench", help="output folder")
+    bb.add_argument("--quick", action="store_true", help="short smoke run (CI)")
+    bb.add_argument("--realtime", type=float, metavar="SECONDS",
+                    help="also run the wall-clock 10 kHz loop for SECONDS")
+    bb.set_defaults(func=_cmd_bench)
     b = sub.add_parser("bench-fractional", help="fractional engine: cost and accuracy")
     b.add_argument("--out", default="results", help="output folder, default results/")
     b.add_argument("--quick", action="store_true", help="1e5 steps instead of 1e6")

@@ -200,6 +200,48 @@ int fop_model_mass(const double *q, double *m);
 int fop_model_coriolis(const double *q, const double *qd, double *c);
 int fop_model_gravity(const double *q, double *g);
 
+/* ---------------------------------------------------------------------------------------
+ * Timing (benchmarks; not for use inside a control loop).
+ */
+
+/* Compiler, flags, Eigen version and build type this library was built with. */
+const char *fop_build_info(void);
+/* Median cost (ns) of one clock_gettime(CLOCK_MONOTONIC) pair, over n calls. */
+double fop_bench_timer_overhead(long long n);
+/* Closed loop on the paper's trajectory for n cycles from cfg's initial state, timing every
+ * controller step and every plant step (RK4, cfg->substeps) separately with
+ * CLOCK_MONOTONIC; ctl_ns and plant_ns receive n values each (either may be NULL). */
+int fop_bench_loop(fop_controller *c, fop_plant *p, const fop_loop_config *cfg, long long n,
+                   long long *ctl_ns, long long *plant_ns);
+
+/* ---------------------------------------------------------------------------------------
+ * Wall-clock real-time loop: the controller against the simulated plant at a fixed period,
+ * woken by clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME) on absolute deadlines.
+ */
+typedef struct fop_rt_config {
+    double period;        /* s, e.g. 1e-4 for 10 kHz */
+    long long cycles;     /* number of periods to run */
+    int use_fifo;         /* try SCHED_FIFO (priority fifo_priority) */
+    int fifo_priority;    /* 1..99 */
+    int use_mlockall;     /* try mlockall(MCL_CURRENT | MCL_FUTURE) */
+    int substeps;         /* plant RK4 substeps per period */
+} fop_rt_config;
+
+typedef struct fop_rt_result {
+    long long cycles_run;
+    long long missed_deadlines;  /* cycles whose work ended after the next deadline */
+    int fifo_active;             /* SCHED_FIFO was granted */
+    int mlock_active;            /* mlockall succeeded */
+    char note[256];              /* what was requested and what the system granted */
+} fop_rt_result;
+
+void fop_rt_config_default(fop_rt_config *cfg);
+/* wake_ns[k]: wake-up latency of cycle k (actual wake-up minus its deadline);
+ * compute_ns[k]: controller + plant time of cycle k.  Both hold cfg->cycles values and may
+ * be NULL.  The controller is reset first; the plant starts at the paper's x(0). */
+int fop_rt_run(fop_controller *c, fop_plant *p, const fop_rt_config *cfg, fop_rt_result *out,
+               long long *wake_ns, long long *compute_ns);
+
 /* --- cffi-end --- */
 
 #ifdef __cplusplus

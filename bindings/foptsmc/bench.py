@@ -1,0 +1,251 @@
+"""``foptsmc bench``: latency and throughput, measured in one run on one machine.
+
+What is measured (all medians and percentiles, after warm-up):
+
+* C controller step and C plant step (RK4), each timed inside C with CLOCK_MONOTONIC over
+  the closed loop of the paper's scenario (``fop_bench_loop``); their sum is the closed-loop
+  step.  The timer's own cost is measured and reported, not subtracted;
+* the whole 10 s paper scenario, one call into C (``fop_loop_run``);
+* the same controller step called from Python through cffi (``Controller.step``);
+* the Python reference's controller step (CasADi functions + full-memory GL sum, measured
+  with a short history) and the CasADi ``Function`` of the law alone, evaluated from Python
+  (what a user of CasADi alone would do);
+* ratios of the C step against each alternative (same run, so machine noise mostly cancels);
+* the fractional engine's cost per step against history length (``bench_fractional``);
+* optionally the wall-clock real-time loop (``fop_rt_run``).
+"""
+from __future__ import annotations
+
+import json
+import pathlib
+import platform
+import time
+
+import numpy as np
+
+from . import bench_fractional, reference
+from ._ffi import as_ptr, ffi, lib
+from .controller import Controller
+from .params import FoPtSMCParams
+from .simulate import simulate
+
+try:
+    from .symbolic import functions as _functions
+except ImportError:  # pragma: no cover
+    from symbolic import functions as _functions
+
+PCTS = {"min": 0, "median": 50, "p90": 90, "p99": 99, "p99.9": 99.9, "max": 100}
+
+
+def stats(ns) -> dict:
+    arr = np.asarray(ns, dtype=np.float64)
+    out = {k: float(np.percentile(arr, p)) for k, p in PCTS.items()}
+    out["mean"] = float(arr.mean())
+    out["n"] = int(arr.size)
+    return out
+
+
+def machine_info() -> dict:
+    import casadi
+    import cffi
+
+    info = bench_fractional.machine_info()
+    info.update({
+        "build": ffi.string(lib.fop_build_info()).decode(),
+        "foptsmc": ffi.string(lib.fop_version()).decode(),
+        "casadi": casadi.__version__, "cffi": cffi.__version__,
+        "platform": platform.platform(),
+        "virtual_machine_note": "shared virtual machine, not a real-time kernel",
+    })
+    return info
+
+
+def _new_c(dt: float):
+    ctl = ffi.new("fop_controller **")
+    plant = ffi.new("fop_plant **")
+    if lib.fop_controller_create_foptsmc(FoPtSMCParams().to_c(), dt, ffi.NULL, ctl) \
+            or lib.fop_plant_create(plant):
+        raise RuntimeError(ffi.string(lib.fop_last_error()).decode())
+    return (ffi.gc(ctl[0], lib.fop_controller_destroy), ffi.gc(plant[0], lib.fop_plant_destroy))
+
+
+def bench_c_steps(n: int, dt: float = 1e-4) -> dict:
+    ctl, plant = _new_c(dt)
+    cfg = ffi.new("fop_loop_config *")
+    lib.fop_loop_config_default(cfg)
+    warm = np.zeros(min(n, 20000), dtype=np.int64)
+    lib.fop_bench_loop(ctl, plant, cfg, warm.size, ffi.cast("long long *", warm.ctypes.data),
+                       ffi.NULL)
+    c_ns = np.zeros(n, dtype=np.int64)
+    p_ns = np.zeros(n, dtype=np.int64)
+    status = lib.fop_bench_loop(ctl, plant, cfg, n, ffi.cast("long long *", c_ns.ctypes.data),
+                                ffi.cast("long long *", p_ns.ctypes.data))
+    if status:
+        raise RuntimeError(ffi.string(lib.fop_last_error()).decode())
+    return {"controller_step_ns": stats(c_ns), "plant_rk4_step_ns": stats(p_ns),
+            "closed_loop_step_ns": stats(c_ns + p_ns),
+            "timer_overhead_ns": lib.fop_bench_timer_overhead(100000)}
+
+
+def bench_scenario(repeats: int = 5) -> dict:
+    simulate(t_final=1.0)  # warm-up
+    walls = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        simulate(t_final=10.0)
+        walls.append(time.perf_counter() - t0)
+    return {"wall_s": stats(walls), "what": "foptsmc.simulate(t_final=10): 100 001 samples, "
+            "one fop_loop_run call, including array allocation"}
+
+
+def _states(n: int):
+    run = simulate(t_final=n * 1e-4)
+    return run
+
+
+def _time_calls(fn, n: int, warm: int = 500) -> list[int]:
+    for k in range(warm):
+        fn(k % n)
+    out = []
+    for k in range(n):
+        t0 = time.perf_counter_ns()
+        fn(k)
+        out.append(time.perf_counter_ns() - t0)
+    return out
+
+
+def bench_python_paths(n: int) -> dict:
+    run = _states(n)
+    qdd = np.array([_functions.get("paper_trajectory")(t)[2] for t in run.t[:n]]).reshape(n, 3)
+
+    ctl = Controller()
+    cffi_ns = _time_calls(lambda k: ctl.step(run.t[k], run.q[k], run.qd[k], run.q_des[k],
+                                             run.qd_des[k], qdd[k]), n)
+
+    ref_ctl = reference.FoPtSMCReference(FoPtSMCParams(), 1e-4, n + 600)
+    ref_ns = _time_calls(lambda k: ref_ctl.step(run.q[k], run.qd[k], run.q_des[k],
+                                                run.qd_des[k], qdd[k]), n)
+
+    law = _functions.get("foptsmc_law")
+    p = FoPtSMCParams().law_vector()
+    da = np.ones(3)
+    casadi_ns = _time_calls(lambda k: law(run.q[k], run.qd[k], run.q_des[k], run.qd_des[k],
+                                          qdd[k], da, da, p), n)
+    return {
+        "cffi_controller_step_ns": stats(cffi_ns),
+        "python_reference_step_ns": stats(ref_ns),
+        "casadi_function_law_ns": stats(casadi_ns),
+        "notes": {
+            "cffi_controller_step_ns": "foptsmc.Controller.step from Python (C step + cffi "
+                                       "call + numpy conversions)",
+            "python_reference_step_ns": f"reference.FoPtSMCReference.step with a history of "
+                                        f"<= {n + 500} samples (its full-memory sum grows "
+                                        "with the run)",
+            "casadi_function_law_ns": "the law's casadi.Function called from Python with "
+                                      "numpy inputs (fractional terms given)",
+        },
+    }
+
+
+def bench_realtime(seconds: float) -> dict:
+    ctl, plant = _new_c(1e-4)
+    cfg = ffi.new("fop_rt_config *")
+    lib.fop_rt_config_default(cfg)
+    cfg.cycles = max(1, int(round(seconds / cfg.period)))
+    wake = np.zeros(cfg.cycles, dtype=np.int64)
+    comp = np.zeros(cfg.cycles, dtype=np.int64)
+    res = ffi.new("fop_rt_result *")
+    status = lib.fop_rt_run(ctl, plant, cfg, res, ffi.cast("long long *", wake.ctypes.data),
+                            ffi.cast("long long *", comp.ctypes.data))
+    n = res.cycles_run
+    out = {"seconds": seconds, "period_s": cfg.period, "cycles": int(n),
+           "missed_deadlines": int(res.missed_deadlines),
+           "sched_fifo": bool(res.fifo_active), "mlockall": bool(res.mlock_active),
+           "note": ffi.string(res.note).decode(),
+           "wake_latency_ns": stats(wake[:n]) if n else None,
+           "compute_ns": stats(comp[:n]) if n else None,
+           "status": ffi.string(lib.fop_status_string(status)).decode(),
+           "caveat": "virtual machine without a real-time kernel: these are this machine's "
+                     "figures; nothing here is asserted"}
+    return out
+
+
+def run(quick: bool = False, realtime: float | None = None, progress: bool = True) -> dict:
+    n_c = 100_000 if quick else 1_000_000
+    n_py = 2_000 if quick else 20_000
+    say = print if progress else (lambda *a, **k: None)
+    say(f"C controller and plant steps over {n_c:,} closed-loop cycles ...")
+    c = bench_c_steps(n_c)
+    say("whole 10 s scenario ...")
+    scen = bench_scenario(2 if quick else 5)
+    say(f"Python-side paths over {n_py:,} calls each ...")
+    py = bench_python_paths(n_py)
+    med = c["controller_step_ns"]["median"]
+    ratios = {
+        "cffi_call_over_c_step": py["cffi_controller_step_ns"]["median"] / med,
+        "python_reference_over_c_step": py["python_reference_step_ns"]["median"] / med,
+        "casadi_function_over_c_step": py["casadi_function_law_ns"]["median"] / med,
+    }
+    say("fractional engine against history length ...")
+    frac = bench_fractional.run(n_steps=100_000 if quick else 1_000_000, progress=progress)
+    report = {"benchmark": "foptsmc", "machine": machine_info(), "quick": quick,
+              "c": c, "scenario_10s": scen, "python": py, "ratios_median": ratios,
+              "fractional": frac}
+    if realtime:
+        say(f"real-time loop for {realtime:g} s ...")
+        report["realtime"] = bench_realtime(realtime)
+    return report
+
+
+def _row(name: str, s: dict, unit: str = "ns") -> str:
+    keys = ("min", "median", "p90", "p99", "p99.9", "max")
+    return f"| {name} | " + " | ".join(f"{s[k]:,.0f}" if unit == "ns" else f"{s[k]:.4f}"
+                                       for k in keys) + " |"
+
+
+def to_markdown(r: dict) -> str:
+    m = r["machine"]
+    lines = [f"foptsmc {m['foptsmc']} benchmark, {m['date']}; {m['cpu']}, {m['cores']} cores, "
+             f"kernel {m['kernel']}; {m['build']}; Python {m['python']}, CasADi {m['casadi']}, "
+             f"numpy {m['numpy']}, cffi {m['cffi']}. {m['virtual_machine_note']}.", "",
+             "| per step (ns) | min | median | p90 | p99 | p99.9 | max |",
+             "|---|---|---|---|---|---|---|",
+             _row("C controller step", r["c"]["controller_step_ns"]),
+             _row("C plant step (RK4, 4 model evaluations)", r["c"]["plant_rk4_step_ns"]),
+             _row("C closed-loop step (controller + plant)", r["c"]["closed_loop_step_ns"]),
+             _row("controller step via cffi from Python", r["python"]["cffi_controller_step_ns"]),
+             _row("Python reference controller step", r["python"]["python_reference_step_ns"]),
+             _row("CasADi Function of the law, from Python",
+                  r["python"]["casadi_function_law_ns"]),
+             "",
+             f"Timer overhead (one clock_gettime pair, included above): "
+             f"{r['c']['timer_overhead_ns']:.0f} ns. Samples: "
+             f"{r['c']['controller_step_ns']['n']:,} C steps, "
+             f"{r['python']['cffi_controller_step_ns']['n']:,} Python calls.",
+             "",
+             "| whole 10 s scenario in C (s) | min | median | p90 | p99 | p99.9 | max |",
+             "|---|---|---|---|---|---|---|",
+             _row("simulate(t_final=10)", r["scenario_10s"]["wall_s"], unit="s"),
+             "",
+             "| ratio of medians (same run) | value |", "|---|---|"]
+    for k, v in r["ratios_median"].items():
+        lines.append(f"| {k.replace('_', ' ')} | {v:,.1f} |")
+    lines += ["", bench_fractional.to_markdown(r["fractional"])]
+    if "realtime" in r:
+        rt = r["realtime"]
+        lines += [f"Real-time loop: {rt['cycles']:,} cycles at {1 / rt['period_s']:.0f} Hz "
+                  f"({rt['note']}); missed deadlines: {rt['missed_deadlines']:,}. "
+                  f"{rt['caveat']}.", "",
+                  "| real-time loop (ns) | min | median | p90 | p99 | p99.9 | max |",
+                  "|---|---|---|---|---|---|---|",
+                  _row("wake-up latency", rt["wake_latency_ns"]),
+                  _row("compute per cycle", rt["compute_ns"]), ""]
+    return "\n".join(lines) + "\n"
+
+
+def write(report: dict, out: pathlib.Path) -> list[pathlib.Path]:
+    out.mkdir(parents=True, exist_ok=True)
+    js, md = out / "bench.json", out / "bench.md"
+    js.write_text(json.dumps(report, indent=2))
+    md.write_text(to_markdown(report))
+    return [js, md]

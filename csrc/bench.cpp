@@ -1,0 +1,74 @@
+// Timing helpers for benchmarks: per-step latency of the controller and the plant measured
+// inside C with CLOCK_MONOTONIC, and the build description recorded with the results.
+#include <Eigen/Core>
+#include <algorithm>
+#include <cstdio>
+#include <ctime>
+#include <vector>
+
+#include "controller.hpp"
+#include "foptsmc_build_info.h"
+#include "plant.hpp"
+#include "status.hpp"
+
+namespace {
+
+inline long long now_ns() {
+    timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return static_cast<long long>(ts.tv_sec) * 1000000000LL + ts.tv_nsec;
+}
+
+}  // namespace
+
+extern "C" {
+
+const char *fop_build_info(void) {
+    static char buf[256];
+    if (buf[0] == '\0')
+        std::snprintf(buf, sizeof buf, "%s; Eigen %d.%d.%d", FOPTSMC_BUILD_INFO,
+                      EIGEN_WORLD_VERSION, EIGEN_MAJOR_VERSION, EIGEN_MINOR_VERSION);
+    return buf;
+}
+
+double fop_bench_timer_overhead(long long n) {
+    if (n < 1) n = 1;
+    std::vector<long long> d(static_cast<size_t>(n));
+    for (long long k = 0; k < n; ++k) {
+        const long long a = now_ns();
+        d[static_cast<size_t>(k)] = now_ns() - a;
+    }
+    std::nth_element(d.begin(), d.begin() + n / 2, d.end());
+    return static_cast<double>(d[static_cast<size_t>(n / 2)]);
+}
+
+int fop_bench_loop(fop_controller *c, fop_plant *p, const fop_loop_config *cfg, long long n,
+                   long long *ctl_ns, long long *plant_ns) {
+    fop::clear_last_error();
+    if (!c || !p || !cfg) return fop::fail(FOP_ERR_NULL, "fop_bench_loop: NULL argument");
+    if (n < 0 || cfg->substeps < 1)
+        return fop::fail(FOP_ERR_CONFIG, "fop_bench_loop: n >= 0 and substeps >= 1 needed");
+    fop_controller_reset(c);
+    double q[3], qd[3];
+    for (int i = 0; i < 3; ++i) {
+        q[i] = cfg->q0[i];
+        qd[i] = cfg->qd0[i];
+    }
+    const double dt = c->dt, h = dt / cfg->substeps;
+    for (long long k = 0; k < n; ++k) {
+        double q_des[3], qd_des[3], qdd_des[3], tau[3];
+        fop::paper_trajectory(static_cast<double>(k) * dt, q_des, qd_des, qdd_des);
+        const long long t0 = now_ns();
+        int s = fop_controller_step(c, q, qd, q_des, qd_des, qdd_des, tau, nullptr);
+        const long long t1 = now_ns();
+        if (s != FOP_OK) return fop::fail(s, "fop_bench_loop: %s", fop_controller_error(c));
+        for (int j = 0; j < cfg->substeps && s == FOP_OK; ++j) s = fop::plant_rk4(p, q, qd, tau, h);
+        const long long t2 = now_ns();
+        if (s != FOP_OK) return fop::fail(s, "fop_bench_loop: %s", p->error);
+        if (ctl_ns) ctl_ns[k] = t1 - t0;
+        if (plant_ns) plant_ns[k] = t2 - t1;
+    }
+    return FOP_OK;
+}
+
+}  // extern "C"
