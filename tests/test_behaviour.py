@@ -3,7 +3,6 @@ from __future__ import annotations
 
 import casadi as ca
 import numpy as np
-import pytest
 
 import foptsmc
 from foptsmc.symbolic import puma560, scenario

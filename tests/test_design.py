@@ -1,7 +1,6 @@
 """Choosing the settling time: gains_for_settling_time inverts eq. (20) and (28)."""
 from __future__ import annotations
 
-import numpy as np
 import pytest
 
 import foptsmc

@@ -14,7 +14,6 @@ rounding.
 """
 from __future__ import annotations
 
-import math
 
 import numpy as np
 import pytest
@@ -100,15 +99,21 @@ def test_soe_matches_direct_full_memory_sum(alpha):
 
 
 def test_differencing_identity():
-    """Order 1 + alpha from the engine equals GL of order 1 + alpha with full memory."""
+    """Order 1 + alpha from the engine equals GL of order 1 + alpha with full memory:
+    to 1e-12 relative, plus the worst-case rounding of summing k + 1 terms of magnitude
+    dt^-(1+alpha) |w_j| (about (k+1) eps sum |w_j| dt^-(1+alpha), twice: both sides), which
+    is what is left where the value itself is near zero."""
     n, dt, alpha = 4000, 1e-4, 0.01
     x = _chattering_sign(n, 2)
     eng = foptsmc.FractionalDerivative(1 + alpha, dt, method="gl", memory=n)
     w = gl_weights(1 + alpha, n)
+    abs_w = np.cumsum(np.abs(w))
+    eps = np.finfo(float).eps
     for k in range(n):
         y = eng.step(x[k])[0]
         direct = dt ** -(1 + alpha) * np.dot(w[: k + 1], x[k::-1])
-        assert abs(y - direct) <= 1e-12 * max(1.0, abs(direct)) + 1e-9
+        rounding = 2 * (k + 1) * eps * abs_w[k] * dt ** -(1 + alpha)
+        assert abs(y - direct) <= 1e-12 * abs(direct) + rounding, (k, y, direct)
 
 
 def test_sign_flip_impulse():
@@ -139,7 +144,7 @@ def test_multichannel_equals_single():
     singles = [foptsmc.FractionalDerivative(0.5, 1e-3) for _ in range(3)]
     for row in x:
         m = multi.step(row)
-        np.testing.assert_array_equal(m, [s.step(v)[0] for s, v in zip(singles, row)])
+        np.testing.assert_array_equal(m, [s.step(v)[0] for s, v in zip(singles, row, strict=True)])
 
 
 @pytest.mark.parametrize("kwargs,match", [

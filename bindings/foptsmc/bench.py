@@ -16,7 +16,6 @@ What is measured (all medians and percentiles, after warm-up):
 """
 from __future__ import annotations
 
-import json
 import pathlib
 import platform
 import time
@@ -24,7 +23,7 @@ import time
 import numpy as np
 
 from . import bench_fractional, reference
-from ._ffi import as_ptr, ffi, lib
+from ._ffi import ffi, lib
 from .controller import Controller
 from .params import FoPtSMCParams
 from .simulate import simulate
@@ -98,11 +97,6 @@ def bench_scenario(repeats: int = 5) -> dict:
             "one fop_loop_run call, including array allocation"}
 
 
-def _states(n: int):
-    run = simulate(t_final=n * 1e-4)
-    return run
-
-
 def _time_calls(fn, n: int, warm: int = 500) -> list[int]:
     for k in range(warm):
         fn(k % n)
@@ -115,7 +109,7 @@ def _time_calls(fn, n: int, warm: int = 500) -> list[int]:
 
 
 def bench_python_paths(n: int) -> dict:
-    run = _states(n)
+    run = simulate(t_final=n * 1e-4)
     qdd = np.array([_functions.get("paper_trajectory")(t)[2] for t in run.t[:n]]).reshape(n, 3)
 
     ctl = Controller()
@@ -244,8 +238,4 @@ def to_markdown(r: dict) -> str:
 
 
 def write(report: dict, out: pathlib.Path) -> list[pathlib.Path]:
-    out.mkdir(parents=True, exist_ok=True)
-    js, md = out / "bench.json", out / "bench.md"
-    js.write_text(json.dumps(report, indent=2))
-    md.write_text(to_markdown(report))
-    return [js, md]
+    return bench_fractional.write_report(report, out, "bench", to_markdown)

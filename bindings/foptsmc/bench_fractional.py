@@ -121,9 +121,15 @@ def to_markdown(report: dict) -> str:
     return "\n".join(lines) + "\n"
 
 
-def write(report: dict, out_dir: pathlib.Path) -> list[pathlib.Path]:
+def write_report(report: dict, out_dir: pathlib.Path, stem: str, markdown
+                 ) -> list[pathlib.Path]:
+    """``stem``.json (the whole report) and ``stem``.md (``markdown(report)``) in out_dir."""
     out_dir.mkdir(parents=True, exist_ok=True)
-    js, md = out_dir / "fractional.json", out_dir / "fractional.md"
+    js, md = out_dir / f"{stem}.json", out_dir / f"{stem}.md"
     js.write_text(json.dumps(report, indent=2))
-    md.write_text(to_markdown(report))
+    md.write_text(markdown(report))
     return [js, md]
+
+
+def write(report: dict, out_dir: pathlib.Path) -> list[pathlib.Path]:
+    return write_report(report, out_dir, "fractional", to_markdown)

@@ -66,7 +66,7 @@ class Controller:
             check_create(status)
             given = tuple(traj[i] if v is None else v for i, v in enumerate(given))
         names = ("q", "qd", "q_des", "qd_des", "qdd_des")
-        for buf, value, name in zip(self._bufs, (q, qd) + given, names):
+        for buf, value, name in zip(self._bufs, (q, qd) + given, names, strict=True):
             buf[:] = vec3(value, name, finite=False)
         status = lib.fop_controller_step(self._ptr, *(as_ptr(b) for b in self._bufs),
                                          as_ptr(self._tau), as_ptr(self.sigma))

@@ -158,7 +158,7 @@ def figures(runs: dict, out: pathlib.Path, t_bound: float) -> list[pathlib.Path]
             ax.grid(alpha=0.3)
     axes[0, 0].legend(loc="upper right", fontsize=8)
     axes[0, 0].set_title("control torque, whole run")
-    axes[0, 1].set_title(f"zoom: 20 ms after $T_1 + T_2$ (every sample; chattering and "
+    axes[0, 1].set_title("zoom: 20 ms after $T_1 + T_2$ (every sample; chattering and "
                          "$D^{1+\\alpha}$ impulses)", fontsize=9)
     axes[-1, 0].set_xlabel("time (s)")
     axes[-1, 1].set_xlabel("time (s)")
