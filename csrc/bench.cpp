@@ -24,11 +24,14 @@ inline long long now_ns() {
 extern "C" {
 
 const char *fop_build_info(void) {
-    static char buf[256];
-    if (buf[0] == '\0')
-        std::snprintf(buf, sizeof buf, "%s; Eigen %d.%d.%d", FOPTSMC_BUILD_INFO,
-                      EIGEN_WORLD_VERSION, EIGEN_MAJOR_VERSION, EIGEN_MINOR_VERSION);
-    return buf;
+    static const struct Info {  // initialised once, thread-safely
+        char text[256];
+        Info() : text() {
+            std::snprintf(text, sizeof text, "%s; Eigen %d.%d.%d", FOPTSMC_BUILD_INFO,
+                          EIGEN_WORLD_VERSION, EIGEN_MAJOR_VERSION, EIGEN_MINOR_VERSION);
+        }
+    } info;
+    return info.text;
 }
 
 double fop_bench_timer_overhead(long long n) {

@@ -145,6 +145,24 @@ int fop_controller_create_baseline(const fop_baseline_params *params, double dt,
 
 int fop_controller_kind_of(const fop_controller *c) { return c ? c->kind : -1; }
 
+int fop_foptsmc_predefined_time_bound(const fop_foptsmc_params *params, int n, double *t1,
+                                      double *t2) {
+    int status = fop_foptsmc_params_check(params);
+    if (status != FOP_OK) return status;
+    if (n < 1) return fop::fail(FOP_ERR_PARAM, "n = %d joints must be >= 1", n);
+    if (!t1 || !t2) return fop::fail(FOP_ERR_NULL, "t1 or t2 is NULL");
+    double p[FOPGEN_FOPTSMC_NP];
+    pack_params(*params, p);
+    const double nd = n;
+    const casadi_real *arg[fopgen_predefined_time_bound_SZ_ARG + 1] = {p, &nd};
+    casadi_real *res[fopgen_predefined_time_bound_SZ_RES + 1] = {t1, t2};
+    casadi_int iw[fopgen_predefined_time_bound_SZ_IW + 1];
+    casadi_real w[fopgen_predefined_time_bound_SZ_W + 1];
+    if (fopgen_predefined_time_bound(arg, res, iw, w, 0) != 0)
+        return fop::fail(FOP_ERR_GENERATED, "generated fopgen_predefined_time_bound failed");
+    return FOP_OK;
+}
+
 int fop_controller_step(fop_controller *c, const double *q, const double *qd,
                         const double *q_des, const double *qd_des, const double *qdd_des,
                         double *tau, double *sigma) {

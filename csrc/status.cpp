@@ -33,13 +33,16 @@ extern "C" {
 const char *fop_version(void) { return FOPTSMC_VERSION; }
 
 const char *fop_generated_casadi_version(void) {
-    static char buf[32];
-    if (buf[0] == '\0') {
-        int major = 0, minor = 0, patch = 0;
-        fopgen_casadi_version(&major, &minor, &patch);
-        std::snprintf(buf, sizeof buf, "%d.%d.%d", major, minor, patch);
-    }
-    return buf;
+    // A function-local static is initialised once, thread-safely.
+    static const struct Version {
+        char text[32];
+        Version() : text() {
+            int major = 0, minor = 0, patch = 0;
+            fopgen_casadi_version(&major, &minor, &patch);
+            std::snprintf(text, sizeof text, "%d.%d.%d", major, minor, patch);
+        }
+    } version;
+    return version.text;
 }
 
 const char *fop_status_string(int status) {

@@ -37,10 +37,11 @@ int main(int argc, char **argv) {
         fprintf(stderr, "loop failed (%s): %s\n", fop_status_string(status), fop_last_error());
         return 2;
     }
-    /* T1 + T2, eq. (20) and (28), n = 3. */
-    const double n3 = 3.0;
-    const double t1 = M_PI / (p.eta * sqrt(p.a1 * p.a2 * pow(n3, -p.eta / 4)));
-    const double t2 = M_PI / (p.mu * sqrt(p.b1 * p.b2 * pow(n3, -p.mu / 4)));
+    double t1 = 0, t2 = 0; /* eq. (20) and (28), n = 3 */
+    if (fop_foptsmc_predefined_time_bound(&p, 3, &t1, &t2) != FOP_OK) {
+        fprintf(stderr, "bound failed: %s\n", fop_last_error());
+        return 2;
+    }
     double e_after = 0, tau_peak[3] = {0, 0, 0};
     for (long long k = 0; k < written; ++k) {
         for (int i = 0; i < 3; ++i) {

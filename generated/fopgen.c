@@ -38,6 +38,7 @@ extern "C" {
 #define casadi_f6 CASADI_PREFIX(f6)
 #define casadi_f7 CASADI_PREFIX(f7)
 #define casadi_f8 CASADI_PREFIX(f8)
+#define casadi_f9 CASADI_PREFIX(f9)
 #define casadi_fabs CASADI_PREFIX(fabs)
 #define casadi_fmax CASADI_PREFIX(fmax)
 #define casadi_s0 CASADI_PREFIX(s0)
@@ -2117,8 +2118,116 @@ CASADI_SYMBOL_EXPORT int fopgen_foptsmc_law_work_bytes(casadi_int *sz_arg, casad
   return 0;
 }
 
-/* fopgen_baseline_switch:(q[3],qd[3],q_des[3],qd_des[3],p[7])->(sign_s[3]) */
+/* fopgen_predefined_time_bound:(p[11],n)->(T1,T2) */
 static int casadi_f7(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a0, a1, a2, a3, a4, a5;
+  a0=3.1415926535897931e+00;
+  a1=arg[0]? arg[0][5] : 0;
+  a2=arg[0]? arg[0][0] : 0;
+  a3=arg[0]? arg[0][1] : 0;
+  a2=(a2*a3);
+  a3=arg[1]? arg[1][0] : 0;
+  a4=4.;
+  a5=(a1/a4);
+  a5=(-a5);
+  a5=pow(a3,a5);
+  a2=(a2*a5);
+  a2=sqrt(a2);
+  a1=(a1*a2);
+  a1=(a0/a1);
+  if (res[0]!=0) res[0][0]=a1;
+  a1=arg[0]? arg[0][6] : 0;
+  a2=arg[0]? arg[0][3] : 0;
+  a5=arg[0]? arg[0][4] : 0;
+  a2=(a2*a5);
+  a4=(a1/a4);
+  a4=(-a4);
+  a3=pow(a3,a4);
+  a2=(a2*a3);
+  a2=sqrt(a2);
+  a1=(a1*a2);
+  a0=(a0/a1);
+  if (res[1]!=0) res[1][0]=a0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int fopgen_predefined_time_bound(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f7(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int fopgen_predefined_time_bound_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void fopgen_predefined_time_bound_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void fopgen_predefined_time_bound_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void fopgen_predefined_time_bound_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int fopgen_predefined_time_bound_n_in(void) { return 2;}
+
+CASADI_SYMBOL_EXPORT casadi_int fopgen_predefined_time_bound_n_out(void) { return 2;}
+
+CASADI_SYMBOL_EXPORT casadi_real fopgen_predefined_time_bound_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* fopgen_predefined_time_bound_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "p";
+    case 1: return "n";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* fopgen_predefined_time_bound_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "T1";
+    case 1: return "T2";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* fopgen_predefined_time_bound_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s3;
+    case 1: return casadi_s2;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* fopgen_predefined_time_bound_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s2;
+    case 1: return casadi_s2;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int fopgen_predefined_time_bound_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 2;
+  if (sz_res) *sz_res = 2;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int fopgen_predefined_time_bound_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 2*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 2*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* fopgen_baseline_switch:(q[3],qd[3],q_des[3],qd_des[3],p[7])->(sign_s[3]) */
+static int casadi_f8(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a0, a1, a2, a3, a4, a5, a6;
   a0=arg[0]? arg[0][0] : 0;
   a1=arg[2]? arg[2][0] : 0;
@@ -2188,7 +2297,7 @@ static int casadi_f7(const casadi_real** arg, casadi_real** res, casadi_int* iw,
 }
 
 CASADI_SYMBOL_EXPORT int fopgen_baseline_switch(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f7(arg, res, iw, w, mem);
+  return casadi_f8(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int fopgen_baseline_switch_checkout(void) {
@@ -2267,7 +2376,7 @@ CASADI_SYMBOL_EXPORT int fopgen_baseline_switch_work_bytes(casadi_int *sz_arg, c
 }
 
 /* fopgen_baseline_law:(q[3],qd[3],q_des[3],qd_des[3],qdd_des[3],d_alpha_sign_s[3],khat[3],p[7])->(tau[3],s[3],khat_dot[3]) */
-static int casadi_f8(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f9(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
   casadi_real a24, a25, a26, a27, a28, a29, a30, a31, a32, a33, a34, a35;
@@ -2775,7 +2884,7 @@ static int casadi_f8(const casadi_real** arg, casadi_real** res, casadi_int* iw,
 }
 
 CASADI_SYMBOL_EXPORT int fopgen_baseline_law(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f8(arg, res, iw, w, mem);
+  return casadi_f9(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int fopgen_baseline_law_checkout(void) {

@@ -143,6 +143,24 @@ int fopgen_foptsmc_law_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi
 #define fopgen_foptsmc_law_SZ_RES 2
 #define fopgen_foptsmc_law_SZ_IW 0
 #define fopgen_foptsmc_law_SZ_W 0
+int fopgen_predefined_time_bound(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int fopgen_predefined_time_bound_checkout(void);
+void fopgen_predefined_time_bound_release(int mem);
+void fopgen_predefined_time_bound_incref(void);
+void fopgen_predefined_time_bound_decref(void);
+casadi_int fopgen_predefined_time_bound_n_in(void);
+casadi_int fopgen_predefined_time_bound_n_out(void);
+casadi_real fopgen_predefined_time_bound_default_in(casadi_int i);
+const char* fopgen_predefined_time_bound_name_in(casadi_int i);
+const char* fopgen_predefined_time_bound_name_out(casadi_int i);
+const casadi_int* fopgen_predefined_time_bound_sparsity_in(casadi_int i);
+const casadi_int* fopgen_predefined_time_bound_sparsity_out(casadi_int i);
+int fopgen_predefined_time_bound_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int fopgen_predefined_time_bound_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define fopgen_predefined_time_bound_SZ_ARG 2
+#define fopgen_predefined_time_bound_SZ_RES 2
+#define fopgen_predefined_time_bound_SZ_IW 0
+#define fopgen_predefined_time_bound_SZ_W 0
 int fopgen_baseline_switch(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
 int fopgen_baseline_switch_checkout(void);
 void fopgen_baseline_switch_release(int mem);

@@ -98,13 +98,14 @@ def control_law(q, qd, q_des, qd_des, qdd_des, d_alpha_sign_e, d_1alpha_sign_e, 
     return tau, sigma
 
 
-def predefined_time_bound(a1, a2, b1, b2, eta, mu, n=3) -> tuple[float, float]:
+def predefined_time_bound(a1, a2, b1, b2, eta, mu, n=3):
     """(T1, T2): sliding-phase bound of eq. (20) and reaching-phase bound of eq. (28).
 
     T1 = pi / (eta sqrt(a1 a2 n^(-eta/4))),  T2 = pi / (mu sqrt(b1 b2 n^(-mu/4))).
+    Works on floats (returns floats) and on CasADi symbols (for code generation).
     """
-    t1 = math.pi / (eta * math.sqrt(a1 * a2 * n ** (-eta / 4)))
-    t2 = math.pi / (mu * math.sqrt(b1 * b2 * n ** (-mu / 4)))
+    t1 = ca.pi / (eta * ca.sqrt(a1 * a2 * n ** (-eta / 4)))
+    t2 = ca.pi / (mu * ca.sqrt(b1 * b2 * n ** (-mu / 4)))
     return t1, t2
 
 

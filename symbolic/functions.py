@@ -26,6 +26,7 @@ def all_functions() -> tuple[ca.Function, ...]:
     q_des, qd_des, qdd_des = _vec("q_des"), _vec("qd_des"), _vec("qdd_des")
     da, d1a = _vec("d_alpha_sign_e"), _vec("d_1alpha_sign_e")
     t = ca.SX.sym("t")
+    n_joints = ca.SX.sym("n")
     p, k = foptsmc_law.param_symbols()
     pb, kb = baseline_law.param_symbols()
     ds, khat = _vec("d_alpha_sign_s"), _vec("khat")
@@ -59,6 +60,10 @@ def all_functions() -> tuple[ca.Function, ...]:
                     ["q", "qd", "q_des", "qd_des", "qdd_des",
                      "d_alpha_sign_e", "d_1alpha_sign_e", "p"],
                     ["tau", "sigma"]),
+        ca.Function("fopgen_predefined_time_bound", [p, n_joints],
+                    list(foptsmc_law.predefined_time_bound(k["a1"], k["a2"], k["b1"], k["b2"],
+                                                           k["eta"], k["mu"], n_joints)),
+                    ["p", "n"], ["T1", "T2"]),
         ca.Function("fopgen_baseline_switch", [q, qd, q_des, qd_des, pb],
                     [ca.densify(baseline_law.switching_signal(q, qd, q_des, qd_des, kb))],
                     ["q", "qd", "q_des", "qd_des", "p"], ["sign_s"]),

@@ -57,3 +57,16 @@ def test_predefined_time_bound_values():
     assert t2 == pytest.approx(1.0617, abs=5e-5)
     p = foptsmc.FoPtSMCParams()
     assert t1 == pytest.approx(math.pi / (p.eta * math.sqrt(p.a1 * p.a2 * 3 ** (-p.eta / 4))))
+
+
+def test_c_predefined_time_bound_equals_python():
+    """The C API's bound comes from the same symbolic expression, through generated code."""
+    from foptsmc._ffi import ffi, lib
+
+    for n in (1, 3, 6):
+        p = foptsmc.FoPtSMCParams(a1=3.0, a2=7.0, b1=12.0, b2=40.0, eta=0.45, mu=0.2)
+        t1, t2 = ffi.new("double *"), ffi.new("double *")
+        assert lib.fop_foptsmc_predefined_time_bound(p.to_c(), n, t1, t2) == lib.FOP_OK
+        assert (t1[0], t2[0]) == pytest.approx(foptsmc.predefined_time_bound(p, n), rel=1e-14)
+    assert lib.fop_foptsmc_predefined_time_bound(foptsmc.FoPtSMCParams().to_c(), 0, t1, t2) \
+        == lib.FOP_ERR_PARAM

@@ -9,7 +9,7 @@ import numpy as np
 
 from ._ffi import as_ptr, ffi, lib
 from .arrays import positive_dt, vec3
-from .controller import create_c_controller
+from .controller import checked_params, create_c_controller
 from .errors import InvalidInputError, check_create
 from . import reference
 
@@ -88,8 +88,7 @@ def simulate(controller: str = "foptsmc", backend: str = "c", t_final: float = 1
         written = ffi.new("long long *")
         check_create(lib.fop_loop_run(ptr, plant_ptr, cfg, log, written))
     elif backend == "python":
-        # Same controller/parameter checks as the C path.
-        _, params = create_c_controller(controller, params, dt, fractional)
+        params = checked_params(controller, params)
         if fractional:
             raise InvalidInputError("the Python reference always uses the full-memory sum; "
                                     "'fractional' applies to backend='c' only")

@@ -106,6 +106,10 @@ typedef struct fop_foptsmc_params {
 } fop_foptsmc_params;
 
 void fop_foptsmc_params_default(fop_foptsmc_params *p);
+/* Predefined-time bounds of eq. (20) (T1, sliding phase) and (28) (T2, reaching phase) for
+ * n joints (generated from symbolic/foptsmc_law.py). */
+int fop_foptsmc_predefined_time_bound(const fop_foptsmc_params *p, int n, double *t1,
+                                      double *t2);
 /* FOP_OK, or FOP_ERR_PARAM / FOP_ERR_NONFINITE with fop_last_error() naming the field. */
 int fop_foptsmc_params_check(const fop_foptsmc_params *p);
 
