@@ -192,8 +192,9 @@ typedef struct fop_log {
 void fop_loop_config_default(fop_loop_config *cfg);
 /* Number of samples a run of cfg at controller period dt produces (n_steps + 1), or -1. */
 long long fop_loop_samples(const fop_loop_config *cfg, double dt);
-/* Runs from the controller's current state (reset it first for a fresh run); *n_written
- * receives the number of samples logged (also on error: the log is valid up to there). */
+/* Resets the controller (a fresh run from t = 0 with zero fractional history), then runs;
+ * *n_written receives the number of samples logged (also on error: the log is valid up to
+ * there).  On error the message is in fop_last_error(). */
 int fop_loop_run(fop_controller *c, fop_plant *p, const fop_loop_config *cfg, fop_log *log,
                  long long *n_written);
 
