@@ -49,7 +49,8 @@ def _cmd_reproduce(args) -> int:
     from . import reproduce
 
     print(f"reproducing the paper's Section 4 ({args.t_final:g} s at 10 kHz, in C) ...")
-    result = reproduce.reproduce(out=args.out, t_final=args.t_final, match=not args.no_match)
+    result = reproduce.reproduce(out=args.out, t_final=args.t_final, match=not args.no_match,
+                                 progress=True)
     md = next(p for p in result["files"] if p.name == "metrics.md")
     print(md.read_text())
     for path in result["files"]:

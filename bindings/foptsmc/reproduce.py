@@ -45,14 +45,24 @@ def matched_baseline(target_peak: float, t_final: float, dt: float, tol: float =
     return BaselineParams(kappa1=mid)
 
 
-def run_all(t_final: float = 10.0, dt: float = 1e-4, match: bool = True) -> dict:
-    runs = {"foptsmc": simulate("foptsmc", t_final=t_final, dt=dt, params=FoPtSMCParams()),
-            "baseline": simulate("baseline", t_final=t_final, dt=dt, params=BaselineParams())}
-    if match:
-        target = float(np.abs(runs["foptsmc"].tau).max())
-        # The peak happens in the first instants: match it on a short run.
-        params = matched_baseline(target, t_final=min(t_final, 0.5), dt=dt)
-        runs["baseline_matched"] = simulate("baseline", t_final=t_final, dt=dt, params=params)
+def run_all(t_final: float = 10.0, dt: float = 1e-4, match: bool = True,
+            progress: bool = False) -> dict:
+    from tqdm import tqdm
+
+    stages = ["foptsmc", "baseline"] + (["baseline_matched"] if match else [])
+    bar = tqdm(stages, desc="reproduce", unit="run", disable=not progress)
+    runs = {}
+    for name in bar:
+        bar.set_postfix_str(name)
+        if name == "foptsmc":
+            runs[name] = simulate("foptsmc", t_final=t_final, dt=dt, params=FoPtSMCParams())
+        elif name == "baseline":
+            runs[name] = simulate("baseline", t_final=t_final, dt=dt, params=BaselineParams())
+        else:
+            target = float(np.abs(runs["foptsmc"].tau).max())
+            # The peak happens in the first instants: match it on a short run.
+            params = matched_baseline(target, t_final=min(t_final, 0.5), dt=dt)
+            runs[name] = simulate("baseline", t_final=t_final, dt=dt, params=params)
     return runs
 
 
@@ -181,12 +191,12 @@ def save_data(runs: dict, out: pathlib.Path) -> pathlib.Path:
 
 
 def reproduce(out: str | pathlib.Path = "results/reproduce", t_final: float = 10.0,
-              dt: float = 1e-4, match: bool = True) -> dict:
+              dt: float = 1e-4, match: bool = True, progress: bool = False) -> dict:
     """Run, plot, tabulate; return {"files": [...], "table": rows}."""
     out = pathlib.Path(out)
     out.mkdir(parents=True, exist_ok=True)
     t1, t2 = predefined_time_bound()
-    runs = run_all(t_final, dt, match)
+    runs = run_all(t_final, dt, match, progress)
     rows = table(runs, t1 + t2, dt)
     files = figures(runs, out, t1 + t2)
     files.append(save_data(runs, out))
