@@ -34,6 +34,8 @@ endif()
 set(FOPTSMC_SOURCES
   csrc/status.cpp
   csrc/workspace.cpp
+  csrc/robot.cpp
+  csrc/trajectory.cpp
   csrc/fractional.cpp
   csrc/params.cpp
   csrc/controller.cpp
@@ -42,7 +44,8 @@ set(FOPTSMC_SOURCES
   csrc/model.cpp
   csrc/bench.cpp
   csrc/realtime.cpp
-  generated/fopgen.c)
+  generated/fopgen.c
+  generated/fopgen_robot_puma560.c)
 
 add_library(foptsmc_objects OBJECT ${FOPTSMC_SOURCES})
 target_include_directories(foptsmc_objects PUBLIC

@@ -8,8 +8,10 @@
 
 #include "controller.hpp"
 #include "foptsmc_build_info.h"
+#include "loop.hpp"
 #include "plant.hpp"
 #include "status.hpp"
+#include "trajectory.hpp"
 
 namespace {
 
@@ -51,21 +53,30 @@ int fop_bench_loop(fop_controller *c, fop_plant *p, const fop_loop_config *cfg, 
     if (!c || !p || !cfg) return fop::fail(FOP_ERR_NULL, "fop_bench_loop: NULL argument");
     if (n < 0 || cfg->substeps < 1)
         return fop::fail(FOP_ERR_CONFIG, "fop_bench_loop: n >= 0 and substeps >= 1 needed");
+    const fop_trajectory *tr = nullptr;
+    int check = fop::check_loop_objects("fop_bench_loop", c, p, cfg->trajectory, cfg->q0,
+                                        cfg->qd0, &tr);
+    if (check != FOP_OK) return check;
     fop_controller_reset(c);
-    double q[3], qd[3];
-    for (int i = 0; i < 3; ++i) {
+    p->t = 0.0;
+    const int nq = c->nq;
+    double q[FOP_MAX_JOINTS], qd[FOP_MAX_JOINTS], q_des[FOP_MAX_JOINTS],
+        qd_des[FOP_MAX_JOINTS], qdd_des[FOP_MAX_JOINTS], tau[FOP_MAX_JOINTS];
+    for (int i = 0; i < nq; ++i) {
         q[i] = cfg->q0[i];
         qd[i] = cfg->qd0[i];
     }
     const double dt = c->dt, h = dt / cfg->substeps;
     for (long long k = 0; k < n; ++k) {
-        double q_des[3], qd_des[3], qdd_des[3], tau[3];
-        fop::paper_trajectory(static_cast<double>(k) * dt, q_des, qd_des, qdd_des);
+        const double t = static_cast<double>(k) * dt;
+        if (fop::trajectory_eval(tr, t, q_des, qd_des, qdd_des) != FOP_OK)
+            return fop::fail(FOP_ERR_NUMERIC, "fop_bench_loop: trajectory failed at t = %g", t);
         const long long t0 = now_ns();
         int s = fop_controller_step(c, q, qd, q_des, qd_des, qdd_des, tau, nullptr);
         const long long t1 = now_ns();
         if (s != FOP_OK) return fop::fail(s, "fop_bench_loop: %s", fop_controller_error(c));
-        for (int j = 0; j < cfg->substeps && s == FOP_OK; ++j) s = fop::plant_rk4(p, q, qd, tau, h);
+        for (int j = 0; j < cfg->substeps && s == FOP_OK; ++j)
+            s = fop::plant_rk4(p, t + j * h, q, qd, tau, h);
         const long long t2 = now_ns();
         if (s != FOP_OK) return fop::fail(s, "fop_bench_loop: %s", p->error);
         if (ctl_ns) ctl_ns[k] = t1 - t0;

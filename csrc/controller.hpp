@@ -1,10 +1,11 @@
-// Controller object shared by controller.cpp and loop.cpp.
+// Controller object shared by controller.cpp, loop.cpp, realtime.cpp and bench.cpp.
 #ifndef FOP_CONTROLLER_HPP
 #define FOP_CONTROLLER_HPP
 
 #include "foptsmc.h"
 #include "fopgen_params.h"
 #include "fractional.hpp"
+#include "robot.hpp"
 #include "workspace.hpp"
 
 constexpr int kMaxParams =
@@ -12,17 +13,17 @@ constexpr int kMaxParams =
 
 struct fop_controller {
     int kind = FOP_CONTROLLER_FOPTSMC;
+    const fop_robot *robot = nullptr;
+    int nq = 0;
     double dt = 0;
     double p[kMaxParams] = {};  // law parameter vector, layout from generated code
-    double khat[3] = {};        // baseline: adaptive gain (state)
+    // One block of 7 nq doubles, allocated at create: khat (baseline state), then scratch.
+    double *block = nullptr;
+    double *khat = nullptr, *sign = nullptr, *d_alpha = nullptr, *d_1alpha = nullptr,
+           *tau_new = nullptr, *sigma_new = nullptr, *khat_dot = nullptr;
     fop::FracEngine frac;       // FoPtSMC: D^a sign(e), D^(1+a) sign(e); baseline: D^a sign(s)
     fop::Workspace ws;
     const char *error = "";
 };
-
-namespace fop {
-// The paper's x_d(t) and derivatives (generated); no allocation, no error message.
-int paper_trajectory(double t, double *q_des, double *qd_des, double *qdd_des);
-}  // namespace fop
 
 #endif

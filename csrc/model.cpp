@@ -1,7 +1,7 @@
-// Model evaluation through the generated code: M(q), C(q, qd), G(q) (column-major).
+// The built-in PUMA 560's M(q), C(q, qd), G(q) through the generated code (column-major).
 #include "foptsmc.h"
 #include "status.hpp"
-#include "workspace.hpp"
+#include "fopgen.h"
 
 namespace {
 

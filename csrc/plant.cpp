@@ -1,71 +1,107 @@
-// Plant of paper eq. (3)/(4): generated M(q) and force = tau + v_d + v_u - C qd - G, the
-// 3x3 solve by Eigen's Cholesky (LLT), integrated by classical fixed-step RK4 (ZOH tau).
+// Plant of paper eq. (3)/(4) for any robot: the generated M(q) and
+// force = tau + s v - h (v: the robot's uncertainty terms), the n x n solve by Eigen's
+// Cholesky (LLT; fixed-size for n <= 8, in place otherwise: no allocation), integrated by
+// classical fixed-step RK4 with tau held constant (zero-order hold).
 #include "plant.hpp"
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
+#include <cmath>
 #include <cstdlib>
 #include <new>
 
 #include "status.hpp"
 
 namespace {
-const fop::GenFunction kPlant = FOP_GEN_FUNCTION(fopgen_plant);
+
+template <int N>
+bool solve_fixed(const double *m, const double *b, double *x) {
+    Eigen::Matrix<double, N, N> mat = Eigen::Map<const Eigen::Matrix<double, N, N>>(m);
+    Eigen::LLT<Eigen::Matrix<double, N, N>> llt(mat);
+    if (llt.info() != Eigen::Success) return false;
+    Eigen::Map<Eigen::Matrix<double, N, 1>> out(x);
+    out = llt.solve(Eigen::Map<const Eigen::Matrix<double, N, 1>>(b));
+    return true;
 }
+
+// In-place Cholesky of m (destroyed) and solve into x (b and x may not alias m).
+bool solve_dynamic(int n, double *m, const double *b, double *x) {
+    Eigen::Map<Eigen::MatrixXd> mat(m, n, n);
+    Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(mat);
+    if (llt.info() != Eigen::Success) return false;
+    Eigen::Map<Eigen::VectorXd> out(x, n);
+    out = Eigen::Map<const Eigen::VectorXd>(b, n);
+    llt.solveInPlace(out);
+    return true;
+}
+
+// M x = b for SPD M (n x n column-major); false if M is not positive definite.
+bool spd_solve(int n, double *m, const double *b, double *x) {
+    switch (n) {
+        case 1: return solve_fixed<1>(m, b, x);
+        case 2: return solve_fixed<2>(m, b, x);
+        case 3: return solve_fixed<3>(m, b, x);
+        case 4: return solve_fixed<4>(m, b, x);
+        case 5: return solve_fixed<5>(m, b, x);
+        case 6: return solve_fixed<6>(m, b, x);
+        case 7: return solve_fixed<7>(m, b, x);
+        case 8: return solve_fixed<8>(m, b, x);
+        default: return solve_dynamic(n, m, b, x);
+    }
+}
+
+}  // namespace
 
 namespace fop {
 
-int plant_acceleration(fop_plant *p, const double *q, const double *qd, const double *tau,
-                       double *qdd) {
-    Eigen::Matrix3d m;  // column-major, as the generated code writes it
-    Eigen::Vector3d force;
-    if (p->ws.call(kPlant, {q, qd, tau}, {m.data(), force.data()}) != FOP_OK) {
-        p->error = "plant: generated fopgen_plant failed";
+int plant_acceleration(fop_plant *p, double t, const double *q, const double *qd,
+                       const double *tau, double *qdd) {
+    if (p->ws.call(p->robot->desc->plant, {&t, q, qd, tau, p->pp}, {p->m, p->force}) != FOP_OK) {
+        p->error = "plant: generated plant function failed";
         return FOP_ERR_GENERATED;
     }
-    Eigen::LLT<Eigen::Matrix3d> llt(m);
-    if (llt.info() != Eigen::Success) {
+    if (!spd_solve(p->nq, p->m, p->force, qdd)) {
         p->error = "plant: the inertia matrix is not positive definite";
         return FOP_ERR_NUMERIC;
     }
-    Eigen::Map<Eigen::Vector3d> out(qdd);
-    out = llt.solve(force);
     return FOP_OK;
 }
 
-int plant_rk4(fop_plant *p, double *q, double *qd, const double *tau, double h) {
-    double k1q[3], k1v[3], k2q[3], k2v[3], k3q[3], k3v[3], k4q[3], k4v[3], qs[3], vs[3];
+int plant_rk4(fop_plant *p, double t, double *q, double *qd, const double *tau, double h) {
+    const int n = p->nq;
+    double *k1q = p->k1q, *k1v = p->k1v, *k2q = p->k2q, *k2v = p->k2v, *k3q = p->k3q,
+           *k3v = p->k3v, *k4q = p->k4q, *k4v = p->k4v, *qs = p->qs, *vs = p->vs;
     int s;
-    for (int i = 0; i < 3; ++i) k1q[i] = qd[i];
-    if ((s = plant_acceleration(p, q, qd, tau, k1v)) != FOP_OK) return s;
-    for (int i = 0; i < 3; ++i) {
+    for (int i = 0; i < n; ++i) k1q[i] = qd[i];
+    if ((s = plant_acceleration(p, t, q, qd, tau, k1v)) != FOP_OK) return s;
+    for (int i = 0; i < n; ++i) {
         qs[i] = q[i] + 0.5 * h * k1q[i];
         vs[i] = qd[i] + 0.5 * h * k1v[i];
         k2q[i] = vs[i];
     }
-    if ((s = plant_acceleration(p, qs, vs, tau, k2v)) != FOP_OK) return s;
-    for (int i = 0; i < 3; ++i) {
+    if ((s = plant_acceleration(p, t + 0.5 * h, qs, vs, tau, k2v)) != FOP_OK) return s;
+    for (int i = 0; i < n; ++i) {
         qs[i] = q[i] + 0.5 * h * k2q[i];
         vs[i] = qd[i] + 0.5 * h * k2v[i];
         k3q[i] = vs[i];
     }
-    if ((s = plant_acceleration(p, qs, vs, tau, k3v)) != FOP_OK) return s;
-    for (int i = 0; i < 3; ++i) {
+    if ((s = plant_acceleration(p, t + 0.5 * h, qs, vs, tau, k3v)) != FOP_OK) return s;
+    for (int i = 0; i < n; ++i) {
         qs[i] = q[i] + h * k3q[i];
         vs[i] = qd[i] + h * k3v[i];
         k4q[i] = vs[i];
     }
-    if ((s = plant_acceleration(p, qs, vs, tau, k4v)) != FOP_OK) return s;
-    double q_new[3], qd_new[3];
-    for (int i = 0; i < 3; ++i) {
+    if ((s = plant_acceleration(p, t + h, qs, vs, tau, k4v)) != FOP_OK) return s;
+    double *q_new = p->q_new, *qd_new = p->qd_new;
+    for (int i = 0; i < n; ++i) {
         q_new[i] = q[i] + h / 6.0 * (k1q[i] + 2.0 * k2q[i] + 2.0 * k3q[i] + k4q[i]);
         qd_new[i] = qd[i] + h / 6.0 * (k1v[i] + 2.0 * k2v[i] + 2.0 * k3v[i] + k4v[i]);
     }
-    if (!all_finite(q_new, 3) || !all_finite(qd_new, 3)) {
+    if (!all_finite(q_new, n) || !all_finite(qd_new, n)) {
         p->error = "plant: the integrated state is not finite (state unchanged)";
         return FOP_ERR_NUMERIC;
     }
-    for (int i = 0; i < 3; ++i) {
+    for (int i = 0; i < n; ++i) {
         q[i] = q_new[i];
         qd[i] = qd_new[i];
     }
@@ -76,28 +112,48 @@ int plant_rk4(fop_plant *p, double *q, double *qd, const double *tau, double h) 
 
 extern "C" {
 
-int fop_plant_create(fop_plant **out) {
+int fop_plant_create_for(const fop_robot *robot, fop_plant **out) {
     fop::clear_last_error();
     if (!out) return fop::fail(FOP_ERR_NULL, "fop_plant_create: out is NULL");
     *out = nullptr;
+    robot = fop::robot_or_default(robot);
     void *mem = std::calloc(1, sizeof(fop_plant));
     if (!mem) return fop::fail(FOP_ERR_NOMEM, "cannot allocate the plant");
     fop_plant *p = new (mem) fop_plant();
-    int status = p->ws.init({kPlant});
+    p->robot = robot;
+    p->nq = robot->nq;
+    p->pp[FOPGEN_PLANT_P_DISTURBANCE_SCALE] = 1.0;
+    const size_t n = static_cast<size_t>(p->nq);
+    // M, force, 8 RK4 stages, 2 stage states, 2 new states.
+    p->block = static_cast<double *>(std::calloc(n * n + 13 * n, sizeof(double)));
+    int status = p->block ? p->ws.init(robot->sizes)
+                          : fop::fail(FOP_ERR_NOMEM, "cannot allocate the plant's buffers");
     if (status != FOP_OK) {
         fop_plant_destroy(p);
         return status;
     }
+    double *b = p->block;
+    p->m = b;
+    b += n * n;
+    double **views[] = {&p->force, &p->k1q, &p->k1v, &p->k2q, &p->k2v, &p->k3q, &p->k3v,
+                        &p->k4q, &p->k4v, &p->qs, &p->vs, &p->q_new, &p->qd_new};
+    for (double **v : views) {
+        *v = b;
+        b += n;
+    }
     *out = p;
     return FOP_OK;
 }
+
+int fop_plant_create(fop_plant **out) { return fop_plant_create_for(nullptr, out); }
 
 static int check_state(fop_plant *p, const double *q, const double *qd, const double *tau) {
     if (!q || !qd || !tau) {
         p->error = "plant: q, qd or tau is NULL";
         return FOP_ERR_NULL;
     }
-    if (!fop::all_finite(q, 3) || !fop::all_finite(qd, 3) || !fop::all_finite(tau, 3)) {
+    if (!fop::all_finite(q, p->nq) || !fop::all_finite(qd, p->nq) ||
+        !fop::all_finite(tau, p->nq)) {
         p->error = "plant: q, qd or tau contains NaN or Inf";
         return FOP_ERR_NONFINITE;
     }
@@ -118,14 +174,19 @@ int fop_plant_step(fop_plant *p, double *q, double *qd, const double *tau, doubl
         return FOP_ERR_CONFIG;
     }
     // Integrate a copy so that a failure leaves the caller's state untouched.
-    double qs[3] = {q[0], q[1], q[2]}, vs[3] = {qd[0], qd[1], qd[2]};
+    double qs[FOP_MAX_JOINTS], vs[FOP_MAX_JOINTS];
+    for (int i = 0; i < p->nq; ++i) {
+        qs[i] = q[i];
+        vs[i] = qd[i];
+    }
     const double h = dt / substeps;
     for (int k = 0; k < substeps; ++k)
-        if ((s = fop::plant_rk4(p, qs, vs, tau, h)) != FOP_OK) return s;
-    for (int i = 0; i < 3; ++i) {
+        if ((s = fop::plant_rk4(p, p->t + k * h, qs, vs, tau, h)) != FOP_OK) return s;
+    for (int i = 0; i < p->nq; ++i) {
         q[i] = qs[i];
         qd[i] = vs[i];
     }
+    p->t += dt;
     p->error = "";
     return FOP_OK;
 }
@@ -139,11 +200,30 @@ int fop_plant_acceleration(fop_plant *p, const double *q, const double *qd, cons
         p->error = "plant: qdd is NULL";
         return FOP_ERR_NULL;
     }
-    return fop::plant_acceleration(p, q, qd, tau, qdd);
+    return fop::plant_acceleration(p, p->t, q, qd, tau, qdd);
 }
+
+void fop_plant_set_time(fop_plant *p, double t) {
+    if (p && std::isfinite(t)) p->t = t;
+}
+
+double fop_plant_time(const fop_plant *p) { return p ? p->t : 0.0; }
+
+int fop_plant_set_disturbance_scale(fop_plant *p, double scale) {
+    if (!p) return FOP_ERR_NULL;
+    if (!std::isfinite(scale)) {
+        p->error = "plant: the disturbance scale must be finite";
+        return FOP_ERR_NONFINITE;
+    }
+    p->pp[FOPGEN_PLANT_P_DISTURBANCE_SCALE] = scale;
+    return FOP_OK;
+}
+
+const fop_robot *fop_plant_robot(const fop_plant *p) { return p ? p->robot : nullptr; }
 
 void fop_plant_destroy(fop_plant *p) {
     if (!p) return;
+    std::free(p->block);
     p->~fop_plant();
     std::free(p);
 }

@@ -1,21 +1,32 @@
-// Plant object shared by plant.cpp and loop.cpp.
+// Plant object shared by plant.cpp, loop.cpp, realtime.cpp and bench.cpp.
 #ifndef FOP_PLANT_HPP
 #define FOP_PLANT_HPP
 
 #include "foptsmc.h"
+#include "fopgen_params.h"
+#include "robot.hpp"
 #include "workspace.hpp"
 
 struct fop_plant {
+    const fop_robot *robot = nullptr;
+    int nq = 0;
+    double t = 0;                     // the plant's clock (time-varying terms)
+    double pp[FOPGEN_PLANT_NP] = {};  // plant parameter vector, layout from generated code
+    // Scratch, allocated at create: M (nq^2), force and the RK4 stages (11 nq).
+    double *block = nullptr;
+    double *m = nullptr, *force = nullptr;
+    double *k1q, *k1v, *k2q, *k2v, *k3q, *k3v, *k4q, *k4v, *qs, *vs, *q_new, *qd_new;
     fop::Workspace ws;
     const char *error = "";
 };
 
 namespace fop {
-// qdd = M^-1 force from the generated plant terms, solved by Eigen's LLT (no allocation).
-int plant_acceleration(fop_plant *p, const double *q, const double *qd, const double *tau,
-                       double *qdd);
-// One RK4 step of length h with tau held constant.
-int plant_rk4(fop_plant *p, double *q, double *qd, const double *tau, double h);
+// qdd = M^-1 force from the generated plant terms at time t, Cholesky solve (no allocation).
+int plant_acceleration(fop_plant *p, double t, const double *q, const double *qd,
+                       const double *tau, double *qdd);
+// One RK4 step of length h from time t with tau held constant; (q, qd) updated in place
+// only on success.
+int plant_rk4(fop_plant *p, double t, double *q, double *qd, const double *tau, double h);
 }  // namespace fop
 
 #endif

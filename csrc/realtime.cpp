@@ -1,4 +1,4 @@
-// Wall-clock real-time loop: absolute deadlines on CLOCK_MONOTONIC with clock_nanosleep,
+// Wall-clock real-time loop for any robot and trajectory: absolute deadlines on CLOCK_MONOTONIC with clock_nanosleep,
 // optional SCHED_FIFO and mlockall when the process is permitted (reported, never assumed).
 #include <sched.h>
 #include <sys/mman.h>
@@ -10,8 +10,10 @@
 #include <ctime>
 
 #include "controller.hpp"
+#include "loop.hpp"
 #include "plant.hpp"
 #include "status.hpp"
+#include "trajectory.hpp"
 
 namespace {
 
@@ -46,6 +48,11 @@ void fop_rt_config_default(fop_rt_config *cfg) {
     cfg->fifo_priority = 80;
     cfg->use_mlockall = 1;
     cfg->substeps = 1;
+    for (int i = 0; i < FOP_MAX_JOINTS; ++i) {
+        cfg->q0[i] = i < 3 ? -0.2 : 0.0;  // the paper's x(0)
+        cfg->qd0[i] = 0.0;
+    }
+    cfg->trajectory = nullptr;  // the paper's
 }
 
 int fop_rt_run(fop_controller *c, fop_plant *p, const fop_rt_config *cfg, fop_rt_result *out,
@@ -62,6 +69,11 @@ int fop_rt_run(fop_controller *c, fop_plant *p, const fop_rt_config *cfg, fop_rt
     if (cfg->period != dt)
         return fop::fail(FOP_ERR_DT, "fop_rt_run: period %g s differs from the controller's dt "
                          "%g s", cfg->period, dt);
+    const fop_trajectory *tr = nullptr;
+    int check = fop::check_loop_objects("fop_rt_run", c, p, cfg->trajectory, cfg->q0,
+                                        cfg->qd0, &tr);
+    if (check != FOP_OK) return check;
+    const int nq = c->nq;
 
     // Real-time set-up, before the loop (may be refused without privileges).
     char fifo_msg[96] = "SCHED_FIFO not requested", lock_msg[96] = "mlockall not requested";
@@ -96,7 +108,13 @@ int fop_rt_run(fop_controller *c, fop_plant *p, const fop_rt_config *cfg, fop_rt
                   slack_set ? "1 ns" : "unchanged");
 
     fop_controller_reset(c);
-    double q[3] = {-0.2, -0.2, -0.2}, qd[3] = {0, 0, 0};
+    p->t = 0.0;
+    double q[FOP_MAX_JOINTS], qd[FOP_MAX_JOINTS], q_des[FOP_MAX_JOINTS],
+        qd_des[FOP_MAX_JOINTS], qdd_des[FOP_MAX_JOINTS], tau[FOP_MAX_JOINTS];
+    for (int i = 0; i < nq; ++i) {
+        q[i] = cfg->q0[i];
+        qd[i] = cfg->qd0[i];
+    }
     const long long period_ns = static_cast<long long>(cfg->period * 1e9 + 0.5);
     const double h = dt / cfg->substeps;
     int status = FOP_OK;
@@ -106,11 +124,12 @@ int fop_rt_run(fop_controller *c, fop_plant *p, const fop_rt_config *cfg, fop_rt
         while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
         }
         const long long woke = now_ns();
-        double q_des[3], qd_des[3], qdd_des[3], tau[3];
-        fop::paper_trajectory(static_cast<double>(k) * dt, q_des, qd_des, qdd_des);
-        status = fop_controller_step(c, q, qd, q_des, qd_des, qdd_des, tau, nullptr);
+        const double t = static_cast<double>(k) * dt;
+        status = fop::trajectory_eval(tr, t, q_des, qd_des, qdd_des);
+        if (status == FOP_OK)
+            status = fop_controller_step(c, q, qd, q_des, qd_des, qdd_des, tau, nullptr);
         for (int j = 0; j < cfg->substeps && status == FOP_OK; ++j)
-            status = fop::plant_rk4(p, q, qd, tau, h);
+            status = fop::plant_rk4(p, t + j * h, q, qd, tau, h);
         const long long done = now_ns();
         if (wake_ns) wake_ns[k] = woke - deadline;
         if (compute_ns) compute_ns[k] = done - woke;

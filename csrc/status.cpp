@@ -57,6 +57,7 @@ const char *fop_status_string(int status) {
         case FOP_ERR_NUMERIC: return "a computed value is not finite";
         case FOP_ERR_GENERATED: return "the generated code failed";
         case FOP_ERR_CONFIG: return "invalid configuration";
+        case FOP_ERR_ROBOT: return "invalid robot descriptor, or objects of different robots";
         default: return "unknown status";
     }
 }

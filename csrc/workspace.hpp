@@ -1,25 +1,23 @@
-// Calling CasADi-generated functions with memory sized at init from their work sizes.
+// Calling generated functions (fop_function of a robot descriptor) with memory sized at init
+// from their work sizes.
 #ifndef FOP_WORKSPACE_HPP
 #define FOP_WORKSPACE_HPP
 
 #include <initializer_list>
 
-#include "fopgen.h"
+#include "foptsmc.h"
 
 namespace fop {
 
-// One generated function: its evaluator and its work-size query.
-struct GenFunction {
-    int (*eval)(const casadi_real **arg, casadi_real **res, casadi_int *iw, casadi_real *w,
-                int mem);
-    int (*work)(casadi_int *sz_arg, casadi_int *sz_res, casadi_int *sz_iw, casadi_int *sz_w);
-    const char *name;
+// Work sizes of a set of generated functions (the largest of each).
+struct WorkSizes {
+    long long arg = 0, res = 0, iw = 0, w = 0;
+    // FOP_OK, or FOP_ERR_ROBOT if f's _work() fails (message via fail()).
+    int add(const fop_function &f);
 };
 
-#define FOP_GEN_FUNCTION(fn) ::fop::GenFunction{fn, fn##_work, #fn}
-
-// Scratch memory shared by a set of generated functions, sized to the largest of them.
-// init() is the only call that allocates; call() never does.
+// Scratch memory shared by a set of generated functions.  init() is the only call that
+// allocates; call() never does.
 class Workspace {
   public:
     Workspace() = default;
@@ -27,21 +25,21 @@ class Workspace {
     Workspace &operator=(const Workspace &) = delete;
     ~Workspace() { release(); }
 
-    // FOP_OK or FOP_ERR_NOMEM / FOP_ERR_GENERATED.
-    int init(std::initializer_list<GenFunction> functions);
+    // FOP_OK or FOP_ERR_NOMEM.
+    int init(const WorkSizes &sizes);
     void release();
 
     // Evaluate f(args...) -> (res...).  Returns FOP_OK or FOP_ERR_GENERATED (also when the
-    // function's argument counts exceed what init() saw).
-    int call(const GenFunction &f, std::initializer_list<const double *> args,
+    // argument counts exceed what init() saw).
+    int call(const fop_function &f, std::initializer_list<const double *> args,
              std::initializer_list<double *> res);
 
   private:
-    const casadi_real **arg_ = nullptr;
-    casadi_real **res_ = nullptr;
-    casadi_int *iw_ = nullptr;
-    casadi_real *w_ = nullptr;
-    casadi_int n_arg_ = 0, n_res_ = 0;
+    const double **arg_ = nullptr;
+    double **res_ = nullptr;
+    long long *iw_ = nullptr;
+    double *w_ = nullptr;
+    long long n_arg_ = 0, n_res_ = 0;
 };
 
 }  // namespace fop

@@ -31,6 +31,8 @@ extern "C" {
 /* Add prefix to internal symbols */
 #define casadi_f0 CASADI_PREFIX(f0)
 #define casadi_f1 CASADI_PREFIX(f1)
+#define casadi_f10 CASADI_PREFIX(f10)
+#define casadi_f11 CASADI_PREFIX(f11)
 #define casadi_f2 CASADI_PREFIX(f2)
 #define casadi_f3 CASADI_PREFIX(f3)
 #define casadi_f4 CASADI_PREFIX(f4)
@@ -277,8 +279,469 @@ CASADI_SYMBOL_EXPORT int fopgen_mass_work_bytes(casadi_int *sz_arg, casadi_int* 
   return 0;
 }
 
-/* fopgen_coriolis:(q[3],qd[3])->(C[3x3]) */
+/* fopgen_bias:(q[3],qd[3])->(h[3]) */
 static int casadi_f1(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
+  casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
+  casadi_real a24, a25, a26, a27, a28, a29;
+  a00=5.0000000000000000e-01;
+  a01=2.9799999999999999e-01;
+  a02=arg[0]? arg[0][1] : 0;
+  a03=arg[0]? arg[0][2] : 0;
+  a04=(a02+a03);
+  a05=sin(a04);
+  a06=(2.*a05);
+  a07=cos(a04);
+  a08=(a06*a07);
+  a08=(a01*a08);
+  a09=1.3799999999999999e+00;
+  a10=cos(a02);
+  a11=(2.*a10);
+  a12=sin(a02);
+  a11=(a11*a12);
+  a09=(a09*a11);
+  a08=(a08-a09);
+  a09=(a02+a03);
+  a11=cos(a09);
+  a13=-2.1299999999999999e-02;
+  a14=(a13*a07);
+  a14=(a11*a14);
+  a15=(a13*a05);
+  a16=sin(a09);
+  a17=(a15*a16);
+  a14=(a14-a17);
+  a08=(a08+a14);
+  a14=-1.4200000000000001e-02;
+  a17=cos(a02);
+  a18=(a14*a17);
+  a18=(a10*a18);
+  a19=sin(a02);
+  a14=(a14*a19);
+  a14=(a14*a12);
+  a18=(a18-a14);
+  a08=(a08+a18);
+  a18=-1.0000000000000000e-04;
+  a14=(2.*a05);
+  a19=(a14*a07);
+  a19=(a18*a19);
+  a08=(a08+a19);
+  a19=3.7200000000000000e-01;
+  a20=(a19*a10);
+  a21=(a20*a07);
+  a22=(a19*a12);
+  a22=(a05*a22);
+  a21=(a21-a22);
+  a22=-1.0999999999999999e-02;
+  a23=(a22*a12);
+  a23=(a11*a23);
+  a24=(a22*a10);
+  a25=(a24*a16);
+  a23=(a23+a25);
+  a21=(a21-a23);
+  a23=1.2500000000000000e-03;
+  a25=(2.*a05);
+  a26=(a25*a07);
+  a26=(a23*a26);
+  a21=(a21+a26);
+  a26=1.2400000000000000e-03;
+  a10=(a26*a10);
+  a27=(a10*a07);
+  a28=(a26*a12);
+  a28=(a05*a28);
+  a27=(a27-a28);
+  a21=(a21+a27);
+  a27=-5.8000000000000000e-05;
+  a28=(a27*a07);
+  a28=(a11*a28);
+  a05=(a27*a05);
+  a29=(a05*a16);
+  a28=(a28-a29);
+  a21=(a21+a28);
+  a21=(2.*a21);
+  a08=(a08+a21);
+  a21=(a00*a08);
+  a28=arg[1]? arg[1][1] : 0;
+  a21=(a21*a28);
+  a06=(a06*a07);
+  a01=(a01*a06);
+  a13=(a13*a07);
+  a13=(a11*a13);
+  a15=(a15*a16);
+  a13=(a13-a15);
+  a01=(a01+a13);
+  a14=(a14*a07);
+  a18=(a18*a14);
+  a01=(a01+a18);
+  a20=(a20*a07);
+  a24=(a24*a16);
+  a20=(a20-a24);
+  a25=(a25*a07);
+  a23=(a23*a25);
+  a20=(a20+a23);
+  a10=(a10*a07);
+  a20=(a20+a10);
+  a27=(a27*a07);
+  a11=(a11*a27);
+  a05=(a05*a16);
+  a11=(a11-a05);
+  a20=(a20+a11);
+  a20=(2.*a20);
+  a01=(a01+a20);
+  a20=(a00*a01);
+  a11=arg[1]? arg[1][2] : 0;
+  a20=(a20*a11);
+  a21=(a21+a20);
+  a20=arg[1]? arg[1][0] : 0;
+  a21=(a21*a20);
+  a05=(a00*a08);
+  a05=(a05*a20);
+  a27=6.8999999999999995e-01;
+  a10=cos(a02);
+  a10=(a27*a10);
+  a23=-1.3400000000000001e-01;
+  a25=sin(a09);
+  a24=(a23*a25);
+  a10=(a10-a24);
+  a24=2.3800000000000002e-02;
+  a18=sin(a02);
+  a18=(a24*a18);
+  a10=(a10-a18);
+  a18=-3.7900000000000000e-03;
+  a14=cos(a04);
+  a13=(a18*a14);
+  a10=(a10+a13);
+  a13=4.3100000000000001e-04;
+  a15=(a13*a25);
+  a10=(a10+a15);
+  a15=(a10*a28);
+  a05=(a05+a15);
+  a14=(a18*a14);
+  a15=(a23*a25);
+  a14=(a14-a15);
+  a25=(a13*a25);
+  a14=(a14+a25);
+  a04=cos(a04);
+  a25=(a18*a04);
+  a09=sin(a09);
+  a15=(a23*a09);
+  a25=(a25-a15);
+  a15=(a13*a09);
+  a25=(a25+a15);
+  a15=(a14+a25);
+  a15=(a00*a15);
+  a15=(a15*a11);
+  a05=(a05+a15);
+  a05=(a05*a28);
+  a21=(a21+a05);
+  a05=(a00*a01);
+  a05=(a05*a20);
+  a15=(a25+a14);
+  a15=(a00*a15);
+  a15=(a15*a28);
+  a05=(a05+a15);
+  a04=(a18*a04);
+  a15=(a23*a09);
+  a04=(a04-a15);
+  a09=(a13*a09);
+  a04=(a04+a09);
+  a09=(a04*a11);
+  a05=(a05+a09);
+  a05=(a05*a11);
+  a21=(a21+a05);
+  if (res[0]!=0) res[0][0]=a21;
+  a27=(a27*a17);
+  a17=(a23*a16);
+  a27=(a27-a17);
+  a24=(a24*a12);
+  a27=(a27-a24);
+  a24=(a18*a07);
+  a27=(a27+a24);
+  a24=(a13*a16);
+  a27=(a27+a24);
+  a27=(a27-a10);
+  a27=(a00*a27);
+  a27=(a27*a28);
+  a08=(a00*a08);
+  a08=(a08*a20);
+  a27=(a27-a08);
+  a08=(a18*a07);
+  a10=(a23*a16);
+  a08=(a08-a10);
+  a10=(a13*a16);
+  a08=(a08+a10);
+  a25=(a08-a25);
+  a25=(a00*a25);
+  a25=(a25*a11);
+  a27=(a27+a25);
+  a27=(a27*a20);
+  a25=cos(a03);
+  a10=(a19*a25);
+  a24=sin(a03);
+  a12=(a22*a24);
+  a10=(a10-a12);
+  a12=(a26*a25);
+  a10=(a10+a12);
+  a12=(a10*a11);
+  a12=(a12*a28);
+  a27=(a27+a12);
+  a12=(a18*a07);
+  a17=(a23*a16);
+  a12=(a12-a17);
+  a17=(a13*a16);
+  a12=(a12+a17);
+  a17=(a08-a12);
+  a17=(a00*a17);
+  a17=(a17*a20);
+  a21=(a10*a28);
+  a17=(a17+a21);
+  a21=cos(a03);
+  a05=(a19*a21);
+  a09=sin(a03);
+  a09=(a22*a09);
+  a05=(a05-a09);
+  a21=(a26*a21);
+  a05=(a05+a21);
+  a21=(a05*a11);
+  a17=(a17+a21);
+  a17=(a17*a11);
+  a27=(a27+a17);
+  a17=-3.7200000000000003e+01;
+  a21=cos(a02);
+  a17=(a17*a21);
+  a21=1.0200000000000000e+00;
+  a09=sin(a02);
+  a21=(a21*a09);
+  a17=(a17+a21);
+  a21=-8.4399999999999995e+00;
+  a09=(a02+a03);
+  a09=sin(a09);
+  a21=(a21*a09);
+  a15=2.4900000000000000e-01;
+  a02=(a02+a03);
+  a02=cos(a02);
+  a15=(a15*a02);
+  a21=(a21+a15);
+  a15=-2.8199999999999999e-02;
+  a15=(a15*a09);
+  a21=(a21+a15);
+  a17=(a17+a21);
+  a27=(a27+a17);
+  if (res[0]!=0) res[0][1]=a27;
+  a14=(a12-a14);
+  a14=(a00*a14);
+  a14=(a14*a28);
+  a01=(a00*a01);
+  a01=(a01*a20);
+  a14=(a14-a01);
+  a18=(a18*a07);
+  a23=(a23*a16);
+  a18=(a18-a23);
+  a13=(a13*a16);
+  a18=(a18+a13);
+  a18=(a18-a04);
+  a18=(a00*a18);
+  a18=(a18*a11);
+  a14=(a14+a18);
+  a14=(a14*a20);
+  a12=(a12-a08);
+  a12=(a00*a12);
+  a12=(a12*a20);
+  a10=(a10*a28);
+  a12=(a12-a10);
+  a19=(a19*a25);
+  a22=(a22*a24);
+  a19=(a19-a22);
+  a26=(a26*a25);
+  a19=(a19+a26);
+  a19=(a19-a05);
+  a00=(a00*a19);
+  a00=(a00*a11);
+  a12=(a12+a00);
+  a12=(a12*a28);
+  a14=(a14+a12);
+  a14=(a14+a21);
+  if (res[0]!=0) res[0][2]=a14;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int fopgen_bias(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f1(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int fopgen_bias_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void fopgen_bias_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void fopgen_bias_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void fopgen_bias_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int fopgen_bias_n_in(void) { return 2;}
+
+CASADI_SYMBOL_EXPORT casadi_int fopgen_bias_n_out(void) { return 1;}
+
+CASADI_SYMBOL_EXPORT casadi_real fopgen_bias_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* fopgen_bias_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "q";
+    case 1: return "qd";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* fopgen_bias_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "h";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* fopgen_bias_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s0;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* fopgen_bias_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int fopgen_bias_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 2;
+  if (sz_res) *sz_res = 1;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int fopgen_bias_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 2*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 1*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* fopgen_gravity:(q[3])->(G[3]) */
+static int casadi_f2(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a0, a1, a2, a3, a4, a5;
+  a0=0.;
+  if (res[0]!=0) res[0][0]=a0;
+  a0=-3.7200000000000003e+01;
+  a1=arg[0]? arg[0][1] : 0;
+  a2=cos(a1);
+  a0=(a0*a2);
+  a2=1.0200000000000000e+00;
+  a3=sin(a1);
+  a2=(a2*a3);
+  a0=(a0+a2);
+  a2=-8.4399999999999995e+00;
+  a3=arg[0]? arg[0][2] : 0;
+  a4=(a1+a3);
+  a4=sin(a4);
+  a2=(a2*a4);
+  a5=2.4900000000000000e-01;
+  a1=(a1+a3);
+  a1=cos(a1);
+  a5=(a5*a1);
+  a2=(a2+a5);
+  a5=-2.8199999999999999e-02;
+  a5=(a5*a4);
+  a2=(a2+a5);
+  a0=(a0+a2);
+  if (res[0]!=0) res[0][1]=a0;
+  if (res[0]!=0) res[0][2]=a2;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int fopgen_gravity(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f2(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int fopgen_gravity_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void fopgen_gravity_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void fopgen_gravity_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void fopgen_gravity_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int fopgen_gravity_n_in(void) { return 1;}
+
+CASADI_SYMBOL_EXPORT casadi_int fopgen_gravity_n_out(void) { return 1;}
+
+CASADI_SYMBOL_EXPORT casadi_real fopgen_gravity_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* fopgen_gravity_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "q";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* fopgen_gravity_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "G";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* fopgen_gravity_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* fopgen_gravity_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int fopgen_gravity_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 1;
+  if (sz_res) *sz_res = 1;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int fopgen_gravity_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 1*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 1*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* fopgen_coriolis:(q[3],qd[3])->(C[3x3]) */
+static int casadi_f3(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
   casadi_real a24, a25, a26, a27, a28, a29;
@@ -535,7 +998,7 @@ static int casadi_f1(const casadi_real** arg, casadi_real** res, casadi_int* iw,
 }
 
 CASADI_SYMBOL_EXPORT int fopgen_coriolis(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f1(arg, res, iw, w, mem);
+  return casadi_f3(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int fopgen_coriolis_checkout(void) {
@@ -607,124 +1070,21 @@ CASADI_SYMBOL_EXPORT int fopgen_coriolis_work_bytes(casadi_int *sz_arg, casadi_i
   return 0;
 }
 
-/* fopgen_gravity:(q[3])->(G[3]) */
-static int casadi_f2(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
-  casadi_real a0, a1, a2, a3, a4, a5;
-  a0=0.;
-  if (res[0]!=0) res[0][0]=a0;
-  a0=-3.7200000000000003e+01;
-  a1=arg[0]? arg[0][1] : 0;
-  a2=cos(a1);
-  a0=(a0*a2);
-  a2=1.0200000000000000e+00;
-  a3=sin(a1);
-  a2=(a2*a3);
-  a0=(a0+a2);
-  a2=-8.4399999999999995e+00;
-  a3=arg[0]? arg[0][2] : 0;
-  a4=(a1+a3);
-  a4=sin(a4);
-  a2=(a2*a4);
-  a5=2.4900000000000000e-01;
-  a1=(a1+a3);
-  a1=cos(a1);
-  a5=(a5*a1);
-  a2=(a2+a5);
-  a5=-2.8199999999999999e-02;
-  a5=(a5*a4);
-  a2=(a2+a5);
-  a0=(a0+a2);
-  if (res[0]!=0) res[0][1]=a0;
-  if (res[0]!=0) res[0][2]=a2;
-  return 0;
-}
-
-CASADI_SYMBOL_EXPORT int fopgen_gravity(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f2(arg, res, iw, w, mem);
-}
-
-CASADI_SYMBOL_EXPORT int fopgen_gravity_checkout(void) {
-  return 0;
-}
-
-CASADI_SYMBOL_EXPORT void fopgen_gravity_release(int mem) {
-}
-
-CASADI_SYMBOL_EXPORT void fopgen_gravity_incref(void) {
-}
-
-CASADI_SYMBOL_EXPORT void fopgen_gravity_decref(void) {
-}
-
-CASADI_SYMBOL_EXPORT casadi_int fopgen_gravity_n_in(void) { return 1;}
-
-CASADI_SYMBOL_EXPORT casadi_int fopgen_gravity_n_out(void) { return 1;}
-
-CASADI_SYMBOL_EXPORT casadi_real fopgen_gravity_default_in(casadi_int i) {
-  switch (i) {
-    default: return 0;
-  }
-}
-
-CASADI_SYMBOL_EXPORT const char* fopgen_gravity_name_in(casadi_int i) {
-  switch (i) {
-    case 0: return "q";
-    default: return 0;
-  }
-}
-
-CASADI_SYMBOL_EXPORT const char* fopgen_gravity_name_out(casadi_int i) {
-  switch (i) {
-    case 0: return "G";
-    default: return 0;
-  }
-}
-
-CASADI_SYMBOL_EXPORT const casadi_int* fopgen_gravity_sparsity_in(casadi_int i) {
-  switch (i) {
-    case 0: return casadi_s0;
-    default: return 0;
-  }
-}
-
-CASADI_SYMBOL_EXPORT const casadi_int* fopgen_gravity_sparsity_out(casadi_int i) {
-  switch (i) {
-    case 0: return casadi_s0;
-    default: return 0;
-  }
-}
-
-CASADI_SYMBOL_EXPORT int fopgen_gravity_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
-  if (sz_arg) *sz_arg = 1;
-  if (sz_res) *sz_res = 1;
-  if (sz_iw) *sz_iw = 0;
-  if (sz_w) *sz_w = 0;
-  return 0;
-}
-
-CASADI_SYMBOL_EXPORT int fopgen_gravity_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
-  if (sz_arg) *sz_arg = 1*sizeof(const casadi_real*);
-  if (sz_res) *sz_res = 1*sizeof(casadi_real*);
-  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
-  if (sz_w) *sz_w = 0*sizeof(casadi_real);
-  return 0;
-}
-
-/* fopgen_plant:(q[3],qd[3],tau[3])->(M[3x3],force[3]) */
-static int casadi_f3(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+/* fopgen_plant:(t,q[3],qd[3],tau[3],p)->(M[3x3],force[3]) */
+static int casadi_f4(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
   casadi_real a24, a25, a26, a27, a28, a29, a30, a31, a32, a33, a34, a35;
-  casadi_real a36;
+  casadi_real a36, a37;
   a00=2.5699999999999998e+00;
   a01=1.3799999999999999e+00;
-  a02=arg[0]? arg[0][1] : 0;
+  a02=arg[1]? arg[1][1] : 0;
   a03=cos(a02);
   a04=casadi_sq(a03);
   a04=(a01*a04);
   a00=(a00+a04);
   a04=2.9799999999999999e-01;
-  a05=arg[0]? arg[0][2] : 0;
+  a05=arg[1]? arg[1][2] : 0;
   a06=(a02+a05);
   a06=sin(a06);
   a07=casadi_sq(a06);
@@ -815,309 +1175,316 @@ static int casadi_f3(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   if (res[0]!=0) res[0][7]=a10;
   a10=1.1624999999999999e+00;
   if (res[0]!=0) res[0][8]=a10;
-  a10=arg[2]? arg[2][0] : 0;
-  a20=5.0000000000000000e-01;
-  a09=arg[1]? arg[1][0] : 0;
-  a21=sin(a09);
-  a21=(a20*a21);
-  a10=(a10+a21);
-  a21=(a20*a09);
-  a06=3.;
-  a22=arg[0]? arg[0][0] : 0;
-  a06=(a06*a22);
-  a06=sin(a06);
-  a21=(a21+a06);
-  a10=(a10+a21);
-  a21=(a02+a05);
+  a10=arg[3]? arg[3][0] : 0;
+  a20=arg[4]? arg[4][0] : 0;
+  a09=5.0000000000000000e-01;
+  a21=arg[2]? arg[2][0] : 0;
   a06=sin(a21);
-  a22=(2.*a06);
-  a23=cos(a21);
-  a24=(a22*a23);
-  a24=(a04*a24);
-  a25=cos(a02);
-  a26=(2.*a25);
-  a27=sin(a02);
-  a26=(a26*a27);
-  a01=(a01*a26);
-  a24=(a24-a01);
-  a01=(a02+a05);
-  a26=cos(a01);
-  a28=(a07*a23);
-  a28=(a26*a28);
-  a29=(a07*a06);
-  a30=sin(a01);
-  a31=(a29*a30);
-  a28=(a28-a31);
-  a24=(a24+a28);
-  a28=cos(a02);
-  a31=(a08*a28);
-  a31=(a25*a31);
-  a32=sin(a02);
-  a08=(a08*a32);
-  a08=(a08*a27);
-  a31=(a31-a08);
-  a24=(a24+a31);
-  a31=(2.*a06);
-  a08=(a31*a23);
-  a08=(a11*a08);
-  a24=(a24+a08);
-  a08=(a12*a25);
-  a32=(a08*a23);
-  a33=(a12*a27);
-  a33=(a06*a33);
-  a32=(a32-a33);
-  a33=(a14*a27);
-  a33=(a26*a33);
-  a34=(a14*a25);
-  a35=(a34*a30);
-  a33=(a33+a35);
-  a32=(a32-a33);
-  a33=(2.*a06);
-  a35=(a33*a23);
-  a35=(a15*a35);
-  a32=(a32+a35);
-  a25=(a16*a25);
-  a35=(a25*a23);
-  a36=(a16*a27);
-  a36=(a06*a36);
-  a35=(a35-a36);
-  a32=(a32+a35);
-  a35=(a17*a23);
-  a35=(a26*a35);
-  a06=(a17*a06);
-  a36=(a06*a30);
-  a35=(a35-a36);
-  a32=(a32+a35);
-  a32=(2.*a32);
-  a24=(a24+a32);
-  a32=(a20*a24);
-  a35=arg[1]? arg[1][1] : 0;
-  a32=(a32*a35);
+  a06=(a09*a06);
+  a06=(a20*a06);
+  a10=(a10+a06);
+  a06=(a09*a21);
+  a22=3.;
+  a23=arg[1]? arg[1][0] : 0;
   a22=(a22*a23);
-  a04=(a04*a22);
-  a07=(a07*a23);
-  a07=(a26*a07);
-  a29=(a29*a30);
-  a07=(a07-a29);
+  a22=sin(a22);
+  a06=(a06+a22);
+  a06=(a20*a06);
+  a10=(a10+a06);
+  a06=(a02+a05);
+  a22=sin(a06);
+  a23=(2.*a22);
+  a24=cos(a06);
+  a25=(a23*a24);
+  a25=(a04*a25);
+  a26=cos(a02);
+  a27=(2.*a26);
+  a28=sin(a02);
+  a27=(a27*a28);
+  a01=(a01*a27);
+  a25=(a25-a01);
+  a01=(a02+a05);
+  a27=cos(a01);
+  a29=(a07*a24);
+  a29=(a27*a29);
+  a30=(a07*a22);
+  a31=sin(a01);
+  a32=(a30*a31);
+  a29=(a29-a32);
+  a25=(a25+a29);
+  a29=cos(a02);
+  a32=(a08*a29);
+  a32=(a26*a32);
+  a33=sin(a02);
+  a08=(a08*a33);
+  a08=(a08*a28);
+  a32=(a32-a08);
+  a25=(a25+a32);
+  a32=(2.*a22);
+  a08=(a32*a24);
+  a08=(a11*a08);
+  a25=(a25+a08);
+  a08=(a12*a26);
+  a33=(a08*a24);
+  a34=(a12*a28);
+  a34=(a22*a34);
+  a33=(a33-a34);
+  a34=(a14*a28);
+  a34=(a27*a34);
+  a35=(a14*a26);
+  a36=(a35*a31);
+  a34=(a34+a36);
+  a33=(a33-a34);
+  a34=(2.*a22);
+  a36=(a34*a24);
+  a36=(a15*a36);
+  a33=(a33+a36);
+  a26=(a16*a26);
+  a36=(a26*a24);
+  a37=(a16*a28);
+  a37=(a22*a37);
+  a36=(a36-a37);
+  a33=(a33+a36);
+  a36=(a17*a24);
+  a36=(a27*a36);
+  a22=(a17*a22);
+  a37=(a22*a31);
+  a36=(a36-a37);
+  a33=(a33+a36);
+  a33=(2.*a33);
+  a25=(a25+a33);
+  a33=(a09*a25);
+  a36=arg[2]? arg[2][1] : 0;
+  a33=(a33*a36);
+  a23=(a23*a24);
+  a04=(a04*a23);
+  a07=(a07*a24);
+  a07=(a27*a07);
+  a30=(a30*a31);
+  a07=(a07-a30);
   a04=(a04+a07);
-  a31=(a31*a23);
-  a11=(a11*a31);
+  a32=(a32*a24);
+  a11=(a11*a32);
   a04=(a04+a11);
-  a08=(a08*a23);
-  a34=(a34*a30);
-  a08=(a08-a34);
-  a33=(a33*a23);
-  a15=(a15*a33);
+  a08=(a08*a24);
+  a35=(a35*a31);
+  a08=(a08-a35);
+  a34=(a34*a24);
+  a15=(a15*a34);
   a08=(a08+a15);
-  a25=(a25*a23);
-  a08=(a08+a25);
-  a17=(a17*a23);
-  a26=(a26*a17);
-  a06=(a06*a30);
-  a26=(a26-a06);
+  a26=(a26*a24);
   a08=(a08+a26);
+  a17=(a17*a24);
+  a27=(a27*a17);
+  a22=(a22*a31);
+  a27=(a27-a22);
+  a08=(a08+a27);
   a08=(2.*a08);
   a04=(a04+a08);
-  a08=(a20*a04);
-  a26=arg[1]? arg[1][2] : 0;
-  a08=(a08*a26);
-  a32=(a32+a08);
-  a32=(a32*a09);
-  a08=(a20*a24);
-  a08=(a08*a09);
-  a06=cos(a02);
-  a06=(a00*a06);
+  a08=(a09*a04);
+  a27=arg[2]? arg[2][2] : 0;
+  a08=(a08*a27);
+  a33=(a33+a08);
+  a33=(a33*a21);
+  a08=(a09*a25);
+  a08=(a08*a21);
+  a22=cos(a02);
+  a22=(a00*a22);
   a17=sin(a01);
-  a25=(a13*a17);
-  a06=(a06-a25);
-  a25=sin(a02);
-  a25=(a18*a25);
-  a06=(a06-a25);
-  a25=cos(a21);
-  a15=(a03*a25);
-  a06=(a06+a15);
+  a26=(a13*a17);
+  a22=(a22-a26);
+  a26=sin(a02);
+  a26=(a18*a26);
+  a22=(a22-a26);
+  a26=cos(a06);
+  a15=(a03*a26);
+  a22=(a22+a15);
   a15=(a19*a17);
-  a06=(a06+a15);
-  a15=(a06*a35);
+  a22=(a22+a15);
+  a15=(a22*a36);
   a08=(a08+a15);
-  a25=(a03*a25);
+  a26=(a03*a26);
   a15=(a13*a17);
-  a25=(a25-a15);
+  a26=(a26-a15);
   a17=(a19*a17);
-  a25=(a25+a17);
-  a21=cos(a21);
-  a17=(a03*a21);
+  a26=(a26+a17);
+  a06=cos(a06);
+  a17=(a03*a06);
   a01=sin(a01);
   a15=(a13*a01);
   a17=(a17-a15);
   a15=(a19*a01);
   a17=(a17+a15);
-  a15=(a25+a17);
-  a15=(a20*a15);
-  a15=(a15*a26);
+  a15=(a26+a17);
+  a15=(a09*a15);
+  a15=(a15*a27);
   a08=(a08+a15);
-  a08=(a08*a35);
-  a32=(a32+a08);
-  a08=(a20*a04);
-  a08=(a08*a09);
-  a15=(a17+a25);
-  a15=(a20*a15);
-  a15=(a15*a35);
+  a08=(a08*a36);
+  a33=(a33+a08);
+  a08=(a09*a04);
+  a08=(a08*a21);
+  a15=(a17+a26);
+  a15=(a09*a15);
+  a15=(a15*a36);
   a08=(a08+a15);
-  a21=(a03*a21);
+  a06=(a03*a06);
   a15=(a13*a01);
-  a21=(a21-a15);
+  a06=(a06-a15);
   a01=(a19*a01);
-  a21=(a21+a01);
-  a01=(a21*a26);
+  a06=(a06+a01);
+  a01=(a06*a27);
   a08=(a08+a01);
-  a08=(a08*a26);
-  a32=(a32+a08);
-  a10=(a10-a32);
+  a08=(a08*a27);
+  a33=(a33+a08);
+  a10=(a10-a33);
   if (res[1]!=0) res[1][0]=a10;
-  a10=arg[2]? arg[2][1] : 0;
-  a32=1.1000000000000001e+00;
-  a08=sin(a35);
-  a32=(a32*a08);
-  a10=(a10+a32);
-  a32=1.3000000000000000e+00;
-  a32=(a32*a35);
+  a10=arg[3]? arg[3][1] : 0;
+  a33=1.1000000000000001e+00;
+  a08=sin(a36);
+  a33=(a33*a08);
+  a33=(a20*a33);
+  a10=(a10+a33);
+  a33=1.3000000000000000e+00;
+  a33=(a33*a36);
   a08=1.8000000000000000e+00;
   a01=(2.*a02);
   a01=sin(a01);
   a08=(a08*a01);
-  a32=(a32-a08);
-  a10=(a10+a32);
-  a00=(a00*a28);
-  a28=(a13*a30);
-  a00=(a00-a28);
-  a18=(a18*a27);
+  a33=(a33-a08);
+  a33=(a20*a33);
+  a10=(a10+a33);
+  a00=(a00*a29);
+  a29=(a13*a31);
+  a00=(a00-a29);
+  a18=(a18*a28);
   a00=(a00-a18);
-  a18=(a03*a23);
+  a18=(a03*a24);
   a00=(a00+a18);
-  a18=(a19*a30);
+  a18=(a19*a31);
   a00=(a00+a18);
-  a00=(a00-a06);
-  a00=(a20*a00);
-  a00=(a00*a35);
-  a24=(a20*a24);
-  a24=(a24*a09);
-  a00=(a00-a24);
-  a24=(a03*a23);
-  a06=(a13*a30);
-  a24=(a24-a06);
-  a06=(a19*a30);
-  a24=(a24+a06);
-  a17=(a24-a17);
-  a17=(a20*a17);
-  a17=(a17*a26);
+  a00=(a00-a22);
+  a00=(a09*a00);
+  a00=(a00*a36);
+  a25=(a09*a25);
+  a25=(a25*a21);
+  a00=(a00-a25);
+  a25=(a03*a24);
+  a22=(a13*a31);
+  a25=(a25-a22);
+  a22=(a19*a31);
+  a25=(a25+a22);
+  a17=(a25-a17);
+  a17=(a09*a17);
+  a17=(a17*a27);
   a00=(a00+a17);
-  a00=(a00*a09);
+  a00=(a00*a21);
   a17=cos(a05);
-  a06=(a12*a17);
+  a22=(a12*a17);
   a18=sin(a05);
-  a27=(a14*a18);
-  a06=(a06-a27);
-  a27=(a16*a17);
-  a06=(a06+a27);
-  a27=(a06*a26);
-  a27=(a27*a35);
-  a00=(a00+a27);
-  a27=(a03*a23);
-  a28=(a13*a30);
-  a27=(a27-a28);
-  a28=(a19*a30);
-  a27=(a27+a28);
-  a28=(a24-a27);
-  a28=(a20*a28);
-  a28=(a28*a09);
-  a32=(a06*a35);
-  a28=(a28+a32);
-  a32=cos(a05);
-  a08=(a12*a32);
+  a28=(a14*a18);
+  a22=(a22-a28);
+  a28=(a16*a17);
+  a22=(a22+a28);
+  a28=(a22*a27);
+  a28=(a28*a36);
+  a00=(a00+a28);
+  a28=(a03*a24);
+  a29=(a13*a31);
+  a28=(a28-a29);
+  a29=(a19*a31);
+  a28=(a28+a29);
+  a29=(a25-a28);
+  a29=(a09*a29);
+  a29=(a29*a21);
+  a33=(a22*a36);
+  a29=(a29+a33);
+  a33=cos(a05);
+  a08=(a12*a33);
   a01=sin(a05);
   a01=(a14*a01);
   a08=(a08-a01);
-  a32=(a16*a32);
-  a08=(a08+a32);
-  a32=(a08*a26);
-  a28=(a28+a32);
-  a28=(a28*a26);
-  a00=(a00+a28);
+  a33=(a16*a33);
+  a08=(a08+a33);
+  a33=(a08*a27);
+  a29=(a29+a33);
+  a29=(a29*a27);
+  a00=(a00+a29);
   a10=(a10-a00);
   a00=-3.7200000000000003e+01;
-  a28=cos(a02);
-  a00=(a00*a28);
-  a28=1.0200000000000000e+00;
-  a32=sin(a02);
-  a28=(a28*a32);
-  a00=(a00+a28);
-  a28=-8.4399999999999995e+00;
-  a32=(a02+a05);
-  a32=sin(a32);
-  a28=(a28*a32);
+  a29=cos(a02);
+  a00=(a00*a29);
+  a29=1.0200000000000000e+00;
+  a33=sin(a02);
+  a29=(a29*a33);
+  a00=(a00+a29);
+  a29=-8.4399999999999995e+00;
+  a33=(a02+a05);
+  a33=sin(a33);
+  a29=(a29*a33);
   a01=2.4900000000000000e-01;
   a02=(a02+a05);
   a02=cos(a02);
   a01=(a01*a02);
-  a28=(a28+a01);
+  a29=(a29+a01);
   a01=-2.8199999999999999e-02;
-  a01=(a01*a32);
-  a28=(a28+a01);
-  a00=(a00+a28);
+  a01=(a01*a33);
+  a29=(a29+a01);
+  a00=(a00+a29);
   a10=(a10-a00);
   if (res[1]!=0) res[1][1]=a10;
-  a10=arg[2]? arg[2][2] : 0;
+  a10=arg[3]? arg[3][2] : 0;
   a00=1.4999999999999999e-01;
-  a01=sin(a26);
+  a01=sin(a27);
   a00=(a00*a01);
+  a00=(a20*a00);
   a10=(a10+a00);
   a00=-1.0000000000000001e-01;
-  a00=(a00*a26);
+  a00=(a00*a27);
   a05=sin(a05);
-  a05=(a20*a05);
+  a05=(a09*a05);
   a00=(a00-a05);
-  a10=(a10+a00);
-  a25=(a27-a25);
-  a25=(a20*a25);
-  a25=(a25*a35);
-  a04=(a20*a04);
-  a04=(a04*a09);
-  a25=(a25-a04);
-  a03=(a03*a23);
-  a13=(a13*a30);
+  a20=(a20*a00);
+  a10=(a10+a20);
+  a26=(a28-a26);
+  a26=(a09*a26);
+  a26=(a26*a36);
+  a04=(a09*a04);
+  a04=(a04*a21);
+  a26=(a26-a04);
+  a03=(a03*a24);
+  a13=(a13*a31);
   a03=(a03-a13);
-  a19=(a19*a30);
+  a19=(a19*a31);
   a03=(a03+a19);
-  a03=(a03-a21);
-  a03=(a20*a03);
-  a03=(a03*a26);
-  a25=(a25+a03);
-  a25=(a25*a09);
-  a27=(a27-a24);
-  a27=(a20*a27);
-  a27=(a27*a09);
-  a06=(a06*a35);
-  a27=(a27-a06);
+  a03=(a03-a06);
+  a03=(a09*a03);
+  a03=(a03*a27);
+  a26=(a26+a03);
+  a26=(a26*a21);
+  a28=(a28-a25);
+  a28=(a09*a28);
+  a28=(a28*a21);
+  a22=(a22*a36);
+  a28=(a28-a22);
   a12=(a12*a17);
   a14=(a14*a18);
   a12=(a12-a14);
   a16=(a16*a17);
   a12=(a12+a16);
   a12=(a12-a08);
-  a20=(a20*a12);
-  a20=(a20*a26);
-  a27=(a27+a20);
-  a27=(a27*a35);
-  a25=(a25+a27);
-  a10=(a10-a25);
-  a10=(a10-a28);
+  a09=(a09*a12);
+  a09=(a09*a27);
+  a28=(a28+a09);
+  a28=(a28*a36);
+  a26=(a26+a28);
+  a10=(a10-a26);
+  a10=(a10-a29);
   if (res[1]!=0) res[1][2]=a10;
   return 0;
 }
 
 CASADI_SYMBOL_EXPORT int fopgen_plant(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f3(arg, res, iw, w, mem);
+  return casadi_f4(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int fopgen_plant_checkout(void) {
@@ -1133,7 +1500,7 @@ CASADI_SYMBOL_EXPORT void fopgen_plant_incref(void) {
 CASADI_SYMBOL_EXPORT void fopgen_plant_decref(void) {
 }
 
-CASADI_SYMBOL_EXPORT casadi_int fopgen_plant_n_in(void) { return 3;}
+CASADI_SYMBOL_EXPORT casadi_int fopgen_plant_n_in(void) { return 5;}
 
 CASADI_SYMBOL_EXPORT casadi_int fopgen_plant_n_out(void) { return 2;}
 
@@ -1145,9 +1512,11 @@ CASADI_SYMBOL_EXPORT casadi_real fopgen_plant_default_in(casadi_int i) {
 
 CASADI_SYMBOL_EXPORT const char* fopgen_plant_name_in(casadi_int i) {
   switch (i) {
-    case 0: return "q";
-    case 1: return "qd";
-    case 2: return "tau";
+    case 0: return "t";
+    case 1: return "q";
+    case 2: return "qd";
+    case 3: return "tau";
+    case 4: return "p";
     default: return 0;
   }
 }
@@ -1162,9 +1531,11 @@ CASADI_SYMBOL_EXPORT const char* fopgen_plant_name_out(casadi_int i) {
 
 CASADI_SYMBOL_EXPORT const casadi_int* fopgen_plant_sparsity_in(casadi_int i) {
   switch (i) {
-    case 0: return casadi_s0;
+    case 0: return casadi_s2;
     case 1: return casadi_s0;
     case 2: return casadi_s0;
+    case 3: return casadi_s0;
+    case 4: return casadi_s2;
     default: return 0;
   }
 }
@@ -1178,7 +1549,7 @@ CASADI_SYMBOL_EXPORT const casadi_int* fopgen_plant_sparsity_out(casadi_int i) {
 }
 
 CASADI_SYMBOL_EXPORT int fopgen_plant_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
-  if (sz_arg) *sz_arg = 3;
+  if (sz_arg) *sz_arg = 5;
   if (sz_res) *sz_res = 2;
   if (sz_iw) *sz_iw = 0;
   if (sz_w) *sz_w = 0;
@@ -1186,156 +1557,8 @@ CASADI_SYMBOL_EXPORT int fopgen_plant_work(casadi_int *sz_arg, casadi_int* sz_re
 }
 
 CASADI_SYMBOL_EXPORT int fopgen_plant_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
-  if (sz_arg) *sz_arg = 3*sizeof(const casadi_real*);
+  if (sz_arg) *sz_arg = 5*sizeof(const casadi_real*);
   if (sz_res) *sz_res = 2*sizeof(casadi_real*);
-  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
-  if (sz_w) *sz_w = 0*sizeof(casadi_real);
-  return 0;
-}
-
-/* fopgen_paper_trajectory:(t)->(q_des[3],qd_des[3],qdd_des[3]) */
-static int casadi_f4(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
-  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10;
-  a00=3.1415926535897931e+00;
-  a01=arg[0]? arg[0][0] : 0;
-  a02=(a00*a01);
-  a03=3.;
-  a02=(a02/a03);
-  a04=sin(a02);
-  a05=1.;
-  a04=(a04-a05);
-  a06=(a00*a01);
-  a07=5.;
-  a06=(a06/a07);
-  a08=cos(a06);
-  a04=(a04+a08);
-  if (res[0]!=0) res[0][0]=a04;
-  a04=(a00*a01);
-  a04=(a04/a07);
-  a08=1.5707963267948966e+00;
-  a04=(a04+a08);
-  a09=cos(a04);
-  a10=(a00*a01);
-  a10=(a10/a03);
-  a03=sin(a10);
-  a09=(a09+a03);
-  if (res[0]!=0) res[0][1]=a09;
-  a00=(a00*a01);
-  a00=(a00/a07);
-  a00=(a00+a08);
-  a08=sin(a00);
-  a08=(a08-a05);
-  if (res[0]!=0) res[0][2]=a08;
-  a08=1.0471975511965976e+00;
-  a05=cos(a02);
-  a05=(a08*a05);
-  a07=6.2831853071795862e-01;
-  a01=sin(a06);
-  a01=(a07*a01);
-  a05=(a05-a01);
-  if (res[1]!=0) res[1][0]=a05;
-  a05=cos(a10);
-  a08=(a08*a05);
-  a05=sin(a04);
-  a05=(a07*a05);
-  a08=(a08-a05);
-  if (res[1]!=0) res[1][1]=a08;
-  a08=cos(a00);
-  a07=(a07*a08);
-  if (res[1]!=0) res[1][2]=a07;
-  a07=1.0966227112321507e+00;
-  a02=sin(a02);
-  a02=(a07*a02);
-  a08=3.9478417604357430e-01;
-  a06=cos(a06);
-  a06=(a08*a06);
-  a02=(a02+a06);
-  a02=(-a02);
-  if (res[2]!=0) res[2][0]=a02;
-  a10=sin(a10);
-  a07=(a07*a10);
-  a04=cos(a04);
-  a04=(a08*a04);
-  a07=(a07+a04);
-  a07=(-a07);
-  if (res[2]!=0) res[2][1]=a07;
-  a00=sin(a00);
-  a08=(a08*a00);
-  a08=(-a08);
-  if (res[2]!=0) res[2][2]=a08;
-  return 0;
-}
-
-CASADI_SYMBOL_EXPORT int fopgen_paper_trajectory(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f4(arg, res, iw, w, mem);
-}
-
-CASADI_SYMBOL_EXPORT int fopgen_paper_trajectory_checkout(void) {
-  return 0;
-}
-
-CASADI_SYMBOL_EXPORT void fopgen_paper_trajectory_release(int mem) {
-}
-
-CASADI_SYMBOL_EXPORT void fopgen_paper_trajectory_incref(void) {
-}
-
-CASADI_SYMBOL_EXPORT void fopgen_paper_trajectory_decref(void) {
-}
-
-CASADI_SYMBOL_EXPORT casadi_int fopgen_paper_trajectory_n_in(void) { return 1;}
-
-CASADI_SYMBOL_EXPORT casadi_int fopgen_paper_trajectory_n_out(void) { return 3;}
-
-CASADI_SYMBOL_EXPORT casadi_real fopgen_paper_trajectory_default_in(casadi_int i) {
-  switch (i) {
-    default: return 0;
-  }
-}
-
-CASADI_SYMBOL_EXPORT const char* fopgen_paper_trajectory_name_in(casadi_int i) {
-  switch (i) {
-    case 0: return "t";
-    default: return 0;
-  }
-}
-
-CASADI_SYMBOL_EXPORT const char* fopgen_paper_trajectory_name_out(casadi_int i) {
-  switch (i) {
-    case 0: return "q_des";
-    case 1: return "qd_des";
-    case 2: return "qdd_des";
-    default: return 0;
-  }
-}
-
-CASADI_SYMBOL_EXPORT const casadi_int* fopgen_paper_trajectory_sparsity_in(casadi_int i) {
-  switch (i) {
-    case 0: return casadi_s2;
-    default: return 0;
-  }
-}
-
-CASADI_SYMBOL_EXPORT const casadi_int* fopgen_paper_trajectory_sparsity_out(casadi_int i) {
-  switch (i) {
-    case 0: return casadi_s0;
-    case 1: return casadi_s0;
-    case 2: return casadi_s0;
-    default: return 0;
-  }
-}
-
-CASADI_SYMBOL_EXPORT int fopgen_paper_trajectory_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
-  if (sz_arg) *sz_arg = 1;
-  if (sz_res) *sz_res = 3;
-  if (sz_iw) *sz_iw = 0;
-  if (sz_w) *sz_w = 0;
-  return 0;
-}
-
-CASADI_SYMBOL_EXPORT int fopgen_paper_trajectory_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
-  if (sz_arg) *sz_arg = 1*sizeof(const casadi_real*);
-  if (sz_res) *sz_res = 3*sizeof(casadi_real*);
   if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
   if (sz_w) *sz_w = 0*sizeof(casadi_real);
   return 0;
@@ -2118,116 +2341,8 @@ CASADI_SYMBOL_EXPORT int fopgen_foptsmc_law_work_bytes(casadi_int *sz_arg, casad
   return 0;
 }
 
-/* fopgen_predefined_time_bound:(p[11],n)->(T1,T2) */
-static int casadi_f7(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
-  casadi_real a0, a1, a2, a3, a4, a5;
-  a0=3.1415926535897931e+00;
-  a1=arg[0]? arg[0][5] : 0;
-  a2=arg[0]? arg[0][0] : 0;
-  a3=arg[0]? arg[0][1] : 0;
-  a2=(a2*a3);
-  a3=arg[1]? arg[1][0] : 0;
-  a4=4.;
-  a5=(a1/a4);
-  a5=(-a5);
-  a5=pow(a3,a5);
-  a2=(a2*a5);
-  a2=sqrt(a2);
-  a1=(a1*a2);
-  a1=(a0/a1);
-  if (res[0]!=0) res[0][0]=a1;
-  a1=arg[0]? arg[0][6] : 0;
-  a2=arg[0]? arg[0][3] : 0;
-  a5=arg[0]? arg[0][4] : 0;
-  a2=(a2*a5);
-  a4=(a1/a4);
-  a4=(-a4);
-  a3=pow(a3,a4);
-  a2=(a2*a3);
-  a2=sqrt(a2);
-  a1=(a1*a2);
-  a0=(a0/a1);
-  if (res[1]!=0) res[1][0]=a0;
-  return 0;
-}
-
-CASADI_SYMBOL_EXPORT int fopgen_predefined_time_bound(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f7(arg, res, iw, w, mem);
-}
-
-CASADI_SYMBOL_EXPORT int fopgen_predefined_time_bound_checkout(void) {
-  return 0;
-}
-
-CASADI_SYMBOL_EXPORT void fopgen_predefined_time_bound_release(int mem) {
-}
-
-CASADI_SYMBOL_EXPORT void fopgen_predefined_time_bound_incref(void) {
-}
-
-CASADI_SYMBOL_EXPORT void fopgen_predefined_time_bound_decref(void) {
-}
-
-CASADI_SYMBOL_EXPORT casadi_int fopgen_predefined_time_bound_n_in(void) { return 2;}
-
-CASADI_SYMBOL_EXPORT casadi_int fopgen_predefined_time_bound_n_out(void) { return 2;}
-
-CASADI_SYMBOL_EXPORT casadi_real fopgen_predefined_time_bound_default_in(casadi_int i) {
-  switch (i) {
-    default: return 0;
-  }
-}
-
-CASADI_SYMBOL_EXPORT const char* fopgen_predefined_time_bound_name_in(casadi_int i) {
-  switch (i) {
-    case 0: return "p";
-    case 1: return "n";
-    default: return 0;
-  }
-}
-
-CASADI_SYMBOL_EXPORT const char* fopgen_predefined_time_bound_name_out(casadi_int i) {
-  switch (i) {
-    case 0: return "T1";
-    case 1: return "T2";
-    default: return 0;
-  }
-}
-
-CASADI_SYMBOL_EXPORT const casadi_int* fopgen_predefined_time_bound_sparsity_in(casadi_int i) {
-  switch (i) {
-    case 0: return casadi_s3;
-    case 1: return casadi_s2;
-    default: return 0;
-  }
-}
-
-CASADI_SYMBOL_EXPORT const casadi_int* fopgen_predefined_time_bound_sparsity_out(casadi_int i) {
-  switch (i) {
-    case 0: return casadi_s2;
-    case 1: return casadi_s2;
-    default: return 0;
-  }
-}
-
-CASADI_SYMBOL_EXPORT int fopgen_predefined_time_bound_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
-  if (sz_arg) *sz_arg = 2;
-  if (sz_res) *sz_res = 2;
-  if (sz_iw) *sz_iw = 0;
-  if (sz_w) *sz_w = 0;
-  return 0;
-}
-
-CASADI_SYMBOL_EXPORT int fopgen_predefined_time_bound_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
-  if (sz_arg) *sz_arg = 2*sizeof(const casadi_real*);
-  if (sz_res) *sz_res = 2*sizeof(casadi_real*);
-  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
-  if (sz_w) *sz_w = 0*sizeof(casadi_real);
-  return 0;
-}
-
 /* fopgen_baseline_switch:(q[3],qd[3],q_des[3],qd_des[3],p[7])->(sign_s[3]) */
-static int casadi_f8(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f7(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a0, a1, a2, a3, a4, a5, a6;
   a0=arg[0]? arg[0][0] : 0;
   a1=arg[2]? arg[2][0] : 0;
@@ -2297,7 +2412,7 @@ static int casadi_f8(const casadi_real** arg, casadi_real** res, casadi_int* iw,
 }
 
 CASADI_SYMBOL_EXPORT int fopgen_baseline_switch(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f8(arg, res, iw, w, mem);
+  return casadi_f7(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int fopgen_baseline_switch_checkout(void) {
@@ -2376,7 +2491,7 @@ CASADI_SYMBOL_EXPORT int fopgen_baseline_switch_work_bytes(casadi_int *sz_arg, c
 }
 
 /* fopgen_baseline_law:(q[3],qd[3],q_des[3],qd_des[3],qdd_des[3],d_alpha_sign_s[3],khat[3],p[7])->(tau[3],s[3],khat_dot[3]) */
-static int casadi_f9(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f8(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
   casadi_real a24, a25, a26, a27, a28, a29, a30, a31, a32, a33, a34, a35;
@@ -2884,7 +2999,7 @@ static int casadi_f9(const casadi_real** arg, casadi_real** res, casadi_int* iw,
 }
 
 CASADI_SYMBOL_EXPORT int fopgen_baseline_law(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f9(arg, res, iw, w, mem);
+  return casadi_f8(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int fopgen_baseline_law_checkout(void) {
@@ -2967,6 +3082,372 @@ CASADI_SYMBOL_EXPORT int fopgen_baseline_law_work(casadi_int *sz_arg, casadi_int
 CASADI_SYMBOL_EXPORT int fopgen_baseline_law_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
   if (sz_arg) *sz_arg = 8*sizeof(const casadi_real*);
   if (sz_res) *sz_res = 3*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* fopgen_paper_trajectory:(t)->(q_des[3],qd_des[3],qdd_des[3]) */
+static int casadi_f9(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10;
+  a00=3.1415926535897931e+00;
+  a01=arg[0]? arg[0][0] : 0;
+  a02=(a00*a01);
+  a03=3.;
+  a02=(a02/a03);
+  a04=sin(a02);
+  a05=1.;
+  a04=(a04-a05);
+  a06=(a00*a01);
+  a07=5.;
+  a06=(a06/a07);
+  a08=cos(a06);
+  a04=(a04+a08);
+  if (res[0]!=0) res[0][0]=a04;
+  a04=(a00*a01);
+  a04=(a04/a07);
+  a08=1.5707963267948966e+00;
+  a04=(a04+a08);
+  a09=cos(a04);
+  a10=(a00*a01);
+  a10=(a10/a03);
+  a03=sin(a10);
+  a09=(a09+a03);
+  if (res[0]!=0) res[0][1]=a09;
+  a00=(a00*a01);
+  a00=(a00/a07);
+  a00=(a00+a08);
+  a08=sin(a00);
+  a08=(a08-a05);
+  if (res[0]!=0) res[0][2]=a08;
+  a08=1.0471975511965976e+00;
+  a05=cos(a02);
+  a05=(a08*a05);
+  a07=6.2831853071795862e-01;
+  a01=sin(a06);
+  a01=(a07*a01);
+  a05=(a05-a01);
+  if (res[1]!=0) res[1][0]=a05;
+  a05=cos(a10);
+  a08=(a08*a05);
+  a05=sin(a04);
+  a05=(a07*a05);
+  a08=(a08-a05);
+  if (res[1]!=0) res[1][1]=a08;
+  a08=cos(a00);
+  a07=(a07*a08);
+  if (res[1]!=0) res[1][2]=a07;
+  a07=1.0966227112321507e+00;
+  a02=sin(a02);
+  a02=(a07*a02);
+  a08=3.9478417604357430e-01;
+  a06=cos(a06);
+  a06=(a08*a06);
+  a02=(a02+a06);
+  a02=(-a02);
+  if (res[2]!=0) res[2][0]=a02;
+  a10=sin(a10);
+  a07=(a07*a10);
+  a04=cos(a04);
+  a04=(a08*a04);
+  a07=(a07+a04);
+  a07=(-a07);
+  if (res[2]!=0) res[2][1]=a07;
+  a00=sin(a00);
+  a08=(a08*a00);
+  a08=(-a08);
+  if (res[2]!=0) res[2][2]=a08;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int fopgen_paper_trajectory(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f9(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int fopgen_paper_trajectory_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void fopgen_paper_trajectory_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void fopgen_paper_trajectory_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void fopgen_paper_trajectory_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int fopgen_paper_trajectory_n_in(void) { return 1;}
+
+CASADI_SYMBOL_EXPORT casadi_int fopgen_paper_trajectory_n_out(void) { return 3;}
+
+CASADI_SYMBOL_EXPORT casadi_real fopgen_paper_trajectory_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* fopgen_paper_trajectory_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "t";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* fopgen_paper_trajectory_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "q_des";
+    case 1: return "qd_des";
+    case 2: return "qdd_des";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* fopgen_paper_trajectory_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s2;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* fopgen_paper_trajectory_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s0;
+    case 2: return casadi_s0;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int fopgen_paper_trajectory_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 1;
+  if (sz_res) *sz_res = 3;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int fopgen_paper_trajectory_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 1*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 3*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* fopgen_sinusoid:(t,center,amplitude,omega,phase)->(q_des,qd_des,qdd_des) */
+static int casadi_f10(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a0, a1, a2, a3, a4;
+  a0=arg[1]? arg[1][0] : 0;
+  a1=arg[2]? arg[2][0] : 0;
+  a2=arg[3]? arg[3][0] : 0;
+  a3=arg[0]? arg[0][0] : 0;
+  a3=(a2*a3);
+  a4=arg[4]? arg[4][0] : 0;
+  a3=(a3+a4);
+  a4=sin(a3);
+  a4=(a1*a4);
+  a0=(a0+a4);
+  if (res[0]!=0) res[0][0]=a0;
+  a0=cos(a3);
+  a0=(a0*a2);
+  a0=(a1*a0);
+  if (res[1]!=0) res[1][0]=a0;
+  a3=sin(a3);
+  a3=(a3*a2);
+  a2=(a2*a3);
+  a1=(a1*a2);
+  a1=(-a1);
+  if (res[2]!=0) res[2][0]=a1;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int fopgen_sinusoid(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f10(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int fopgen_sinusoid_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void fopgen_sinusoid_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void fopgen_sinusoid_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void fopgen_sinusoid_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int fopgen_sinusoid_n_in(void) { return 5;}
+
+CASADI_SYMBOL_EXPORT casadi_int fopgen_sinusoid_n_out(void) { return 3;}
+
+CASADI_SYMBOL_EXPORT casadi_real fopgen_sinusoid_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* fopgen_sinusoid_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "t";
+    case 1: return "center";
+    case 2: return "amplitude";
+    case 3: return "omega";
+    case 4: return "phase";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* fopgen_sinusoid_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "q_des";
+    case 1: return "qd_des";
+    case 2: return "qdd_des";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* fopgen_sinusoid_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s2;
+    case 1: return casadi_s2;
+    case 2: return casadi_s2;
+    case 3: return casadi_s2;
+    case 4: return casadi_s2;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* fopgen_sinusoid_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s2;
+    case 1: return casadi_s2;
+    case 2: return casadi_s2;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int fopgen_sinusoid_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 5;
+  if (sz_res) *sz_res = 3;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int fopgen_sinusoid_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 5*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 3*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* fopgen_predefined_time_bound:(p[11],n)->(T1,T2) */
+static int casadi_f11(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a0, a1, a2, a3, a4, a5;
+  a0=3.1415926535897931e+00;
+  a1=arg[0]? arg[0][5] : 0;
+  a2=arg[0]? arg[0][0] : 0;
+  a3=arg[0]? arg[0][1] : 0;
+  a2=(a2*a3);
+  a3=arg[1]? arg[1][0] : 0;
+  a4=4.;
+  a5=(a1/a4);
+  a5=(-a5);
+  a5=pow(a3,a5);
+  a2=(a2*a5);
+  a2=sqrt(a2);
+  a1=(a1*a2);
+  a1=(a0/a1);
+  if (res[0]!=0) res[0][0]=a1;
+  a1=arg[0]? arg[0][6] : 0;
+  a2=arg[0]? arg[0][3] : 0;
+  a5=arg[0]? arg[0][4] : 0;
+  a2=(a2*a5);
+  a4=(a1/a4);
+  a4=(-a4);
+  a3=pow(a3,a4);
+  a2=(a2*a3);
+  a2=sqrt(a2);
+  a1=(a1*a2);
+  a0=(a0/a1);
+  if (res[1]!=0) res[1][0]=a0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int fopgen_predefined_time_bound(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f11(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int fopgen_predefined_time_bound_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void fopgen_predefined_time_bound_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void fopgen_predefined_time_bound_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void fopgen_predefined_time_bound_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int fopgen_predefined_time_bound_n_in(void) { return 2;}
+
+CASADI_SYMBOL_EXPORT casadi_int fopgen_predefined_time_bound_n_out(void) { return 2;}
+
+CASADI_SYMBOL_EXPORT casadi_real fopgen_predefined_time_bound_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* fopgen_predefined_time_bound_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "p";
+    case 1: return "n";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* fopgen_predefined_time_bound_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "T1";
+    case 1: return "T2";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* fopgen_predefined_time_bound_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s3;
+    case 1: return casadi_s2;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* fopgen_predefined_time_bound_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s2;
+    case 1: return casadi_s2;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int fopgen_predefined_time_bound_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 2;
+  if (sz_res) *sz_res = 2;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int fopgen_predefined_time_bound_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 2*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 2*sizeof(casadi_real*);
   if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
   if (sz_w) *sz_w = 0*sizeof(casadi_real);
   return 0;

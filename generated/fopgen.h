@@ -35,24 +35,24 @@ int fopgen_mass_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *s
 #define fopgen_mass_SZ_RES 1
 #define fopgen_mass_SZ_IW 0
 #define fopgen_mass_SZ_W 0
-int fopgen_coriolis(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
-int fopgen_coriolis_checkout(void);
-void fopgen_coriolis_release(int mem);
-void fopgen_coriolis_incref(void);
-void fopgen_coriolis_decref(void);
-casadi_int fopgen_coriolis_n_in(void);
-casadi_int fopgen_coriolis_n_out(void);
-casadi_real fopgen_coriolis_default_in(casadi_int i);
-const char* fopgen_coriolis_name_in(casadi_int i);
-const char* fopgen_coriolis_name_out(casadi_int i);
-const casadi_int* fopgen_coriolis_sparsity_in(casadi_int i);
-const casadi_int* fopgen_coriolis_sparsity_out(casadi_int i);
-int fopgen_coriolis_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
-int fopgen_coriolis_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
-#define fopgen_coriolis_SZ_ARG 2
-#define fopgen_coriolis_SZ_RES 1
-#define fopgen_coriolis_SZ_IW 0
-#define fopgen_coriolis_SZ_W 0
+int fopgen_bias(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int fopgen_bias_checkout(void);
+void fopgen_bias_release(int mem);
+void fopgen_bias_incref(void);
+void fopgen_bias_decref(void);
+casadi_int fopgen_bias_n_in(void);
+casadi_int fopgen_bias_n_out(void);
+casadi_real fopgen_bias_default_in(casadi_int i);
+const char* fopgen_bias_name_in(casadi_int i);
+const char* fopgen_bias_name_out(casadi_int i);
+const casadi_int* fopgen_bias_sparsity_in(casadi_int i);
+const casadi_int* fopgen_bias_sparsity_out(casadi_int i);
+int fopgen_bias_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int fopgen_bias_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define fopgen_bias_SZ_ARG 2
+#define fopgen_bias_SZ_RES 1
+#define fopgen_bias_SZ_IW 0
+#define fopgen_bias_SZ_W 0
 int fopgen_gravity(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
 int fopgen_gravity_checkout(void);
 void fopgen_gravity_release(int mem);
@@ -71,6 +71,24 @@ int fopgen_gravity_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int
 #define fopgen_gravity_SZ_RES 1
 #define fopgen_gravity_SZ_IW 0
 #define fopgen_gravity_SZ_W 0
+int fopgen_coriolis(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int fopgen_coriolis_checkout(void);
+void fopgen_coriolis_release(int mem);
+void fopgen_coriolis_incref(void);
+void fopgen_coriolis_decref(void);
+casadi_int fopgen_coriolis_n_in(void);
+casadi_int fopgen_coriolis_n_out(void);
+casadi_real fopgen_coriolis_default_in(casadi_int i);
+const char* fopgen_coriolis_name_in(casadi_int i);
+const char* fopgen_coriolis_name_out(casadi_int i);
+const casadi_int* fopgen_coriolis_sparsity_in(casadi_int i);
+const casadi_int* fopgen_coriolis_sparsity_out(casadi_int i);
+int fopgen_coriolis_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int fopgen_coriolis_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define fopgen_coriolis_SZ_ARG 2
+#define fopgen_coriolis_SZ_RES 1
+#define fopgen_coriolis_SZ_IW 0
+#define fopgen_coriolis_SZ_W 0
 int fopgen_plant(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
 int fopgen_plant_checkout(void);
 void fopgen_plant_release(int mem);
@@ -85,28 +103,10 @@ const casadi_int* fopgen_plant_sparsity_in(casadi_int i);
 const casadi_int* fopgen_plant_sparsity_out(casadi_int i);
 int fopgen_plant_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
 int fopgen_plant_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
-#define fopgen_plant_SZ_ARG 3
+#define fopgen_plant_SZ_ARG 5
 #define fopgen_plant_SZ_RES 2
 #define fopgen_plant_SZ_IW 0
 #define fopgen_plant_SZ_W 0
-int fopgen_paper_trajectory(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
-int fopgen_paper_trajectory_checkout(void);
-void fopgen_paper_trajectory_release(int mem);
-void fopgen_paper_trajectory_incref(void);
-void fopgen_paper_trajectory_decref(void);
-casadi_int fopgen_paper_trajectory_n_in(void);
-casadi_int fopgen_paper_trajectory_n_out(void);
-casadi_real fopgen_paper_trajectory_default_in(casadi_int i);
-const char* fopgen_paper_trajectory_name_in(casadi_int i);
-const char* fopgen_paper_trajectory_name_out(casadi_int i);
-const casadi_int* fopgen_paper_trajectory_sparsity_in(casadi_int i);
-const casadi_int* fopgen_paper_trajectory_sparsity_out(casadi_int i);
-int fopgen_paper_trajectory_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
-int fopgen_paper_trajectory_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
-#define fopgen_paper_trajectory_SZ_ARG 1
-#define fopgen_paper_trajectory_SZ_RES 3
-#define fopgen_paper_trajectory_SZ_IW 0
-#define fopgen_paper_trajectory_SZ_W 0
 int fopgen_foptsmc_switch(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
 int fopgen_foptsmc_switch_checkout(void);
 void fopgen_foptsmc_switch_release(int mem);
@@ -143,24 +143,6 @@ int fopgen_foptsmc_law_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi
 #define fopgen_foptsmc_law_SZ_RES 2
 #define fopgen_foptsmc_law_SZ_IW 0
 #define fopgen_foptsmc_law_SZ_W 0
-int fopgen_predefined_time_bound(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
-int fopgen_predefined_time_bound_checkout(void);
-void fopgen_predefined_time_bound_release(int mem);
-void fopgen_predefined_time_bound_incref(void);
-void fopgen_predefined_time_bound_decref(void);
-casadi_int fopgen_predefined_time_bound_n_in(void);
-casadi_int fopgen_predefined_time_bound_n_out(void);
-casadi_real fopgen_predefined_time_bound_default_in(casadi_int i);
-const char* fopgen_predefined_time_bound_name_in(casadi_int i);
-const char* fopgen_predefined_time_bound_name_out(casadi_int i);
-const casadi_int* fopgen_predefined_time_bound_sparsity_in(casadi_int i);
-const casadi_int* fopgen_predefined_time_bound_sparsity_out(casadi_int i);
-int fopgen_predefined_time_bound_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
-int fopgen_predefined_time_bound_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
-#define fopgen_predefined_time_bound_SZ_ARG 2
-#define fopgen_predefined_time_bound_SZ_RES 2
-#define fopgen_predefined_time_bound_SZ_IW 0
-#define fopgen_predefined_time_bound_SZ_W 0
 int fopgen_baseline_switch(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
 int fopgen_baseline_switch_checkout(void);
 void fopgen_baseline_switch_release(int mem);
@@ -197,6 +179,60 @@ int fopgen_baseline_law_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casad
 #define fopgen_baseline_law_SZ_RES 3
 #define fopgen_baseline_law_SZ_IW 0
 #define fopgen_baseline_law_SZ_W 0
+int fopgen_paper_trajectory(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int fopgen_paper_trajectory_checkout(void);
+void fopgen_paper_trajectory_release(int mem);
+void fopgen_paper_trajectory_incref(void);
+void fopgen_paper_trajectory_decref(void);
+casadi_int fopgen_paper_trajectory_n_in(void);
+casadi_int fopgen_paper_trajectory_n_out(void);
+casadi_real fopgen_paper_trajectory_default_in(casadi_int i);
+const char* fopgen_paper_trajectory_name_in(casadi_int i);
+const char* fopgen_paper_trajectory_name_out(casadi_int i);
+const casadi_int* fopgen_paper_trajectory_sparsity_in(casadi_int i);
+const casadi_int* fopgen_paper_trajectory_sparsity_out(casadi_int i);
+int fopgen_paper_trajectory_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int fopgen_paper_trajectory_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define fopgen_paper_trajectory_SZ_ARG 1
+#define fopgen_paper_trajectory_SZ_RES 3
+#define fopgen_paper_trajectory_SZ_IW 0
+#define fopgen_paper_trajectory_SZ_W 0
+int fopgen_sinusoid(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int fopgen_sinusoid_checkout(void);
+void fopgen_sinusoid_release(int mem);
+void fopgen_sinusoid_incref(void);
+void fopgen_sinusoid_decref(void);
+casadi_int fopgen_sinusoid_n_in(void);
+casadi_int fopgen_sinusoid_n_out(void);
+casadi_real fopgen_sinusoid_default_in(casadi_int i);
+const char* fopgen_sinusoid_name_in(casadi_int i);
+const char* fopgen_sinusoid_name_out(casadi_int i);
+const casadi_int* fopgen_sinusoid_sparsity_in(casadi_int i);
+const casadi_int* fopgen_sinusoid_sparsity_out(casadi_int i);
+int fopgen_sinusoid_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int fopgen_sinusoid_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define fopgen_sinusoid_SZ_ARG 5
+#define fopgen_sinusoid_SZ_RES 3
+#define fopgen_sinusoid_SZ_IW 0
+#define fopgen_sinusoid_SZ_W 0
+int fopgen_predefined_time_bound(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int fopgen_predefined_time_bound_checkout(void);
+void fopgen_predefined_time_bound_release(int mem);
+void fopgen_predefined_time_bound_incref(void);
+void fopgen_predefined_time_bound_decref(void);
+casadi_int fopgen_predefined_time_bound_n_in(void);
+casadi_int fopgen_predefined_time_bound_n_out(void);
+casadi_real fopgen_predefined_time_bound_default_in(casadi_int i);
+const char* fopgen_predefined_time_bound_name_in(casadi_int i);
+const char* fopgen_predefined_time_bound_name_out(casadi_int i);
+const casadi_int* fopgen_predefined_time_bound_sparsity_in(casadi_int i);
+const casadi_int* fopgen_predefined_time_bound_sparsity_out(casadi_int i);
+int fopgen_predefined_time_bound_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int fopgen_predefined_time_bound_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define fopgen_predefined_time_bound_SZ_ARG 2
+#define fopgen_predefined_time_bound_SZ_RES 2
+#define fopgen_predefined_time_bound_SZ_IW 0
+#define fopgen_predefined_time_bound_SZ_W 0
 void fopgen_casadi_version(int* major, int* minor, int* patch);
 int fopgen_casadi_int_size(void);
 int fopgen_casadi_real_size(void);

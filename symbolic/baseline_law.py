@@ -10,7 +10,7 @@ adaptive gain.  It is **not** the original.
 Per joint (elementwise; e = x - x_d, edot = xd - xd_d, sig(z)^p = |z|^p sign(z))::
 
     s   = e + k1 sig(e)^g1 + k2 sig(edot)^g2,          1 < g2 < 2, g1 > g2, k1, k2 > 0
-    tau = C xd + G + M ( xdd_d - (1/(k2 g2)) sig(edot)^(2-g2) (1 + k1 g1 |e|^(g1-1))
+    tau = h + M ( xdd_d - (1/(k2 g2)) sig(edot)^(2-g2) (1 + k1 g1 |e|^(g1-1))
                          - (khat + kappa0) D^alpha sign(s) - kappa1 s )
     d khat / dt = rho_a |s|,   khat(0) = 0
 
@@ -21,8 +21,8 @@ from __future__ import annotations
 
 import casadi as ca
 
-from . import puma560
 from .foptsmc_law import sig
+from .robot import RobotModel
 
 #: Order of the runtime parameter vector of the generated baseline law.
 PARAM_NAMES = ("k1", "k2", "g1", "g2", "kappa0", "kappa1", "rho_a")
@@ -43,8 +43,9 @@ def switching_signal(q, qd, q_des, qd_des, k) -> ca.SX:
     return ca.sign(sliding_variable(q - q_des, qd - qd_des, k))
 
 
-def control_law(q, qd, q_des, qd_des, qdd_des, d_alpha_sign_s, khat, k):
-    """(tau, s, khat_dot) of the restated comparison controller."""
+def control_law(robot: RobotModel, q, qd, q_des, qd_des, qdd_des, d_alpha_sign_s, khat, k):
+    """(tau, s, khat_dot) of the restated comparison controller for ``robot``
+    (h = C qd + G)."""
     e, edot = q - q_des, qd - qd_des
     s = sliding_variable(e, edot, k)
     bracket = (
@@ -54,9 +55,7 @@ def control_law(q, qd, q_des, qd_des, qdd_des, d_alpha_sign_s, khat, k):
         - (khat + k["kappa0"]) * d_alpha_sign_s
         - k["kappa1"] * s
     )
-    m = puma560.mass_matrix(q)
-    c = puma560.coriolis_matrix(q, qd)
-    g = puma560.gravity(q)
-    tau = ca.mtimes(c, qd) + g + ca.mtimes(m, bracket)
+    m = robot.mass(q)
+    tau = robot.bias(q, qd) + ca.mtimes(m, bracket)
     khat_dot = k["rho_a"] * ca.fabs(s)
     return tau, s, khat_dot

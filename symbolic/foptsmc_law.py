@@ -1,6 +1,6 @@
 """The FoPtSMC law: sliding surface (paper eq. 6) and control law (eq. 10, corrected).
 
-Notation (elementwise on R^3)::
+Notation (elementwise on R^n, n joints of any :class:`~symbolic.robot.RobotModel`)::
 
     e = x - x_d,  edot = xd - xd_d,  sig(z)^p = |z|^p sign(z)
 
@@ -12,10 +12,10 @@ Control law, eq. (10) with the corrections of ``foptsmc-notes.md`` (``a2 (1 - et
 the fourth row, and ``C xd + G`` outside the M bracket), which gives the closed loop of
 eq. (12)::
 
-    v = C xd + G + M ( xdd_d - a1 (1+eta/2) |e|^(eta/2) edot - a2 (1-eta/2) |e|^(-eta/2) edot
+    v = h + M ( xdd_d - a1 (1+eta/2) |e|^(eta/2) edot - a2 (1-eta/2) |e|^(-eta/2) edot
                        - a3 D^(alpha+1) sign(e) - rho sign(sigma)
                        - b1 sig(sigma)^(1+mu/2) - b2 sig(sigma)^(1-mu/2) )
-    rho = phi1 + phi2 ||x|| + phi3 ||xd||^2
+    rho = phi1 + phi2 ||x|| + phi3 ||xd||^2,   h = C(x, xd) xd + G(x)
 
 The fractional terms D^alpha sign(e) and D^(alpha+1) sign(e) are *inputs*: they carry the
 memory of the whole run and are computed by the fractional-derivative engine (``csrc/``
@@ -32,7 +32,7 @@ import math
 
 import casadi as ca
 
-from . import puma560
+from .robot import RobotModel
 
 #: Order of the runtime parameter vector ``p`` of the generated law.
 PARAM_NAMES = ("a1", "a2", "a3", "b1", "b2", "eta", "mu", "phi1", "phi2", "phi3", "e_min")
@@ -75,8 +75,10 @@ def robust_gain(q, qd, k) -> ca.SX:
     return k["phi1"] + k["phi2"] * ca.norm_2(q) + k["phi3"] * ca.sumsqr(qd)
 
 
-def control_law(q, qd, q_des, qd_des, qdd_des, d_alpha_sign_e, d_1alpha_sign_e, k):
-    """(tau, sigma) of eq. (10) corrected, with sigma from eq. (6)."""
+def control_law(robot: RobotModel, q, qd, q_des, qd_des, qdd_des, d_alpha_sign_e,
+                d_1alpha_sign_e, k):
+    """(tau, sigma) of eq. (10) corrected, with sigma from eq. (6), for ``robot``'s M(q)
+    and h(q, qd) = C(q, qd) qd + G(q)."""
     e = q - q_des
     edot = qd - qd_des
     eta, mu = k["eta"], k["mu"]
@@ -91,10 +93,8 @@ def control_law(q, qd, q_des, qd_des, qdd_des, d_alpha_sign_e, d_1alpha_sign_e, 
         - k["b1"] * sig(sigma, 1 + mu / 2)
         - k["b2"] * sig(sigma, 1 - mu / 2)
     )
-    m = puma560.mass_matrix(q)
-    c = puma560.coriolis_matrix(q, qd)
-    g = puma560.gravity(q)
-    tau = ca.mtimes(c, qd) + g + ca.mtimes(m, bracket)
+    m = robot.mass(q)
+    tau = robot.bias(q, qd) + ca.mtimes(m, bracket)
     return tau, sigma
 
 

@@ -13,7 +13,13 @@ from __future__ import annotations
 
 import casadi as ca
 
+from . import scenario
+from .robot import RobotModel
+
 N_JOINTS = 3
+JOINT_NAMES = ("joint1", "joint2", "joint3")
+#: Maximum joint torques (N m), AKB Table 7, joints 1-3 (shared/reference/practice.md).
+TORQUE_LIMIT = (97.6, 186.4, 89.4)
 
 # Inertial constants (kg m^2), AKB Table.
 I = {
@@ -78,3 +84,24 @@ def gravity(q: ca.SX) -> ca.SX:
     g3 = GC[2] * s23 + GC[4] * c23 + GC[5] * s23
     g2 = GC[1] * c2 + GC[3] * s2 + g3
     return ca.vertcat(0, g2, g3)
+
+
+def model() -> RobotModel:
+    """The paper's arm as a :class:`~symbolic.robot.RobotModel`.
+
+    h = C qd + G is kept as the two terms (C(q, qd) qd, G(q)) and the plant's uncertainty
+    as (v_d, v_u) of Section 4, so the generated law and plant are the same arithmetic as
+    the expressions written out for this arm alone.
+    """
+    return RobotModel(
+        name="puma560", n=N_JOINTS, joint_names=JOINT_NAMES,
+        mass=mass_matrix,
+        bias_terms=lambda q, qd: (ca.mtimes(coriolis_matrix(q, qd), qd), gravity(q)),
+        gravity=gravity,
+        uncertainty_terms=lambda q, qd: (scenario.disturbance(qd),
+                                         scenario.uncertainty(q, qd)),
+        coriolis=coriolis_matrix,
+        torque_limit=TORQUE_LIMIT,
+        home=(0.0, 0.0, 0.0),
+        source="Armstrong, Khatib & Burdick (1986), M22 erratum fixed",
+    )

@@ -6,17 +6,22 @@ import numpy as np
 from .errors import InvalidInputError
 
 
-def vec3(value, name: str, *, finite: bool = True) -> np.ndarray:
-    """``value`` as a C-contiguous float64 array of shape (3,)."""
+def vector(value, name: str, n: int, *, finite: bool = True) -> np.ndarray:
+    """``value`` as a C-contiguous float64 array of shape (n,)."""
     try:
         arr = np.ascontiguousarray(value, dtype=np.float64)
     except (TypeError, ValueError) as exc:
-        raise InvalidInputError(f"{name} must be 3 numbers, got {value!r}") from exc
-    if arr.shape != (3,):
-        raise InvalidInputError(f"{name} must have shape (3,), got shape {arr.shape}")
+        raise InvalidInputError(f"{name} must be {n} numbers, got {value!r}") from exc
+    if arr.shape != (n,):
+        raise InvalidInputError(f"{name} must have shape ({n},), got shape {arr.shape}")
     if finite and not np.all(np.isfinite(arr)):
         raise InvalidInputError(f"{name} contains NaN or Inf: {arr.tolist()}")
     return arr
+
+
+def vec3(value, name: str, *, finite: bool = True) -> np.ndarray:
+    """``value`` as a C-contiguous float64 array of shape (3,)."""
+    return vector(value, name, 3, finite=finite)
 
 
 def positive_dt(dt) -> float:

@@ -120,13 +120,16 @@ PARAMS_FOR = {"foptsmc": FoPtSMCParams, "baseline": BaselineParams}
 
 def predefined_time_bound(params: FoPtSMCParams | None = None, n: int = 3
                           ) -> tuple[float, float]:
-    """(T1, T2) of eq. (20) and (28): sliding-phase and reaching-phase time bounds."""
+    """(T1, T2) of eq. (20) and (28) for n joints: sliding-phase and reaching-phase time
+    bounds (the generated C function, ``fop_foptsmc_predefined_time_bound``)."""
     p = params or FoPtSMCParams()
     if not isinstance(p, FoPtSMCParams):
         raise InvalidInputError("predefined_time_bound needs FoPtSMCParams")
-    if isinstance(n, bool) or not isinstance(n, int) or n < 1:
+    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
         raise InvalidInputError(f"n = {n!r} must be a positive integer (number of joints)")
-    return _law.predefined_time_bound(p.a1, p.a2, p.b1, p.b2, p.eta, p.mu, n)
+    t1, t2 = ffi.new("double *"), ffi.new("double *")
+    check_create(lib.fop_foptsmc_predefined_time_bound(p.to_c(), int(n), t1, t2))
+    return float(t1[0]), float(t2[0])
 
 
 def gains_for_settling_time(T1: float, T2: float, eta: float = _D.eta, mu: float = _D.mu,

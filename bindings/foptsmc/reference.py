@@ -14,6 +14,9 @@ try:  # installed package
 except ImportError:  # pragma: no cover - source tree
     from symbolic import functions as _functions
 
+#: The plant's runtime parameters in the reference: the disturbance scale 1 (the default).
+PLANT_PARAMS = np.array([1.0])
+
 
 def gl_weights(alpha: float, n: int) -> np.ndarray:
     """w_0 .. w_(n-1) of GL order alpha: w_0 = 1, w_k = w_(k-1) (1 - (alpha+1)/k)."""
@@ -53,23 +56,23 @@ class FullMemoryGL:
 
 
 class ReferencePlant:
-    """M qdd = tau + v_d + v_u - C qd - G (eq. 3 with Section 4's v_u, v_d), RK4 with ZOH."""
+    """M qdd = tau + v - h (eq. 3; for the PUMA Section 4's v = v_d + v_u), RK4 with ZOH."""
 
-    def __init__(self):
-        self._plant = _functions.get("plant")
+    def __init__(self, fns):
+        self._plant = fns["plant"]
 
-    def acceleration(self, q, qd, tau) -> np.ndarray:
-        m, force = self._plant(q, qd, tau)
+    def acceleration(self, t, q, qd, tau) -> np.ndarray:
+        m, force = self._plant(t, q, qd, tau, PLANT_PARAMS)
         return np.linalg.solve(np.asarray(m), np.asarray(force).ravel())
 
-    def rk4(self, q, qd, tau, h):
-        k1q, k1v = qd, self.acceleration(q, qd, tau)
+    def rk4(self, t, q, qd, tau, h):
+        k1q, k1v = qd, self.acceleration(t, q, qd, tau)
         k2q = qd + 0.5 * h * k1v
-        k2v = self.acceleration(q + 0.5 * h * k1q, k2q, tau)
+        k2v = self.acceleration(t + 0.5 * h, q + 0.5 * h * k1q, k2q, tau)
         k3q = qd + 0.5 * h * k2v
-        k3v = self.acceleration(q + 0.5 * h * k2q, k3q, tau)
+        k3v = self.acceleration(t + 0.5 * h, q + 0.5 * h * k2q, k3q, tau)
         k4q = qd + h * k3v
-        k4v = self.acceleration(q + h * k3q, k4q, tau)
+        k4v = self.acceleration(t + h, q + h * k3q, k4q, tau)
         return (q + h / 6.0 * (k1q + 2 * k2q + 2 * k3q + k4q),
                 qd + h / 6.0 * (k1v + 2 * k2v + 2 * k3v + k4v))
 
@@ -81,10 +84,10 @@ def _col(x) -> np.ndarray:
 class FoPtSMCReference:
     """FoPtSMC step: sign(e) -> full-memory GL -> the CasADi law (eq. 6, 10)."""
 
-    def __init__(self, params, dt: float, n: int):
-        self._switch = _functions.get("foptsmc_switch")
-        self._law = _functions.get("foptsmc_law")
-        self._frac = FullMemoryGL(params.alpha, dt, 3, n)
+    def __init__(self, params, dt: float, n: int, fns, nq: int):
+        self._switch = fns["foptsmc_switch"]
+        self._law = fns["foptsmc_law"]
+        self._frac = FullMemoryGL(params.alpha, dt, nq, n)
         self._p = params.law_vector()
 
     def step(self, q, qd, q_des, qd_des, qdd_des):
@@ -97,13 +100,13 @@ class BaselineReference:
     """Comparison-controller step: sign(s) -> full-memory GL -> the CasADi law; the
     adaptive gain integrated by forward Euler at the controller rate (as in C)."""
 
-    def __init__(self, params, dt: float, n: int):
-        self._switch = _functions.get("baseline_switch")
-        self._law = _functions.get("baseline_law")
-        self._frac = FullMemoryGL(params.alpha, dt, 3, n)
+    def __init__(self, params, dt: float, n: int, fns, nq: int):
+        self._switch = fns["baseline_switch"]
+        self._law = fns["baseline_law"]
+        self._frac = FullMemoryGL(params.alpha, dt, nq, n)
         self._p = params.law_vector()
         self._dt = dt
-        self.khat = np.zeros(3)
+        self.khat = np.zeros(nq)
 
     def step(self, q, qd, q_des, qd_des, qdd_des):
         d_alpha, _ = self._frac.step(_col(self._switch(q, qd, q_des, qd_des, self._p)))
@@ -116,27 +119,34 @@ REFERENCES = {"foptsmc": FoPtSMCReference, "baseline": BaselineReference}
 
 
 def simulate(controller: str, params, dt: float, n: int, q0, qd0, substeps: int = 1,
-             progress=None) -> dict[str, np.ndarray]:
-    """Closed loop on the paper's scenario, n samples t_k = k dt.
+             progress=None, robot=None, trajectory=None) -> dict[str, np.ndarray]:
+    """Closed loop, n samples t_k = k dt, for ``robot`` (a :class:`foptsmc.Robot`, default
+    the PUMA 560) on ``trajectory`` (``t -> (q_d, qd_d, qdd_d)``, default the paper's).
 
     Same sampling convention as ``fop_loop_run``: sample k logs the state at t_k and the
     torque held over [t_k, t_k + dt).
     """
-    traj = _functions.get("paper_trajectory")
-    ctl = REFERENCES[controller](params, dt, n)
-    plant = ReferencePlant()
-    out = {name: np.zeros((n, 3)) for name in ("q", "qd", "q_des", "qd_des", "e", "tau", "sigma")}
+    if robot is None:
+        fns, nq = _functions.puma560_functions(), 3
+    else:
+        fns, nq = robot.functions, robot.n
+    if trajectory is None:
+        paper = _functions.get("paper_trajectory")
+        trajectory = lambda t: tuple(_col(v) for v in paper(t))  # noqa: E731
+    ctl = REFERENCES[controller](params, dt, n, fns, nq)
+    plant = ReferencePlant(fns)
+    out = {name: np.zeros((n, nq)) for name in ("q", "qd", "q_des", "qd_des", "e", "tau", "sigma")}
     out["t"] = np.arange(n) * dt
     q, qd = np.array(q0, dtype=float), np.array(qd0, dtype=float)
     h = dt / substeps
     for k in range(n):
-        q_des, qd_des, qdd_des = (_col(v) for v in traj(out["t"][k]))
+        q_des, qd_des, qdd_des = (_col(v) for v in trajectory(out["t"][k]))
         tau, sigma = ctl.step(q, qd, q_des, qd_des, qdd_des)
         out["q"][k], out["qd"][k], out["q_des"][k], out["qd_des"][k] = q, qd, q_des, qd_des
         out["e"][k], out["tau"][k], out["sigma"][k] = q - q_des, tau, sigma
         if k + 1 < n:
-            for _ in range(substeps):
-                q, qd = plant.rk4(q, qd, tau, h)
+            for j in range(substeps):
+                q, qd = plant.rk4(out["t"][k] + j * h, q, qd, tau, h)
         if progress is not None:
             progress.update(1)
     return out

@@ -1,5 +1,5 @@
-"""Closed-loop simulation of the paper's scenario: in C (one call) or in the Python
-reference."""
+"""Closed-loop simulation, for any robot and trajectory (default: the paper's scenario):
+in C (one call) or in the Python reference."""
 from __future__ import annotations
 
 import dataclasses
@@ -8,17 +8,23 @@ import math
 import numpy as np
 
 from ._ffi import as_ptr, ffi, lib
-from .arrays import positive_dt, vec3
+from .arrays import positive_dt, vector
 from .controller import checked_params, create_c_controller
 from .errors import InvalidInputError, check_create
+from .robot import resolve as resolve_robot
 from . import reference
+
+try:  # installed package
+    from .symbolic import scenario as _scenario
+except ImportError:  # pragma: no cover - source tree
+    from symbolic import scenario as _scenario
 
 LOGGED = ("q", "qd", "q_des", "qd_des", "e", "tau", "sigma")
 
 
 @dataclasses.dataclass
 class SimulationResult:
-    """Time series of one run: ``t`` (N,), the others (N, 3); sample k holds the state at
+    """Time series of one run: ``t`` (N,), the others (N, n); sample k holds the state at
     t_k = k dt and the torque applied over [t_k, t_k + dt)."""
 
     t: np.ndarray
@@ -33,6 +39,8 @@ class SimulationResult:
     backend: str
     dt: float
     params: object
+    robot: str = "puma560"
+    trajectory: str = "paper"
 
     def max_abs_error_after(self, t0: float) -> float:
         """max |e_i(t)| over joints and t >= t0 (rad)."""
@@ -55,35 +63,64 @@ def _samples(t_final: float, dt: float) -> int:
     return int(n)
 
 
+def initial_state(robot, trajectory, q0, qd0):
+    """(q0, qd0): the given values, or the paper's x(0) = x_d(0) - 0.2 rad per joint and
+    xd(0) = 0 (for the paper's scenario: (-0.2, -0.2, -0.2), 0)."""
+    n = robot.n
+    if q0 is None and trajectory.kind == "paper":
+        q0 = _scenario.Q0  # Table 1, exactly
+    elif q0 is None:
+        q0 = trajectory.evaluate(0.0)[0] - 0.2
+    if qd0 is None:
+        qd0 = np.zeros(n)
+    return vector(q0, "q0", n), vector(qd0, "qd0", n)
+
+
 def simulate(controller: str = "foptsmc", backend: str = "c", t_final: float = 10.0,
-             dt: float = 1e-4, q0=(-0.2, -0.2, -0.2), qd0=(0.0, 0.0, 0.0), params=None,
+             dt: float = 1e-4, q0=None, qd0=None, params=None,
              substeps: int = 1, fractional: dict | None = None,
-             progress: bool = False) -> SimulationResult:
-    """Run the paper's scenario (Section 4) and return the logged time series.
+             progress: bool = False, robot=None, trajectory=None) -> SimulationResult:
+    """Run one closed loop and return the logged time series.
+
+    Defaults are the paper's scenario (Section 4): the PUMA 560, the paper's trajectory,
+    x(0) = (-0.2, -0.2, -0.2) rad, xd(0) = 0.  ``robot``: a :class:`Robot` or a built-in name
+    (``"puma560"``, ``"ur5"``, ``"panda"``); ``trajectory``: a :class:`Trajectory` (default:
+    the robot's, :meth:`Robot.default_trajectory`); ``q0`` default: 0.2 rad below the
+    trajectory's start.
 
     ``backend="c"``: the whole run is one call into the C loop (``fop_loop_run``).
     ``backend="python"``: the reference simulation of :mod:`foptsmc.reference` (full-memory
     fractional derivative; minutes-scale for 10 s -- it is the oracle, not the product).
     """
     dt = positive_dt(dt)
-    q0, qd0 = vec3(q0, "q0"), vec3(qd0, "qd0")
+    robot = resolve_robot(robot)
+    if trajectory is None:
+        trajectory = robot.default_trajectory()
+    if trajectory.n != robot.n:
+        raise InvalidInputError(f"the trajectory has {trajectory.n} joints, the robot "
+                                f"{robot.name} {robot.n}")
+    q0, qd0 = initial_state(robot, trajectory, q0, qd0)
     if isinstance(substeps, bool) or not isinstance(substeps, (int, np.integer)) or substeps < 1:
         raise InvalidInputError(f"substeps = {substeps!r} must be an integer >= 1")
     n = _samples(t_final, dt)
+    nq = robot.n
     if backend == "c":
-        ptr, params = create_c_controller(controller, params, dt, fractional)
-        out = {name: np.zeros((n, 3)) for name in LOGGED}
+        ptr, params = create_c_controller(controller, params, dt, fractional, robot)
+        out = {name: np.zeros((n, nq)) for name in LOGGED}
         t = np.zeros(n)
         cfg = ffi.new("fop_loop_config *")
+        lib.fop_loop_config_default(cfg)
         cfg.t_final, cfg.substeps = float(t_final), int(substeps)
-        cfg.q0, cfg.qd0 = list(q0), list(qd0)
+        for i in range(nq):
+            cfg.q0[i], cfg.qd0[i] = q0[i], qd0[i]
+        cfg.trajectory = trajectory._ptr
         log = ffi.new("fop_log *")
         log.capacity = n
         log.t = as_ptr(t)
         for name in LOGGED:
             setattr(log, name, as_ptr(out[name]))
         plant = ffi.new("fop_plant **")
-        check_create(lib.fop_plant_create(plant))
+        check_create(lib.fop_plant_create_for(robot._ptr, plant))
         plant_ptr = ffi.gc(plant[0], lib.fop_plant_destroy)
         written = ffi.new("long long *")
         check_create(lib.fop_loop_run(ptr, plant_ptr, cfg, log, written))
@@ -97,7 +134,8 @@ def simulate(controller: str = "foptsmc", backend: str = "c", t_final: float = 1
             from tqdm import tqdm
             bar = tqdm(total=n, desc=f"python reference ({controller})", unit="step")
         try:
-            out = reference.simulate(controller, params, dt, n, q0, qd0, int(substeps), bar)
+            out = reference.simulate(controller, params, dt, n, q0, qd0, int(substeps), bar,
+                                     robot=robot, trajectory=trajectory.reference_evaluator())
         finally:
             if bar is not None:
                 bar.close()
@@ -105,4 +143,5 @@ def simulate(controller: str = "foptsmc", backend: str = "c", t_final: float = 1
     else:
         raise InvalidInputError(f"backend = {backend!r} must be 'c' or 'python'")
     return SimulationResult(t=t, controller=controller, backend=backend, dt=dt,
-                            params=params, **{k: out[k] for k in LOGGED})
+                            params=params, robot=robot.name, trajectory=trajectory.kind,
+                            **{k: out[k] for k in LOGGED})

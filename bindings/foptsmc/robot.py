@@ -1,0 +1,197 @@
+"""Robots: the built-in PUMA 560 of the paper, the shipped UR5 and Panda, and any URDF.
+
+A :class:`Robot` holds the checked C robot (``fop_robot``) that controllers and plants use,
+the library its generated code lives in, and the symbolic model it was generated from (for
+the Python reference).  Model terms are evaluated by the generated C code.
+"""
+from __future__ import annotations
+
+import functools
+import pathlib
+
+import cffi
+import numpy as np
+
+from . import robot_build, robots as _robots
+from ._ffi import as_ptr, ffi, lib
+from .arrays import vector
+from .errors import FoptsmcError, InvalidInputError, check_create
+
+try:  # installed package
+    from .symbolic import functions as _functions
+    from .symbolic import puma560 as _puma560
+    from .symbolic import urdf as _urdf
+except ImportError:  # pragma: no cover - source tree
+    from symbolic import functions as _functions
+    from symbolic import puma560 as _puma560
+    from symbolic import urdf as _urdf
+
+_LOADED: dict[str, "Robot"] = {}
+
+
+def _tuple(ptr, n):
+    return None if ptr == ffi.NULL else tuple(float(ptr[i]) for i in range(n))
+
+
+class Robot:
+    """One arm: ``n`` joints named ``joint_names``, M(q), h(q, qd) = C qd + G, G(q), limits.
+
+    Make one with :meth:`puma560` (the paper's, built in), :meth:`ur5`, :meth:`panda`,
+    :meth:`builtin` or :meth:`from_urdf`; pass it as ``robot=`` to :class:`Controller` and
+    :func:`simulate`.
+    """
+
+    def __init__(self, model, ptr, keepalive=(), key: str = "builtin"):
+        self.model = model            # the symbolic RobotModel it was generated from
+        self._ptr = ptr               # const fop_robot *
+        self._keepalive = keepalive   # the dlopen'd library and its FFI, if any
+        self.key = key
+        desc = lib.fop_robot_desc_of(ptr)
+        self.n = int(lib.fop_robot_nq(ptr))
+        self.name = ffi.string(desc.name).decode()
+        self.joint_names = tuple(ffi.string(desc.joint_names[i]).decode() for i in range(self.n))
+        self.torque_limit = _tuple(desc.torque_limit, self.n)
+        self.position_lower = _tuple(desc.position_lower, self.n)
+        self.position_upper = _tuple(desc.position_upper, self.n)
+        self.velocity_limit = _tuple(desc.velocity_limit, self.n)
+        self.home = _tuple(desc.home, self.n)
+        self.content_hash = ffi.string(desc.content_hash).decode()
+
+    # --- construction -------------------------------------------------------------------
+    @classmethod
+    def puma560(cls) -> "Robot":
+        """The PUMA 560's first three joints (AKB 1986), the paper's arm: built in."""
+        if "puma560" not in _LOADED:
+            _LOADED["puma560"] = cls(_puma560.model(), lib.fop_robot_puma560())
+        return _LOADED["puma560"]
+
+    @classmethod
+    def ur5(cls) -> "Robot":
+        """Universal Robots UR5 (6 joints), shipped URDF (generated on first use)."""
+        return cls.builtin("ur5")
+
+    @classmethod
+    def panda(cls) -> "Robot":
+        """Franka Emika Panda arm (7 joints, fingers removed), shipped URDF."""
+        return cls.builtin("panda")
+
+    @classmethod
+    def builtin(cls, name: str) -> "Robot":
+        """``"puma560"``, or a shipped URDF robot (``"ur5"``, ``"panda"``)."""
+        if name == "puma560":
+            return cls.puma560()
+        if name not in _robots.BUILTIN:
+            raise InvalidInputError(f"unknown robot {name!r}; built in: "
+                                    f"{', '.join(('puma560',) + _robots.names())}")
+        entry = _robots.BUILTIN[name]
+        return cls.from_urdf(_robots.path(name), name=name, home=entry["home"])
+
+    @classmethod
+    def from_urdf(cls, path, joints=None, root=None, tip=None, name=None,
+                  home=None) -> "Robot":
+        """The serial chain of revolute joints of a URDF (file path, or the XML text).
+
+        The chain: ``joints`` (names, root to tip), or the movable joints between links
+        ``root`` and ``tip``, or -- if the file has one chain -- all of them; other movable
+        joints are locked at 0.  The first call generates and compiles the robot's C code
+        (a few seconds); the library is cached (see :mod:`foptsmc.robot_build`)."""
+        source = cls._source_bytes(path)
+        options = {"joints": tuple(joints) if joints is not None else None, "root": root,
+                   "tip": tip, "name": name, "home": tuple(home) if home is not None else None}
+        try:
+            model = _urdf.load(path if not isinstance(path, pathlib.Path) else path,
+                               joints=joints, root=root, tip=tip, name=name, home=home)
+        except _urdf.URDFError as exc:
+            raise InvalidInputError(f"URDF: {exc}") from None
+        key = robot_build.cache_key(source, options)
+        if key in _LOADED:
+            return _LOADED[key]
+        so = robot_build.library_for(model, key)
+        robot_ffi = cffi.FFI()
+        robot_ffi.include(ffi)
+        getter = f"fop_robot_desc_{model.name}"
+        robot_ffi.cdef(f"const fop_robot_desc *{getter}(void);")
+        handle = robot_ffi.dlopen(str(so))
+        out = ffi.new("fop_robot **")
+        check_create(lib.fop_robot_create(getattr(handle, getter)(), out))
+        ptr = ffi.gc(out[0], lib.fop_robot_destroy)
+        robot = cls(model, ptr, keepalive=(robot_ffi, handle), key=key)
+        _LOADED[key] = robot
+        return robot
+
+    @staticmethod
+    def _source_bytes(path) -> bytes:
+        if isinstance(path, bytes):
+            return path
+        if isinstance(path, str) and path.lstrip().startswith("<"):
+            return path.encode()
+        p = pathlib.Path(path)
+        if not p.is_file():
+            raise InvalidInputError(f"URDF file {str(p)!r} does not exist")
+        return p.read_bytes()
+
+    # --- model terms (generated C) -------------------------------------------------------
+    def _vec(self, value, name):
+        return vector(value, name, self.n)
+
+    def mass_matrix(self, q) -> np.ndarray:
+        """M(q), n x n, symmetric positive definite."""
+        q = self._vec(q, "q")
+        out = np.empty(self.n * self.n)
+        check_create(lib.fop_robot_mass(self._ptr, as_ptr(q), as_ptr(out)))
+        return out.reshape(self.n, self.n, order="F")
+
+    def bias(self, q, qd) -> np.ndarray:
+        """h(q, qd) = C(q, qd) qd + G(q)."""
+        q, qd = self._vec(q, "q"), self._vec(qd, "qd")
+        out = np.empty(self.n)
+        check_create(lib.fop_robot_bias(self._ptr, as_ptr(q), as_ptr(qd), as_ptr(out)))
+        return out
+
+    def gravity(self, q) -> np.ndarray:
+        """G(q)."""
+        q = self._vec(q, "q")
+        out = np.empty(self.n)
+        check_create(lib.fop_robot_gravity(self._ptr, as_ptr(q), as_ptr(out)))
+        return out
+
+    def coriolis_matrix(self, q, qd) -> np.ndarray:
+        """C(q, qd), where the model has it (the PUMA 560); URDF robots give h only."""
+        q, qd = self._vec(q, "q"), self._vec(qd, "qd")
+        out = np.empty(self.n * self.n)
+        check_create(lib.fop_robot_coriolis(self._ptr, as_ptr(q), as_ptr(qd), as_ptr(out)))
+        return out.reshape(self.n, self.n, order="F")
+
+    # --- for the Python reference ---------------------------------------------------------
+    @functools.cached_property
+    def functions(self) -> dict:
+        """The robot's CasADi functions (the ones its C code was generated from)."""
+        if self.name == "puma560" and self.key == "builtin":
+            return _functions.puma560_functions()
+        return _functions.robot_functions(self.model, f"fopgen_{self.name}_")
+
+    def default_trajectory(self):
+        """The paper's trajectory for the PUMA 560; else per-joint sinusoids around
+        :attr:`home` (see :meth:`Trajectory.around`)."""
+        from .trajectory import Trajectory
+        if self.key == "builtin":
+            return Trajectory.paper()
+        return Trajectory.around(self)
+
+    def __repr__(self) -> str:
+        return f"Robot({self.name!r}, n={self.n})"
+
+
+def resolve(robot) -> Robot:
+    """``robot`` as a :class:`Robot`: None is the PUMA 560, a str a built-in name."""
+    if robot is None:
+        return Robot.puma560()
+    if isinstance(robot, str):
+        return Robot.builtin(robot)
+    if not isinstance(robot, Robot):
+        raise InvalidInputError(f"robot must be a foptsmc.Robot or a built-in name, "
+                                f"got {type(robot).__name__}")
+    return robot
+
+
+__all__ = ["Robot", "resolve", "FoptsmcError"]

@@ -1,0 +1,199 @@
+"""Desired trajectories q_d(t), with qd_d and qdd_d, evaluated in C (``fop_trajectory``).
+
+* :meth:`Trajectory.paper` -- the paper's x_d(t) (Section 4), 3 joints (generated);
+* :meth:`Trajectory.sinusoid` -- q_d,i = c_i + a_i sin(omega_i t + phase_i) per joint, exact
+  derivatives (generated from ``symbolic/trajectories.py``); :meth:`Trajectory.around` picks
+  one around a robot's home pose;
+* :meth:`Trajectory.from_samples` -- a user's sampled trajectory (see its docstring for how
+  missing derivatives are computed).
+
+The Python reference simulation evaluates each kind independently of ``csrc/``
+(:meth:`Trajectory.reference_evaluator`).
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ._ffi import as_ptr, ffi, lib
+from .errors import InvalidInputError, check_create, raise_for_status
+
+try:  # installed package
+    from .symbolic import functions as _functions
+except ImportError:  # pragma: no cover - source tree
+    from symbolic import functions as _functions
+
+
+def _row(value, name, n=None) -> np.ndarray:
+    try:
+        arr = np.atleast_1d(np.asarray(value, dtype=np.float64))
+    except (TypeError, ValueError) as exc:
+        raise InvalidInputError(f"{name} must be numbers, got {value!r}") from exc
+    if arr.ndim != 1 or (n is not None and arr.shape != (n,)):
+        want = f"({n},)" if n is not None else "(n,)"
+        raise InvalidInputError(f"{name} must have shape {want}, got {arr.shape}")
+    if not np.all(np.isfinite(arr)):
+        raise InvalidInputError(f"{name} contains NaN or Inf: {arr.tolist()}")
+    return np.ascontiguousarray(arr)
+
+
+class Trajectory:
+    """A desired trajectory for ``n`` joints; ``evaluate(t)`` gives (q_d, qd_d, qdd_d)."""
+
+    def __init__(self, kind: str, n: int, ptr, data: dict):
+        self.kind = kind
+        self.n = n
+        self._ptr = ptr
+        self._data = data
+
+    @classmethod
+    def paper(cls) -> "Trajectory":
+        """The paper's x_d(t) of Section 4 (3 joints): the PUMA 560's default."""
+        return cls("paper", 3, lib.fop_trajectory_paper(), {})
+
+    @classmethod
+    def sinusoid(cls, center, amplitude, omega, phase=None) -> "Trajectory":
+        """q_d,i(t) = center_i + amplitude_i sin(omega_i t + phase_i); omega in rad/s.
+        Scalars broadcast to the length of ``center``."""
+        center = _row(center, "center")
+        n = center.size
+        amplitude, omega = (_row(np.broadcast_to(np.asarray(v, float), (n,)), name, n)
+                            for v, name in ((amplitude, "amplitude"), (omega, "omega")))
+        phase = np.zeros(n) if phase is None else _row(
+            np.broadcast_to(np.asarray(phase, float), (n,)), "phase", n)
+        out = ffi.new("fop_trajectory **")
+        check_create(lib.fop_trajectory_create_sinusoid(
+            n, as_ptr(center), as_ptr(amplitude), as_ptr(omega), as_ptr(phase), out))
+        return cls("sinusoid", n, ffi.gc(out[0], lib.fop_trajectory_destroy),
+                   {"center": center, "amplitude": amplitude, "omega": omega, "phase": phase})
+
+    @classmethod
+    def around(cls, robot, amplitude: float = 0.3) -> "Trajectory":
+        """Sinusoids around ``robot.home``: amplitude ``amplitude`` rad (less where a
+        position limit is nearer than 2.5 amplitudes), omega = pi/3 and pi/5 rad/s on
+        alternate joints (the paper's two frequencies)."""
+        home = np.array(robot.home if robot.home is not None else np.zeros(robot.n))
+        amp = np.full(robot.n, float(amplitude))
+        if robot.position_lower is not None and robot.position_upper is not None:
+            room = np.minimum(home - np.array(robot.position_lower),
+                              np.array(robot.position_upper) - home)
+            amp = np.minimum(amp, np.maximum(room, 0.0) / 2.5)
+        omega = np.where(np.arange(robot.n) % 2 == 0, math.pi / 3, math.pi / 5)
+        return cls.sinusoid(home, amp, omega)
+
+    @classmethod
+    def from_samples(cls, t, q, qd=None, qdd=None) -> "Trajectory":
+        """A sampled trajectory: ``t`` (N,) strictly increasing, ``q`` (N, n) or (N,).
+
+        Method: missing derivatives come from a cubic spline through the samples (scipy's
+        ``CubicSpline``, not-a-knot ends): qd from the spline of q, qdd from the spline of
+        qd (given or computed).  Samples not on a uniform grid are first resampled by those
+        splines onto the grid t_0 + k h, h the smallest spacing.  In C, values between grid
+        points are cubic Hermite interpolations (q from q and qd, qd from qd and qdd; qdd
+        linear), and the first / last sample is held outside [t_0, t_N-1]."""
+        t = _row(t, "t")
+        if t.size < 2:
+            raise InvalidInputError("from_samples needs at least 2 samples")
+        steps = np.diff(t)
+        if not np.all(steps > 0):
+            raise InvalidInputError("t must be strictly increasing")
+        q = np.asarray(q, dtype=np.float64)
+        if q.ndim == 1:
+            q = q[:, None]
+        if q.ndim != 2 or q.shape[0] != t.size:
+            raise InvalidInputError(f"q must have shape ({t.size}, n), got {q.shape}")
+        n = q.shape[1]
+        derivs = []
+        for value, name in ((qd, "qd"), (qdd, "qdd")):
+            if value is None:
+                derivs.append(None)
+                continue
+            arr = np.asarray(value, dtype=np.float64)
+            arr = arr[:, None] if arr.ndim == 1 else arr
+            if arr.shape != q.shape:
+                raise InvalidInputError(f"{name} must have the shape of q {q.shape}, got "
+                                        f"{arr.shape}")
+            derivs.append(arr)
+        for arr, name in ((q, "q"), (derivs[0], "qd"), (derivs[1], "qdd")):
+            if arr is not None and not np.all(np.isfinite(arr)):
+                raise InvalidInputError(f"{name} contains NaN or Inf")
+        from scipy.interpolate import CubicSpline
+
+        h = float(steps.min())
+        uniform = np.allclose(steps, h, rtol=1e-9, atol=0)
+        if uniform:
+            grid = t
+        else:
+            count = int(math.floor((t[-1] - t[0]) / h + 1e-9)) + 1
+            grid = t[0] + h * np.arange(count)
+        q_spline = CubicSpline(t, q, axis=0, bc_type="not-a-knot")
+        qd_t = derivs[0]
+        qd_spline = CubicSpline(t, qd_t, axis=0) if qd_t is not None else q_spline.derivative(1)
+        qdd_t = derivs[1]
+        qdd_spline = CubicSpline(t, qdd_t, axis=0) if qdd_t is not None else \
+            (qd_spline.derivative(1) if qd_t is not None else q_spline.derivative(2))
+        if uniform:
+            qg = q
+            qdg = qd_t if qd_t is not None else qd_spline(grid)
+            qddg = qdd_t if qdd_t is not None else qdd_spline(grid)
+        else:
+            qg, qdg, qddg = q_spline(grid), qd_spline(grid), qdd_spline(grid)
+        arrays = [np.ascontiguousarray(a, dtype=np.float64) for a in (qg, qdg, qddg)]
+        out = ffi.new("fop_trajectory **")
+        check_create(lib.fop_trajectory_create_samples(
+            n, len(grid), float(grid[0]), h, *(as_ptr(a) for a in arrays), out))
+        return cls("samples", n, ffi.gc(out[0], lib.fop_trajectory_destroy),
+                   {"t0": float(grid[0]), "h": h, "q": arrays[0], "qd": arrays[1],
+                    "qdd": arrays[2]})
+
+    def evaluate(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(q_d, qd_d, qdd_d) at time t, from C."""
+        try:
+            t = float(t)
+        except (TypeError, ValueError) as exc:
+            raise InvalidInputError(f"t must be a number, got {t!r}") from exc
+        if not math.isfinite(t):
+            raise InvalidInputError(f"t = {t!r} must be finite")
+        outs = [np.empty(self.n) for _ in range(3)]
+        status = lib.fop_trajectory_eval(self._ptr, t, *(as_ptr(o) for o in outs))
+        raise_for_status(status, "the trajectory is not finite at t = %g" % t)
+        return outs[0], outs[1], outs[2]
+
+    def reference_evaluator(self):
+        """``f(t) -> (q, qd, qdd)`` computed without csrc/ (the Python reference's)."""
+        if self.kind == "paper":
+            fn = _functions.get("paper_trajectory")
+            return lambda t: tuple(np.asarray(v).ravel() for v in fn(t))
+        if self.kind == "sinusoid":
+            fn = _functions.get("sinusoid")
+            d = self._data
+
+            def sinusoid(t):
+                rows = [fn(t, d["center"][i], d["amplitude"][i], d["omega"][i], d["phase"][i])
+                        for i in range(self.n)]
+                return tuple(np.array([float(r[j]) for r in rows]) for j in range(3))
+            return sinusoid
+        d = self._data
+
+        def samples(t):
+            x = (t - d["t0"]) / d["h"]
+            last = d["q"].shape[0] - 1
+            if x <= 0:
+                return d["q"][0].copy(), d["qd"][0].copy(), d["qdd"][0].copy()
+            if x >= last:
+                return d["q"][last].copy(), d["qd"][last].copy(), d["qdd"][last].copy()
+            k = int(math.floor(x))
+            s = x - k
+            if s == 0:
+                return d["q"][k].copy(), d["qd"][k].copy(), d["qdd"][k].copy()
+            from scipy.interpolate import CubicHermiteSpline
+            ts = [0.0, 1.0]
+            q = CubicHermiteSpline(ts, d["q"][k:k + 2], d["h"] * d["qd"][k:k + 2])(s)
+            qd = CubicHermiteSpline(ts, d["qd"][k:k + 2], d["h"] * d["qdd"][k:k + 2])(s)
+            qdd = (1 - s) * d["qdd"][k] + s * d["qdd"][k + 1]
+            return q, qd, qdd
+        return samples
+
+    def __repr__(self) -> str:
+        return f"Trajectory({self.kind!r}, n={self.n})"
