@@ -54,9 +54,20 @@ int samples(const fop_trajectory *tr, double t, double *q, double *qd, double *q
         k = tr->n - 2;
         s = 1;
     } else {
-        k = static_cast<long long>(std::floor(x));
-        s = x - static_cast<double>(k);
-        if (k > tr->n - 2) k = tr->n - 2;
+        // Within 1e-9 periods of a grid point is that grid point: k dt / h need not be an
+        // exact integer in floating point, and the loop's samples must get the table's.
+        const double nearest = std::nearbyint(x);
+        if (std::fabs(x - nearest) < 1e-9) {
+            k = static_cast<long long>(nearest);
+            s = 0;
+        } else {
+            k = static_cast<long long>(std::floor(x));
+            s = x - static_cast<double>(k);
+        }
+        if (k > tr->n - 2) {
+            k = tr->n - 2;
+            s = 1;
+        }
     }
     const long long a = k * n, b = (k + 1) * n;
     const double h = tr->h;

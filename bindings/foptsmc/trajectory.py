@@ -89,8 +89,9 @@ class Trajectory:
         Method: missing derivatives come from a cubic spline through the samples (scipy's
         ``CubicSpline``, not-a-knot ends): qd from the spline of q, qdd from the spline of
         qd (given or computed).  Samples not on a uniform grid are first resampled by those
-        splines onto the grid t_0 + k h, h the smallest spacing.  In C, values between grid
-        points are cubic Hermite interpolations (q from q and qd, qd from qd and qdd; qdd
+        splines onto the grid t_0 + k h, h the smallest spacing.  In C, a time within 1e-9 h of
+        a grid point gets that sample; values between grid points are cubic Hermite
+        interpolations (q from q and qd, qd from qd and qdd; qdd
         linear), and the first / last sample is held outside [t_0, t_N-1]."""
         t = _row(t, "t")
         if t.size < 2:
@@ -122,6 +123,8 @@ class Trajectory:
 
         h = float(steps.min())
         uniform = np.allclose(steps, h, rtol=1e-9, atol=0)
+        if uniform:
+            h = float((t[-1] - t[0]) / (t.size - 1))
         if uniform:
             grid = t
         else:
@@ -183,6 +186,9 @@ class Trajectory:
                 return d["q"][0].copy(), d["qd"][0].copy(), d["qdd"][0].copy()
             if x >= last:
                 return d["q"][last].copy(), d["qd"][last].copy(), d["qdd"][last].copy()
+            k = int(round(x))
+            if abs(x - k) < 1e-9:  # on a grid point, as in C
+                return d["q"][k].copy(), d["qd"][k].copy(), d["qdd"][k].copy()
             k = int(math.floor(x))
             s = x - k
             if s == 0:

@@ -143,7 +143,8 @@ int fop_trajectory_create_sinusoid(int nq, const double *center, const double *a
                                    fop_trajectory **out);
 /* Samples on a uniform grid t_k = t0 + k h, k = 0..n-1 (n >= 2), row-major [n][nq]; all
  * three arrays are required (foptsmc.Trajectory.from_samples computes missing derivatives)
- * and copied.  Between samples: cubic Hermite of q (from q, qd) and of qd (from qd, qdd),
+ * and copied.  A time within 1e-9 h of a grid point gets that sample; between samples:
+ * cubic Hermite of q (from q, qd) and of qd (from qd, qdd),
  * linear qdd; before t0 / after the last sample: the first / last sample held. */
 int fop_trajectory_create_samples(int nq, long long n, double t0, double h, const double *q,
                                   const double *qd, const double *qdd, fop_trajectory **out);
