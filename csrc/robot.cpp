@@ -84,30 +84,7 @@ int validate(const fop_robot_desc *d, fop_robot *r) {
         return fop::fail(FOP_ERR_ROBOT, "robot %s: nq = %d must lie in [1, %d]", name, d->nq,
                          FOP_MAX_JOINTS);
     const int n = d->nq;
-    if (!d->joint_names) return fop::fail(FOP_ERR_ROBOT, "robot %s: no joint names", name);
-    for (int i = 0; i < n; ++i)
-        if (!d->joint_names[i])
-            return fop::fail(FOP_ERR_ROBOT, "robot %s: joint name %d is NULL", name, i);
-    const struct {
-        const double *v;
-        const char *what;
-        bool positive;
-    } arrays[] = {{d->torque_limit, "torque_limit", true},
-                  {d->velocity_limit, "velocity_limit", true},
-                  {d->position_lower, "position_lower", false},
-                  {d->position_upper, "position_upper", false},
-                  {d->home, "home", false}};
-    for (const auto &a : arrays) {
-        if (!a.v) continue;
-        for (int i = 0; i < n; ++i) {
-            const bool bad = a.positive ? !(a.v[i] > 0) : std::isnan(a.v[i]);
-            if (bad)
-                return fop::fail(FOP_ERR_ROBOT, "robot %s: %s[%d] = %g is invalid", name, a.what,
-                                 i, a.v[i]);
-        }
-    }
-    if (d->home && !std::isfinite(d->home[0]))
-        return fop::fail(FOP_ERR_ROBOT, "robot %s: home is not finite", name);
+    // The functions first: their sizes prove nq before any nq-long array is read.
     fop::WorkSizes sizes;
     for (const Spec &s : kSpecs) {
         const fop_function &f = d->*(s.fn);
@@ -134,6 +111,34 @@ int validate(const fop_robot_desc *d, fop_robot *r) {
         int st = sizes.add(f);
         if (st != FOP_OK) return st;
     }
+    if (!d->joint_names) return fop::fail(FOP_ERR_ROBOT, "robot %s: no joint names", name);
+    for (int i = 0; i < n; ++i)
+        if (!d->joint_names[i])
+            return fop::fail(FOP_ERR_ROBOT, "robot %s: joint name %d is NULL", name, i);
+    const struct {
+        const double *v;
+        const char *what;
+        bool positive;
+    } arrays[] = {{d->torque_limit, "torque_limit", true},
+                  {d->velocity_limit, "velocity_limit", true},
+                  {d->position_lower, "position_lower", false},
+                  {d->position_upper, "position_upper", false},
+                  {d->home, "home", false}};
+    for (const auto &a : arrays) {
+        if (!a.v) continue;
+        for (int i = 0; i < n; ++i) {
+            const bool bad = a.positive ? !(a.v[i] > 0) : std::isnan(a.v[i]);
+            if (bad)
+                return fop::fail(FOP_ERR_ROBOT, "robot %s: %s[%d] = %g is invalid", name, a.what,
+                                 i, a.v[i]);
+        }
+    }
+    for (int i = 0; d->home && i < n; ++i)
+        if (!std::isfinite(d->home[i]))
+            return fop::fail(FOP_ERR_ROBOT, "robot %s: home[%d] = %g is not finite", name, i,
+                             d->home[i]);
+    if (!d->content_hash || !d->casadi_version)
+        return fop::fail(FOP_ERR_ROBOT, "robot %s: content_hash or casadi_version is NULL", name);
     r->desc = d;
     r->nq = n;
     r->sizes = sizes;

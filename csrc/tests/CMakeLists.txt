@@ -1,4 +1,5 @@
-foreach(name test_model test_fractional test_controller)
+foreach(name test_model test_fractional test_controller test_robot test_trajectory
+             test_generic_loop)
   add_executable(${name} ${name}.c)
   target_link_libraries(${name} PRIVATE foptsmc_static)
   add_test(NAME ${name} COMMAND ${name})

@@ -1,5 +1,6 @@
 /* Proof of the real-time contract: no heap allocation in fop_frac_step,
- * fop_controller_step, fop_plant_step or fop_loop_run.
+ * fop_controller_step, fop_plant_step, fop_trajectory_eval or fop_loop_run (for the
+ * built-in robot, a robot created from a descriptor, and every kind of trajectory).
  *
  * This program interposes malloc and friends (forwarding to glibc's __libc_* entry points)
  * and counts every call made while `counting` is set.  Built without sanitizers, which
@@ -47,6 +48,117 @@ int posix_memalign(void **out, size_t al, size_t n) {
 void free(void *p) {
     if (counting) ++n_free;
     __libc_free(p);
+}
+
+/* The robot-agnostic API: trajectories of all three kinds, controllers and plants made
+ * with the _for constructors (built-in robot and a robot from fop_robot_create), and loops on
+ * a sinusoid and on a sampled trajectory. */
+static void robot_agnostic_paths(void) {
+    enum { NQ = 3, NS = 1001 };
+    const double center[NQ] = {0.0, 0.3, -0.2}, amplitude[NQ] = {0.5, 0.4, 0.3},
+                 omega[NQ] = {1.0, 2.0, 1.5}, phase[NQ] = {0.0, 0.5, 1.0};
+    fop_trajectory *sin3 = NULL, *samp = NULL, *sin12 = NULL;
+    CHECK_STATUS(fop_trajectory_create_sinusoid(NQ, center, amplitude, omega, phase, &sin3),
+                 FOP_OK);
+    double c12[12] = {0}, a12[12], w12[12];
+    for (int i = 0; i < 12; ++i) {
+        a12[i] = 0.1 * (i + 1);
+        w12[i] = 0.5 * (i + 1);
+    }
+    CHECK_STATUS(fop_trajectory_create_sinusoid(12, c12, a12, w12, NULL, &sin12), FOP_OK);
+    /* Samples of the sinusoid on a 1 ms grid over 1 s. */
+    double *sq = malloc(sizeof(double) * NS * NQ), *sqd = malloc(sizeof(double) * NS * NQ),
+           *sqdd = malloc(sizeof(double) * NS * NQ);
+    for (int k = 0; k < NS; ++k)
+        CHECK_STATUS(fop_trajectory_eval(sin3, k * 1e-3, sq + k * NQ, sqd + k * NQ,
+                                         sqdd + k * NQ), FOP_OK);
+    CHECK_STATUS(fop_trajectory_create_samples(NQ, NS, 0.0, 1e-3, sq, sqd, sqdd, &samp), FOP_OK);
+    free(sq);
+    free(sqd);
+    free(sqdd);
+
+    fop_robot *made = NULL;
+    CHECK_STATUS(fop_robot_create(fop_robot_desc_puma560(), &made), FOP_OK);
+    const fop_robot *robots[2] = {fop_robot_puma560(), made};
+    fop_controller *cf[2] = {NULL, NULL}, *cb[2] = {NULL, NULL};
+    fop_plant *pl[2] = {NULL, NULL};
+    fop_frac_config glcfg = {FOP_FRAC_GL, 500, 0, 0};
+    for (int r = 0; r < 2; ++r) {
+        CHECK_STATUS(fop_controller_create_foptsmc_for(robots[r], NULL, 1e-4, NULL, &cf[r]),
+                     FOP_OK);
+        CHECK_STATUS(fop_controller_create_baseline_for(robots[r], NULL, 1e-4, &glcfg, &cb[r]),
+                     FOP_OK);
+        CHECK_STATUS(fop_plant_create_for(robots[r], &pl[r]), FOP_OK);
+    }
+
+    fop_loop_config cfg;
+    fop_loop_config_default(&cfg);
+    cfg.t_final = 0.5;
+    cfg.substeps = 2;
+    long long n = fop_loop_samples(&cfg, 1e-4);
+    double *e = calloc((size_t)(NQ * n), sizeof(double)), *tau = calloc((size_t)(NQ * n), sizeof(double));
+    double *t = calloc((size_t)n, sizeof(double));
+    fop_log log = {n, t, NULL, NULL, NULL, NULL, e, tau, NULL};
+    long long written_sin = 0, written_samp = 0, written_made = 0;
+    int st[8] = {0};
+
+    double q[2][NQ] = {{-0.2, 0.1, -0.4}, {-0.2, 0.1, -0.4}}, qd[2][NQ] = {{0}, {0}};
+    double qs[12], qds[12], qdds[12], u[NQ], sg[NQ];
+    int eval_bad = 0, step_bad = 0;
+    counting = 1;
+    const fop_trajectory *all[4] = {fop_trajectory_paper(), sin3, samp, sin12};
+    for (int k = 0; k < 1000; ++k)
+        for (int j = 0; j < 4; ++j)
+            eval_bad += fop_trajectory_eval(all[j], k * 1.1e-3 - 0.05, qs, qds, qdds) != FOP_OK;
+    for (int k = 0; k < 1000; ++k) {
+        for (int r = 0; r < 2; ++r) {
+            eval_bad += fop_trajectory_eval(r ? samp : sin3, k * 1e-4, qs, qds, qdds) != FOP_OK;
+            step_bad += fop_controller_step(cf[r], q[r], qd[r], qs, qds, qdds, u, sg) != FOP_OK;
+            step_bad += fop_controller_step(cb[r], q[r], qd[r], qs, qds, qdds, u, sg) != FOP_OK;
+            step_bad += fop_plant_step(pl[r], q[r], qd[r], u, 1e-4, 2) != FOP_OK;
+        }
+    }
+    /* Error paths of eval and of the _for objects. */
+    fop_trajectory_eval(samp, NAN, qs, qds, qdds);
+    fop_trajectory_eval(NULL, 0.0, qs, qds, qdds);
+    double bad[NQ] = {0, INFINITY, 0};
+    fop_controller_step(cf[1], bad, qd[1], qs, qds, qdds, u, sg);
+    fop_plant_step(pl[1], bad, qd[1], u, 1e-4, 1);
+    /* Loops: sinusoid and samples, built-in and created robot, both controller kinds. */
+    cfg.trajectory = sin3;
+    st[0] = fop_loop_run(cf[0], pl[0], &cfg, &log, &written_sin);
+    st[1] = fop_loop_run(cb[0], pl[0], &cfg, &log, NULL);
+    cfg.trajectory = samp;
+    st[2] = fop_loop_run(cf[0], pl[0], &cfg, &log, &written_samp);
+    st[3] = fop_loop_run(cb[1], pl[1], &cfg, &log, NULL);
+    cfg.trajectory = sin3;
+    st[4] = fop_loop_run(cf[1], pl[1], &cfg, &log, &written_made);
+    /* A refused loop (trajectory of another nq) does not allocate either. */
+    cfg.trajectory = sin12;
+    st[5] = fop_loop_run(cf[1], pl[1], &cfg, &log, NULL);
+    counting = 0;
+
+    CHECK(eval_bad == 0);
+    CHECK(step_bad == 0);
+    for (int k = 0; k < 5; ++k) CHECK_STATUS(st[k], FOP_OK);
+    CHECK_STATUS(st[5], FOP_ERR_ROBOT);
+    CHECK(written_sin == n && written_samp == n && written_made == n);
+    printf("allocations in the robot-agnostic paths: %ld, frees: %ld\n", n_alloc, n_free);
+    CHECK(n_alloc == 0);
+    CHECK(n_free == 0);
+
+    free(e);
+    free(tau);
+    free(t);
+    for (int r = 0; r < 2; ++r) {
+        fop_controller_destroy(cf[r]);
+        fop_controller_destroy(cb[r]);
+        fop_plant_destroy(pl[r]);
+    }
+    fop_robot_destroy(made);
+    fop_trajectory_destroy(sin3);
+    fop_trajectory_destroy(sin12);
+    fop_trajectory_destroy(samp);
 }
 
 int main(void) {
@@ -99,6 +211,9 @@ int main(void) {
     printf("allocations while stepping: %ld, frees: %ld\n", n_alloc, n_free);
     CHECK(n_alloc == 0);
     CHECK(n_free == 0);
+
+    n_alloc = n_free = 0;
+    robot_agnostic_paths();
 
     free(e);
     free(tau);
