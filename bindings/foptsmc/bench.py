@@ -11,6 +11,9 @@ What is measured (all medians and percentiles, after warm-up):
   with a short history) and the CasADi ``Function`` of the law alone, evaluated from Python
   (what a user of CasADi alone would do);
 * ratios of the C step against each alternative (same run, so machine noise mostly cancels);
+* per robot (``--robot``, repeatable): the same controller / plant / closed-loop step
+  latencies on the robot's default trajectory (``bench_robot_steps``), side by side with the
+  PUMA 560's, and the ratio of controller-step medians robot / puma560;
 * the fractional engine's cost per step against history length (``bench_fractional``);
 * optionally the wall-clock real-time loop (``fop_rt_run``).
 """
@@ -86,6 +89,67 @@ def bench_c_steps(n: int, dt: float = 1e-4) -> dict:
             "timer_overhead_ns": lib.fop_bench_timer_overhead(100000)}
 
 
+def bench_robot_steps(robot, n: int, dt: float = 1e-4, controller: str = "foptsmc",
+                      warm: int | None = None) -> dict:
+    """Controller, plant and closed-loop step latencies (ns) of ``fop_bench_loop`` for
+    ``robot`` (a :class:`Robot` or a built-in name) on its default trajectory, from the
+    default initial state (the trajectory's start - 0.2 rad; the paper's for the PUMA 560)."""
+    from .controller import create_c_controller
+    from .errors import check_create
+    from .robot import resolve
+    from .simulate import initial_state
+
+    robot = resolve(robot)
+    traj = robot.default_trajectory()
+    q0, qd0 = initial_state(robot, traj, None, None)
+    ctl, _ = create_c_controller(controller, None, dt, None, robot)
+    out = ffi.new("fop_plant **")
+    check_create(lib.fop_plant_create_for(robot._ptr, out))
+    plant = ffi.gc(out[0], lib.fop_plant_destroy)
+    cfg = ffi.new("fop_loop_config *")
+    lib.fop_loop_config_default(cfg)
+    for i in range(robot.n):
+        cfg.q0[i], cfg.qd0[i] = q0[i], qd0[i]
+    cfg.trajectory = traj._ptr
+    warm = min(n, 20000) if warm is None else warm
+    if warm:
+        w = np.zeros(warm, dtype=np.int64)
+        lib.fop_bench_loop(ctl, plant, cfg, w.size, ffi.cast("long long *", w.ctypes.data),
+                           ffi.NULL)
+    c_ns = np.zeros(n, dtype=np.int64)
+    p_ns = np.zeros(n, dtype=np.int64)
+    status = lib.fop_bench_loop(ctl, plant, cfg, n, ffi.cast("long long *", c_ns.ctypes.data),
+                                ffi.cast("long long *", p_ns.ctypes.data))
+    if status:
+        raise RuntimeError(ffi.string(lib.fop_last_error()).decode())
+    return {"robot": robot.name, "n": robot.n, "joint_names": list(robot.joint_names),
+            "trajectory": traj.kind, "controller": controller, "cycles": int(n),
+            "controller_step_ns": stats(c_ns), "plant_rk4_step_ns": stats(p_ns),
+            "closed_loop_step_ns": stats(c_ns + p_ns)}
+
+
+def bench_robots(names, n: int, puma_c: dict | None = None, progress: bool = True) -> dict:
+    """``{name: bench_robot_steps(...)}`` for each robot, the PUMA 560 always included
+    (from ``puma_c``, the ``"c"`` section, if given), each with ``controller_step_ratio``:
+    its controller-step median over the PUMA 560's."""
+    say = print if progress else (lambda *a, **k: None)
+    names = list(dict.fromkeys(["puma560", *names]))
+    out = {}
+    for name in names:
+        if name == "puma560" and puma_c is not None:
+            out[name] = {"robot": "puma560", "n": 3, "trajectory": "paper",
+                         "controller": "foptsmc", "cycles": puma_c["controller_step_ns"]["n"],
+                         **{k: puma_c[k] for k in ("controller_step_ns", "plant_rk4_step_ns",
+                                                   "closed_loop_step_ns")}}
+            continue
+        say(f"  {name}: C controller and plant steps over {n:,} closed-loop cycles ...")
+        out[name] = bench_robot_steps(name, n)
+    ref = out["puma560"]["controller_step_ns"]["median"]
+    for entry in out.values():
+        entry["controller_step_ratio"] = entry["controller_step_ns"]["median"] / ref
+    return out
+
+
 def bench_scenario(repeats: int = 5) -> dict:
     simulate(t_final=1.0)  # warm-up
     walls = []
@@ -116,7 +180,8 @@ def bench_python_paths(n: int) -> dict:
     cffi_ns = _time_calls(lambda k: ctl.step(run.t[k], run.q[k], run.qd[k], run.q_des[k],
                                              run.qd_des[k], qdd[k]), n)
 
-    ref_ctl = reference.FoPtSMCReference(FoPtSMCParams(), 1e-4, n + 600)
+    ref_ctl = reference.FoPtSMCReference(FoPtSMCParams(), 1e-4, n + 600,
+                                         _functions.puma560_functions(), 3)
     ref_ns = _time_calls(lambda k: ref_ctl.step(run.q[k], run.qd[k], run.q_des[k],
                                                 run.qd_des[k], qdd[k]), n)
 
@@ -164,12 +229,14 @@ def bench_realtime(seconds: float) -> dict:
     return out
 
 
-def run(quick: bool = False, realtime: float | None = None, progress: bool = True) -> dict:
+def run(quick: bool = False, realtime: float | None = None, progress: bool = True,
+        robots=("puma560",)) -> dict:
     n_c = 100_000 if quick else 1_000_000
     n_py = 2_000 if quick else 20_000
     say = print if progress else (lambda *a, **k: None)
     say(f"C controller and plant steps over {n_c:,} closed-loop cycles ...")
     c = bench_c_steps(n_c)
+    robots_r = bench_robots(robots, n_c, puma_c=c, progress=progress)
     say("whole 10 s scenario ...")
     scen = bench_scenario(2 if quick else 5)
     say(f"Python-side paths over {n_py:,} calls each ...")
@@ -184,7 +251,9 @@ def run(quick: bool = False, realtime: float | None = None, progress: bool = Tru
     frac = bench_fractional.run(n_steps=100_000 if quick else 1_000_000, progress=progress)
     report = {"benchmark": "foptsmc", "machine": machine_info(), "quick": quick,
               "c": c, "scenario_10s": scen, "python": py, "ratios_median": ratios,
-              "fractional": frac}
+              "fractional": frac, "robots": robots_r,
+              "ratios_robot_over_puma560_controller_step_median":
+                  {k: v["controller_step_ratio"] for k, v in robots_r.items()}}
     if realtime:
         say(f"real-time loop for {realtime:g} s ...")
         report["realtime"] = bench_realtime(realtime)
@@ -224,6 +293,19 @@ def to_markdown(r: dict) -> str:
              "| ratio of medians (same run) | value |", "|---|---|"]
     for k, v in r["ratios_median"].items():
         lines.append(f"| {k.replace('_', ' ')} | {v:,.1f} |")
+    if "robots" in r:
+        lines += ["", "| robot | n | controller step median (ns) | p99 | plant step (RK4) "
+                  "median (ns) | p99 | closed-loop median (ns) | controller step / puma560 |",
+                  "|---|---|---|---|---|---|---|---|"]
+        for name, e in r["robots"].items():
+            c, p, cl = (e["controller_step_ns"], e["plant_rk4_step_ns"],
+                        e["closed_loop_step_ns"])
+            lines.append(f"| {name} | {e['n']} | {c['median']:,.0f} | {c['p99']:,.0f} | "
+                         f"{p['median']:,.0f} | {p['p99']:,.0f} | {cl['median']:,.0f} | "
+                         f"{e['controller_step_ratio']:.2f} |")
+        lines += ["", "Per robot: fop_bench_loop on the robot's default trajectory (the "
+                  "paper's for the PUMA 560, sinusoids around home otherwise), "
+                  f"{next(iter(r['robots'].values()))['cycles']:,} cycles each."]
     lines += ["", bench_fractional.to_markdown(r["fractional"])]
     if "realtime" in r:
         rt = r["realtime"]

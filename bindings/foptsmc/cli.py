@@ -2,7 +2,8 @@
 
   foptsmc reproduce         the paper's Section 4: figures, data and metrics table (main job)
   foptsmc montecarlo        the predefined-time bound from many initial conditions
-  foptsmc run               one scenario run with a short summary
+  foptsmc run               one scenario run with a short summary (any robot)
+  foptsmc codegen           a robot's self-contained C project (CMake) from a URDF
   foptsmc bench             latency and throughput (C, cffi, Python, CasADi), real-time loop
   foptsmc bench-fractional  fractional engine only: cost per step and accuracy
 """
@@ -16,32 +17,181 @@ import time
 import numpy as np
 
 
-def _cmd_run(args) -> int:
+ROBOTS = ("puma560", "ur5", "panda")
+
+
+class CLIError(Exception):
+    """A user error: printed as one line, exit status 2."""
+
+
+def _fmt(v: float, digits: int = 4) -> str:
+    """A float with ``digits`` significant figures, no binary noise (0.5234, 1.2e-05)."""
+    return f"{v:.{digits}g}"
+
+
+def _add_robot_args(p, default_robot: str | None) -> None:
+    p.add_argument("--robot", choices=ROBOTS, default=default_robot,
+                   help="a built-in robot" + (f" (default {default_robot})"
+                                              if default_robot else ""))
+    p.add_argument("--urdf", metavar="FILE", help="a URDF file (instead of --robot)")
+    p.add_argument("--joints", nargs="+", metavar="JOINT",
+                   help="with --urdf: the chain's joints, root to tip")
+    p.add_argument("--root", metavar="LINK", help="with --urdf: the chain's first link")
+    p.add_argument("--tip", metavar="LINK", help="with --urdf: the chain's last link")
+    p.add_argument("--name", help="with --urdf: the robot's name (a C identifier)")
+
+
+def _check_robot_args(args) -> None:
+    if args.urdf is None:
+        extra = [f"--{k}" for k in ("joints", "root", "tip", "name") if getattr(args, k)]
+        if extra:
+            raise CLIError(f"{', '.join(extra)}: only with --urdf")
+    if (args.root is None) != (args.tip is None):
+        raise CLIError("--root and --tip go together")
+
+
+def _robot(args):
+    """The :class:`Robot` of --robot / --urdf (the PUMA 560 by default)."""
     import foptsmc
 
+    _check_robot_args(args)
+    if args.urdf is not None:
+        return foptsmc.Robot.from_urdf(_urdf_file(args.urdf), joints=args.joints,
+                                       root=args.root, tip=args.tip, name=args.name)
+    return foptsmc.Robot.builtin(args.robot or "puma560")
+
+
+def _urdf_file(path: str) -> pathlib.Path:
+    p = pathlib.Path(path)
+    if not p.is_file():
+        raise CLIError(f"URDF file {path!r} does not exist")
+    return p
+
+
+def _cmd_run(args) -> int:
+    import foptsmc
+    from foptsmc import bench, metrics
+
+    robot = _robot(args)
+    paper = robot.key == "builtin"  # the PUMA 560 on the paper's trajectory
     params = foptsmc.FoPtSMCParams()
-    t1, t2 = foptsmc.predefined_time_bound(params)
+    t1, t2 = foptsmc.predefined_time_bound(params, n=robot.n)
+    bound = t1 + t2
+    t_final = args.t_final
+    if t_final is None:
+        t_final = 10.0 if paper else max(5.0, 1.5 * bound)
+    trajectory = robot.default_trajectory()
     t0 = time.perf_counter()
-    res = foptsmc.simulate(backend=args.backend, t_final=args.t_final, dt=args.dt,
-                           params=params, progress=args.backend == "python")
+    res = foptsmc.simulate(controller=args.controller, backend=args.backend, t_final=t_final,
+                           dt=args.dt, robot=robot, trajectory=trajectory,
+                           progress=args.backend == "python")
     wall = time.perf_counter() - t0
-    e_after = res.max_abs_error_after(t1 + t2)
+    n_samples = len(res.t)
+    e_after = res.max_abs_error_after(bound)
     peak = np.abs(res.tau).max(axis=0)
-    print(f"FoPtSMC, PUMA 560 (3 joints), paper Section 4 / Table 1; backend: {args.backend}")
-    print(f"  {len(res.t)} samples, dt = {args.dt:g} s, t_final = {args.t_final:g} s, "
+    band = 1e-3
+    settle = metrics.settling_time(res.t, res.e, band)
+    law = "FoPtSMC" if args.controller == "foptsmc" else "baseline"
+    if paper:
+        print(f"{law}, PUMA 560 (3 joints), paper Section 4 / Table 1; backend: "
+              f"{args.backend}")
+    else:
+        print(f"{law}, robot {robot.name} ({robot.n} joints), trajectory: "
+              f"{trajectory.kind} around home; backend: {args.backend}")
+    print(f"  robot {robot.name}, n = {robot.n}: {', '.join(robot.joint_names)}")
+    print(f"  {n_samples} samples, dt = {args.dt:g} s, t_final = {t_final:g} s, "
           f"wall time {wall:.3f} s")
-    print(f"  predefined-time bound T1 + T2 = {t1:.4f} + {t2:.4f} = {t1 + t2:.4f} s")
-    print(f"  max |e| for t >= T1 + T2: {e_after:.3e} rad")
+    print(f"  predefined-time bound T1 + T2 = {t1:.4f} + {t2:.4f} = {bound:.4f} s"
+          + ("" if robot.n == 3 else f" (n = {robot.n})"))
+    if settle is None:
+        verdict = "not settled by t_final"
+        settle_txt = f"> {t_final:g} s"
+    else:
+        verdict = "within" if settle <= bound else "AFTER"
+        verdict = f"{verdict} {'the FoPtSMC bound ' if law == 'baseline' else ''}" \
+                  f"T1 + T2 = {bound:.4f} s"
+        settle_txt = f"{settle:.4f} s"
+    print(f"  settling time to {band:g} rad: {settle_txt} ({verdict})")
+    if res.t[-1] >= bound:
+        print(f"  max |e| for t >= T1 + T2: {e_after:.3e} rad")
+    else:
+        print(f"  max |e| for t >= T1 + T2: n/a (t_final < T1 + T2)")
     print("  peak |tau| (N m): " + "  ".join(f"{v:.1f}" for v in peak))
-    print("  (peaks come from the start-up transient and the D^(1+alpha) sign(e) impulses "
-          "of the printed law; see README)")
+    limits = robot.torque_limit
+    for i, (jn, v) in enumerate(zip(robot.joint_names, peak)):
+        lim = "" if limits is None else f"   (limit {_fmt(limits[i])}, {100 * v / limits[i]:.0f}%)"
+        print(f"    {jn:24s} {v:10.2f}{lim}")
+    if paper:
+        print("  (peaks come from the start-up transient and the D^(1+alpha) sign(e) "
+              "impulses of the printed law; see README)")
+    where = "C run" if args.backend == "c" else "Python reference"
+    print(f"  per-step cost ({where}, wall / samples): "
+          f"{1e6 * wall / max(n_samples, 1):.3f} us")
+    if args.bench_cycles > 0:
+        b = bench.bench_robot_steps(robot, args.bench_cycles, dt=args.dt,
+                                    controller=args.controller,
+                                    warm=min(args.bench_cycles, 2000))
+        c, p = b["controller_step_ns"], b["plant_rk4_step_ns"]
+        print(f"  C controller step (fop_bench_loop, {args.bench_cycles} cycles): median "
+              f"{c['median'] / 1e3:.3f} us, p99 {c['p99'] / 1e3:.3f} us; plant step (RK4) "
+              f"median {p['median'] / 1e3:.3f} us")
     if args.out:
         out = pathlib.Path(args.out)
         out.mkdir(parents=True, exist_ok=True)
-        path = out / f"paper_{args.backend}.npz"
+        stem = "paper" if paper and args.controller == "foptsmc" else \
+            f"{robot.name}_{args.controller}"
+        path = out / f"{stem}_{args.backend}.npz"
         np.savez(path, t=res.t, q=res.q, qd=res.qd, q_des=res.q_des, qd_des=res.qd_des,
-                 e=res.e, tau=res.tau, sigma=res.sigma)
+                 e=res.e, tau=res.tau, sigma=res.sigma,
+                 joint_names=np.array(robot.joint_names))
         print(f"  data written to {path}")
+    return 0
+
+
+def _cmd_codegen(args) -> int:
+    import foptsmc
+    from foptsmc import robot_build, robots
+
+    try:  # installed package
+        from foptsmc.symbolic import puma560 as _puma560, urdf as _urdf
+        from foptsmc.symbolic import package as _package
+    except ImportError:  # pragma: no cover - source tree
+        from symbolic import package as _package, puma560 as _puma560, urdf as _urdf
+
+    if (args.urdf is None) == (args.robot is None):
+        raise CLIError("give exactly one of --urdf FILE and --robot NAME")
+    _check_robot_args(args)
+    out = pathlib.Path(args.out)
+    if out.exists() and not out.is_dir():
+        raise CLIError(f"--out {args.out!r} exists and is not a folder")
+    if out.is_dir() and any(out.iterdir()) and not args.force:
+        raise CLIError(f"--out {args.out!r} is not empty; pass --force to write into it")
+    try:
+        if args.robot == "puma560":
+            model, key = _puma560.model(), "builtin"
+        else:
+            if args.robot is not None:
+                src_path, name, home = robots.path(args.robot), args.robot, \
+                    tuple(robots.BUILTIN[args.robot]["home"])
+            else:
+                src_path, name, home = _urdf_file(args.urdf), args.name, None
+            options = {"joints": tuple(args.joints) if args.joints else None,
+                       "root": args.root, "tip": args.tip, "name": name, "home": home}
+            model = _urdf.load(src_path, joints=args.joints, root=args.root, tip=args.tip,
+                               name=name, home=home)
+            key = robot_build.cache_key(pathlib.Path(src_path).read_bytes(), options)
+    except _urdf.URDFError as exc:
+        raise CLIError(f"URDF: {exc}") from None
+    paths = _package.write(model, out, header=robot_build.header_path(),
+                           version=foptsmc.__version__, key=key,
+                           runtime_hint=str(robot_build.runtime_dir()))
+    print(f"robot {model.name} ({model.n} joints: {', '.join(model.joint_names)}): "
+          f"{len(paths)} files written to {out}")
+    for path in paths:
+        print(f"  {path}")
+    print("build and run the example closed loop:")
+    print(f"  cmake -S {out} -B {out / 'build'} && cmake --build {out / 'build'}")
+    print(f"  {out / 'build' / (model.name + '_loop')}")
     return 0
 
 
@@ -77,7 +227,8 @@ def _cmd_montecarlo(args) -> int:
 def _cmd_bench(args) -> int:
     from . import bench
 
-    report = bench.run(quick=args.quick, realtime=args.realtime)
+    robots = args.robot or ["puma560"]
+    report = bench.run(quick=args.quick, realtime=args.realtime, robots=robots)
     for path in bench.write(report, pathlib.Path(args.out)):
         print(f"wrote {path}")
     print(bench.to_markdown(report))
@@ -98,12 +249,25 @@ def _cmd_bench_fractional(args) -> int:
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="foptsmc", description=__doc__)
     sub = ap.add_subparsers(dest="command", required=True)
-    r = sub.add_parser("run", help="run the paper's scenario and print a summary")
-    r.add_argument("--t-final", type=float, default=10.0, help="duration (s), default 10")
+    r = sub.add_parser("run", help="run one scenario (default: the paper's) and print a "
+                                   "summary")
+    r.add_argument("--t-final", type=float, default=None,
+                   help="duration (s); default 10 for the PUMA 560 (the paper's), "
+                        "max(5, 1.5 (T1 + T2)) otherwise")
     r.add_argument("--dt", type=float, default=1e-4, help="controller period (s), default 1e-4")
     r.add_argument("--backend", choices=("c", "python"), default="c")
+    r.add_argument("--controller", choices=("foptsmc", "baseline"), default="foptsmc")
+    _add_robot_args(r, "puma560")
+    r.add_argument("--bench-cycles", type=int, default=20000, metavar="N",
+                   help="also time N C controller steps (fop_bench_loop), default 20000; "
+                        "0: skip")
     r.add_argument("--out", help="folder for the run's data (NPZ)")
     r.set_defaults(func=_cmd_run)
+    cg = sub.add_parser("codegen", help="write a robot's C project (library + example loop)")
+    _add_robot_args(cg, None)
+    cg.add_argument("--out", required=True, metavar="DIR", help="output folder")
+    cg.add_argument("--force", action="store_true", help="write into a non-empty folder")
+    cg.set_defaults(func=_cmd_codegen)
     rp = sub.add_parser("reproduce", help="the paper's figures 2-4 and a metrics table")
     rp.add_argument("--out", default="results/reproduce", help="output folder")
     rp.add_argument("--t-final", type=float, default=10.0, help="duration (s), default 10")
@@ -122,17 +286,25 @@ def main(argv: list[str] | None = None) -> int:
     bb.add_argument("--quick", action="store_true", help="short smoke run (CI)")
     bb.add_argument("--realtime", type=float, metavar="SECONDS",
                     help="also run the wall-clock 10 kHz loop for SECONDS")
+    bb.add_argument("--robot", action="append", choices=ROBOTS, metavar="NAME",
+                    help="per-step latencies for this robot too (repeatable; "
+                         f"{', '.join(ROBOTS)}); the PUMA 560 is always measured")
     bb.set_defaults(func=_cmd_bench)
     b = sub.add_parser("bench-fractional", help="fractional engine: cost and accuracy")
     b.add_argument("--out", default="results", help="output folder, default results/")
     b.add_argument("--quick", action="store_true", help="1e5 steps instead of 1e6")
     b.set_defaults(func=_cmd_bench_fractional)
     args = ap.parse_args(argv)
+    from .errors import FoptsmcError
+
     try:
         return args.func(args)
-    except ValueError as exc:
+    except (CLIError, ValueError) as exc:
         print(f"foptsmc: error: {exc}", file=sys.stderr)
         return 2
+    except FoptsmcError as exc:
+        print(f"foptsmc: error: {exc}", file=sys.stderr)
+        return 1
 
 
 if __name__ == "__main__":
