@@ -4,6 +4,7 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <string.h>
 
 static int check_failures = 0;
 
@@ -34,6 +35,16 @@ static int check_failures = 0;
                     fop_last_error());                                            \
             ++check_failures;                                                     \
         }                                                                         \
+    } while (0)
+
+/* fop_last_error() mentions `word`. */
+#define CHECK_MSG(word)                                                              \
+    do {                                                                             \
+        if (strstr(fop_last_error(), (word)) == NULL) {                              \
+            fprintf(stderr, "%s:%d: last error \"%s\" does not mention \"%s\"\n",    \
+                    __FILE__, __LINE__, fop_last_error(), (word));                   \
+            ++check_failures;                                                        \
+        }                                                                            \
     } while (0)
 
 #define CHECK_REPORT(name)                                                        \

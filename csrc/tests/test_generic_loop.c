@@ -11,15 +11,6 @@
 #define NQ 3
 #define DT 1e-4
 
-#define CHECK_MSG(word)                                                              \
-    do {                                                                             \
-        if (strstr(fop_last_error(), (word)) == NULL) {                              \
-            fprintf(stderr, "%s:%d: last error \"%s\" does not mention \"%s\"\n",    \
-                    __FILE__, __LINE__, fop_last_error(), (word));                   \
-            ++check_failures;                                                        \
-        }                                                                            \
-    } while (0)
-
 /* A full log of n samples for nq joints (one block, freed by log_free). */
 typedef struct {
     fop_log log;

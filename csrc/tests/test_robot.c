@@ -7,15 +7,6 @@
 #include "check.h"
 #include "foptsmc.h"
 
-#define CHECK_MSG(word)                                                              \
-    do {                                                                             \
-        if (strstr(fop_last_error(), (word)) == NULL) {                              \
-            fprintf(stderr, "%s:%d: last error \"%s\" does not mention \"%s\"\n",    \
-                    __FILE__, __LINE__, fop_last_error(), (word));                   \
-            ++check_failures;                                                        \
-        }                                                                            \
-    } while (0)
-
 /* fop_robot_create of a corrupted descriptor: the expected status, out reset to NULL and a
  * message naming the problem. */
 static void expect_refused(const fop_robot_desc *d, int expected, const char *word, int line) {

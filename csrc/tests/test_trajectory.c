@@ -6,15 +6,6 @@
 #include "check.h"
 #include "foptsmc.h"
 
-#define CHECK_MSG(word)                                                              \
-    do {                                                                             \
-        if (strstr(fop_last_error(), (word)) == NULL) {                              \
-            fprintf(stderr, "%s:%d: last error \"%s\" does not mention \"%s\"\n",    \
-                    __FILE__, __LINE__, fop_last_error(), (word));                   \
-            ++check_failures;                                                        \
-        }                                                                            \
-    } while (0)
-
 static void test_paper(void) {
     const fop_trajectory *tr = fop_trajectory_paper();
     CHECK(tr != NULL);
