@@ -225,3 +225,31 @@ def test_c_loop_agrees_with_the_python_reference(name):
     assert worst <= bound, f"window-mean torque differs by {worst:.3g} N m > {bound:.3g}"
     assert c.max_abs_error_after(t1 + t2) < 1e-4
     assert py.max_abs_error_after(t1 + t2) < 1e-4
+
+
+def _chain_urdf(n: int) -> str:
+    """A serial chain of n revolute joints alternating about z and y, 0.3 m links."""
+    parts = [f'<robot name="chain{n}">', '<link name="base"/>']
+    for i in range(n):
+        axis = "0 0 1" if i % 2 == 0 else "0 1 0"
+        parts.append(f'<link name="l{i}"><inertial><origin xyz="0 0 0.15"/>'
+                     f'<mass value="{2.0 - 0.1 * i:.2f}"/><inertia ixx="0.02" iyy="0.02" '
+                     f'izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial></link>')
+        parent = "base" if i == 0 else f"l{i - 1}"
+        parts.append(f'<joint name="j{i}" type="revolute"><parent link="{parent}"/>'
+                     f'<child link="l{i}"/><origin xyz="0 0 {0.1 if i == 0 else 0.3}"/>'
+                     f'<axis xyz="{axis}"/><limit lower="-3" upper="3" effort="100" '
+                     f'velocity="3"/></joint>')
+    return "\n".join(parts + ["</robot>"])
+
+
+@pytest.mark.parametrize("n", [1, 12])
+def test_any_number_of_joints(n):
+    """The runtime at both ends of the range the issue asks for (n = 1 ... 12): generated,
+    compiled, and converged after T1 + T2 for that n."""
+    robot = foptsmc.Robot.from_urdf(_chain_urdf(n))
+    assert robot.n == n and robot.joint_names == tuple(f"j{i}" for i in range(n))
+    t1, t2 = foptsmc.predefined_time_bound(n=n)
+    run = foptsmc.simulate(robot=robot, t_final=t1 + t2 + 0.5)
+    assert run.tau.shape == (len(run.t), n)
+    assert run.max_abs_error_after(t1 + t2) < 1e-4
