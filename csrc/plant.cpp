@@ -14,16 +14,6 @@
 
 namespace {
 
-template <int N>
-bool solve_fixed(const double *m, const double *b, double *x) {
-    Eigen::Matrix<double, N, N> mat = Eigen::Map<const Eigen::Matrix<double, N, N>>(m);
-    Eigen::LLT<Eigen::Matrix<double, N, N>> llt(mat);
-    if (llt.info() != Eigen::Success) return false;
-    Eigen::Map<Eigen::Matrix<double, N, 1>> out(x);
-    out = llt.solve(Eigen::Map<const Eigen::Matrix<double, N, 1>>(b));
-    return true;
-}
-
 // In-place Cholesky of m (destroyed) and solve into x (b and x may not alias m).
 bool solve_dynamic(int n, double *m, const double *b, double *x) {
     Eigen::Map<Eigen::MatrixXd> mat(m, n, n);
@@ -35,64 +25,75 @@ bool solve_dynamic(int n, double *m, const double *b, double *x) {
     return true;
 }
 
-// M x = b for SPD M (n x n column-major); false if M is not positive definite.
-bool spd_solve(int n, double *m, const double *b, double *x) {
-    switch (n) {
-        case 1: return solve_fixed<1>(m, b, x);
-        case 2: return solve_fixed<2>(m, b, x);
-        case 3: return solve_fixed<3>(m, b, x);
-        case 4: return solve_fixed<4>(m, b, x);
-        case 5: return solve_fixed<5>(m, b, x);
-        case 6: return solve_fixed<6>(m, b, x);
-        case 7: return solve_fixed<7>(m, b, x);
-        case 8: return solve_fixed<8>(m, b, x);
-        default: return solve_dynamic(n, m, b, x);
-    }
-}
-
-}  // namespace
-
-namespace fop {
-
-int plant_acceleration(fop_plant *p, double t, const double *q, const double *qd,
-                       const double *tau, double *qdd) {
-    if (p->ws.call(p->robot->desc->plant, {&t, q, qd, tau, p->pp}, {p->m, p->force}) != FOP_OK) {
+// qdd = M^-1 force.  N > 0: n = N at compile time, M and force on the stack, fixed-size
+// Eigen LLT; N = 0: the plant's buffers and an in-place LLT (no allocation either way).
+template <int N>
+int acceleration(fop_plant *p, double t, const double *q, const double *qd, const double *tau,
+                 double *qdd) {
+    double m_stack[N > 0 ? N * N : 1], f_stack[N > 0 ? N : 1];
+    double *m = N > 0 ? m_stack : p->m, *force = N > 0 ? f_stack : p->force;
+    if (p->ws.call(p->robot->desc->plant, {&t, q, qd, tau, p->pp}, {m, force}) != FOP_OK) {
         p->error = "plant: generated plant function failed";
         return FOP_ERR_GENERATED;
     }
-    if (!spd_solve(p->nq, p->m, p->force, qdd)) {
+    bool ok;
+    if constexpr (N > 0) {
+        const Eigen::Map<const Eigen::Matrix<double, N, N>> mat(m);
+        const Eigen::LLT<Eigen::Matrix<double, N, N>> llt(mat);
+        ok = llt.info() == Eigen::Success;
+        if (ok) {
+            Eigen::Map<Eigen::Matrix<double, N, 1>> out(qdd);
+            out = llt.solve(Eigen::Map<const Eigen::Matrix<double, N, 1>>(force));
+        }
+    } else {
+        ok = solve_dynamic(p->nq, m, force, qdd);
+    }
+    if (!ok) {
         p->error = "plant: the inertia matrix is not positive definite";
         return FOP_ERR_NUMERIC;
     }
     return FOP_OK;
 }
 
-int plant_rk4(fop_plant *p, double t, double *q, double *qd, const double *tau, double h) {
-    const int n = p->nq;
-    double *k1q = p->k1q, *k1v = p->k1v, *k2q = p->k2q, *k2v = p->k2v, *k3q = p->k3q,
-           *k3v = p->k3v, *k4q = p->k4q, *k4v = p->k4v, *qs = p->qs, *vs = p->vs;
+}  // namespace
+
+namespace fop {
+
+namespace {
+
+// One RK4 step.  N > 0: n = N known at compile time and the stages on the stack (the
+// compiler unrolls and keeps them in registers); N = 0: n = p->nq, stages in the plant's
+// buffers.  Same arithmetic either way.
+template <int N>
+int rk4(fop_plant *p, double t, double *q, double *qd, const double *tau, double h) {
+    const int n = N > 0 ? N : p->nq;
+    double stack[N > 0 ? 12 * N : 1];
+    double *base = N > 0 ? stack : p->stages;
+    double *k1q = base, *k1v = base + n, *k2q = base + 2 * n, *k2v = base + 3 * n,
+           *k3q = base + 4 * n, *k3v = base + 5 * n, *k4q = base + 6 * n, *k4v = base + 7 * n,
+           *qs = base + 8 * n, *vs = base + 9 * n, *q_new = base + 10 * n,
+           *qd_new = base + 11 * n;
     int s;
     for (int i = 0; i < n; ++i) k1q[i] = qd[i];
-    if ((s = plant_acceleration(p, t, q, qd, tau, k1v)) != FOP_OK) return s;
+    if ((s = acceleration<N>(p, t, q, qd, tau, k1v)) != FOP_OK) return s;
     for (int i = 0; i < n; ++i) {
         qs[i] = q[i] + 0.5 * h * k1q[i];
         vs[i] = qd[i] + 0.5 * h * k1v[i];
         k2q[i] = vs[i];
     }
-    if ((s = plant_acceleration(p, t + 0.5 * h, qs, vs, tau, k2v)) != FOP_OK) return s;
+    if ((s = acceleration<N>(p, t + 0.5 * h, qs, vs, tau, k2v)) != FOP_OK) return s;
     for (int i = 0; i < n; ++i) {
         qs[i] = q[i] + 0.5 * h * k2q[i];
         vs[i] = qd[i] + 0.5 * h * k2v[i];
         k3q[i] = vs[i];
     }
-    if ((s = plant_acceleration(p, t + 0.5 * h, qs, vs, tau, k3v)) != FOP_OK) return s;
+    if ((s = acceleration<N>(p, t + 0.5 * h, qs, vs, tau, k3v)) != FOP_OK) return s;
     for (int i = 0; i < n; ++i) {
         qs[i] = q[i] + h * k3q[i];
         vs[i] = qd[i] + h * k3v[i];
         k4q[i] = vs[i];
     }
-    if ((s = plant_acceleration(p, t + h, qs, vs, tau, k4v)) != FOP_OK) return s;
-    double *q_new = p->q_new, *qd_new = p->qd_new;
+    if ((s = acceleration<N>(p, t + h, qs, vs, tau, k4v)) != FOP_OK) return s;
     for (int i = 0; i < n; ++i) {
         q_new[i] = q[i] + h / 6.0 * (k1q[i] + 2.0 * k2q[i] + 2.0 * k3q[i] + k4q[i]);
         qd_new[i] = qd[i] + h / 6.0 * (k1v[i] + 2.0 * k2v[i] + 2.0 * k3v[i] + k4v[i]);
@@ -106,6 +107,37 @@ int plant_rk4(fop_plant *p, double t, double *q, double *qd, const double *tau, 
         qd[i] = qd_new[i];
     }
     return FOP_OK;
+}
+
+}  // namespace
+
+int plant_rk4(fop_plant *p, double t, double *q, double *qd, const double *tau, double h) {
+    switch (p->nq) {
+        case 1: return rk4<1>(p, t, q, qd, tau, h);
+        case 2: return rk4<2>(p, t, q, qd, tau, h);
+        case 3: return rk4<3>(p, t, q, qd, tau, h);
+        case 4: return rk4<4>(p, t, q, qd, tau, h);
+        case 5: return rk4<5>(p, t, q, qd, tau, h);
+        case 6: return rk4<6>(p, t, q, qd, tau, h);
+        case 7: return rk4<7>(p, t, q, qd, tau, h);
+        case 8: return rk4<8>(p, t, q, qd, tau, h);
+        default: return rk4<0>(p, t, q, qd, tau, h);
+    }
+}
+
+int plant_acceleration(fop_plant *p, double t, const double *q, const double *qd,
+                       const double *tau, double *qdd) {
+    switch (p->nq) {
+        case 1: return acceleration<1>(p, t, q, qd, tau, qdd);
+        case 2: return acceleration<2>(p, t, q, qd, tau, qdd);
+        case 3: return acceleration<3>(p, t, q, qd, tau, qdd);
+        case 4: return acceleration<4>(p, t, q, qd, tau, qdd);
+        case 5: return acceleration<5>(p, t, q, qd, tau, qdd);
+        case 6: return acceleration<6>(p, t, q, qd, tau, qdd);
+        case 7: return acceleration<7>(p, t, q, qd, tau, qdd);
+        case 8: return acceleration<8>(p, t, q, qd, tau, qdd);
+        default: return acceleration<0>(p, t, q, qd, tau, qdd);
+    }
 }
 
 }  // namespace fop
@@ -132,15 +164,9 @@ int fop_plant_create_for(const fop_robot *robot, fop_plant **out) {
         fop_plant_destroy(p);
         return status;
     }
-    double *b = p->block;
-    p->m = b;
-    b += n * n;
-    double **views[] = {&p->force, &p->k1q, &p->k1v, &p->k2q, &p->k2v, &p->k3q, &p->k3v,
-                        &p->k4q, &p->k4v, &p->qs, &p->vs, &p->q_new, &p->qd_new};
-    for (double **v : views) {
-        *v = b;
-        b += n;
-    }
+    p->m = p->block;
+    p->force = p->m + n * n;
+    p->stages = p->force + n;
     *out = p;
     return FOP_OK;
 }

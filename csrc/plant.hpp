@@ -12,10 +12,10 @@ struct fop_plant {
     int nq = 0;
     double t = 0;                     // the plant's clock (time-varying terms)
     double pp[FOPGEN_PLANT_NP] = {};  // plant parameter vector, layout from generated code
-    // Scratch, allocated at create: M (nq^2), force and the RK4 stages (11 nq).
+    // Scratch, allocated at create: M (nq^2), force (nq) and, for nq > 8, the RK4 stages
+    // (12 nq; smaller robots keep them on the stack).
     double *block = nullptr;
-    double *m = nullptr, *force = nullptr;
-    double *k1q, *k1v, *k2q, *k2v, *k3q, *k3v, *k4q, *k4v, *qs, *vs, *q_new, *qd_new;
+    double *m = nullptr, *force = nullptr, *stages = nullptr;
     fop::Workspace ws;
     const char *error = "";
 };

@@ -105,6 +105,10 @@ def robot_functions(robot: RobotModel, prefix: str) -> dict[str, ca.Function]:
         if short not in expr:
             continue
         args, res = expr[short]
+        # Common subexpressions (M and h share a chain's kinematics; the trajectory-free law
+        # repeats sin/cos of q) are evaluated once: the same operations on the same values,
+        # so the same results, bit for bit, with less work.
+        res = ca.cse(res)
         out[short] = ca.Function(prefix + short, args, res, list(names_in), list(names_out))
     return out
 
