@@ -7,35 +7,10 @@
 #include <new>
 
 #include "controller.hpp"
-#include "fopgen.h"
+#include "params.hpp"
 #include "status.hpp"
-#include "trajectory.hpp"
 
 namespace {
-
-void pack_params(const fop_foptsmc_params &in, double *p) {
-    p[FOPGEN_FOPTSMC_P_A1] = in.a1;
-    p[FOPGEN_FOPTSMC_P_A2] = in.a2;
-    p[FOPGEN_FOPTSMC_P_A3] = in.a3;
-    p[FOPGEN_FOPTSMC_P_B1] = in.b1;
-    p[FOPGEN_FOPTSMC_P_B2] = in.b2;
-    p[FOPGEN_FOPTSMC_P_ETA] = in.eta;
-    p[FOPGEN_FOPTSMC_P_MU] = in.mu;
-    p[FOPGEN_FOPTSMC_P_PHI1] = in.phi1;
-    p[FOPGEN_FOPTSMC_P_PHI2] = in.phi2;
-    p[FOPGEN_FOPTSMC_P_PHI3] = in.phi3;
-    p[FOPGEN_FOPTSMC_P_E_MIN] = in.e_min;
-}
-
-void pack_params(const fop_baseline_params &in, double *p) {
-    p[FOPGEN_BASELINE_P_K1] = in.k1;
-    p[FOPGEN_BASELINE_P_K2] = in.k2;
-    p[FOPGEN_BASELINE_P_G1] = in.g1;
-    p[FOPGEN_BASELINE_P_G2] = in.g2;
-    p[FOPGEN_BASELINE_P_KAPPA0] = in.kappa0;
-    p[FOPGEN_BASELINE_P_KAPPA1] = in.kappa1;
-    p[FOPGEN_BASELINE_P_RHO_A] = in.rho_a;
-}
 
 // Common part of the two create functions: robot, allocation, engine, workspace.
 int create(const fop_robot *robot, int kind, double alpha, double dt,
@@ -116,7 +91,7 @@ int create_foptsmc(const fop_robot *robot, const fop_foptsmc_params *params, dou
     int status = fop_foptsmc_params_check(&p);
     if (status != FOP_OK) return status;
     status = create(robot, FOP_CONTROLLER_FOPTSMC, p.alpha, dt, frac, out);
-    if (status == FOP_OK) pack_params(p, (*out)->p);
+    if (status == FOP_OK) fop::pack_params(p, (*out)->p);
     return status;
 }
 
@@ -131,7 +106,7 @@ int create_baseline(const fop_robot *robot, const fop_baseline_params *params, d
     int status = fop_baseline_params_check(&p);
     if (status != FOP_OK) return status;
     status = create(robot, FOP_CONTROLLER_BASELINE, p.alpha, dt, frac, out);
-    if (status == FOP_OK) pack_params(p, (*out)->p);
+    if (status == FOP_OK) fop::pack_params(p, (*out)->p);
     return status;
 }
 
@@ -164,24 +139,6 @@ int fop_controller_create_baseline_for(const fop_robot *robot, const fop_baselin
 int fop_controller_kind_of(const fop_controller *c) { return c ? c->kind : -1; }
 
 const fop_robot *fop_controller_robot(const fop_controller *c) { return c ? c->robot : nullptr; }
-
-int fop_foptsmc_predefined_time_bound(const fop_foptsmc_params *params, int n, double *t1,
-                                      double *t2) {
-    int status = fop_foptsmc_params_check(params);
-    if (status != FOP_OK) return status;
-    if (n < 1) return fop::fail(FOP_ERR_PARAM, "n = %d joints must be >= 1", n);
-    if (!t1 || !t2) return fop::fail(FOP_ERR_NULL, "t1 or t2 is NULL");
-    double p[FOPGEN_FOPTSMC_NP];
-    pack_params(*params, p);
-    const double nd = n;
-    const casadi_real *arg[fopgen_predefined_time_bound_SZ_ARG + 1] = {p, &nd};
-    casadi_real *res[fopgen_predefined_time_bound_SZ_RES + 1] = {t1, t2};
-    casadi_int iw[fopgen_predefined_time_bound_SZ_IW + 1];
-    casadi_real w[fopgen_predefined_time_bound_SZ_W + 1];
-    if (fopgen_predefined_time_bound(arg, res, iw, w, 0) != 0)
-        return fop::fail(FOP_ERR_GENERATED, "generated fopgen_predefined_time_bound failed");
-    return FOP_OK;
-}
 
 int fop_controller_step(fop_controller *c, const double *q, const double *qd,
                         const double *q_des, const double *qd_des, const double *qdd_des,
@@ -252,15 +209,6 @@ double fop_controller_dt(const fop_controller *c) { return c ? c->dt : 0.0; }
 
 const char *fop_controller_error(const fop_controller *c) {
     return c ? c->error : "NULL controller";
-}
-
-int fop_paper_trajectory(double t, double *q_des, double *qd_des, double *qdd_des) {
-    if (!std::isfinite(t)) return fop::fail(FOP_ERR_NONFINITE, "t = %g is not finite", t);
-    if (!q_des || !qd_des || !qdd_des)
-        return fop::fail(FOP_ERR_NULL, "fop_paper_trajectory: an output pointer is NULL");
-    if (fop::trajectory_eval(fop_trajectory_paper(), t, q_des, qd_des, qdd_des) != FOP_OK)
-        return fop::fail(FOP_ERR_GENERATED, "generated fopgen_paper_trajectory failed");
-    return FOP_OK;
 }
 
 }  // extern "C"

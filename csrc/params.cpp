@@ -1,7 +1,11 @@
-// FoPtSMC parameters: Table 1 defaults, the phi bound, and range validation (Section 5).
+// FoPtSMC parameters: Table 1 defaults, the phi bound, range validation (Section 5), the
+// generated predefined-time bounds (eq. 20, 28); the comparison controller's parameters.
 #include <cmath>
 
+#include "fopgen.h"
+#include "fopgen_params.h"
 #include "foptsmc.h"
+#include "params.hpp"
 #include "status.hpp"
 
 extern "C" {
@@ -96,6 +100,56 @@ int fop_baseline_params_check(const fop_baseline_params *p) {
         {"rho_a", p->rho_a, 0.0, INFINITY, true},  {"alpha", p->alpha, 0.0, 1.0, false},
     };
     return check_fields(fields);
+}
+
+}  // extern "C"
+
+namespace fop {
+
+void pack_params(const fop_foptsmc_params &in, double *p) {
+    p[FOPGEN_FOPTSMC_P_A1] = in.a1;
+    p[FOPGEN_FOPTSMC_P_A2] = in.a2;
+    p[FOPGEN_FOPTSMC_P_A3] = in.a3;
+    p[FOPGEN_FOPTSMC_P_B1] = in.b1;
+    p[FOPGEN_FOPTSMC_P_B2] = in.b2;
+    p[FOPGEN_FOPTSMC_P_ETA] = in.eta;
+    p[FOPGEN_FOPTSMC_P_MU] = in.mu;
+    p[FOPGEN_FOPTSMC_P_PHI1] = in.phi1;
+    p[FOPGEN_FOPTSMC_P_PHI2] = in.phi2;
+    p[FOPGEN_FOPTSMC_P_PHI3] = in.phi3;
+    p[FOPGEN_FOPTSMC_P_E_MIN] = in.e_min;
+}
+
+void pack_params(const fop_baseline_params &in, double *p) {
+    p[FOPGEN_BASELINE_P_K1] = in.k1;
+    p[FOPGEN_BASELINE_P_K2] = in.k2;
+    p[FOPGEN_BASELINE_P_G1] = in.g1;
+    p[FOPGEN_BASELINE_P_G2] = in.g2;
+    p[FOPGEN_BASELINE_P_KAPPA0] = in.kappa0;
+    p[FOPGEN_BASELINE_P_KAPPA1] = in.kappa1;
+    p[FOPGEN_BASELINE_P_RHO_A] = in.rho_a;
+}
+
+}  // namespace fop
+
+extern "C" {
+
+int fop_foptsmc_predefined_time_bound(const fop_foptsmc_params *params, int n, double *t1,
+                                      double *t2) {
+    int status = fop_foptsmc_params_check(params);
+    if (status != FOP_OK) return status;
+    if (n < 1) return fop::fail(FOP_ERR_PARAM, "n = %d joints must be >= 1", n);
+    if (!t1 || !t2) return fop::fail(FOP_ERR_NULL, "t1 or t2 is NULL");
+    double p[FOPGEN_FOPTSMC_NP];
+    fop::pack_params(*params, p);
+    const double nd = n;
+    const casadi_real *arg[fopgen_predefined_time_bound_SZ_ARG + 1] = {p, &nd};
+    casadi_real *res[fopgen_predefined_time_bound_SZ_RES + 1] = {t1, t2};
+    casadi_int iw[fopgen_predefined_time_bound_SZ_IW + 1];
+    casadi_real w[fopgen_predefined_time_bound_SZ_W + 1];
+    if (fopgen_predefined_time_bound(arg, res, iw, w, 0) != 0)
+        return fop::fail(FOP_ERR_GENERATED, "generated fopgen_predefined_time_bound failed");
+    return FOP_OK;
 }
 
 }  // extern "C"

@@ -8,8 +8,9 @@
 
 namespace fop {
 
-// Record a formatted message for fop_last_error() and return `status`.  Only for create and
-// validation paths: it formats with vsnprintf, which a real-time step must not do.
+// Record a formatted message for fop_last_error() and return `status`.  For create and
+// validation calls and for the loops' (fop_loop_run, fop_rt_run) reports of why they stopped;
+// never inside a step: it formats with vsnprintf.
 int fail(int status, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 // Clear fop_last_error() (call at the start of every create/validate).
 void clear_last_error();

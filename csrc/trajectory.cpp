@@ -202,6 +202,15 @@ void fop_trajectory_destroy(fop_trajectory *tr) {
     std::free(tr);
 }
 
+int fop_paper_trajectory(double t, double *q_des, double *qd_des, double *qdd_des) {
+    if (!std::isfinite(t)) return fop::fail(FOP_ERR_NONFINITE, "t = %g is not finite", t);
+    if (!q_des || !qd_des || !qdd_des)
+        return fop::fail(FOP_ERR_NULL, "fop_paper_trajectory: an output pointer is NULL");
+    if (fop::trajectory_eval(fop_trajectory_paper(), t, q_des, qd_des, qdd_des) != FOP_OK)
+        return fop::fail(FOP_ERR_GENERATED, "generated fopgen_paper_trajectory failed");
+    return FOP_OK;
+}
+
 int fop_trajectory_nq(const fop_trajectory *tr) { return tr ? tr->nq : 0; }
 
 int fop_trajectory_eval(const fop_trajectory *tr, double t, double *q_des, double *qd_des,
