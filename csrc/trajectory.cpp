@@ -47,6 +47,16 @@ int samples(const fop_trajectory *tr, double t, double *q, double *qd, double *q
     const double x = (t - tr->t0) / tr->h;
     long long k;
     double s;
+    if (x < -1e-9 || x > static_cast<double>(tr->n - 1) + 1e-9) {
+        // Outside the samples: the nearest end pose held, at rest (consistent derivatives).
+        const long long end = x < 0 ? 0 : (tr->n - 1) * n;
+        for (int i = 0; i < n; ++i) {
+            q[i] = Q[end + i];
+            qd[i] = 0.0;
+            qdd[i] = 0.0;
+        }
+        return FOP_OK;
+    }
     if (!(x > 0)) {
         k = 0;
         s = 0;

@@ -265,7 +265,8 @@ def load(urdf: Union[str, bytes, pathlib.Path], joints: Optional[Sequence[str]] 
             raise URDFError(f"joint {j.name!r} is fixed: it cannot be a joint of the chain")
         if j.type not in _SUPPORTED:
             raise URDFError(f"joint {j.name!r} is {j.type}: only revolute and continuous "
-                            "joints are supported in the chain")
+                            "joints are supported in the chain; choose a chain without it "
+                            "with joints= or tip= (command line: --joints, --tip)")
 
     # -- the chain ---------------------------------------------------------------------
     if joints is not None:
@@ -312,8 +313,8 @@ def load(urdf: Union[str, bytes, pathlib.Path], joints: Optional[Sequence[str]] 
         for a, b in zip(chain, chain[1:]):
             if path_joints(b.parent, a.child) is None:
                 raise URDFError(f"the movable joints are not one serial chain ({a.name!r} "
-                                f"and {b.name!r} are on different branches): pass joints= "
-                                "or root=/tip=")
+                                f"and {b.name!r} are on different branches): choose the chain with "
+                                "joints= or root=/tip= (command line: --joints, --root/--tip)")
         for j in chain:
             check_type(j)
 
@@ -343,6 +344,16 @@ def load(urdf: Union[str, bytes, pathlib.Path], joints: Optional[Sequence[str]] 
         _default_origin(j.element)
         if j.name in in_chain and j.element.find("axis") is None:
             ET.SubElement(j.element, "axis", {"xyz": "1 0 0"})
+        elif j.name in in_chain:
+            try:
+                axis = [float(v) for v in j.element.find("axis").get("xyz", "1 0 0").split()]
+            except ValueError:
+                axis = []
+            if len(axis) != 3 or not all(math.isfinite(v) for v in axis) \
+                    or math.hypot(*axis) == 0.0:
+                raise URDFError(f"joint {j.name!r} has an invalid axis "
+                                f"{j.element.find('axis').get('xyz')!r}: need three numbers, "
+                                "not all zero")
     for el in list(tree):
         if el.tag not in ("link", "joint"):
             tree.remove(el)

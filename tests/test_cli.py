@@ -70,6 +70,8 @@ def test_codegen_force_and_argument_errors(tmp_path, capsys):
                       "--out", str(tmp_path / "z"))
     assert rc == 2 and "--urdf" in err
     assert not (tmp_path / "y").exists() and not (tmp_path / "z").exists()
+    rc, _, err = _run(capsys, "run", "--robot", "ur5", "--urdf", str(tmp_path / "a.urdf"))
+    assert rc == 2 and "not both" in err
 
 
 @pytest.mark.slow

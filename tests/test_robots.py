@@ -83,6 +83,12 @@ def test_bad_urdf_input_is_refused_clearly(tmp_path):
         foptsmc.Robot.from_urdf(bad)
     with pytest.raises(foptsmc.InvalidInputError, match="unknown robot"):
         foptsmc.Robot.builtin("kuka")
+    zero_axis = (DATA / "two_link.urdf").read_text().replace('xyz="0 -1 0"', 'xyz="0 0 0"', 1)
+    with pytest.raises(foptsmc.InvalidInputError, match="invalid axis"):
+        foptsmc.Robot.from_urdf(zero_axis)
+    tip_gripper = bad.replace('type="revolute"', 'type="prismatic"')
+    with pytest.raises(foptsmc.InvalidInputError, match="--joints"):
+        foptsmc.Robot.from_urdf(tip_gripper)
 
 
 def test_cache_is_reused_by_a_new_process(tmp_path):
@@ -138,6 +144,14 @@ def test_samples_derivatives_by_spline():
     tn = np.sort(np.concatenate([t[::2], [0.0105, 1.2345]]))
     trn = foptsmc.Trajectory.from_samples(tn, np.sin(tn))
     assert abs(trn.evaluate(1.0)[0][0] - np.sin(1.0)) < 1e-8
+    # Outside the samples the end pose is held at rest.
+    for tt, end in ((-1.0, 0.0), (5.0, 2.0)):
+        q, qd, qdd = tr.evaluate(tt)
+        assert q[0] == np.sin(end) and qd[0] == 0.0 and qdd[0] == 0.0
+        rq, rqd, rqdd = tr.reference_evaluator()(tt)
+        assert rq[0] == q[0] and rqd[0] == 0.0 and rqdd[0] == 0.0
+    with pytest.raises(foptsmc.InvalidInputError, match="amplitude"):
+        foptsmc.Trajectory.sinusoid([0.1, 0.2, -0.3, 0.4], [0.3, 0.3], 1.0)
     with pytest.raises(foptsmc.InvalidInputError, match="increasing"):
         foptsmc.Trajectory.from_samples([0, 1, 1], [0, 1, 2])
     with pytest.raises(foptsmc.InvalidInputError, match="shape"):

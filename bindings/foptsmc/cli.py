@@ -30,7 +30,7 @@ def _fmt(v: float, digits: int = 4) -> str:
 
 
 def _add_robot_args(p, default_robot: str | None) -> None:
-    p.add_argument("--robot", choices=ROBOTS, default=default_robot,
+    p.add_argument("--robot", choices=ROBOTS, default=None,
                    help="a built-in robot" + (f" (default {default_robot})"
                                               if default_robot else ""))
     p.add_argument("--urdf", metavar="FILE", help="a URDF file (instead of --robot)")
@@ -46,8 +46,10 @@ def _check_robot_args(args) -> None:
         extra = [f"--{k}" for k in ("joints", "root", "tip", "name") if getattr(args, k)]
         if extra:
             raise CLIError(f"{', '.join(extra)}: only with --urdf")
-    if (args.root is None) != (args.tip is None):
-        raise CLIError("--root and --tip go together")
+    if args.urdf is not None and args.robot is not None:
+        raise CLIError("give --urdf FILE or --robot NAME, not both")
+    if args.root is not None and args.tip is None:
+        raise CLIError("--root needs --tip (the chain's last link)")
 
 
 def _robot(args):
@@ -247,7 +249,8 @@ def _cmd_bench_fractional(args) -> int:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="foptsmc", description=__doc__)
+    ap = argparse.ArgumentParser(prog="foptsmc", description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = ap.add_subparsers(dest="command", required=True)
     r = sub.add_parser("run", help="run one scenario (default: the paper's) and print a "
                                    "summary")

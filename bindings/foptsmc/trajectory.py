@@ -58,10 +58,17 @@ class Trajectory:
         Scalars broadcast to the length of ``center``."""
         center = _row(center, "center")
         n = center.size
-        amplitude, omega = (_row(np.broadcast_to(np.asarray(v, float), (n,)), name, n)
-                            for v, name in ((amplitude, "amplitude"), (omega, "omega")))
-        phase = np.zeros(n) if phase is None else _row(
-            np.broadcast_to(np.asarray(phase, float), (n,)), "phase", n)
+
+        def per_joint(value, name):
+            try:
+                return _row(np.broadcast_to(np.asarray(value, float), (n,)), name, n)
+            except (TypeError, ValueError) as exc:
+                if isinstance(exc, InvalidInputError):
+                    raise
+                raise InvalidInputError(f"{name} must be a number or {n} numbers (one per "
+                                        f"joint of center), got {value!r}") from None
+        amplitude, omega = per_joint(amplitude, "amplitude"), per_joint(omega, "omega")
+        phase = np.zeros(n) if phase is None else per_joint(phase, "phase")
         out = ffi.new("fop_trajectory **")
         check_create(lib.fop_trajectory_create_sinusoid(
             n, as_ptr(center), as_ptr(amplitude), as_ptr(omega), as_ptr(phase), out))
@@ -92,7 +99,7 @@ class Trajectory:
         splines onto the grid t_0 + k h, h the smallest spacing.  In C, a time within 1e-9 h of
         a grid point gets that sample; values between grid points are cubic Hermite
         interpolations (q from q and qd, qd from qd and qdd; qdd
-        linear), and the first / last sample is held outside [t_0, t_N-1]."""
+        linear), and outside [t_0, t_N-1] the first / last pose is held at rest (qd = qdd = 0)."""
         t = _row(t, "t")
         if t.size < 2:
             raise InvalidInputError("from_samples needs at least 2 samples")
@@ -182,6 +189,9 @@ class Trajectory:
         def samples(t):
             x = (t - d["t0"]) / d["h"]
             last = d["q"].shape[0] - 1
+            if x < -1e-9 or x > last + 1e-9:  # the end pose held at rest, as in C
+                end = 0 if x < 0 else last
+                return d["q"][end].copy(), np.zeros(self.n), np.zeros(self.n)
             if x <= 0:
                 return d["q"][0].copy(), d["qd"][0].copy(), d["qdd"][0].copy()
             if x >= last:

@@ -145,7 +145,8 @@ int fop_trajectory_create_sinusoid(int nq, const double *center, const double *a
  * three arrays are required (foptsmc.Trajectory.from_samples computes missing derivatives)
  * and copied.  A time within 1e-9 h of a grid point gets that sample; between samples:
  * cubic Hermite of q (from q, qd) and of qd (from qd, qdd),
- * linear qdd; before t0 / after the last sample: the first / last sample held. */
+ * linear qdd; more than 1e-9 h before t0 / after the last sample: the first / last pose
+ * held at rest (qd = qdd = 0). */
 int fop_trajectory_create_samples(int nq, long long n, double t0, double h, const double *q,
                                   const double *qd, const double *qdd, fop_trajectory **out);
 void fop_trajectory_destroy(fop_trajectory *tr);

@@ -188,14 +188,14 @@ static void test_samples_grid(int nq, long long n, double t0, double h, int exac
     /* And cubic Hermite is really used, not linear interpolation (which errs ~ h^2 / 8). */
     CHECK(eq < h * h / 8 * 1e-3);
 
-    /* Outside [t0, t_end]: the first / last sample held (bit-exact). */
+    /* Outside [t0, t_end]: the first / last pose held (bit-exact), at rest. */
     const double before[] = {t0 - h * 0.5, t0 - 1.0, t0 - 1e6};
     for (size_t j = 0; j < 3; ++j) {
         CHECK_STATUS(fop_trajectory_eval(tr, before[j], q, qd, qdd), FOP_OK);
         for (int i = 0; i < nq; ++i) {
             CHECK(q[i] == f_q(t0, i));
-            CHECK(qd[i] == f_qd(t0, i));
-            CHECK(qdd[i] == f_qdd(t0, i));
+            CHECK(qd[i] == 0.0);
+            CHECK(qdd[i] == 0.0);
         }
     }
     const double after[] = {t_end + h * 0.5, t_end + 1.0, t_end + 1e6};
@@ -204,8 +204,8 @@ static void test_samples_grid(int nq, long long n, double t0, double h, int exac
         for (int i = 0; i < nq; ++i) {
             const double te = t0 + (double)(n - 1) * h; /* the sample's own time */
             CHECK(q[i] == f_q(te, i));
-            CHECK(qd[i] == f_qd(te, i));
-            CHECK(qdd[i] == f_qdd(te, i));
+            CHECK(qd[i] == 0.0);
+            CHECK(qdd[i] == 0.0);
         }
     }
     fop_trajectory_destroy(tr);
