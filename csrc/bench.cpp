@@ -37,8 +37,15 @@ const char *fop_build_info(void) {
 }
 
 double fop_bench_timer_overhead(long long n) {
+    // Bounded (at most 10^7 pairs, 80 MB) and no C++ exception crosses the C API.
     if (n < 1) n = 1;
-    std::vector<long long> d(static_cast<size_t>(n));
+    if (n > 10000000LL) n = 10000000LL;
+    std::vector<long long> d;
+    try {
+        d.resize(static_cast<size_t>(n));
+    } catch (...) {
+        return -1.0;
+    }
     for (long long k = 0; k < n; ++k) {
         const long long a = now_ns();
         d[static_cast<size_t>(k)] = now_ns() - a;

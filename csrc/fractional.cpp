@@ -51,6 +51,8 @@ int FracEngine::init(double alpha, double dt, int channels, const fop_frac_confi
     alpha_ = alpha;
     dt_ = dt;
     scale_ = std::pow(dt, -alpha);
+    if (!std::isfinite(scale_) || !std::isfinite(1.0 / dt))
+        return fail(FOP_ERR_DT, "dt = %g is too small: dt^-alpha or 1/dt overflows", dt);
     channels_ = channels;
     window_ = window;
     weights_ = alloc_doubles(window);
@@ -171,6 +173,13 @@ void FracEngine::evaluate(const double *x, double *d_alpha, double *d_1alpha) {
     }
 }
 
+bool FracEngine::pending_finite() const {
+    for (int c = 0; c < channels_; ++c)
+        if (!std::isfinite(y_next_[c]) || !std::isfinite((y_next_[c] - y_prev_[c]) / dt_))
+            return false;
+    return true;
+}
+
 void FracEngine::commit() {
     const int W = window_;
     head_ = (head_ == 0) ? W - 1 : head_ - 1;
@@ -234,7 +243,12 @@ int fop_frac_step(fop_frac *f, const double *x, double *d_alpha, double *d_1alph
         return FOP_ERR_NONFINITE;
     }
     f->engine.evaluate(x, d_alpha, d_1alpha);
+    if (!f->engine.pending_finite()) {
+        f->error = "fop_frac_step: the derivative overflows (state unchanged)";
+        return FOP_ERR_NUMERIC;
+    }
     f->engine.commit();
+    f->error = "";
     return FOP_OK;
 }
 

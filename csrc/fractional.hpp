@@ -42,6 +42,8 @@ class FracEngine {
     // Compute D^alpha / D^(1+alpha) at a new sample x without changing the state
     // (either output may be NULL).  commit() then accepts the sample.
     void evaluate(const double *x, double *d_alpha, double *d_1alpha);
+    // After evaluate(): the pending D^alpha and D^(1+alpha) are finite (else do not commit).
+    bool pending_finite() const;
     void commit();
     void reset();
 

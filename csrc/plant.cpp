@@ -226,7 +226,13 @@ int fop_plant_acceleration(fop_plant *p, const double *q, const double *qd, cons
         p->error = "plant: qdd is NULL";
         return FOP_ERR_NULL;
     }
-    return fop::plant_acceleration(p, p->t, q, qd, tau, qdd);
+    s = fop::plant_acceleration(p, p->t, q, qd, tau, qdd);
+    if (s == FOP_OK && !fop::all_finite(qdd, p->nq)) {
+        p->error = "plant: the acceleration is not finite (inputs too large?)";
+        return FOP_ERR_NUMERIC;
+    }
+    if (s == FOP_OK) p->error = "";
+    return s;
 }
 
 void fop_plant_set_time(fop_plant *p, double t) {

@@ -146,17 +146,21 @@ int validate(const fop_robot_desc *d, fop_robot *r) {
 }
 
 // One evaluation with scratch memory allocated for it (analysis calls, not steps).
+// The result (`count` values) must be finite: FOP_ERR_NUMERIC otherwise.
 int eval_once(const fop_robot *r, const fop_function &f, std::initializer_list<const double *> args,
-              std::initializer_list<double *> res) {
+              double *res, int count) {
     try {
         fop::Workspace ws;
         int s = ws.init(r->sizes);
         if (s != FOP_OK) return s;
-        if (ws.call(f, args, res) != FOP_OK)
+        if (ws.call(f, args, {res}) != FOP_OK)
             return fop::fail(FOP_ERR_GENERATED, "generated %s failed", f.name);
-    } catch (const std::bad_alloc &) {
+    } catch (...) {  // no C++ exception crosses the C API
         return fop::fail(FOP_ERR_NOMEM, "out of memory");
     }
+    if (!fop::all_finite(res, count))
+        return fop::fail(FOP_ERR_NUMERIC, "%s: the result is not finite (inputs too large?)",
+                         f.name);
     return FOP_OK;
 }
 
@@ -214,19 +218,19 @@ const fop_robot_desc *fop_robot_desc_of(const fop_robot *r) { return r ? r->desc
 int fop_robot_mass(const fop_robot *r, const double *q, double *m) {
     fop::clear_last_error();
     int s = check_inputs("fop_robot_mass", r, {q}, m);
-    return s != FOP_OK ? s : eval_once(r, r->desc->mass, {q}, {m});
+    return s != FOP_OK ? s : eval_once(r, r->desc->mass, {q}, m, r->nq * r->nq);
 }
 
 int fop_robot_bias(const fop_robot *r, const double *q, const double *qd, double *h) {
     fop::clear_last_error();
     int s = check_inputs("fop_robot_bias", r, {q, qd}, h);
-    return s != FOP_OK ? s : eval_once(r, r->desc->bias, {q, qd}, {h});
+    return s != FOP_OK ? s : eval_once(r, r->desc->bias, {q, qd}, h, r->nq);
 }
 
 int fop_robot_gravity(const fop_robot *r, const double *q, double *g) {
     fop::clear_last_error();
     int s = check_inputs("fop_robot_gravity", r, {q}, g);
-    return s != FOP_OK ? s : eval_once(r, r->desc->gravity, {q}, {g});
+    return s != FOP_OK ? s : eval_once(r, r->desc->gravity, {q}, g, r->nq);
 }
 
 int fop_robot_coriolis(const fop_robot *r, const double *q, const double *qd, double *c) {
@@ -236,7 +240,7 @@ int fop_robot_coriolis(const fop_robot *r, const double *q, const double *qd, do
     if (!r->desc->coriolis.eval)
         return fop::fail(FOP_ERR_CONFIG, "robot %s has no generated C(q, qd) (only h = C qd + G)",
                          r->desc->name);
-    return eval_once(r, r->desc->coriolis, {q, qd}, {c});
+    return eval_once(r, r->desc->coriolis, {q, qd}, c, r->nq * r->nq);
 }
 
 }  // extern "C"

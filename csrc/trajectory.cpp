@@ -218,6 +218,8 @@ int fop_paper_trajectory(double t, double *q_des, double *qd_des, double *qdd_de
         return fop::fail(FOP_ERR_NULL, "fop_paper_trajectory: an output pointer is NULL");
     if (fop::trajectory_eval(fop_trajectory_paper(), t, q_des, qd_des, qdd_des) != FOP_OK)
         return fop::fail(FOP_ERR_GENERATED, "generated fopgen_paper_trajectory failed");
+    if (!fop::all_finite(q_des, 3) || !fop::all_finite(qd_des, 3) || !fop::all_finite(qdd_des, 3))
+        return fop::fail(FOP_ERR_NUMERIC, "fop_paper_trajectory: not finite at t = %g", t);
     return FOP_OK;
 }
 

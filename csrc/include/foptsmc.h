@@ -336,7 +336,8 @@ int fop_model_gravity(const double *q, double *g);
 
 /* Compiler, flags, Eigen version and build type this library was built with. */
 const char *fop_build_info(void);
-/* Median cost (ns) of one clock_gettime(CLOCK_MONOTONIC) pair, over n calls. */
+/* Median cost (ns) of one clock_gettime(CLOCK_MONOTONIC) pair, over n calls (capped at 10^7;
+ * -1 if the buffer cannot be allocated). */
 double fop_bench_timer_overhead(long long n);
 /* Closed loop on cfg's trajectory for n cycles from cfg's initial state, timing every
  * controller step and every plant step (RK4, cfg->substeps) separately with

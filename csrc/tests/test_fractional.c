@@ -86,5 +86,31 @@ int main(void) {
     fop_frac_config neg = {FOP_FRAC_GL, -3, 0, 0};
     CHECK_STATUS(fop_frac_create(0.5, h, 1, &neg, &bad), FOP_ERR_CONFIG);
     CHECK_STATUS(fop_frac_create(0.5, h, 1, NULL, NULL), FOP_ERR_NULL);
+
+    /* Outputs are checked: dt^-alpha overflowing is refused at create (issue "Hardening",
+     * GL with dt = 1e-320), and an overflowing derivative is an error that commits nothing:
+     * the valid samples after it stay finite. */
+    fop_frac_config gl1 = {FOP_FRAC_GL, 0, 0, 0};
+    CHECK_STATUS(fop_frac_create(0.99, 1e-320, 1, &gl1, &bad), FOP_ERR_DT);
+    CHECK(bad == NULL);
+    CHECK(strstr(fop_last_error(), "overflows") != NULL);
+    for (int method = 0; method < 2; ++method) {
+        fop_frac_config cfg = {method, 0, 0, 0};
+        fop_frac *f = NULL;
+        CHECK_STATUS(fop_frac_create(0.5, h, 1, &cfg, &f), FOP_OK);
+        double big = 1e308, one = 1.0, da = 0, d1a = 0;
+        CHECK_STATUS(fop_frac_step(f, &one, &da, &d1a), FOP_OK);
+        CHECK_STATUS(fop_frac_step(f, &big, &da, &d1a), FOP_ERR_NUMERIC);
+        CHECK(fop_frac_samples(f) == 1);
+        CHECK(strstr(fop_frac_error(f), "overflows") != NULL);
+        int finite = 1;
+        for (int k = 0; k < 200; ++k) {
+            CHECK_STATUS(fop_frac_step(f, &one, &da, &d1a), FOP_OK);
+            finite = finite && isfinite(da) && isfinite(d1a);
+        }
+        CHECK(finite);
+        CHECK(strlen(fop_frac_error(f)) == 0); /* a success clears the old message */
+        fop_frac_destroy(f);
+    }
     return CHECK_REPORT("test_fractional");
 }

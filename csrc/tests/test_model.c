@@ -1,4 +1,5 @@
 /* Model values of shared/reference/puma560-akb.md through the public API. */
+#include <float.h>
 #include "check.h"
 #include "foptsmc.h"
 
@@ -23,5 +24,23 @@ int main(void) {
     const double bad[3] = {0, NAN, 0};
     CHECK_STATUS(fop_model_mass(bad, m), FOP_ERR_NONFINITE);
     CHECK_STATUS(fop_model_mass(NULL, m), FOP_ERR_NULL);
+
+    /* Outputs are checked: finite inputs whose results overflow are FOP_ERR_NUMERIC, never
+     * FOP_OK with Inf or NaN. */
+    const double huge_qd[3] = {DBL_MAX, DBL_MAX, DBL_MAX}, huge_q[3] = {0, 1.79e308, 1.79e308};
+    CHECK_STATUS(fop_model_coriolis(q0, huge_qd, c), FOP_ERR_NUMERIC);
+    CHECK_STATUS(fop_model_mass(huge_q, m), FOP_ERR_NUMERIC);
+    CHECK_STATUS(fop_robot_mass(fop_robot_puma560(), huge_q, m), FOP_ERR_NUMERIC);
+    CHECK(strstr(fop_last_error(), "not finite") != NULL);
+    double qd_big[3] = {1e200, 1e200, 1e200}, tau0[3] = {0, 0, 0}, qdd[3];
+    fop_plant *plant = NULL;
+    CHECK_STATUS(fop_plant_create(&plant), FOP_OK);
+    CHECK_STATUS(fop_plant_acceleration(plant, q0, qd_big, tau0, qdd), FOP_ERR_NUMERIC);
+    CHECK_STATUS(fop_plant_acceleration(plant, q0, q0, tau0, qdd), FOP_OK);
+    fop_plant_destroy(plant);
+    double qs[3], qds[3], qdds[3];
+    CHECK_STATUS(fop_paper_trajectory(1.79e308, qs, qds, qdds), FOP_ERR_NUMERIC);
+    /* No C++ exception escapes: an absurd request is capped, not an abort. */
+    CHECK(fop_bench_timer_overhead(1LL << 62) >= 0.0);
     return CHECK_REPORT("test_model");
 }
