@@ -58,7 +58,7 @@ int fop_bench_loop(fop_controller *c, fop_plant *p, const fop_loop_config *cfg, 
                    long long *ctl_ns, long long *plant_ns) {
     fop::clear_last_error();
     if (!c || !p || !cfg) return fop::fail(FOP_ERR_NULL, "fop_bench_loop: NULL argument");
-    if (n < 0 || cfg->substeps < 1)
+    if (n < 0 || cfg->substeps < 1 || cfg->substeps > FOP_MAX_SUBSTEPS)
         return fop::fail(FOP_ERR_CONFIG, "fop_bench_loop: n >= 0 and substeps >= 1 needed");
     const fop_trajectory *tr = nullptr;
     int check = fop::check_loop_objects("fop_bench_loop", c, p, cfg->trajectory, cfg->q0,

@@ -171,6 +171,10 @@ int fop_controller_step(fop_controller *c, const double *q, const double *qd,
         c->error = "fop_controller_step: tau is NULL";
         return FOP_ERR_NULL;
     }
+    if (sigma && sigma < tau + c->nq && tau < sigma + c->nq) {
+        c->error = "fop_controller_step: tau and sigma overlap (give separate buffers)";
+        return FOP_ERR_CONFIG;
+    }
     const int n = c->nq;
     int status = c->kind == FOP_CONTROLLER_BASELINE
                      ? step_baseline(c, q, qd, q_des, qd_des, qdd_des)

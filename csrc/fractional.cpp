@@ -47,6 +47,13 @@ int FracEngine::init(double alpha, double dt, int channels, const fop_frac_confi
     } else {
         return fail(FOP_ERR_CONFIG, "unknown fractional method %d (0: soe, 1: gl)", cfg.method);
     }
+    // The history is 2 x window x channels doubles: bounded (16 Mi doubles, 128 MiB).
+    const long long history = 2LL * window * channels;
+    if (history > kFracMaxHistory)
+        return fail(FOP_ERR_CONFIG,
+                    "memory %d taps x %d channels needs %.0f MiB of history, more than the "
+                    "%.0f MiB allowed", window, channels, history * 8.0 / 1048576.0,
+                    kFracMaxHistory * 8.0 / 1048576.0);
 
     alpha_ = alpha;
     dt_ = dt;

@@ -27,6 +27,8 @@ constexpr double kFracDefaultHorizon = 3600.0; // s
 constexpr double kFracDefaultTolerance = 1e-10;
 constexpr int kFracMaxTerms = 2000;
 constexpr long long kFracMaxGlMemory = 10000000;
+// Largest history (2 x window x channels doubles) an engine may hold.
+constexpr long long kFracMaxHistory = 16LL * 1024 * 1024;
 
 class FracEngine {
   public:

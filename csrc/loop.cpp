@@ -61,9 +61,9 @@ int fop_loop_run(fop_controller *c, fop_plant *p, const fop_loop_config *cfg, fo
     if (n < 0)
         return fop::fail(FOP_ERR_CONFIG, "fop_loop_run: t_final = %g must be finite and >= 0",
                          cfg->t_final);
-    if (cfg->substeps < 1)
-        return fop::fail(FOP_ERR_CONFIG, "fop_loop_run: substeps = %d must be >= 1",
-                         cfg->substeps);
+    if (cfg->substeps < 1 || cfg->substeps > FOP_MAX_SUBSTEPS)
+        return fop::fail(FOP_ERR_CONFIG, "fop_loop_run: substeps = %d must lie in [1, %d]",
+                         cfg->substeps, FOP_MAX_SUBSTEPS);
     const fop_trajectory *tr = nullptr;
     int s = fop::check_loop_objects("fop_loop_run", c, p, cfg->trajectory, cfg->q0, cfg->qd0,
                                     &tr);

@@ -195,8 +195,8 @@ int fop_plant_step(fop_plant *p, double *q, double *qd, const double *tau, doubl
         p->error = "plant: dt must be positive and finite";
         return FOP_ERR_DT;
     }
-    if (substeps < 1) {
-        p->error = "plant: substeps must be >= 1";
+    if (substeps < 1 || substeps > FOP_MAX_SUBSTEPS) {
+        p->error = "plant: substeps must lie in [1, FOP_MAX_SUBSTEPS]";
         return FOP_ERR_CONFIG;
     }
     // Integrate a copy so that a failure leaves the caller's state untouched.

@@ -61,6 +61,7 @@ int fop_rt_run(fop_controller *c, fop_plant *p, const fop_rt_config *cfg, fop_rt
     if (!c || !p || !cfg || !out) return fop::fail(FOP_ERR_NULL, "fop_rt_run: NULL argument");
     std::memset(out, 0, sizeof *out);
     if (!(cfg->period >= 1e-6 && cfg->period <= 1.0) || cfg->cycles < 1 || cfg->substeps < 1 ||
+        cfg->substeps > FOP_MAX_SUBSTEPS ||
         (cfg->use_fifo && (cfg->fifo_priority < 1 || cfg->fifo_priority > 99)))
         return fop::fail(FOP_ERR_CONFIG,
                          "fop_rt_run: need 1e-6 <= period <= 1 s, cycles >= 1, substeps >= 1, "

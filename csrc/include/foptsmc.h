@@ -54,6 +54,8 @@ typedef enum fop_status {
 
 /* Largest number of joints. */
 enum { FOP_MAX_JOINTS = 32 };
+/* Largest number of RK4 substeps per controller period (plant, loops). */
+enum { FOP_MAX_SUBSTEPS = 10000 };
 /* Version of the fop_robot_desc layout; a generated descriptor records the one it was made
  * for, and fop_robot_create refuses any other. */
 enum { FOP_ROBOT_ABI_VERSION = 1 };
@@ -253,8 +255,9 @@ int fop_controller_create_baseline_for(const fop_robot *robot, const fop_baselin
                                        fop_controller **out);
 int fop_controller_kind_of(const fop_controller *c);
 const fop_robot *fop_controller_robot(const fop_controller *c);
-/* All arrays hold nq values; tau is required, sigma may be NULL.  sigma receives the
- * controller's sliding variable: sigma of eq. (6) for FoPtSMC, s for the baseline. */
+/* All arrays hold nq values; tau is required, sigma may be NULL and must not overlap tau
+ * (FOP_ERR_CONFIG).  sigma receives the controller's sliding variable: sigma of eq. (6) for
+ * FoPtSMC, s for the baseline. */
 int fop_controller_step(fop_controller *c, const double *q, const double *qd,
                         const double *q_des, const double *qd_des, const double *qdd_des,
                         double *tau, double *sigma);

@@ -117,6 +117,29 @@ int main(void) {
     free(be);
     fop_controller_destroy(b);
 
+    /* Bounded resources and aliasing (issue "Hardening"): substeps are capped, tau and
+     * sigma may not overlap; neither changes any state. */
+    {
+        fop_loop_config big;
+        fop_loop_config_default(&big);
+        big.t_final = 1e-4;
+        big.substeps = 2147483647;
+        long long w = -1;
+        CHECK_STATUS(fop_loop_run(c, plant, &big, NULL, &w), FOP_ERR_CONFIG);
+        CHECK(strstr(fop_last_error(), "substeps") != NULL);
+        double q[3] = {-0.2, -0.2, -0.2}, qd[3] = {0, 0, 0}, u[3] = {0, 0, 0};
+        CHECK_STATUS(fop_plant_step(plant, q, qd, u, 1e-4, FOP_MAX_SUBSTEPS + 1), FOP_ERR_CONFIG);
+        double qs[3], qds[3], qdds[3], buf[4];
+        fop_paper_trajectory(0.0, qs, qds, qdds);
+        CHECK_STATUS(fop_controller_step(c, q, qd, qs, qds, qdds, buf, buf), FOP_ERR_CONFIG);
+        CHECK_STATUS(fop_controller_step(c, q, qd, qs, qds, qdds, buf, buf + 1), FOP_ERR_CONFIG);
+        CHECK(strstr(fop_controller_error(c), "overlap") != NULL);
+        fop_frac *f = NULL;
+        fop_frac_config huge = {FOP_FRAC_GL, 10000000, 0, 0};
+        CHECK_STATUS(fop_frac_create(0.5, 1e-4, 64, &huge, &f), FOP_ERR_CONFIG);
+        CHECK(f == NULL && strstr(fop_last_error(), "MiB") != NULL);
+    }
+
     free(e1);
     free(e2);
     fop_plant_destroy(plant);
