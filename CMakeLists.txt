@@ -2,20 +2,36 @@ cmake_minimum_required(VERSION 3.18)
 project(foptsmc VERSION 0.1.0 LANGUAGES C CXX)
 
 # Layout: generated/ (CasADi output, committed) + csrc/ (hand-written C++ with a C API).
-# Targets:  foptsmc (shared, what Python's cffi loads)  foptsmc_static (for embedding)
-#           C unit tests and the example program under ctest (FOPTSMC_BUILD_TESTS).
+# Targets:  foptsmc (shared, what Python's cffi loads)  foptsmc_static (for embedding),
+#           also as foptsmc::foptsmc and foptsmc::foptsmc_static (add_subdirectory, the build
+#           tree's export and the installed CMake package all use these names);
+#           C unit tests, the example programs and the consumer tests under ctest
+#           (FOPTSMC_BUILD_TESTS).
+# Embedding: find_package(foptsmc CONFIG), pkg-config foptsmc, or add_subdirectory (also
+# from a parent that enabled C only: CXX is enabled here).
 
-if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+# PROJECT_IS_TOP_LEVEL needs CMake 3.21.
+if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
+  set(FOPTSMC_IS_TOP_LEVEL ON)
+else()
+  set(FOPTSMC_IS_TOP_LEVEL OFF)
+endif()
+
+# A default build type only for our own build, never written into a parent's cache.
+if(FOPTSMC_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
-if(DEFINED SKBUILD)
-  set(_tests_default OFF)
-else()
+if(FOPTSMC_IS_TOP_LEVEL AND NOT DEFINED SKBUILD)
   set(_tests_default ON)
+else()
+  set(_tests_default OFF)
 endif()
-option(FOPTSMC_BUILD_TESTS "Build the C tests and the example program" ${_tests_default})
+option(FOPTSMC_BUILD_TESTS "Build the C tests, the example programs and the consumer tests"
+       ${_tests_default})
 option(FOPTSMC_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(FOPTSMC_INSTALL "Install rules, CMake package and pkg-config file"
+       ${FOPTSMC_IS_TOP_LEVEL})
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -23,7 +39,9 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_C_STANDARD 11)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
+# Eigen is header-only and used by the C++ sources only: consumers never need it.
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+include(GNUInstallDirs)
 
 if(FOPTSMC_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
@@ -48,11 +66,15 @@ set(FOPTSMC_SOURCES
   generated/fopgen_robot_puma560.c)
 
 add_library(foptsmc_objects OBJECT ${FOPTSMC_SOURCES})
-target_include_directories(foptsmc_objects PUBLIC
+target_include_directories(foptsmc_objects PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/csrc/include
   ${CMAKE_CURRENT_SOURCE_DIR}/generated)
-target_link_libraries(foptsmc_objects PUBLIC Eigen3::Eigen)
+target_link_libraries(foptsmc_objects PRIVATE Eigen3::Eigen)
 target_compile_definitions(foptsmc_objects PRIVATE FOPTSMC_VERSION="${PROJECT_VERSION}")
+# Inline C++ (Eigen's templates) stays out of the dynamic symbol table.  No visibility
+# preset: a hidden fop_* function could not be exported by the version script below, and
+# the header (whose cffi block is plain C) carries no export macro.
+set_target_properties(foptsmc_objects PROPERTIES VISIBILITY_INLINES_HIDDEN ON)
 string(TOUPPER "${CMAKE_BUILD_TYPE}" _bt)
 string(STRIP "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_bt}}" FOPTSMC_FLAGS)
 configure_file(csrc/build_info.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated_build/foptsmc_build_info.h)
@@ -64,28 +86,60 @@ set_source_files_properties(generated/fopgen.c PROPERTIES COMPILE_OPTIONS "-w")
 
 add_library(foptsmc SHARED $<TARGET_OBJECTS:foptsmc_objects>)
 add_library(foptsmc_static STATIC $<TARGET_OBJECTS:foptsmc_objects>)
+add_library(foptsmc::foptsmc ALIAS foptsmc)
+add_library(foptsmc::foptsmc_static ALIAS foptsmc_static)
 foreach(t foptsmc foptsmc_static)
-  target_include_directories(${t} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/csrc/include)
-  target_link_libraries(${t} PUBLIC m)
+  target_include_directories(${t} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/csrc/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 endforeach()
 set_target_properties(foptsmc_static PROPERTIES OUTPUT_NAME foptsmc)
+
+# The static library holds C++ objects: a C program linking it with the C compiler needs
+# the C++ runtime, named here so that no consumer has to (add_subdirectory and the
+# exported package alike; pkg-config says the same in Libs.private).
+if(APPLE)
+  set(_cxx_runtime c++)
+else()
+  set(_cxx_runtime stdc++)
+endif()
+set(FOPTSMC_CXX_RUNTIME ${_cxx_runtime} CACHE STRING
+    "C++ runtime library a C program linking libfoptsmc.a needs (stdc++, c++)")
+mark_as_advanced(FOPTSMC_CXX_RUNTIME)
+target_link_libraries(foptsmc_static INTERFACE ${FOPTSMC_CXX_RUNTIME})
+target_link_libraries(foptsmc_static PUBLIC m)
+target_link_libraries(foptsmc PUBLIC m)
+
+# Only the public fop_* API leaves the shared library (generated fopgen_*, the C++
+# internals and Eigen's instantiations stay inside); the static library is unaffected.
+if(NOT APPLE AND NOT WIN32)
+  set(_map ${CMAKE_CURRENT_SOURCE_DIR}/cmake/foptsmc.map)
+  target_link_options(foptsmc PRIVATE "LINKER:--version-script=${_map}")
+  set_target_properties(foptsmc PROPERTIES LINK_DEPENDS ${_map})
+endif()
 
 if(DEFINED SKBUILD)
   # Inside the Python package: foptsmc/libfoptsmc.so and foptsmc/include/foptsmc.h,
   # found at run time with importlib.resources.  (No SONAME symlinks: wheels copy them.)
   install(TARGETS foptsmc LIBRARY DESTINATION foptsmc)
   install(FILES csrc/include/foptsmc.h DESTINATION foptsmc/include)
+  # A Python module installed by CMake: importing it is what makes an editable install
+  # (editable.rebuild in pyproject.toml) rebuild the library when csrc/ or generated/ changed.
+  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/_build.py
+       "\"\"\"Written by CMake: the build the C library came from.\"\"\"\nBUILD_INFO = \"${FOPTSMC_FLAGS}\"\n")
+  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/_build.py DESTINATION foptsmc)
 else()
   set_target_properties(foptsmc PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
-  include(GNUInstallDirs)
-  install(TARGETS foptsmc foptsmc_static
-          LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
-          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
-  install(FILES csrc/include/foptsmc.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  if(FOPTSMC_INSTALL)
+    include(cmake/foptsmcPackage.cmake)
+  endif()
 endif()
 
 if(FOPTSMC_BUILD_TESTS)
   enable_testing()
   add_subdirectory(csrc/tests)
   add_subdirectory(examples)
+  if(NOT FOPTSMC_SANITIZE)
+    add_subdirectory(tests/consumers)
+  endif()
 endif()

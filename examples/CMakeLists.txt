@@ -1,8 +1,8 @@
 add_executable(paper_loop paper_loop.c)
-target_link_libraries(paper_loop PRIVATE foptsmc_static)
+target_link_libraries(paper_loop PRIVATE foptsmc::foptsmc_static)
 add_test(NAME paper_loop COMMAND paper_loop 10)
 
 add_executable(rt_loop rt_loop.c)
-target_link_libraries(rt_loop PRIVATE foptsmc_static)
+target_link_libraries(rt_loop PRIVATE foptsmc::foptsmc_static)
 # Smoke run only: it must run and report; no jitter figure is asserted.
 add_test(NAME rt_loop_smoke COMMAND rt_loop 0.2)

@@ -12,3 +12,13 @@ if(NOT FOPTSMC_SANITIZE)
   target_link_libraries(test_no_alloc PRIVATE foptsmc_static)
   add_test(NAME test_no_alloc COMMAND test_no_alloc)
 endif()
+
+# libfoptsmc.so exports the fop_* API and nothing else (cmake/foptsmc.map).
+if(NOT APPLE AND NOT WIN32)
+  find_program(FOPTSMC_NM NAMES ${CMAKE_NM} nm)
+  if(FOPTSMC_NM)
+    add_test(NAME shared_exports_only_api
+             COMMAND ${CMAKE_COMMAND} -DLIB=$<TARGET_FILE:foptsmc> -DNM=${FOPTSMC_NM}
+                     -P ${PROJECT_SOURCE_DIR}/cmake/check_exports.cmake)
+  endif()
+endif()
