@@ -28,10 +28,9 @@ otherwise); ``e_min > 0`` floors |e| at e_min, so the factor never exceeds e_min
 """
 from __future__ import annotations
 
-import math
-
 import casadi as ca
 
+from .bounds import gains_for_settling_time  # noqa: F401  (casadi-free, re-exported)
 from .robot import RobotModel
 
 #: Order of the runtime parameter vector ``p`` of the generated law.
@@ -107,11 +106,3 @@ def predefined_time_bound(a1, a2, b1, b2, eta, mu, n=3):
     t1 = ca.pi / (eta * ca.sqrt(a1 * a2 * n ** (-eta / 4)))
     t2 = ca.pi / (mu * ca.sqrt(b1 * b2 * n ** (-mu / 4)))
     return t1, t2
-
-
-def gains_for_settling_time(t1, t2, eta, mu, n=3) -> tuple[float, float]:
-    """(a, b) with a1 = a2 = a and b1 = b2 = b whose bounds (eq. 20, 28) are (t1, t2):
-    a = pi / (eta t1 n^(-eta/8)),  b = pi / (mu t2 n^(-mu/8))."""
-    a = math.pi / (eta * t1 * n ** (-eta / 8))
-    b = math.pi / (mu * t2 * n ** (-mu / 8))
-    return a, b

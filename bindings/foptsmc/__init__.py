@@ -13,10 +13,14 @@ Public API:
 * :class:`BaselineParams` -- the comparison controller (a restatement of ref. 31);
 * :class:`FractionalDerivative` -- the fractional-derivative engine;
 * :mod:`foptsmc.model` -- M(q), C(q, qd), G(q) of the PUMA 560 (generated code).
+
+``import foptsmc`` loads numpy, cffi and the compiled library only: CasADi (the symbolic
+core) is imported where it is needed -- the Python reference (``backend="python"``,
+:mod:`foptsmc.reference`), :meth:`Robot.from_urdf`, :attr:`Robot.functions`,
+:meth:`Trajectory.reference_evaluator` and code generation -- and scipy by
+:meth:`Trajectory.from_samples`.
 """
 from __future__ import annotations
-
-from importlib.metadata import PackageNotFoundError, version as _version
 
 from . import model
 from .controller import Controller
@@ -27,10 +31,21 @@ from .robot import Robot
 from .simulate import SimulationResult, simulate
 from .trajectory import Trajectory
 
-try:
-    __version__ = _version("foptsmc")
-except PackageNotFoundError:  # pragma: no cover
-    __version__ = "0.0.0"
+
+def __getattr__(name: str):
+    # __version__ from the installed metadata, read on first use (importlib.metadata costs
+    # about 30 ms of import time).
+    if name == "__version__":
+        from importlib.metadata import PackageNotFoundError, version
+
+        try:
+            value = version("foptsmc")
+        except PackageNotFoundError:  # pragma: no cover
+            value = "0.0.0"
+        globals()["__version__"] = value
+        return value
+    raise AttributeError(f"module 'foptsmc' has no attribute {name!r}")
+
 
 __all__ = [
     "BaselineParams", "Controller", "FoPtSMCParams", "gains_for_settling_time", "FoptsmcError", "FractionalDerivative",

@@ -22,7 +22,18 @@ def _cdef_from_header(text: str) -> str:
     return match.group(1)
 
 
+def _editable_rebuild() -> None:
+    """Import the module CMake installs beside the library: in an editable install with
+    ``editable.rebuild`` (pyproject.toml) scikit-build-core rebuilds the C library when such
+    a module is imported and its sources changed.  Elsewhere it is an ordinary import."""
+    try:
+        from . import _build  # noqa: F401
+    except ImportError:  # a source tree without a CMake install
+        pass
+
+
 def _load():
+    _editable_rebuild()
     pkg = importlib.resources.files("foptsmc")
     header = pkg / "include" / "foptsmc.h"
     library = pkg / "libfoptsmc.so"

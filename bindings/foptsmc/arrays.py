@@ -19,6 +19,34 @@ def vector(value, name: str, n: int, *, finite: bool = True) -> np.ndarray:
     return arr
 
 
+def real_vector(value, name: str, n: int) -> np.ndarray:
+    """``value`` as a float64 array of shape (n,), accepting only real numbers: a numpy
+    array of floats or integers, or a sequence of Python / numpy real scalars.  Booleans,
+    complex numbers, strings, objects and any other shape (also (n, 1)) raise
+    :class:`InvalidInputError`.  Finiteness is not checked (the C step does it)."""
+    if isinstance(value, (str, bytes)):
+        raise InvalidInputError(f"{name} must be {n} real numbers, got a string {value!r}")
+    if isinstance(value, np.ndarray):
+        arr = value
+    else:
+        if isinstance(value, (list, tuple)):
+            for x in value:
+                if isinstance(x, (bool, np.bool_)):
+                    raise InvalidInputError(f"{name} must be {n} real numbers, got a "
+                                            f"boolean in {value!r}")
+        try:
+            arr = np.asarray(value)
+        except (TypeError, ValueError) as exc:
+            raise InvalidInputError(f"{name} must be {n} real numbers, got {value!r}") from exc
+    if arr.dtype.kind not in "fiu":
+        what = {"b": "booleans", "c": "complex numbers", "U": "strings", "S": "bytes",
+                "O": "objects"}.get(arr.dtype.kind, f"dtype {arr.dtype}")
+        raise InvalidInputError(f"{name} must be {n} real numbers, got {what}: {value!r}")
+    if arr.shape != (n,):
+        raise InvalidInputError(f"{name} must have shape ({n},), got shape {arr.shape}")
+    return np.ascontiguousarray(arr, dtype=np.float64)
+
+
 def vec3(value, name: str, *, finite: bool = True) -> np.ndarray:
     """``value`` as a C-contiguous float64 array of shape (3,)."""
     return vector(value, name, 3, finite=finite)

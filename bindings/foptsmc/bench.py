@@ -6,7 +6,10 @@ What is measured (all medians and percentiles, after warm-up):
   the closed loop of the paper's scenario (``fop_bench_loop``); their sum is the closed-loop
   step.  The timer's own cost is measured and reported, not subtracted;
 * the whole 10 s paper scenario, one call into C (``fop_loop_run``);
-* the same controller step called from Python through cffi (``Controller.step``);
+* the same controller step called from Python through cffi (``Controller.step``), and a bare
+  cffi call (``lib.fop_version()``, no arguments, no work) timed the same way in the same
+  process: their ratio is the cost of the Python step in units of the cheapest possible
+  call into C;
 * the Python reference's controller step (CasADi functions + full-memory GL sum, measured
   with a short history) and the CasADi ``Function`` of the law alone, evaluated from Python
   (what a user of CasADi alone would do);
@@ -179,6 +182,8 @@ def bench_python_paths(n: int) -> dict:
     ctl = Controller()
     cffi_ns = _time_calls(lambda k: ctl.step(run.t[k], run.q[k], run.qd[k], run.q_des[k],
                                              run.qd_des[k], qdd[k]), n)
+    version = lib.fop_version
+    bare_ns = _time_calls(lambda k: version(), n)
 
     ref_ctl = reference.FoPtSMCReference(FoPtSMCParams(), 1e-4, n + 600,
                                          _functions.puma560_functions(), 3)
@@ -192,11 +197,15 @@ def bench_python_paths(n: int) -> dict:
                                           qdd[k], da, da, p), n)
     return {
         "cffi_controller_step_ns": stats(cffi_ns),
+        "bare_cffi_call_ns": stats(bare_ns),
         "python_reference_step_ns": stats(ref_ns),
         "casadi_function_law_ns": stats(casadi_ns),
         "notes": {
             "cffi_controller_step_ns": "foptsmc.Controller.step from Python (C step + cffi "
                                        "call + numpy conversions)",
+            "bare_cffi_call_ns": "lib.fop_version() from Python: a cffi call with no "
+                                 "arguments and no work, timed like the step (includes "
+                                 "the lambda and timer overhead, as the step does)",
             "python_reference_step_ns": f"reference.FoPtSMCReference.step with a history of "
                                         f"<= {n + 500} samples (its full-memory sum grows "
                                         "with the run)",
@@ -246,6 +255,8 @@ def run(quick: bool = False, realtime: float | None = None, progress: bool = Tru
         "cffi_call_over_c_step": py["cffi_controller_step_ns"]["median"] / med,
         "python_reference_over_c_step": py["python_reference_step_ns"]["median"] / med,
         "casadi_function_over_c_step": py["casadi_function_law_ns"]["median"] / med,
+        "cffi_controller_step_over_bare_cffi_call":
+            py["cffi_controller_step_ns"]["median"] / py["bare_cffi_call_ns"]["median"],
     }
     say("fractional engine against history length ...")
     frac = bench_fractional.run(n_steps=100_000 if quick else 1_000_000, progress=progress)
@@ -277,6 +288,9 @@ def to_markdown(r: dict) -> str:
              _row("C plant step (RK4, 4 model evaluations)", r["c"]["plant_rk4_step_ns"]),
              _row("C closed-loop step (controller + plant)", r["c"]["closed_loop_step_ns"]),
              _row("controller step via cffi from Python", r["python"]["cffi_controller_step_ns"]),
+             *([_row("bare cffi call (fop_version) from Python",
+                     r["python"]["bare_cffi_call_ns"])] if "bare_cffi_call_ns" in r["python"]
+               else []),
              _row("Python reference controller step", r["python"]["python_reference_step_ns"]),
              _row("CasADi Function of the law, from Python",
                   r["python"]["casadi_function_law_ns"]),

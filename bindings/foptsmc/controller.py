@@ -3,14 +3,20 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._ffi import as_ptr, ffi, lib
-from .arrays import positive_dt, vector
+from ._ffi import ffi, lib
+from .arrays import positive_dt, real_vector
 from .errors import InvalidInputError, check_create, raise_for_status
 from .fractional import frac_config
 from .params import PARAMS_FOR
 from .robot import resolve as resolve_robot
 
 CONTROLLERS = tuple(PARAMS_FOR)
+_NAMES = ("q", "qd", "q_des", "qd_des", "qdd_des")
+_NDARRAY = np.ndarray
+_F64 = np.dtype(np.float64)
+_SEQUENCES = (list, tuple)
+_SCALARS = (float, int)  # exact types: bool (a subclass of int) is not one of them
+_STEP = lib.fop_controller_step
 _CREATE = {"foptsmc": lib.fop_controller_create_foptsmc_for,
            "baseline": lib.fop_controller_create_baseline_for}
 
@@ -64,28 +70,63 @@ class Controller:
         if trajectory is not None and trajectory.n != n:
             raise InvalidInputError(f"the trajectory has {trajectory.n} joints, the robot "
                                     f"{self.robot.name} {n}")
-        self._bufs = [np.zeros(n) for _ in range(5)]
+        # The C step's buffers, allocated once; their double* are cast once and kept (the
+        # arrays live as long as the controller).  Inputs are copied in after a type and
+        # shape check; finiteness is checked by C, which then leaves the state unchanged.
+        self._shape = (n,)
+        self._bufs = tuple(np.zeros(n) for _ in range(5))
         self._tau = np.zeros(n)
         self.sigma = np.zeros(n)
+        self._args = (self._ptr, *(ffi.from_buffer("double[]", b) for b in
+                                   (*self._bufs, self._tau, self.sigma)))
 
     def step(self, t: float, q, qd, q_des=None, qd_des=None, qdd_des=None) -> np.ndarray:
         """Torque (N m) for the state (q, qd) at time t; the controller's trajectory
         supplies any desired value not given.  Call once per ``dt``: the fractional memory
-        assumes it."""
-        given = (q_des, qd_des, qdd_des)
-        n = self.robot.n
-        if any(v is None for v in given):
-            if self.trajectory is None:
-                self.trajectory = self.robot.default_trajectory()
-            traj = self.trajectory.evaluate(t)
-            given = tuple(traj[i] if v is None else v for i, v in enumerate(given))
-        names = ("q", "qd", "q_des", "qd_des", "qdd_des")
-        for buf, value, name in zip(self._bufs, (q, qd) + given, names, strict=True):
-            buf[:] = vector(value, name, n, finite=False)
-        status = lib.fop_controller_step(self._ptr, *(as_ptr(b) for b in self._bufs),
-                                         as_ptr(self._tau), as_ptr(self.sigma))
-        raise_for_status(status, lib.fop_controller_error(self._ptr))
+        assumes it.
+
+        Each of q, qd, q_des, qd_des, qdd_des must have shape (n,) and real entries (a numpy
+        array of floats or integers, or a list / tuple of numbers); anything else -- another
+        shape such as (n, 1), booleans, complex numbers, strings -- raises
+        :class:`InvalidInputError`, as does NaN or Inf (checked in C)."""
+        if q_des is None or qd_des is None or qdd_des is None:
+            q_des, qd_des, qdd_des = self._desired(t, q_des, qd_des, qdd_des)
+        shape = self._shape
+        for buf, value, name in zip(self._bufs, (q, qd, q_des, qd_des, qdd_des), _NAMES):
+            # Fast path: a float64 numpy array of shape (n,); anything else is checked fully.
+            if type(value) is _NDARRAY and value.dtype is _F64 and value.shape == shape:
+                buf[...] = value
+            else:
+                self._put_checked(buf, value, name)
+        status = _STEP(*self._args)
+        if status:
+            self._raise_step_error(status)
         return self._tau.copy()
+
+    def _desired(self, t, q_des, qd_des, qdd_des):
+        if self.trajectory is None:
+            self.trajectory = self.robot.default_trajectory()
+        traj = self.trajectory.evaluate(t)
+        given = (q_des, qd_des, qdd_des)
+        return tuple(traj[i] if v is None else v for i, v in enumerate(given))
+
+    def _put_checked(self, buf, value, name: str) -> None:
+        """Copy ``value`` into ``buf`` with complete checks (the slower path)."""
+        if type(value) in _SEQUENCES and len(value) == buf.size \
+                and all(type(x) in _SCALARS for x in value):
+            buf[...] = value  # Python floats and ints
+        else:
+            buf[...] = real_vector(value, name, buf.size)
+
+    def _raise_step_error(self, status) -> None:
+        message = ffi.string(lib.fop_controller_error(self._ptr)).decode()
+        if status == lib.FOP_ERR_NONFINITE:
+            # Name the first input that is not finite, as the Python checks used to.
+            for name, buf in zip(_NAMES, self._bufs):
+                if not np.all(np.isfinite(buf)):
+                    raise InvalidInputError(f"{name} contains NaN or Inf: {buf.tolist()}",
+                                            status)
+        raise_for_status(status, message)
 
     def reset(self) -> None:
         """Forget the fractional memory (a fresh run from t = 0)."""

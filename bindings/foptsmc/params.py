@@ -11,15 +11,14 @@ import math
 
 import numpy as np
 
+from . import _layout
 from ._ffi import ffi, lib
 from .errors import InvalidInputError, check_create
 
-try:  # installed package
-    from .symbolic import baseline_law as _baseline_law
-    from .symbolic import foptsmc_law as _law
+try:  # installed package; symbolic.bounds is the casadi-free part of foptsmc_law
+    from .symbolic import bounds as _bounds
 except ImportError:  # pragma: no cover - source tree
-    from symbolic import baseline_law as _baseline_law
-    from symbolic import foptsmc_law as _law
+    from symbolic import bounds as _bounds
 
 
 def _c_defaults(c_type: str, fill):
@@ -77,7 +76,7 @@ class FoPtSMCParams(_CParams):
 
     _c_type = "fop_foptsmc_params"
     _c_check = staticmethod(lib.fop_foptsmc_params_check)
-    _law_names = _law.PARAM_NAMES
+    _law_names = _layout.FOPTSMC_PARAM_NAMES
 
     a1: float = _D.a1
     a2: float = _D.a2
@@ -103,7 +102,7 @@ class BaselineParams(_CParams):
 
     _c_type = "fop_baseline_params"
     _c_check = staticmethod(lib.fop_baseline_params_check)
-    _law_names = _baseline_law.PARAM_NAMES
+    _law_names = _layout.BASELINE_PARAM_NAMES
 
     k1: float = _B.k1
     k2: float = _B.k2
@@ -144,5 +143,5 @@ def gains_for_settling_time(T1: float, T2: float, eta: float = _D.eta, mu: float
         raise InvalidInputError(f"n = {n!r} must be a positive integer (number of joints)")
     # Validate eta and mu through the parameter check before using them.
     FoPtSMCParams(eta=eta, mu=mu)
-    a, b = _law.gains_for_settling_time(float(T1), float(T2), eta, mu, n)
+    a, b = _bounds.gains_for_settling_time(float(T1), float(T2), eta, mu, n)
     return FoPtSMCParams(a1=a, a2=a, b1=b, b2=b, eta=eta, mu=mu, **others)

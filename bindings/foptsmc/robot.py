@@ -17,14 +17,16 @@ from ._ffi import as_ptr, ffi, lib
 from .arrays import vector
 from .errors import FoptsmcError, InvalidInputError, check_create
 
-try:  # installed package
-    from .symbolic import functions as _functions
-    from .symbolic import puma560 as _puma560
-    from .symbolic import urdf as _urdf
-except ImportError:  # pragma: no cover - source tree
-    from symbolic import functions as _functions
-    from symbolic import puma560 as _puma560
-    from symbolic import urdf as _urdf
+
+def _symbolic(name: str):
+    """The module ``symbolic.<name>``, imported on first use: the symbolic core loads CasADi,
+    which only the Python reference, code generation and URDF robots need."""
+    import importlib
+    try:  # installed package
+        return importlib.import_module(f"{__package__}.symbolic.{name}")
+    except ImportError:  # pragma: no cover - source tree
+        return importlib.import_module(f"symbolic.{name}")
+
 
 _LOADED: dict[str, "Robot"] = {}
 
@@ -42,7 +44,7 @@ class Robot:
     """
 
     def __init__(self, model, ptr, keepalive=(), key: str = "builtin"):
-        self.model = model            # the symbolic RobotModel it was generated from
+        self._model = model           # the symbolic RobotModel, or None: built when asked
         self._ptr = ptr               # const fop_robot *
         self._keepalive = keepalive   # the dlopen'd library and its FFI, if any
         self.key = key
@@ -62,7 +64,7 @@ class Robot:
     def puma560(cls) -> "Robot":
         """The PUMA 560's first three joints (AKB 1986), the paper's arm: built in."""
         if "puma560" not in _LOADED:
-            _LOADED["puma560"] = cls(_puma560.model(), lib.fop_robot_puma560())
+            _LOADED["puma560"] = cls(None, lib.fop_robot_puma560())
         return _LOADED["puma560"]
 
     @classmethod
@@ -98,10 +100,11 @@ class Robot:
         source = cls._source_bytes(path)
         options = {"joints": tuple(joints) if joints is not None else None, "root": root,
                    "tip": tip, "name": name, "home": tuple(home) if home is not None else None}
+        urdf = _symbolic("urdf")
         try:
-            model = _urdf.load(path if not isinstance(path, pathlib.Path) else path,
-                               joints=joints, root=root, tip=tip, name=name, home=home)
-        except _urdf.URDFError as exc:
+            model = urdf.load(path if not isinstance(path, pathlib.Path) else path,
+                              joints=joints, root=root, tip=tip, name=name, home=home)
+        except urdf.URDFError as exc:
             raise InvalidInputError(f"URDF: {exc}") from None
         key = robot_build.cache_key(source, options)
         if key in _LOADED:
@@ -162,13 +165,21 @@ class Robot:
         check_create(lib.fop_robot_coriolis(self._ptr, as_ptr(q), as_ptr(qd), as_ptr(out)))
         return out.reshape(self.n, self.n, order="F")
 
-    # --- for the Python reference ---------------------------------------------------------
+    # --- for the Python reference (CasADi, loaded here) -----------------------------------
+    @property
+    def model(self):
+        """The symbolic :class:`RobotModel` the robot's C code was generated from."""
+        if self._model is None:  # the built-in PUMA 560
+            self._model = _symbolic("puma560").model()
+        return self._model
+
     @functools.cached_property
     def functions(self) -> dict:
         """The robot's CasADi functions (the ones its C code was generated from)."""
+        functions = _symbolic("functions")
         if self.name == "puma560" and self.key == "builtin":
-            return _functions.puma560_functions()
-        return _functions.robot_functions(self.model, f"fopgen_{self.name}_")
+            return functions.puma560_functions()
+        return functions.robot_functions(self.model, f"fopgen_{self.name}_")
 
     def default_trajectory(self):
         """The paper's trajectory for the PUMA 560; else per-joint sinusoids around

@@ -19,14 +19,16 @@ import shutil
 import subprocess
 import tempfile
 
-import casadi as ca
-
 from .errors import FoptsmcError
 
-try:  # installed package
-    from .symbolic import package as _package
-except ImportError:  # pragma: no cover - source tree
-    from symbolic import package as _package
+
+def _symbolic_package():
+    """symbolic.package, imported on first use (it loads CasADi)."""
+    try:  # installed package
+        from .symbolic import package
+    except ImportError:  # pragma: no cover - source tree
+        from symbolic import package
+    return package
 
 
 def cache_root() -> pathlib.Path:
@@ -54,7 +56,7 @@ def _version() -> str:
 
 def _symbolic_digest() -> str:
     """Hash of the symbolic sources and templates that generate robot code."""
-    root = pathlib.Path(_package.__file__).resolve().parent
+    root = pathlib.Path(_symbolic_package().__file__).resolve().parent
     h = hashlib.sha256()
     for path in sorted(root.glob("*.py")) + sorted((root / "templates").glob("*.in")):
         h.update(path.name.encode())
@@ -64,6 +66,8 @@ def _symbolic_digest() -> str:
 
 def cache_key(source: bytes, options: dict) -> str:
     """SHA-256 (first 20 hex digits) of a robot's inputs."""
+    import casadi as ca
+
     h = hashlib.sha256()
     for part in (source, repr(sorted(options.items())).encode(), ca.__version__.encode(),
                  _version().encode(), _symbolic_digest().encode(), header_path().read_bytes()):
@@ -103,7 +107,7 @@ def library_for(model, key: str) -> pathlib.Path:
     tmp = pathlib.Path(tempfile.mkdtemp(prefix=f".{model.name}-", dir=root))
     try:
         src = tmp / "src"
-        _package.write(model, src, header=header_path(), version=_version(), key=key,
+        _symbolic_package().write(model, src, header=header_path(), version=_version(), key=key,
                        runtime_hint=str(runtime_dir()))
         cmake = _cmake()
         _run([cmake, "-S", str(src), "-B", str(tmp / "build"), "-DCMAKE_BUILD_TYPE=Release",

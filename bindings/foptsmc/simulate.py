@@ -11,13 +11,8 @@ from ._ffi import as_ptr, ffi, lib
 from .arrays import positive_dt, vector
 from .controller import checked_params, create_c_controller
 from .errors import InvalidInputError, check_create
+from . import _layout
 from .robot import resolve as resolve_robot
-from . import reference
-
-try:  # installed package
-    from .symbolic import scenario as _scenario
-except ImportError:  # pragma: no cover - source tree
-    from symbolic import scenario as _scenario
 
 LOGGED = ("q", "qd", "q_des", "qd_des", "e", "tau", "sigma")
 
@@ -68,7 +63,7 @@ def initial_state(robot, trajectory, q0, qd0):
     xd(0) = 0 (for the paper's scenario: (-0.2, -0.2, -0.2), 0)."""
     n = robot.n
     if q0 is None and trajectory.kind == "paper":
-        q0 = _scenario.Q0  # Table 1, exactly
+        q0 = _layout.PAPER_Q0  # Table 1, exactly (symbolic/scenario.py)
     elif q0 is None:
         q0 = trajectory.evaluate(0.0)[0] - 0.2
     if qd0 is None:
@@ -125,6 +120,8 @@ def simulate(controller: str = "foptsmc", backend: str = "c", t_final: float = 1
         written = ffi.new("long long *")
         check_create(lib.fop_loop_run(ptr, plant_ptr, cfg, log, written))
     elif backend == "python":
+        from . import reference  # the oracle: loads CasADi
+
         params = checked_params(controller, params)
         if fractional:
             raise InvalidInputError("the Python reference always uses the full-memory sum; "

@@ -19,10 +19,14 @@ import numpy as np
 from ._ffi import as_ptr, ffi, lib
 from .errors import InvalidInputError, check_create, raise_for_status
 
-try:  # installed package
-    from .symbolic import functions as _functions
-except ImportError:  # pragma: no cover - source tree
-    from symbolic import functions as _functions
+
+def _functions():
+    """symbolic.functions, imported on first use (it loads CasADi)."""
+    try:  # installed package
+        from .symbolic import functions
+    except ImportError:  # pragma: no cover - source tree
+        from symbolic import functions
+    return functions
 
 
 def _row(value, name, n=None) -> np.ndarray:
@@ -173,10 +177,10 @@ class Trajectory:
     def reference_evaluator(self):
         """``f(t) -> (q, qd, qdd)`` computed without csrc/ (the Python reference's)."""
         if self.kind == "paper":
-            fn = _functions.get("paper_trajectory")
+            fn = _functions().get("paper_trajectory")
             return lambda t: tuple(np.asarray(v).ravel() for v in fn(t))
         if self.kind == "sinusoid":
-            fn = _functions.get("sinusoid")
+            fn = _functions().get("sinusoid")
             d = self._data
 
             def sinusoid(t):
