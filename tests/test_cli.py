@@ -184,3 +184,264 @@ def test_bench_quick_with_robot(tmp_path, capsys):
     md = (tmp_path / "bench.md").read_text()
     assert re.search(r"^\| ur5 \| 6 \| [0-9,]+ \|", md, re.M)
     assert "| puma560 | 3 |" in md
+
+
+# --- --version ------------------------------------------------------------------------------
+def test_version_names_all_three(capsys):
+    import foptsmc
+    from foptsmc._ffi import ffi, lib
+
+    with pytest.raises(SystemExit) as exc:
+        cli.main(["--version"])
+    assert exc.value.code == 0
+    out = capsys.readouterr().out
+    c_version = ffi.string(lib.fop_version()).decode()
+    casadi_version = ffi.string(lib.fop_generated_casadi_version()).decode()
+    assert out.strip() == (f"foptsmc {foptsmc.__version__} (C library {c_version}, "
+                           f"generated code from CasADi {casadi_version})")
+    assert "n/a" not in out
+
+
+# --- bad arguments: argparse's exit 2, one line naming the argument -----------------------
+BAD_ARGUMENTS = [
+    (["montecarlo", "--n", "0"], "--n"),
+    (["montecarlo", "--n", "-5"], "--n"),
+    (["montecarlo", "--n", "1.5"], "--n"),
+    (["montecarlo", "--n", "many"], "--n"),
+    (["montecarlo", "--band", "-1"], "--band"),
+    (["montecarlo", "--band", "0"], "--band"),
+    (["montecarlo", "--band", "nan"], "--band"),
+    (["montecarlo", "--band", "inf"], "--band"),
+    (["montecarlo", "--t-final", "nan"], "--t-final"),
+    (["montecarlo", "--t-final", "-1"], "--t-final"),
+    (["montecarlo", "--seed", "-1"], "--seed"),
+    (["montecarlo", "--seed", "x"], "--seed"),
+    (["run", "--dt", "0"], "--dt"),
+    (["run", "--dt", "nan"], "--dt"),
+    (["run", "--dt", "-1"], "--dt"),
+    (["run", "--t-final", "nan"], "--t-final"),
+    (["run", "--t-final", "-1"], "--t-final"),
+    (["run", "--t-final", "0"], "--t-final"),
+    (["run", "--bench-cycles", "-1"], "--bench-cycles"),
+    (["reproduce", "--t-final", "nan"], "--t-final"),
+    (["reproduce", "--t-final", "0"], "--t-final"),
+    (["bench", "--realtime", "-1"], "--realtime"),
+    (["bench", "--realtime", "nan"], "--realtime"),
+]
+OUT_COMMANDS = [["reproduce"], ["montecarlo"], ["run"], ["bench"], ["bench-fractional"],
+                ["codegen", "--robot", "ur5"]]
+
+
+def _argparse_error(capsys, argv):
+    with pytest.raises(SystemExit) as exc:
+        cli.main(argv)
+    out, err = capsys.readouterr()
+    assert exc.value.code == 2
+    assert out == "" and "Traceback" not in err
+    lines = err.strip().splitlines()
+    assert len(lines) == 1, err
+    return lines[0]
+
+
+@pytest.mark.parametrize("argv, name", BAD_ARGUMENTS, ids=lambda v: " ".join(v)
+                         if isinstance(v, list) else v)
+def test_bad_argument_exits_2_naming_it(capsys, argv, name):
+    line = _argparse_error(capsys, argv)
+    assert line.startswith(f"foptsmc {argv[0]}: error: argument {name}: "), line
+    assert repr(argv[-1]) in line  # the value given is quoted back
+
+
+@pytest.mark.parametrize("command", OUT_COMMANDS, ids=lambda c: c[0])
+def test_out_existing_file_exits_2(tmp_path, capsys, command):
+    path = tmp_path / "a_file"
+    path.write_text("mine")
+    line = _argparse_error(capsys, [*command, "--out", str(path)])
+    assert line.startswith(f"foptsmc {command[0]}: error: argument --out: ")
+    assert f"{str(path)!r} exists and is not a folder" in line
+    assert path.read_text() == "mine"
+
+
+def test_montecarlo_t_final_within_bound_is_refused(tmp_path, capsys):
+    rc, out, err = _run(capsys, "montecarlo", "--t-final", "1", "--out", str(tmp_path / "m"))
+    assert rc == 2 and out == ""
+    assert re.fullmatch(r"foptsmc: error: --t-final 1 must exceed the predefined-time bound "
+                        r"T1 \+ T2 = [0-9]+\.[0-9]{4} s\n", err), err
+    assert not (tmp_path / "m").exists()
+
+
+def test_montecarlo_library_checks_its_inputs():
+    from foptsmc import montecarlo
+    for kwargs in ({"n": 0}, {"n": 2.5}, {"seed": -1}, {"band": float("nan")},
+                   {"band": -1.0}, {"t_final": float("inf")}, {"dt": 0.0}):
+        with pytest.raises(ValueError, match=next(iter(kwargs))):
+            montecarlo.run(progress=False, **kwargs)
+
+
+# --- codegen refuses the installation --------------------------------------------------------
+def _codegen_refused(capsys, out):
+    rc, text, err = _run(capsys, "codegen", "--robot", "puma560", "--out", str(out))
+    assert rc == 2 and text == ""
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith(f"foptsmc: error: --out {str(out)!r} is "
+                                                   "inside the installed package folder ")
+    assert not out.exists()
+    return lines[0]
+
+
+def test_codegen_refuses_package_folder(capsys):
+    import os
+    import pathlib
+
+    import foptsmc
+    package = pathlib.Path(os.path.dirname(foptsmc.__file__)).resolve()
+    line = _codegen_refused(capsys, package / "my_robot_project")
+    assert line.split(" folder ", 1)[1].startswith(str(package) + ";")
+
+
+def test_codegen_refuses_site_packages(tmp_path, capsys):
+    import sysconfig
+    import pathlib
+    _codegen_refused(capsys, pathlib.Path(sysconfig.get_paths()["purelib"]) / "proj_x")
+    # any site-packages (another interpreter's) too
+    _codegen_refused(capsys, tmp_path / "lib" / "site-packages" / "proj")
+
+
+# --- numbers and n/a -------------------------------------------------------------------------
+def test_formatting_helpers():
+    assert cli._fmt(0.5234000000000001) == "0.5234" and cli._fmt(None) == "n/a"
+    assert cli._seconds(0.5234000000000001) == "0.5234 s" and cli._seconds(None) == "n/a"
+    from foptsmc import reproduce
+    assert reproduce._fmt(None) == "n/a (not within run)"
+    assert reproduce._fmt([1.0, None], ".2f") == "1.00 / n/a"
+
+
+def test_montecarlo_summary_precision_and_no_bar(tmp_path, capsys):
+    rc, out, err = _run(capsys, "montecarlo", "--n", "2", "--t-final", "3.5",
+                        "--out", str(tmp_path))
+    assert rc == 0 and err == ""  # no progress bar: stderr is not a terminal
+    summary = [line for line in out.splitlines() if "inside |e| <" in line]
+    assert len(summary) == 2
+    for line in summary:
+        assert re.search(r"settling time median [0-9]+\.[0-9]{4} s, max [0-9]+\.[0-9]{4} s;",
+                         line), line
+    assert "0000000" not in out and "99999" not in out
+
+
+def test_montecarlo_never_settled_prints_n_a(tmp_path, capsys):
+    rc, out, err = _run(capsys, "montecarlo", "--n", "1", "--t-final", "3", "--band", "1e-300",
+                        "--out", str(tmp_path))
+    assert rc == 0 and err == ""
+    assert out.count("settling time median n/a, max n/a; never settled 1") == 2
+    assert (tmp_path / "montecarlo_settling_times.png").is_file()
+
+
+# --- progress bars only on a terminal --------------------------------------------------------
+class _FakeTerminal:
+    """stderr that claims to be a terminal and records what is written."""
+
+    def __init__(self):
+        self.text = ""
+
+    def write(self, s):
+        self.text += s
+        return len(s)
+
+    def flush(self):
+        pass
+
+    def isatty(self):
+        return True
+
+
+def test_progress_bars_only_on_a_terminal(monkeypatch, capsys):
+    import sys
+
+    from foptsmc import montecarlo, reproduce
+    reproduce.run_all(t_final=0.02, match=False, progress=True)
+    montecarlo.run(n=1, t_final=3.0, progress=True)
+    assert capsys.readouterr().err == ""
+    assert cli._progress() is False
+    fake = _FakeTerminal()
+    monkeypatch.setattr(sys, "stderr", fake)
+    assert cli._progress() is True
+    montecarlo.run(n=1, t_final=3.0, progress=True)
+    reproduce.run_all(t_final=0.02, match=False, progress=True)
+    assert "monte carlo" in fake.text and "reproduce" in fake.text
+
+
+def test_run_python_backend_no_bar_off_terminal(capsys):
+    rc, out, err = _run(capsys, "run", "--backend", "python", "--t-final", "0.002",
+                        "--bench-cycles", "0")
+    assert rc == 0 and err == "" and "backend: python" in out
+
+
+# --- scripts/setup.sh without root -----------------------------------------------------------
+SETUP_PACKAGES = "build-essential cmake pkg-config libeigen3-dev python3 python3-venv python3-dev"
+
+
+def _fake_setup(tmp_path, uid: int, sudo: str | None):
+    """A copy of setup.sh run with a PATH of stubs: nothing installed, no python3."""
+    import os
+    import pathlib
+
+    repo = tmp_path / "repo"
+    (repo / "scripts").mkdir(parents=True)
+    src = pathlib.Path(__file__).resolve().parents[1] / "scripts" / "setup.sh"
+    shutil.copy(src, repo / "scripts" / "setup.sh")
+    bin_ = tmp_path / "bin"
+    bin_.mkdir()
+    for tool in ("dirname", "grep", "env"):
+        os.symlink(shutil.which(tool), bin_ / tool)
+    log = tmp_path / "log"
+    stubs = {"id": f"echo {uid}",
+             "dpkg-query": "exit 1",
+             "python3": "exit 1",
+             "apt-get": f'echo "apt-get $*" >> {log}'}
+    if sudo is not None:
+        stubs["sudo"] = sudo.replace("LOG", str(log))
+    for name, body in stubs.items():
+        (bin_ / name).write_text(f"#!{shutil.which('bash')}\n{body}\n")
+        (bin_ / name).chmod(0o755)
+    proc = subprocess.run([shutil.which("bash"), str(repo / "scripts" / "setup.sh")],
+                          env={"PATH": str(bin_)}, stdin=subprocess.DEVNULL,
+                          capture_output=True, text=True, timeout=60)
+    return proc, (log.read_text() if log.exists() else "")
+
+
+setup_needs = pytest.mark.skipif(any(shutil.which(t) is None for t in
+                                     ("bash", "dirname", "grep", "env")),
+                                 reason="needs bash, dirname, grep, env")
+
+
+@setup_needs
+@pytest.mark.parametrize("sudo, why", [
+    (None, "you are not root and sudo is not installed"),
+    ('[ "$1" = -n ] && exit 1; echo "sudo $*" >> LOG',
+     "sudo needs a password but there is no terminal"),
+])
+def test_setup_without_root_or_sudo_says_what_to_run(tmp_path, sudo, why):
+    proc, log = _fake_setup(tmp_path, uid=1000, sudo=sudo)
+    assert proc.returncode == 1
+    assert log == ""  # neither apt-get nor sudo apt-get was run
+    err = proc.stderr
+    assert f"setup: missing Debian packages: {SETUP_PACKAGES}\n" in err
+    assert why in err
+    assert ("    apt-get update && DEBIAN_FRONTEND=noninteractive apt-get install -y "
+            f"{SETUP_PACKAGES}\n") in err
+
+
+@setup_needs
+@pytest.mark.parametrize("uid, sudo, prefix", [
+    (0, None, ""),
+    (1000, '[ "$1" = -n ] && exit 0; echo "sudo $*" >> LOG; exec "$@"', "sudo "),
+])
+def test_setup_as_root_or_passwordless_sudo_installs(tmp_path, uid, sudo, prefix):
+    proc, log = _fake_setup(tmp_path, uid=uid, sudo=sudo)
+    # It goes on to `python3 -m venv`, which the stub python3 fails: that is after apt-get.
+    assert proc.returncode != 0 and "cannot install" not in proc.stderr
+    assert f"setup: installing Debian packages: {SETUP_PACKAGES}" in proc.stdout
+    lines = log.splitlines()
+    assert f"apt-get install -y -qq {SETUP_PACKAGES}" in lines
+    assert "apt-get update -qq" in lines
+    if prefix:
+        assert f"sudo apt-get update -qq" in lines

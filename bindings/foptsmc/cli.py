@@ -10,8 +10,11 @@
 from __future__ import annotations
 
 import argparse
+import math
+import os
 import pathlib
 import sys
+import sysconfig
 import time
 
 import numpy as np
@@ -24,9 +27,144 @@ class CLIError(Exception):
     """A user error: printed as one line, exit status 2."""
 
 
-def _fmt(v: float, digits: int = 4) -> str:
-    """A float with ``digits`` significant figures, no binary noise (0.5234, 1.2e-05)."""
-    return f"{v:.{digits}g}"
+def _fmt(v: float | None, digits: int = 4) -> str:
+    """A float with ``digits`` significant figures, no binary noise (0.5234, 1.2e-05);
+    None as "n/a"."""
+    return "n/a" if v is None else f"{v:.{digits}g}"
+
+
+def _seconds(v: float | None) -> str:
+    """A time in seconds with 4 decimals (``0.5234 s``); None as "n/a"."""
+    return "n/a" if v is None else f"{v:.4f} s"
+
+
+def _progress() -> bool:
+    """Progress bars only for a person watching: stderr is a terminal."""
+    try:
+        return sys.stderr.isatty()
+    except (AttributeError, ValueError):  # replaced or closed stream
+        return False
+
+
+# --- argument types: argparse reports "argument --x: ..." and exits 2 --------------------
+def _number(text: str, kind, what: str):
+    try:
+        value = kind(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be {what}, got {text!r}") from None
+    return value
+
+
+def finite_float(text: str) -> float:
+    value = _number(text, float, "a finite number")
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"must be a finite number, got {text!r}")
+    return value
+
+
+def positive_float(text: str) -> float:
+    value = _number(text, float, "a positive number")
+    if not (math.isfinite(value) and value > 0):
+        raise argparse.ArgumentTypeError(f"must be a positive finite number, got {text!r}")
+    return value
+
+
+def positive_int(text: str) -> int:
+    value = _number(text, int, "a positive integer")
+    if value <= 0:
+        raise argparse.ArgumentTypeError(f"must be a positive integer, got {text!r}")
+    return value
+
+
+def nonnegative_int(text: str) -> int:
+    value = _number(text, int, "an integer >= 0")
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"must be an integer >= 0, got {text!r}")
+    return value
+
+
+def out_dir(text: str) -> str:
+    """An output folder: absent (it is created) or an existing folder, not a file."""
+    if not text:
+        raise argparse.ArgumentTypeError("must be a folder, got an empty string")
+    p = pathlib.Path(text)
+    if p.exists() and not p.is_dir():
+        raise argparse.ArgumentTypeError(f"{text!r} exists and is not a folder")
+    return text
+
+
+def _installed_dirs() -> list[pathlib.Path]:
+    """Folders codegen must not write into: the foptsmc package and site-packages."""
+    import foptsmc
+    import site
+
+    dirs = {os.path.dirname(os.path.abspath(foptsmc.__file__))}
+    for key in ("purelib", "platlib"):
+        try:
+            dirs.add(sysconfig.get_paths()[key])
+        except KeyError:  # pragma: no cover
+            pass
+    try:
+        dirs.update(site.getsitepackages())
+    except AttributeError:  # pragma: no cover - old virtualenv's site.py
+        pass
+    user = getattr(site, "getusersitepackages", None)
+    if user is not None:
+        dirs.add(user())
+    # Most specific first: the package folder is named before site-packages.
+    return sorted({pathlib.Path(d).resolve() for d in dirs if d},
+                  key=lambda d: len(d.parts), reverse=True)
+
+
+def _inside_installation(out: pathlib.Path) -> pathlib.Path | None:
+    """The installed folder that ``out`` lies in (or None)."""
+    target = out.resolve()
+    for d in _installed_dirs():
+        if target == d or d in target.parents:
+            return d
+    for d in (target, *target.parents):  # any other Python installation
+        if d.name in ("site-packages", "dist-packages"):
+            return d
+    return None
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse with a one-line error (no usage block): ``foptsmc montecarlo: error:
+    argument --n: must be a positive integer, got '0' (see: foptsmc montecarlo --help)``,
+    exit status 2.  Subcommand parsers are of this class too."""
+
+    def error(self, message):
+        self.exit(2, f"{self.prog}: error: {message} (see: {self.prog} --help)\n")
+
+
+class _VersionAction(argparse.Action):
+    """``--version``: foptsmc, the C library and the CasADi the generated code came from
+    (computed when asked, so that a broken C library does not break ``--help``)."""
+
+    def __init__(self, option_strings, dest=argparse.SUPPRESS, default=argparse.SUPPRESS,
+                 help="print the versions (foptsmc, C library, CasADi of the generated "
+                      "code) and exit"):
+        super().__init__(option_strings=option_strings, dest=dest, default=default, nargs=0,
+                         help=help)
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        print(version_text())
+        parser.exit(0)
+
+
+def version_text() -> str:
+    import foptsmc
+
+    def c_string(name: str) -> str:
+        try:
+            from ._ffi import ffi, lib
+            fn = getattr(lib, name)
+            return ffi.string(fn()).decode()
+        except Exception as exc:  # the C library missing or too old: say so
+            return f"n/a ({type(exc).__name__})"
+
+    return (f"foptsmc {foptsmc.__version__} (C library {c_string('fop_version')}, "
+            f"generated code from CasADi {c_string('fop_generated_casadi_version')})")
 
 
 def _add_robot_args(p, default_robot: str | None) -> None:
@@ -86,7 +224,7 @@ def _cmd_run(args) -> int:
     t0 = time.perf_counter()
     res = foptsmc.simulate(controller=args.controller, backend=args.backend, t_final=t_final,
                            dt=args.dt, robot=robot, trajectory=trajectory,
-                           progress=args.backend == "python")
+                           progress=args.backend == "python" and _progress())
     wall = time.perf_counter() - t0
     n_samples = len(res.t)
     e_after = res.max_abs_error_after(bound)
@@ -166,6 +304,11 @@ def _cmd_codegen(args) -> int:
     out = pathlib.Path(args.out)
     if out.exists() and not out.is_dir():
         raise CLIError(f"--out {args.out!r} exists and is not a folder")
+    installed = _inside_installation(out)
+    if installed is not None:
+        raise CLIError(f"--out {args.out!r} is inside the installed package folder "
+                       f"{installed}; write the project somewhere of your own "
+                       f"(e.g. --out ./{args.robot or args.name or 'robot'}_project)")
     if out.is_dir() and any(out.iterdir()) and not args.force:
         raise CLIError(f"--out {args.out!r} is not empty; pass --force to write into it")
     try:
@@ -202,7 +345,7 @@ def _cmd_reproduce(args) -> int:
 
     print(f"reproducing the paper's Section 4 ({args.t_final:g} s at 10 kHz, in C) ...")
     result = reproduce.reproduce(out=args.out, t_final=args.t_final, match=not args.no_match,
-                                 progress=True)
+                                 progress=_progress())
     md = next(p for p in result["files"] if p.name == "metrics.md")
     print(md.read_text())
     for path in result["files"]:
@@ -213,13 +356,19 @@ def _cmd_reproduce(args) -> int:
 
 def _cmd_montecarlo(args) -> int:
     from . import montecarlo
+    from .params import predefined_time_bound
 
-    report = montecarlo.run(n=args.n, seed=args.seed, band=args.band, t_final=args.t_final)
+    bound = sum(predefined_time_bound())
+    if args.t_final <= bound:
+        raise CLIError(f"--t-final {args.t_final:g} must exceed the predefined-time bound "
+                       f"T1 + T2 = {bound:.4f} s")
+    report = montecarlo.run(n=args.n, seed=args.seed, band=args.band, t_final=args.t_final,
+                            progress=_progress())
     for name, s in report["summary"].items():
         print(f"{name:8s}: {100 * s['fraction_inside_band_after_bound']:.1f}% of {args.n} "
               f"inside |e| < {args.band:g} rad from T1 + T2 = {report['bound']:.4f} s on; "
-              f"settling time median {s['settling_time_median']}, max "
-              f"{s['settling_time_max']} s; never settled {s['never_settled']}, "
+              f"settling time median {_seconds(s['settling_time_median'])}, max "
+              f"{_seconds(s['settling_time_max'])}; never settled {s['never_settled']}, "
               f"failed {s['failed_runs']}")
     for path in montecarlo.write(report, pathlib.Path(args.out)):
         print(f"wrote {path}")
@@ -249,52 +398,60 @@ def _cmd_bench_fractional(args) -> int:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="foptsmc", description=__doc__,
-                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = _Parser(prog="foptsmc", description=__doc__,
+                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--version", action=_VersionAction)
     sub = ap.add_subparsers(dest="command", required=True)
     r = sub.add_parser("run", help="run one scenario (default: the paper's) and print a "
                                    "summary")
-    r.add_argument("--t-final", type=float, default=None,
+    r.add_argument("--t-final", type=positive_float, default=None,
                    help="duration (s); default 10 for the PUMA 560 (the paper's), "
                         "max(5, 1.5 (T1 + T2)) otherwise")
-    r.add_argument("--dt", type=float, default=1e-4, help="controller period (s), default 1e-4")
+    r.add_argument("--dt", type=positive_float, default=1e-4, help="controller period (s), default 1e-4")
     r.add_argument("--backend", choices=("c", "python"), default="c")
     r.add_argument("--controller", choices=("foptsmc", "baseline"), default="foptsmc")
     _add_robot_args(r, "puma560")
-    r.add_argument("--bench-cycles", type=int, default=20000, metavar="N",
+    r.add_argument("--bench-cycles", type=nonnegative_int, default=20000, metavar="N",
                    help="also time N C controller steps (fop_bench_loop), default 20000; "
                         "0: skip")
-    r.add_argument("--out", help="folder for the run's data (NPZ)")
+    r.add_argument("--out", type=out_dir, metavar="DIR", help="folder for the run's data (NPZ)")
     r.set_defaults(func=_cmd_run)
     cg = sub.add_parser("codegen", help="write a robot's C project (library + example loop)")
     _add_robot_args(cg, None)
-    cg.add_argument("--out", required=True, metavar="DIR", help="output folder")
+    cg.add_argument("--out", type=out_dir, required=True, metavar="DIR",
+                    help="output folder (not inside the installed package)")
     cg.add_argument("--force", action="store_true", help="write into a non-empty folder")
     cg.set_defaults(func=_cmd_codegen)
     rp = sub.add_parser("reproduce", help="the paper's figures 2-4 and a metrics table")
-    rp.add_argument("--out", default="results/reproduce", help="output folder")
-    rp.add_argument("--t-final", type=float, default=10.0, help="duration (s), default 10")
+    rp.add_argument("--out", type=out_dir, default="results/reproduce", metavar="DIR",
+                    help="output folder")
+    rp.add_argument("--t-final", type=positive_float, default=10.0, help="duration (s), default 10")
     rp.add_argument("--no-match", action="store_true",
                     help="skip the peak-torque-matched baseline")
     rp.set_defaults(func=_cmd_reproduce)
     mc = sub.add_parser("montecarlo", help="settling times from random initial conditions")
-    mc.add_argument("--n", type=int, default=200, help="initial conditions, default 200")
-    mc.add_argument("--seed", type=int, default=1)
-    mc.add_argument("--band", type=float, default=1e-3, help="error band (rad), default 1e-3")
-    mc.add_argument("--t-final", type=float, default=6.0, help="duration (s), default 6")
-    mc.add_argument("--out", default="results/montecarlo", help="output folder")
+    mc.add_argument("--n", type=positive_int, default=200, help="initial conditions, default 200")
+    mc.add_argument("--seed", type=nonnegative_int, default=1,
+                    help="random seed (integer >= 0), default 1")
+    mc.add_argument("--band", type=positive_float, default=1e-3, help="error band (rad), default 1e-3")
+    mc.add_argument("--t-final", type=positive_float, default=6.0,
+                    help="duration (s), default 6; must exceed T1 + T2")
+    mc.add_argument("--out", type=out_dir, default="results/montecarlo", metavar="DIR",
+                    help="output folder")
     mc.set_defaults(func=_cmd_montecarlo)
     bb = sub.add_parser("bench", help="timing benchmarks, written as JSON and Markdown")
-    bb.add_argument("--out", default="results/bench", help="output folder")
+    bb.add_argument("--out", type=out_dir, default="results/bench", metavar="DIR",
+                    help="output folder")
     bb.add_argument("--quick", action="store_true", help="short smoke run (CI)")
-    bb.add_argument("--realtime", type=float, metavar="SECONDS",
+    bb.add_argument("--realtime", type=positive_float, metavar="SECONDS",
                     help="also run the wall-clock 10 kHz loop for SECONDS")
     bb.add_argument("--robot", action="append", choices=ROBOTS, metavar="NAME",
                     help="per-step latencies for this robot too (repeatable; "
                          f"{', '.join(ROBOTS)}); the PUMA 560 is always measured")
     bb.set_defaults(func=_cmd_bench)
     b = sub.add_parser("bench-fractional", help="fractional engine: cost and accuracy")
-    b.add_argument("--out", default="results", help="output folder, default results/")
+    b.add_argument("--out", type=out_dir, default="results", metavar="DIR",
+                   help="output folder, default results/")
     b.add_argument("--quick", action="store_true", help="1e5 steps instead of 1e6")
     b.set_defaults(func=_cmd_bench_fractional)
     args = ap.parse_args(argv)
@@ -305,7 +462,7 @@ def main(argv: list[str] | None = None) -> int:
     except (CLIError, ValueError) as exc:
         print(f"foptsmc: error: {exc}", file=sys.stderr)
         return 2
-    except FoptsmcError as exc:
+    except (FoptsmcError, OSError) as exc:
         print(f"foptsmc: error: {exc}", file=sys.stderr)
         return 1
 

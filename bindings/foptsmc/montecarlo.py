@@ -10,6 +10,7 @@ reported, not dropped.
 from __future__ import annotations
 
 import json
+import math
 import pathlib
 
 import numpy as np
@@ -36,8 +37,16 @@ def run(n: int = 200, seed: int = 1, band: float = 1e-3, t_final: float = 6.0,
     baseline = baseline or BaselineParams()
     t1, t2 = predefined_time_bound(params)
     bound = t1 + t2
+    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n <= 0:
+        raise ValueError(f"n = {n!r} must be a positive integer")
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise ValueError(f"seed = {seed!r} must be an integer >= 0")
+    for name, value in (("band", band), ("t_final", t_final), ("dt", dt)):
+        if not (isinstance(value, (int, float, np.floating)) and math.isfinite(value)
+                and value > 0):
+            raise ValueError(f"{name} = {value!r} must be a positive finite number")
     if t_final <= bound:
-        raise ValueError(f"t_final = {t_final} s must exceed T1 + T2 = {bound:.4f} s")
+        raise ValueError(f"t_final = {t_final:g} s must exceed T1 + T2 = {bound:.4f} s")
     q0s, qd0s = draw_initial_conditions(n, seed)
     ctrls = {"foptsmc": params, "baseline": baseline}
     per = {name: {"settling_time": [], "inside_band_after_bound": [], "failed": []}
@@ -45,7 +54,8 @@ def run(n: int = 200, seed: int = 1, band: float = 1e-3, t_final: float = 6.0,
     iterator = range(n)
     if progress:
         from tqdm import tqdm
-        iterator = tqdm(iterator, desc="monte carlo", unit="initial condition")
+        # disable=None: no bar when stderr is not a terminal (logs, CI, pipes).
+        iterator = tqdm(iterator, desc="monte carlo", unit="initial condition", disable=None)
     for i in iterator:
         for name, p in ctrls.items():
             try:
@@ -88,9 +98,11 @@ def histogram(report: dict, path: pathlib.Path) -> pathlib.Path:
     for name, color in (("foptsmc", "tab:blue"), ("baseline", "tab:orange")):
         ts = [v for v in report["runs"][name]["settling_time"] if v is not None]
         s = report["summary"][name]
+        median = s["settling_time_median"]
+        median = "n/a" if median is None else f"{median:.3f} s"
         ax.hist(ts, bins=bins, alpha=0.6, color=color,
                 label=f"{name}: {100 * s['fraction_inside_band_after_bound']:.1f}% settled "
-                      f"by T1+T2, median {s['settling_time_median']:.3f} s")
+                      f"by T1+T2, median {median}")
     ax.axvline(report["bound"], color="k", ls="--", label=f"T1 + T2 = {report['bound']:.3f} s")
     ax.set_xlabel(f"settling time to |e|_inf < {report['band_rad']:g} rad (s)")
     ax.set_ylabel("initial conditions")

@@ -50,7 +50,8 @@ def run_all(t_final: float = 10.0, dt: float = 1e-4, match: bool = True,
     from tqdm import tqdm
 
     stages = ["foptsmc", "baseline"] + (["baseline_matched"] if match else [])
-    bar = tqdm(stages, desc="reproduce", unit="run", disable=not progress)
+    # disable=None: a bar only when asked for and stderr is a terminal.
+    bar = tqdm(stages, desc="reproduce", unit="run", disable=None if progress else True)
     runs = {}
     for name in bar:
         bar.set_postfix_str(name)
@@ -76,9 +77,9 @@ def table(runs: dict, t_bound: float, dt: float) -> dict:
 
 def _fmt(v, spec=".3g"):
     if v is None:
-        return "not within run"
+        return "n/a (not within run)"
     if isinstance(v, list):
-        return " / ".join(format(x, spec) for x in v)
+        return " / ".join("n/a" if x is None else format(x, spec) for x in v)
     return format(v, spec)
 
 
