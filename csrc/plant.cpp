@@ -1,6 +1,7 @@
 // Plant of paper eq. (3)/(4) for any robot: the generated M(q) and
 // force = tau + s v - h (v: the robot's uncertainty terms), the n x n solve by Eigen's
-// Cholesky (LLT; fixed-size for n <= 8, in place otherwise: no allocation), integrated by
+// Cholesky (LLT; fixed-size for the common arm sizes n = 3, 6, 7, in place otherwise: no
+// allocation either way; each fixed size costs seconds of compile time), integrated by
 // classical fixed-step RK4 with tau held constant (zero-order hold).
 #include "plant.hpp"
 
@@ -113,14 +114,9 @@ int rk4(fop_plant *p, double t, double *q, double *qd, const double *tau, double
 
 int plant_rk4(fop_plant *p, double t, double *q, double *qd, const double *tau, double h) {
     switch (p->nq) {
-        case 1: return rk4<1>(p, t, q, qd, tau, h);
-        case 2: return rk4<2>(p, t, q, qd, tau, h);
         case 3: return rk4<3>(p, t, q, qd, tau, h);
-        case 4: return rk4<4>(p, t, q, qd, tau, h);
-        case 5: return rk4<5>(p, t, q, qd, tau, h);
         case 6: return rk4<6>(p, t, q, qd, tau, h);
         case 7: return rk4<7>(p, t, q, qd, tau, h);
-        case 8: return rk4<8>(p, t, q, qd, tau, h);
         default: return rk4<0>(p, t, q, qd, tau, h);
     }
 }
@@ -128,14 +124,9 @@ int plant_rk4(fop_plant *p, double t, double *q, double *qd, const double *tau, 
 int plant_acceleration(fop_plant *p, double t, const double *q, const double *qd,
                        const double *tau, double *qdd) {
     switch (p->nq) {
-        case 1: return acceleration<1>(p, t, q, qd, tau, qdd);
-        case 2: return acceleration<2>(p, t, q, qd, tau, qdd);
         case 3: return acceleration<3>(p, t, q, qd, tau, qdd);
-        case 4: return acceleration<4>(p, t, q, qd, tau, qdd);
-        case 5: return acceleration<5>(p, t, q, qd, tau, qdd);
         case 6: return acceleration<6>(p, t, q, qd, tau, qdd);
         case 7: return acceleration<7>(p, t, q, qd, tau, qdd);
-        case 8: return acceleration<8>(p, t, q, qd, tau, qdd);
         default: return acceleration<0>(p, t, q, qd, tau, qdd);
     }
 }

@@ -12,8 +12,8 @@ struct fop_plant {
     int nq = 0;
     double t = 0;                     // the plant's clock (time-varying terms)
     double pp[FOPGEN_PLANT_NP] = {};  // plant parameter vector, layout from generated code
-    // Scratch, allocated at create: M (nq^2), force (nq) and, for nq > 8, the RK4 stages
-    // (12 nq; smaller robots keep them on the stack).
+    // Scratch, allocated at create: M (nq^2), force (nq) and the RK4 stages (12 nq; used for
+    // sizes other than 3, 6, 7, whose stages are on the stack).
     double *block = nullptr;
     double *m = nullptr, *force = nullptr, *stages = nullptr;
     fop::Workspace ws;
