@@ -267,3 +267,23 @@ def test_any_number_of_joints(n):
     run = foptsmc.simulate(robot=robot, t_final=t1 + t2 + 0.5)
     assert run.tau.shape == (len(run.t), n)
     assert run.max_abs_error_after(t1 + t2) < 1e-4
+
+
+def test_robot_library_exports_only_its_descriptor():
+    """A generated robot's shared library exports one symbol, fop_robot_desc_<name>: its
+    CasADi functions and helpers are internal (no clash between robots or with user code)."""
+    import shutil
+
+    from foptsmc import robot_build
+
+    nm = shutil.which("nm")
+    if nm is None:
+        pytest.skip("nm (binutils) not installed")
+    robot = foptsmc.Robot.ur5()
+    lib = robot_build.cache_root() / "robots" / f"ur5-{robot.key}" / "build" / \
+        robot_build.library_file("ur5")
+    out = subprocess.run([nm, "-D", "--defined-only", str(lib)], capture_output=True,
+                         text=True, check=True).stdout
+    names = {line.split()[-1] for line in out.splitlines() if line.strip()}
+    names -= {"_init", "_fini", "__bss_start", "_edata", "_end"}
+    assert names == {"fop_robot_desc_ur5"}, sorted(names)[:20]
