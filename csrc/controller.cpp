@@ -185,6 +185,11 @@ int fop_controller_step(fop_controller *c, const double *q, const double *qd,
         c->error = "fop_controller_step: the law produced a non-finite torque (state unchanged)";
         return FOP_ERR_NUMERIC;
     }
+    for (int i = 0; i < n; ++i)
+        if (!std::isfinite(c->khat[i] + c->dt * c->khat_dot[i])) {
+            c->error = "fop_controller_step: the adaptive gain overflows (state unchanged)";
+            return FOP_ERR_NUMERIC;
+        }
     c->frac.commit();
     // Adaptive gain of the baseline (forward Euler at the controller rate; 0 for FoPtSMC).
     for (int i = 0; i < n; ++i) c->khat[i] += c->dt * c->khat_dot[i];

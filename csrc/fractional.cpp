@@ -92,6 +92,7 @@ int FracEngine::init(double alpha, double dt, int channels, const fop_frac_confi
             release();
             return status;
         }
+        horizon_ = horizon;
     }
     reset();
     return FOP_OK;
@@ -142,6 +143,7 @@ void FracEngine::release() {
     }
     channels_ = window_ = terms_ = head_ = 0;
     samples_ = 0;
+    horizon_ = 0;
 }
 
 void FracEngine::reset() {
@@ -290,6 +292,7 @@ void fop_frac_destroy(fop_frac *f) {
 long long fop_frac_samples(const fop_frac *f) { return f ? f->engine.samples() : -1; }
 int fop_frac_terms(const fop_frac *f) { return f ? f->engine.terms() : -1; }
 int fop_frac_window(const fop_frac *f) { return f ? f->engine.window() : -1; }
+int fop_frac_past_horizon(const fop_frac *f) { return f && f->engine.past_horizon() ? 1 : 0; }
 const char *fop_frac_error(const fop_frac *f) { return f ? f->error : "NULL engine"; }
 
 }  // extern "C"

@@ -53,11 +53,16 @@ class FracEngine {
     int window() const { return window_; }
     int terms() const { return terms_; }
     long long samples() const { return samples_; }
+    // SOE: samples x dt is beyond the horizon the nodes were designed for (GL: never).
+    bool past_horizon() const {
+        return terms_ > 0 && static_cast<double>(samples_) * dt_ > horizon_;
+    }
 
   private:
     int design_soe_nodes(double horizon, double tolerance);
 
     double alpha_ = 0, dt_ = 0, scale_ = 0;  // scale_ = dt^-alpha
+    double horizon_ = 0;                     // SOE design horizon (s); 0 for GL
     int channels_ = 0, window_ = 0, terms_ = 0, head_ = 0;
     long long samples_ = 0;
     double *weights_ = nullptr;    // [window_]            w_0 .. w_(W-1)

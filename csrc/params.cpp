@@ -149,6 +149,10 @@ int fop_foptsmc_predefined_time_bound(const fop_foptsmc_params *params, int n, d
     casadi_real w[fopgen_predefined_time_bound_SZ_W + 1];
     if (fopgen_predefined_time_bound(arg, res, iw, w, 0) != 0)
         return fop::fail(FOP_ERR_GENERATED, "generated fopgen_predefined_time_bound failed");
+    if (!std::isfinite(*t1) || !std::isfinite(*t2))
+        return fop::fail(FOP_ERR_NUMERIC,
+                         "predefined-time bound not finite (T1 = %g, T2 = %g): parameters too "
+                         "close to 0 (a2, mu, eta...)", *t1, *t2);
     return FOP_OK;
 }
 

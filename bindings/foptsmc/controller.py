@@ -1,14 +1,17 @@
 """The controller running in C: one ``step`` per sample period ``dt``."""
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from ._ffi import ffi, lib
-from .arrays import positive_dt, real_vector
+from .arrays import positive_dt, real_scalar, real_vector, show
 from .errors import InvalidInputError, check_create, raise_for_status
-from .fractional import frac_config
+from .fractional import frac_config_from
 from .params import PARAMS_FOR
 from .robot import resolve as resolve_robot
+from .trajectory import Trajectory
 
 CONTROLLERS = tuple(PARAMS_FOR)
 _NAMES = ("q", "qd", "q_des", "qd_des", "qdd_des")
@@ -16,6 +19,7 @@ _NDARRAY = np.ndarray
 _F64 = np.dtype(np.float64)
 _SEQUENCES = (list, tuple)
 _SCALARS = (float, int)  # exact types: bool (a subclass of int) is not one of them
+_ISFINITE = math.isfinite
 _STEP = lib.fop_controller_step
 _CREATE = {"foptsmc": lib.fop_controller_create_foptsmc_for,
            "baseline": lib.fop_controller_create_baseline_for}
@@ -24,7 +28,8 @@ _CREATE = {"foptsmc": lib.fop_controller_create_foptsmc_for,
 def checked_params(controller: str, params):
     """The parameter object for ``controller`` (defaults if None), type-checked."""
     if controller not in CONTROLLERS:
-        raise InvalidInputError(f"controller = {controller!r} must be one of {CONTROLLERS}")
+        raise InvalidInputError(f"controller = {show(controller)} must be one of "
+                                f"{CONTROLLERS}")
     cls = PARAMS_FOR[controller]
     params = cls() if params is None else params
     if not isinstance(params, cls):
@@ -39,7 +44,7 @@ def create_c_controller(controller: str, params, dt: float, fractional: dict | N
     :class:`Robot`), owned by the GC."""
     params = checked_params(controller, params)
     robot = resolve_robot(robot)
-    cfg = frac_config(**(fractional or {}))
+    cfg = frac_config_from(fractional)
     out = ffi.new("fop_controller **")
     check_create(_CREATE[controller](robot._ptr, params.to_c(), dt, cfg, out))
     return ffi.gc(out[0], lib.fop_controller_destroy), params
@@ -66,6 +71,9 @@ class Controller:
         n = self.robot.n
         self._ptr, self.params = create_c_controller(controller, params, self.dt, fractional,
                                                      self.robot)
+        if trajectory is not None and not isinstance(trajectory, Trajectory):
+            raise InvalidInputError(f"trajectory must be a foptsmc.Trajectory, got "
+                                    f"{type(trajectory).__name__}")
         self.trajectory = trajectory
         if trajectory is not None and trajectory.n != n:
             raise InvalidInputError(f"the trajectory has {trajectory.n} joints, the robot "
@@ -88,7 +96,10 @@ class Controller:
         Each of q, qd, q_des, qd_des, qdd_des must have shape (n,) and real entries (a numpy
         array of floats or integers, or a list / tuple of numbers); anything else -- another
         shape such as (n, 1), booleans, complex numbers, strings -- raises
-        :class:`InvalidInputError`, as does NaN or Inf (checked in C)."""
+        :class:`InvalidInputError`, as does NaN or Inf (checked in C).  ``t`` must be a
+        finite real number even when all desired values are given."""
+        if type(t) is not float or not _ISFINITE(t):
+            t = real_scalar(t, "t")
         if q_des is None or qd_des is None or qdd_des is None:
             q_des, qd_des, qdd_des = self._desired(t, q_des, qd_des, qdd_des)
         shape = self._shape
@@ -114,9 +125,12 @@ class Controller:
         """Copy ``value`` into ``buf`` with complete checks (the slower path)."""
         if type(value) in _SEQUENCES and len(value) == buf.size \
                 and all(type(x) in _SCALARS for x in value):
-            buf[...] = value  # Python floats and ints
-        else:
-            buf[...] = real_vector(value, name, buf.size)
+            try:
+                buf[...] = value  # Python floats and ints
+                return
+            except OverflowError:  # an int beyond float64: real_vector names it
+                pass
+        buf[...] = real_vector(value, name, buf.size)
 
     def _raise_step_error(self, status) -> None:
         message = ffi.string(lib.fop_controller_error(self._ptr)).decode()

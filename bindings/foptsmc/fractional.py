@@ -20,33 +20,61 @@ import math
 import numpy as np
 
 from ._ffi import NULL, as_ptr, ffi, lib
-from .arrays import positive_dt
+from .arrays import integer, positive_dt, real_array, real_scalar, show
 from .errors import InvalidInputError, check_create, raise_for_status
 
 METHODS = {"soe": 0, "gl": 1}
 
 
+#: Options that only one method uses (refused for the other rather than ignored).
+_SOE_ONLY = ("horizon", "tolerance")
+_OPTIONS = ("method", "memory", "horizon", "tolerance")
+
+
 def frac_config(method: str = "soe", memory: int | None = None, horizon: float | None = None,
                 tolerance: float | None = None):
-    """A ``fop_frac_config`` struct; ``None`` selects the engine's default."""
-    if method not in METHODS:
-        raise InvalidInputError(f"method = {method!r} must be one of {sorted(METHODS)}")
+    """A ``fop_frac_config`` struct; ``None`` selects the engine's default.  ``horizon``
+    and ``tolerance`` belong to the SOE design: given with ``method="gl"`` they raise
+    :class:`InvalidInputError` instead of being ignored."""
+    if not isinstance(method, str) or method not in METHODS:
+        raise InvalidInputError(f"method = {show(method)} must be one of "
+                                f"{sorted(METHODS)}")
     cfg = ffi.new("fop_frac_config *")
     lib.fop_frac_config_default(cfg)
     cfg.method = METHODS[method]
     if memory is not None:
-        if isinstance(memory, bool) or not isinstance(memory, (int, np.integer)) or memory < 1:
-            raise InvalidInputError(f"memory = {memory!r} must be a positive integer (taps)")
+        if isinstance(memory, (bool, np.bool_)) or not isinstance(memory, (int, np.integer)) \
+                or memory < 1:
+            raise InvalidInputError(f"memory = {show(memory)} must be a positive integer "
+                                    "(taps)")
         if memory > 2**31 - 1:
-            raise InvalidInputError(f"memory = {memory} taps is too large")
+            raise InvalidInputError(f"memory = {show(memory)} taps is too large")
         cfg.memory = int(memory)
     for name, value in (("horizon", horizon), ("tolerance", tolerance)):
         if value is not None:
-            value = float(value)
+            if method != "soe":
+                raise InvalidInputError(f"{name} is an option of method 'soe' (the sum of "
+                                        f"exponentials), not of method {method!r}")
+            value = real_scalar(value, name, finite=False)
             if not math.isfinite(value) or value <= 0:
                 raise InvalidInputError(f"{name} = {value!r} must be positive and finite")
             setattr(cfg, name, value)
     return cfg
+
+
+def frac_config_from(fractional):
+    """The ``fractional={...}`` argument of :class:`Controller` and :func:`simulate` as a
+    ``fop_frac_config`` (None: the defaults); unknown keys raise InvalidInputError."""
+    if fractional is None:
+        return frac_config()
+    if not isinstance(fractional, dict):
+        raise InvalidInputError(f"fractional must be a dict such as {{'method': 'gl', "
+                                f"'memory': 1000}}, got {type(fractional).__name__}")
+    unknown = [k for k in fractional if k not in _OPTIONS]
+    if unknown:
+        raise InvalidInputError(f"fractional: unknown option(s) {unknown!r}; options: "
+                                f"{', '.join(_OPTIONS)}")
+    return frac_config(**fractional)
 
 
 class FractionalDerivative:
@@ -59,13 +87,11 @@ class FractionalDerivative:
     def __init__(self, order: float, dt: float, channels: int = 1, method: str = "soe",
                  memory: int | None = None, horizon: float | None = None,
                  tolerance: float | None = None):
-        order = float(order)
+        order = real_scalar(order, "order", finite=False)
         if not math.isfinite(order) or not (0 < order < 2) or order == 1.0:
             raise InvalidInputError(
                 f"order = {order!r} must lie in (0, 2) and not be an integer")
-        if isinstance(channels, bool) or not isinstance(channels, (int, np.integer)) \
-                or not 1 <= channels <= 64:
-            raise InvalidInputError(f"channels = {channels!r} must be an integer in [1, 64]")
+        integer(channels, "channels", 1, 64)
         self.order = order
         self.dt = positive_dt(dt)
         self.channels = int(channels)
@@ -90,15 +116,24 @@ class FractionalDerivative:
         return lib.fop_frac_window(self._ptr)
 
     @property
+    def past_horizon(self) -> bool:
+        """True once the SOE engine has run past the horizon it was designed for (its
+        kernel accuracy is no longer guaranteed); always False for GL."""
+        if not hasattr(lib, "fop_frac_past_horizon"):  # a C library without the query
+            return False
+        return bool(lib.fop_frac_past_horizon(self._ptr))
+
+    @property
     def samples(self) -> int:
         return lib.fop_frac_samples(self._ptr)
 
     def step(self, x) -> np.ndarray:
-        arr = np.asarray(x, dtype=np.float64).reshape(-1) if np.ndim(x) else \
-            np.array([float(x)])
+        arr = real_array(x, "x")
+        if arr.ndim == 0 and self.channels == 1:
+            arr = arr.reshape(1)
         if arr.shape != (self.channels,):
             raise InvalidInputError(
-                f"x must have shape ({self.channels},), got shape {np.shape(x)}")
+                f"x must have shape ({self.channels},), got shape {arr.shape}")
         self._x[:] = arr
         y = as_ptr(self._y)
         status = lib.fop_frac_step(self._ptr, as_ptr(self._x), NULL if self._high else y,
@@ -109,12 +144,12 @@ class FractionalDerivative:
     def run(self, x) -> np.ndarray:
         """Feed a whole sequence (shape (n,) or (n, channels)) in one call into C and return
         D^order at every sample, shape (n, channels)."""
-        arr = np.ascontiguousarray(x, dtype=np.float64)
+        arr = real_array(x, "x")
         if arr.ndim == 1 and self.channels == 1:
             arr = arr.reshape(-1, 1)
         if arr.ndim != 2 or arr.shape[1] != self.channels:
             raise InvalidInputError(
-                f"x must have shape (n, {self.channels}), got shape {np.shape(x)}")
+                f"x must have shape (n, {self.channels}), got shape {arr.shape}")
         out = np.zeros_like(arr)
         done = ffi.new("long long *")
         y = as_ptr(out)

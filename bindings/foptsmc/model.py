@@ -8,7 +8,7 @@ from __future__ import annotations
 import numpy as np
 
 from ._ffi import as_ptr, lib
-from .arrays import vec3
+from .arrays import real_scalar, vec3
 from .errors import check_create
 
 
@@ -39,5 +39,5 @@ def gravity(q) -> np.ndarray:
 def paper_trajectory(t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(x_d, xdot_d, xddot_d) of the paper's Section 4 at time t."""
     outs = [np.empty(3) for _ in range(3)]
-    check_create(lib.fop_paper_trajectory(float(t), *(as_ptr(o) for o in outs)))
+    check_create(lib.fop_paper_trajectory(real_scalar(t, "t"), *(as_ptr(o) for o in outs)))
     return outs[0], outs[1], outs[2]

@@ -13,6 +13,7 @@ import numpy as np
 
 from . import _layout
 from ._ffi import ffi, lib
+from .arrays import integer, real_scalar, show
 from .errors import InvalidInputError, check_create
 
 try:  # installed package; symbolic.bounds is the casadi-free part of foptsmc_law
@@ -37,11 +38,13 @@ class _CParams:
     def __post_init__(self):
         for field in dataclasses.fields(self):
             value = getattr(self, field.name)
-            if isinstance(value, bool) or not isinstance(value, (int, float, np.floating,
-                                                                 np.integer)):
+            if isinstance(value, (bool, np.bool_)) or not isinstance(
+                    value, (int, float, np.floating, np.integer)):
                 raise InvalidInputError(
-                    f"parameter {field.name} must be a real number, got {value!r}")
-            object.__setattr__(self, field.name, float(value))
+                    f"parameter {field.name} must be a real number, got {show(value)}")
+            # Python ints beyond float64 are refused here; NaN / Inf by the C check.
+            value = real_scalar(value, f"parameter {field.name}", finite=False)
+            object.__setattr__(self, field.name, value)
         check_create(type(self)._c_check(self.to_c()))
 
     def to_c(self):
@@ -124,8 +127,10 @@ def predefined_time_bound(params: FoPtSMCParams | None = None, n: int = 3
     p = params or FoPtSMCParams()
     if not isinstance(p, FoPtSMCParams):
         raise InvalidInputError("predefined_time_bound needs FoPtSMCParams")
-    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
-        raise InvalidInputError(f"n = {n!r} must be a positive integer (number of joints)")
+    if isinstance(n, (bool, np.bool_)) or not isinstance(n, (int, np.integer)) or n < 1:
+        raise InvalidInputError(f"n = {show(n)} must be a positive integer "
+                                "(number of joints)")
+    n = integer(n, "n", 1, 2**31 - 1)
     t1, t2 = ffi.new("double *"), ffi.new("double *")
     check_create(lib.fop_foptsmc_predefined_time_bound(p.to_c(), int(n), t1, t2))
     return float(t1[0]), float(t2[0])
@@ -135,13 +140,37 @@ def gains_for_settling_time(T1: float, T2: float, eta: float = _D.eta, mu: float
                             n: int = 3, **others) -> FoPtSMCParams:
     """FoPtSMC gains whose predefined-time bounds are (T1, T2): eq. (20) and (28) inverted
     with a1 = a2 and b1 = b2.  ``others`` sets the remaining parameters (a3, alpha, phi...)."""
+    times = []
     for name, value in (("T1", T1), ("T2", T2)):
-        if isinstance(value, bool) or not isinstance(value, (int, float)) \
-                or not math.isfinite(value) or value <= 0:
-            raise InvalidInputError(f"{name} = {value!r} must be a positive time (s)")
-    if isinstance(n, bool) or not isinstance(n, int) or n < 1:
-        raise InvalidInputError(f"n = {n!r} must be a positive integer (number of joints)")
+        ok = not isinstance(value, (bool, np.bool_)) and isinstance(
+            value, (int, float, np.integer, np.floating))
+        value = real_scalar(value, name, finite=False) if ok else None
+        if value is None or not math.isfinite(value) or value <= 0:
+            shown = show(T1 if name == "T1" else T2)
+            raise InvalidInputError(f"{name} = {shown} must be a positive time (s)")
+        times.append(value)
+    if isinstance(n, (bool, np.bool_)) or not isinstance(n, (int, np.integer)) or n < 1:
+        raise InvalidInputError(f"n = {show(n)} must be a positive integer "
+                                "(number of joints)")
+    n = integer(n, "n", 1, 2**31 - 1)
+    fixed = {"a1", "a2", "b1", "b2", "eta", "mu"}
+    names = {f.name for f in dataclasses.fields(FoPtSMCParams)}
+    for key in others:
+        if key in fixed:
+            raise InvalidInputError(f"{key} is set by gains_for_settling_time (from T1, T2, "
+                                    "eta and mu); it cannot be passed")
+        if key not in names:
+            raise InvalidInputError(f"unknown parameter {key!r}; FoPtSMCParams has "
+                                    f"{', '.join(sorted(names - fixed))}")
     # Validate eta and mu through the parameter check before using them.
-    FoPtSMCParams(eta=eta, mu=mu)
-    a, b = _bounds.gains_for_settling_time(float(T1), float(T2), eta, mu, n)
+    checked = FoPtSMCParams(eta=eta, mu=mu)
+    try:
+        a, b = _bounds.gains_for_settling_time(times[0], times[1], checked.eta, checked.mu, n)
+        a, b = float(a), float(b)
+    except (ZeroDivisionError, OverflowError, ValueError):
+        a = b = math.inf
+    if not (math.isfinite(a) and math.isfinite(b) and a > 0 and b > 0):
+        raise InvalidInputError(
+            f"T1 = {show(T1)}, T2 = {show(T2)}: the gains for these settling times are not "
+            f"finite positive numbers (a = {a!r}, b = {b!r}); choose times nearer to 1 s")
     return FoPtSMCParams(a1=a, a2=a, b1=b, b2=b, eta=eta, mu=mu, **others)

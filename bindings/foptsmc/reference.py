@@ -9,10 +9,19 @@ from __future__ import annotations
 
 import numpy as np
 
+from .errors import FoptsmcError
+
 try:  # installed package
     from .symbolic import functions as _functions
 except ImportError:  # pragma: no cover - source tree
     from symbolic import functions as _functions
+
+_NUMERIC = 7  # fop_status FOP_ERR_NUMERIC, as the C loop reports these failures
+
+
+def _fail(t: float, what: str):
+    raise FoptsmcError(f"reference: at t = {t:g}: {what}", _NUMERIC)
+
 
 #: The plant's runtime parameters in the reference: the disturbance scale 1 (the default).
 PLANT_PARAMS = np.array([1.0])
@@ -63,7 +72,17 @@ class ReferencePlant:
 
     def acceleration(self, t, q, qd, tau) -> np.ndarray:
         m, force = self._plant(t, q, qd, tau, PLANT_PARAMS)
-        return np.linalg.solve(np.asarray(m), np.asarray(force).ravel())
+        m, force = np.asarray(m), np.asarray(force).ravel()
+        if not (np.all(np.isfinite(m)) and np.all(np.isfinite(force))):
+            _fail(t, "plant: the acceleration is not finite (inputs too large?)")
+        try:  # as in C: M must be positive definite (Cholesky), not merely invertible
+            np.linalg.cholesky(m)
+        except np.linalg.LinAlgError:
+            _fail(t, "plant: the inertia matrix is not positive definite")
+        qdd = np.linalg.solve(m, force)
+        if not np.all(np.isfinite(qdd)):
+            _fail(t, "plant: the acceleration is not finite (inputs too large?)")
+        return qdd
 
     def rk4(self, t, q, qd, tau, h):
         k1q, k1v = qd, self.acceleration(t, q, qd, tau)
@@ -141,12 +160,21 @@ def simulate(controller: str, params, dt: float, n: int, q0, qd0, substeps: int 
     h = dt / substeps
     for k in range(n):
         q_des, qd_des, qdd_des = (_col(v) for v in trajectory(out["t"][k]))
-        tau, sigma = ctl.step(q, qd, q_des, qd_des, qdd_des)
+        if not (np.all(np.isfinite(q_des)) and np.all(np.isfinite(qd_des))
+                and np.all(np.isfinite(qdd_des))):
+            _fail(out["t"][k], "the trajectory is not finite")
+        with np.errstate(all="ignore"):  # overflow is detected below, as in C
+            tau, sigma = ctl.step(q, qd, q_des, qd_des, qdd_des)
+        if not (np.all(np.isfinite(tau)) and np.all(np.isfinite(sigma))):
+            _fail(out["t"][k], "fop_controller_step: the law produced a non-finite torque")
         out["q"][k], out["qd"][k], out["q_des"][k], out["qd_des"][k] = q, qd, q_des, qd_des
         out["e"][k], out["tau"][k], out["sigma"][k] = q - q_des, tau, sigma
         if k + 1 < n:
             for j in range(substeps):
-                q, qd = plant.rk4(out["t"][k] + j * h, q, qd, tau, h)
+                with np.errstate(all="ignore"):
+                    q, qd = plant.rk4(out["t"][k] + j * h, q, qd, tau, h)
+                if not (np.all(np.isfinite(q)) and np.all(np.isfinite(qd))):
+                    _fail(out["t"][k] + j * h, "plant: the integrated state is not finite")
         if progress is not None:
             progress.update(1)
     return out

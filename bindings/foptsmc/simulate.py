@@ -8,11 +8,15 @@ import math
 import numpy as np
 
 from ._ffi import as_ptr, ffi, lib
-from .arrays import positive_dt, vector
+from .arrays import check_memory, integer, positive_dt, real_scalar, show, vector
 from .controller import checked_params, create_c_controller
 from .errors import InvalidInputError, check_create
 from . import _layout
 from .robot import resolve as resolve_robot
+from .trajectory import Trajectory
+
+#: The C loop's limit on RK4 substeps per controller period (fop_loop_run checks it too).
+MAX_SUBSTEPS = int(lib.FOP_MAX_SUBSTEPS)
 
 LOGGED = ("q", "qd", "q_des", "qd_des", "e", "tau", "sigma")
 
@@ -44,10 +48,7 @@ class SimulationResult:
 
 
 def _samples(t_final: float, dt: float) -> int:
-    try:
-        t_final = float(t_final)
-    except (TypeError, ValueError) as exc:
-        raise InvalidInputError(f"t_final must be a number, got {t_final!r}") from exc
+    t_final = real_scalar(t_final, "t_final", finite=False)
     if not math.isfinite(t_final) or t_final < 0:
         raise InvalidInputError(f"t_final = {t_final!r} must be finite and >= 0")
     cfg = ffi.new("fop_loop_config *")
@@ -56,6 +57,11 @@ def _samples(t_final: float, dt: float) -> int:
     if n < 0:
         raise InvalidInputError(f"t_final / dt = {t_final / dt:g} samples is too many")
     return int(n)
+
+
+def log_bytes(samples: int, nq: int) -> int:
+    """Bytes of the logged arrays of a run: t and the seven (samples, nq) series."""
+    return samples * (1 + len(LOGGED) * nq) * 8
 
 
 def initial_state(robot, trajectory, q0, qd0):
@@ -88,24 +94,37 @@ def simulate(controller: str = "foptsmc", backend: str = "c", t_final: float = 1
     fractional derivative; minutes-scale for 10 s -- it is the oracle, not the product).
     """
     dt = positive_dt(dt)
+    if backend not in ("c", "python"):
+        raise InvalidInputError(f"backend = {show(backend)} must be 'c' or 'python'")
     robot = resolve_robot(robot)
     if trajectory is None:
         trajectory = robot.default_trajectory()
+    if not isinstance(trajectory, Trajectory):
+        raise InvalidInputError(f"trajectory must be a foptsmc.Trajectory, got "
+                                f"{type(trajectory).__name__}")
     if trajectory.n != robot.n:
         raise InvalidInputError(f"the trajectory has {trajectory.n} joints, the robot "
                                 f"{robot.name} {robot.n}")
     q0, qd0 = initial_state(robot, trajectory, q0, qd0)
-    if isinstance(substeps, bool) or not isinstance(substeps, (int, np.integer)) or substeps < 1:
-        raise InvalidInputError(f"substeps = {substeps!r} must be an integer >= 1")
+    if isinstance(substeps, (bool, np.bool_)) or not isinstance(substeps, (int, np.integer)) \
+            or not 1 <= substeps <= MAX_SUBSTEPS:
+        raise InvalidInputError(f"substeps = {show(substeps)} must be an integer in "
+                                f"[1, {MAX_SUBSTEPS}] (FOP_MAX_SUBSTEPS)")
+    substeps = integer(substeps, "substeps", 1, MAX_SUBSTEPS)
     n = _samples(t_final, dt)
     nq = robot.n
+    # Refuse before allocating: the logged arrays (and, in the reference, the full-memory
+    # history and weights of the fractional sum).
+    need = log_bytes(n, nq) + (n * (nq + 1) * 8 if backend == "python" else 0)
+    check_memory(need, f"simulate(t_final={t_final!r}, dt={dt!r}): {n} samples of "
+                 f"{nq} joints")
     if backend == "c":
         ptr, params = create_c_controller(controller, params, dt, fractional, robot)
         out = {name: np.zeros((n, nq)) for name in LOGGED}
         t = np.zeros(n)
         cfg = ffi.new("fop_loop_config *")
         lib.fop_loop_config_default(cfg)
-        cfg.t_final, cfg.substeps = float(t_final), int(substeps)
+        cfg.t_final, cfg.substeps = float(t_final), substeps
         for i in range(nq):
             cfg.q0[i], cfg.qd0[i] = q0[i], qd0[i]
         cfg.trajectory = trajectory._ptr
@@ -138,7 +157,7 @@ def simulate(controller: str = "foptsmc", backend: str = "c", t_final: float = 1
                 bar.close()
         t = out.pop("t")
     else:
-        raise InvalidInputError(f"backend = {backend!r} must be 'c' or 'python'")
+        raise InvalidInputError(f"backend = {show(backend)} must be 'c' or 'python'")
     return SimulationResult(t=t, controller=controller, backend=backend, dt=dt,
                             params=params, robot=robot.name, trajectory=trajectory.kind,
                             **{k: out[k] for k in LOGGED})

@@ -17,6 +17,7 @@ import math
 import numpy as np
 
 from ._ffi import as_ptr, ffi, lib
+from .arrays import check_memory, real_array, real_scalar
 from .errors import InvalidInputError, check_create, raise_for_status
 
 
@@ -30,10 +31,7 @@ def _functions():
 
 
 def _row(value, name, n=None) -> np.ndarray:
-    try:
-        arr = np.atleast_1d(np.asarray(value, dtype=np.float64))
-    except (TypeError, ValueError) as exc:
-        raise InvalidInputError(f"{name} must be numbers, got {value!r}") from exc
+    arr = np.atleast_1d(real_array(value, name))
     if arr.ndim != 1 or (n is not None and arr.shape != (n,)):
         want = f"({n},)" if n is not None else "(n,)"
         raise InvalidInputError(f"{name} must have shape {want}, got {arr.shape}")
@@ -64,13 +62,11 @@ class Trajectory:
         n = center.size
 
         def per_joint(value, name):
-            try:
-                return _row(np.broadcast_to(np.asarray(value, float), (n,)), name, n)
-            except (TypeError, ValueError) as exc:
-                if isinstance(exc, InvalidInputError):
-                    raise
+            arr = real_array(value, name)
+            if arr.shape not in ((), (1,), (n,)):
                 raise InvalidInputError(f"{name} must be a number or {n} numbers (one per "
-                                        f"joint of center), got {value!r}") from None
+                                        f"joint of center), got shape {arr.shape}")
+            return _row(np.broadcast_to(arr, (n,)).copy(), name, n)
         amplitude, omega = per_joint(amplitude, "amplitude"), per_joint(omega, "omega")
         phase = np.zeros(n) if phase is None else per_joint(phase, "phase")
         out = ffi.new("fop_trajectory **")
@@ -107,10 +103,14 @@ class Trajectory:
         t = _row(t, "t")
         if t.size < 2:
             raise InvalidInputError("from_samples needs at least 2 samples")
-        steps = np.diff(t)
+        with np.errstate(over="ignore"):
+            steps = np.diff(t)
         if not np.all(steps > 0):
             raise InvalidInputError("t must be strictly increasing")
-        q = np.asarray(q, dtype=np.float64)
+        if not np.all(np.isfinite(steps)):
+            raise InvalidInputError(f"t spans {t[0]!r} .. {t[-1]!r}: the spacing is not a "
+                                    "finite number")
+        q = real_array(q, "q")
         if q.ndim == 1:
             q = q[:, None]
         if q.ndim != 2 or q.shape[0] != t.size:
@@ -121,7 +121,7 @@ class Trajectory:
             if value is None:
                 derivs.append(None)
                 continue
-            arr = np.asarray(value, dtype=np.float64)
+            arr = real_array(value, name)
             arr = arr[:, None] if arr.ndim == 1 else arr
             if arr.shape != q.shape:
                 raise InvalidInputError(f"{name} must have the shape of q {q.shape}, got "
@@ -139,21 +139,40 @@ class Trajectory:
         if uniform:
             grid = t
         else:
-            count = int(math.floor((t[-1] - t[0]) / h + 1e-9)) + 1
+            with np.errstate(over="ignore"):
+                ratio = float((t[-1] - t[0]) / h)
+            # Refuse a resampled grid too large to hold before allocating it.
+            if not math.isfinite(ratio) or ratio >= 2**62:
+                raise InvalidInputError(
+                    f"t: resampling onto the smallest spacing h = {h:g} s needs "
+                    f"{ratio:g} grid points, too many")
+            count = int(math.floor(ratio + 1e-9)) + 1
+            check_memory(count * n * 8.0 * 6, f"from_samples: a grid of {count} samples "
+                         f"(smallest spacing h = {h:g} s) for {n} joints")
             grid = t[0] + h * np.arange(count)
-        q_spline = CubicSpline(t, q, axis=0, bc_type="not-a-knot")
-        qd_t = derivs[0]
-        qd_spline = CubicSpline(t, qd_t, axis=0) if qd_t is not None else q_spline.derivative(1)
-        qdd_t = derivs[1]
-        qdd_spline = CubicSpline(t, qdd_t, axis=0) if qdd_t is not None else \
-            (qd_spline.derivative(1) if qd_t is not None else q_spline.derivative(2))
-        if uniform:
-            qg = q
-            qdg = qd_t if qd_t is not None else qd_spline(grid)
-            qddg = qdd_t if qdd_t is not None else qdd_spline(grid)
-        else:
-            qg, qdg, qddg = q_spline(grid), qd_spline(grid), qdd_spline(grid)
+        try:  # samples too close together give derivatives beyond float64
+            with np.errstate(all="ignore"):
+                q_spline = CubicSpline(t, q, axis=0, bc_type="not-a-knot")
+                qd_t = derivs[0]
+                qd_spline = CubicSpline(t, qd_t, axis=0) if qd_t is not None \
+                    else q_spline.derivative(1)
+                qdd_t = derivs[1]
+                qdd_spline = CubicSpline(t, qdd_t, axis=0) if qdd_t is not None else \
+                    (qd_spline.derivative(1) if qd_t is not None else q_spline.derivative(2))
+                if uniform:
+                    qg = q
+                    qdg = qd_t if qd_t is not None else qd_spline(grid)
+                    qddg = qdd_t if qdd_t is not None else qdd_spline(grid)
+                else:
+                    qg, qdg, qddg = q_spline(grid), qd_spline(grid), qdd_spline(grid)
+        except ValueError as exc:
+            raise InvalidInputError(f"from_samples: the spline through the samples failed "
+                                    f"({exc}); are samples too close together?") from None
         arrays = [np.ascontiguousarray(a, dtype=np.float64) for a in (qg, qdg, qddg)]
+        for arr, name in zip(arrays, ("q", "qd", "qdd")):
+            if not np.all(np.isfinite(arr)):
+                raise InvalidInputError(f"from_samples: the spline's {name} is not finite "
+                                        "(samples too close together, or too large?)")
         out = ffi.new("fop_trajectory **")
         check_create(lib.fop_trajectory_create_samples(
             n, len(grid), float(grid[0]), h, *(as_ptr(a) for a in arrays), out))
@@ -163,12 +182,7 @@ class Trajectory:
 
     def evaluate(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(q_d, qd_d, qdd_d) at time t, from C."""
-        try:
-            t = float(t)
-        except (TypeError, ValueError) as exc:
-            raise InvalidInputError(f"t must be a number, got {t!r}") from exc
-        if not math.isfinite(t):
-            raise InvalidInputError(f"t = {t!r} must be finite")
+        t = real_scalar(t, "t")
         outs = [np.empty(self.n) for _ in range(3)]
         status = lib.fop_trajectory_eval(self._ptr, t, *(as_ptr(o) for o in outs))
         raise_for_status(status, "the trajectory is not finite at t = %g" % t)

@@ -196,6 +196,11 @@ long long fop_frac_samples(const fop_frac *f);
 /* Number of exponential terms K (0 for GL) and of exact-window taps. */
 int fop_frac_terms(const fop_frac *f);
 int fop_frac_window(const fop_frac *f);
+/* 1 once samples x dt exceeds the SOE design horizon (cfg horizon, default 3600 s): the
+ * tail nodes were designed for runs up to the horizon, so past it the accuracy is no longer
+ * the designed tolerance (the engine keeps running; call fop_frac_reset to start over).
+ * 0 before that, always 0 for GL (no horizon), and 0 for NULL. */
+int fop_frac_past_horizon(const fop_frac *f);
 const char *fop_frac_error(const fop_frac *f);
 
 /* ---------------------------------------------------------------------------------------

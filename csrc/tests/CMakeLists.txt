@@ -5,6 +5,13 @@ foreach(name test_model test_fractional test_controller test_robot test_trajecto
   add_test(NAME ${name} COMMAND ${name})
 endforeach()
 
+# Seeded random fuzz driver of the whole C API (default seed, 10^4 cases; also under the
+# sanitizers).  `fuzz_c_api SEED CASES` for other runs.
+add_executable(fuzz_c_api fuzz_c_api.c)
+target_link_libraries(fuzz_c_api PRIVATE foptsmc_static)
+add_test(NAME fuzz_c_api COMMAND fuzz_c_api)
+set_tests_properties(fuzz_c_api PROPERTIES TIMEOUT 120)
+
 # The allocation counter interposes malloc; sanitizers interpose it too, so it is built
 # only in the plain configuration.
 if(NOT FOPTSMC_SANITIZE)

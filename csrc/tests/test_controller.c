@@ -145,5 +145,24 @@ int main(void) {
     fop_plant_destroy(plant);
     fop_controller_destroy(c);
     fop_controller_destroy(ref);
+    /* The baseline's adaptive gain khat += dt khat_dot must stay finite: an overflowing
+     * update is refused (FOP_ERR_NUMERIC, state unchanged) instead of being committed and
+     * poisoning every later step (found by the fuzz driver's huge dt values). */
+    {
+        fop_controller *b = NULL, *twin = NULL;
+        CHECK_STATUS(fop_controller_create_baseline(NULL, 1.7e308, NULL, &b), FOP_OK);
+        CHECK_STATUS(fop_controller_create_baseline(NULL, 1.7e308, NULL, &twin), FOP_OK);
+        const double qb[3] = {0.5, 0.5, 0.5}, zb[3] = {0, 0, 0}, small[3] = {1e-300, 0, 0};
+        double tb[3], sb[3], tt[3], st[3];
+        CHECK_STATUS(fop_controller_step(b, qb, zb, zb, zb, zb, tb, sb), FOP_ERR_NUMERIC);
+        CHECK(strstr(fop_controller_error(b), "adaptive gain") != NULL);
+        /* State unchanged: the next step matches a fresh controller's bit for bit. */
+        int sb_ = fop_controller_step(b, small, zb, zb, zb, zb, tb, sb);
+        int st_ = fop_controller_step(twin, small, zb, zb, zb, zb, tt, st);
+        CHECK(sb_ == st_);
+        if (sb_ == FOP_OK && st_ == FOP_OK) CHECK(memcmp(tb, tt, sizeof tb) == 0);
+        fop_controller_destroy(b);
+        fop_controller_destroy(twin);
+    }
     return CHECK_REPORT("test_controller");
 }

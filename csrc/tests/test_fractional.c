@@ -112,5 +112,42 @@ int main(void) {
         CHECK(strlen(fop_frac_error(f)) == 0); /* a success clears the old message */
         fop_frac_destroy(f);
     }
+    /* Past the SOE design horizon: samples x dt > horizon (0.01 s at dt = 1e-3: 0 up to
+     * 10 samples, 1 from the 11th); reset starts over; GL has no horizon; NULL is 0. */
+    {
+        fop_frac_config short_h = {FOP_FRAC_SOE, 0, 0.01, 0};
+        fop_frac *f = NULL;
+        CHECK_STATUS(fop_frac_create(0.5, 1e-3, 2, &short_h, &f), FOP_OK);
+        double xs[2] = {1.0, -1.0}, da[2], d1a[2], nan2[2] = {NAN, 0.0};
+        CHECK(fop_frac_past_horizon(f) == 0);
+        for (int k = 0; k < 10; ++k) CHECK_STATUS(fop_frac_step(f, xs, da, d1a), FOP_OK);
+        CHECK(fop_frac_samples(f) == 10);
+        CHECK(fop_frac_past_horizon(f) == 0);
+        /* A rejected sample consumes nothing and does not move past the horizon. */
+        CHECK_STATUS(fop_frac_step(f, nan2, da, d1a), FOP_ERR_NONFINITE);
+        CHECK(fop_frac_past_horizon(f) == 0);
+        CHECK_STATUS(fop_frac_step(f, xs, da, d1a), FOP_OK);
+        CHECK(fop_frac_samples(f) == 11);
+        CHECK(fop_frac_past_horizon(f) == 1);
+        CHECK_STATUS(fop_frac_run(f, xs, 1, da, d1a, NULL), FOP_OK);
+        CHECK(fop_frac_past_horizon(f) == 1); /* stays past it */
+        fop_frac_reset(f);
+        CHECK(fop_frac_past_horizon(f) == 0);
+        fop_frac_destroy(f);
+
+        /* Default horizon (3600 s): far from it. */
+        CHECK_STATUS(fop_frac_create(0.5, 1e-3, 1, NULL, &f), FOP_OK);
+        for (int k = 0; k < 100; ++k) CHECK_STATUS(fop_frac_step(f, xs, da, d1a), FOP_OK);
+        CHECK(fop_frac_past_horizon(f) == 0);
+        fop_frac_destroy(f);
+
+        /* GL: never (its config horizon is ignored). */
+        fop_frac_config gl_h = {FOP_FRAC_GL, 4, 0.01, 0};
+        CHECK_STATUS(fop_frac_create(0.5, 1e-3, 1, &gl_h, &f), FOP_OK);
+        for (int k = 0; k < 50; ++k) CHECK_STATUS(fop_frac_step(f, xs, da, d1a), FOP_OK);
+        CHECK(fop_frac_past_horizon(f) == 0);
+        fop_frac_destroy(f);
+        CHECK(fop_frac_past_horizon(NULL) == 0);
+    }
     return CHECK_REPORT("test_fractional");
 }
