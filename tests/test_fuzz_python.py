@@ -8,6 +8,8 @@ example database, max_examples chosen so that the file runs in well under a minu
 """
 from __future__ import annotations
 
+import os
+
 import math
 
 import numpy as np
@@ -28,8 +30,12 @@ COUNTS: dict[str, int] = {}
 OUTCOMES: dict[str, tuple[int, int]] = {}
 
 
+#: FOPTSMC_FUZZ_SCALE=k multiplies every budget (a long local run; CI uses 1).
+SCALE = max(1, int(os.environ.get("FOPTSMC_FUZZ_SCALE", "1")))
+
+
 def fuzz(n: int):
-    return settings(max_examples=n, deadline=None, derandomize=True, database=None,
+    return settings(max_examples=n * SCALE, deadline=None, derandomize=True, database=None,
                     suppress_health_check=list(HealthCheck), print_blob=True)
 
 

@@ -89,7 +89,11 @@ def simulate(controller: str = "foptsmc", backend: str = "c", t_final: float = 1
     the robot's, :meth:`Robot.default_trajectory`); ``q0`` default: 0.2 rad below the
     trajectory's start.
 
-    ``backend="c"``: the whole run is one call into the C loop (``fop_loop_run``).
+    ``backend="c"``: the whole run is one call into the C loop (``fop_loop_run``); it is
+    not interruptible -- Ctrl-C takes effect when the call returns.  Its cost is bounded
+    before it starts (at most ``FOP_MAX_SUBSTEPS`` RK4 substeps per sample and 8 GiB of
+    logs): about 1.3 us x samples x substeps for the PUMA 560 on a 2-core VM, so a 10 s run
+    at 10 kHz takes 0.14 s; split longer studies into several calls.
     ``backend="python"``: the reference simulation of :mod:`foptsmc.reference` (full-memory
     fractional derivative; minutes-scale for 10 s -- it is the oracle, not the product).
     """
