@@ -149,10 +149,12 @@ int fop_foptsmc_predefined_time_bound(const fop_foptsmc_params *params, int n, d
     casadi_real w[fopgen_predefined_time_bound_SZ_W + 1];
     if (fopgen_predefined_time_bound(arg, res, iw, w, 0) != 0)
         return fop::fail(FOP_ERR_GENERATED, "generated fopgen_predefined_time_bound failed");
-    if (!std::isfinite(*t1) || !std::isfinite(*t2))
+    // Gains near 0 make a bound overflow; gains near DBL_MAX make a1 a2 overflow and the
+    // bound 0: neither is a bound.
+    if (!std::isfinite(*t1) || !std::isfinite(*t2) || !(*t1 > 0) || !(*t2 > 0))
         return fop::fail(FOP_ERR_NUMERIC,
-                         "predefined-time bound not finite (T1 = %g, T2 = %g): parameters too "
-                         "close to 0 (a2, mu, eta...)", *t1, *t2);
+                         "predefined-time bound not representable (T1 = %g, T2 = %g): gains "
+                         "too close to 0 or too large", *t1, *t2);
     return FOP_OK;
 }
 

@@ -32,3 +32,12 @@ def test_model_outputs_are_checked():
         model.paper_trajectory(1.79e308)
     with pytest.raises(foptsmc.FoptsmcError, match="not finite"):
         foptsmc.Robot.puma560().bias([0, 0, 0], [1e200, 1e200, 1e200])
+
+
+@pytest.mark.parametrize("field,value", [("a1", 2.9961552247705263e307), ("b2", 1e308),
+                                         ("mu", 5e-324)])
+def test_predefined_time_bound_not_representable(field, value):
+    """Found by a long hypothesis run: a1 a2 overflowing made T1 = 0, returned as a bound."""
+    p = foptsmc.FoPtSMCParams(**{field: value})
+    with pytest.raises(foptsmc.FoptsmcError, match="not representable"):
+        foptsmc.predefined_time_bound(p)
