@@ -85,6 +85,7 @@ int fop_bench_loop(fop_controller *c, fop_plant *p, const fop_loop_config *cfg, 
         for (int j = 0; j < cfg->substeps && s == FOP_OK; ++j)
             s = fop::plant_rk4(p, t + j * h, q, qd, tau, h);
         const long long t2 = now_ns();
+        p->t = t + dt;
         if (s != FOP_OK) return fop::fail(s, "fop_bench_loop: %s", p->error);
         if (ctl_ns) ctl_ns[k] = t1 - t0;
         if (plant_ns) plant_ns[k] = t2 - t1;

@@ -119,6 +119,7 @@ int fop_rt_run(fop_controller *c, fop_plant *p, const fop_rt_config *cfg, fop_rt
     const long long period_ns = static_cast<long long>(cfg->period * 1e9 + 0.5);
     const double h = dt / cfg->substeps;
     int status = FOP_OK;
+    const char *stage = "";  // what failed, for the message after the loop
     long long deadline = now_ns() + period_ns;
     for (long long k = 0; k < cfg->cycles; ++k) {
         const timespec ts = from_ns(deadline);
@@ -127,10 +128,17 @@ int fop_rt_run(fop_controller *c, fop_plant *p, const fop_rt_config *cfg, fop_rt
         const long long woke = now_ns();
         const double t = static_cast<double>(k) * dt;
         status = fop::trajectory_eval(tr, t, q_des, qd_des, qdd_des);
-        if (status == FOP_OK)
-            status = fop_controller_step(c, q, qd, q_des, qd_des, qdd_des, tau, nullptr);
-        for (int j = 0; j < cfg->substeps && status == FOP_OK; ++j)
-            status = fop::plant_rk4(p, t + j * h, q, qd, tau, h);
+        if (status != FOP_OK) {
+            stage = "the trajectory failed";
+        } else if ((status = fop_controller_step(c, q, qd, q_des, qd_des, qdd_des, tau,
+                                                 nullptr)) != FOP_OK) {
+            stage = fop_controller_error(c);
+        } else {
+            for (int j = 0; j < cfg->substeps && status == FOP_OK; ++j)
+                status = fop::plant_rk4(p, t + j * h, q, qd, tau, h);
+            if (status != FOP_OK) stage = p->error;
+            p->t = t + dt;
+        }
         const long long done = now_ns();
         if (wake_ns) wake_ns[k] = woke - deadline;
         if (compute_ns) compute_ns[k] = done - woke;
@@ -148,8 +156,7 @@ int fop_rt_run(fop_controller *c, fop_plant *p, const fop_rt_config *cfg, fop_rt
     if (out->mlock_active) munlockall();
     if (out->fifo_active) sched_setscheduler(0, old_policy, &old_param);
     if (status != FOP_OK)
-        return fop::fail(status, "fop_rt_run: cycle %lld: %s", out->cycles_run - 1,
-                         fop_controller_error(c));
+        return fop::fail(status, "fop_rt_run: cycle %lld: %s", out->cycles_run - 1, stage);
     return FOP_OK;
 }
 

@@ -17,6 +17,7 @@ Generation is deterministic: the same model, foptsmc and CasADi give the same by
 from __future__ import annotations
 
 import json
+import math
 import pathlib
 import shutil
 
@@ -73,13 +74,21 @@ def write(robot: RobotModel, out_dir: pathlib.Path, *, header: pathlib.Path, ver
     loop = out_dir / f"{name}_loop.c"
     loop.write_text(_fill("robot_loop.c.in", **values))
     manifest = out_dir / "manifest.json"
+    def finite_or_none(values):
+        """JSON has no infinity: an unbounded limit (continuous joint) is null."""
+        if values is None:
+            return None
+        return [v if math.isfinite(v) else None for v in values]
+
     manifest.write_text(json.dumps({
         "robot": name, "n": robot.n, "joint_names": list(robot.joint_names),
-        "source": robot.source, "torque_limit": robot.torque_limit,
-        "position_lower": robot.position_lower, "position_upper": robot.position_upper,
-        "velocity_limit": robot.velocity_limit, "home": list(robot.home_pose()),
+        "source": robot.source, "torque_limit": finite_or_none(robot.torque_limit),
+        "position_lower": finite_or_none(robot.position_lower),
+        "position_upper": finite_or_none(robot.position_upper),
+        "velocity_limit": finite_or_none(robot.velocity_limit),
+        "home": list(robot.home_pose()),
         "descriptor": getter, "functions": [f.name() for f in fns.values()],
         "content_hash": digest, "key": key, "abi_version": descriptor.ABI_VERSION,
         "foptsmc_version": version, "casadi_version": ca.__version__,
-    }, indent=2, allow_nan=True) + "\n")
+    }, indent=2, allow_nan=False) + "\n")
     return paths + [robot_c, robot_h, inc / "foptsmc.h", cmake, loop, manifest]

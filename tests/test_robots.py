@@ -287,3 +287,29 @@ def test_robot_library_exports_only_its_descriptor():
     names = {line.split()[-1] for line in out.splitlines() if line.strip()}
     names -= {"_init", "_fini", "__bss_start", "_edata", "_end"}
     assert names == {"fop_robot_desc_ur5"}, sorted(names)[:20]
+
+
+def test_unevenly_spaced_samples_keep_the_last_one():
+    """Resampled onto a grid that ends at the last sample (found in review: the last sample
+    was dropped when the span was not a multiple of the smallest spacing)."""
+    tr = foptsmc.Trajectory.from_samples([0.0, 1.0, 2.5], [0.0, 1.0, 5.0])
+    assert tr.evaluate(2.5)[0][0] == pytest.approx(5.0, abs=1e-12)
+    q, qd, qdd = tr.evaluate(3.0)
+    assert q[0] == pytest.approx(5.0, abs=1e-12) and qd[0] == 0.0 and qdd[0] == 0.0
+
+
+def test_generated_manifest_is_strict_json(tmp_path):
+    """Continuous joints have infinite position limits: the manifest writes null for them."""
+    import json
+
+    from foptsmc import robot_build
+    from foptsmc.symbolic import package, urdf
+
+    model = urdf.load(DATA / "two_link.urdf", name="two_link")
+    package.write(model, tmp_path, header=robot_build.header_path(), version="test")
+
+    def no_constants(name):
+        raise ValueError(f"non-standard JSON constant {name}")
+
+    manifest = json.loads((tmp_path / "manifest.json").read_text(), parse_constant=no_constants)
+    assert manifest["n"] == 2

@@ -68,9 +68,23 @@ def cache_key(source: bytes, options: dict) -> str:
     """SHA-256 (first 20 hex digits) of a robot's inputs."""
     import casadi as ca
 
+    from importlib.metadata import PackageNotFoundError, version
+
+    def dist(name: str) -> str:
+        try:
+            return version(name)
+        except PackageNotFoundError:
+            return "none"
+
+    # Everything that shapes the library: the inputs, the generators (CasADi, adam and its
+    # URDF parser, foptsmc's symbolic sources and templates, the runtime header) and the
+    # compiler the build picks up from the environment.
+    toolchain = repr([dist("adam-robotics"), dist("urdf_parser_py"),
+                      os.environ.get("CC", ""), os.environ.get("CFLAGS", "")])
     h = hashlib.sha256()
     for part in (source, repr(sorted(options.items())).encode(), ca.__version__.encode(),
-                 _version().encode(), _symbolic_digest().encode(), header_path().read_bytes()):
+                 _version().encode(), _symbolic_digest().encode(), header_path().read_bytes(),
+                 toolchain.encode()):
         h.update(hashlib.sha256(part).digest())
     return h.hexdigest()[:20]
 
@@ -117,8 +131,15 @@ def library_for(model, key: str) -> pathlib.Path:
         try:
             os.rename(tmp, final)
         except OSError:
-            if not lib.is_file():  # not another process's finished build
-                raise
+            if lib.is_file():  # another process's finished build: use it
+                return lib
+            # A stale folder without its library (partly deleted): replace it once.
+            shutil.rmtree(final, ignore_errors=True)
+            try:
+                os.rename(tmp, final)
+            except OSError as exc:
+                raise FoptsmcError(f"cannot store the robot library in {final}: {exc}") \
+                    from None
     finally:
         if tmp.exists():
             shutil.rmtree(tmp, ignore_errors=True)

@@ -96,7 +96,8 @@ class Trajectory:
         Method: missing derivatives come from a cubic spline through the samples (scipy's
         ``CubicSpline``, not-a-knot ends): qd from the spline of q, qdd from the spline of
         qd (given or computed).  Samples not on a uniform grid are first resampled by those
-        splines onto the grid t_0 + k h, h the smallest spacing.  In C, a time within 1e-9 h of
+        splines onto the uniform grid from t_0 to t_N-1 whose spacing h is the
+        largest not above the smallest one.  In C, a time within 1e-9 h of
         a grid point gets that sample; values between grid points are cubic Hermite
         interpolations (q from q and qd, qd from qd and qdd; qdd
         linear), and outside [t_0, t_N-1] the first / last pose is held at rest (qd = qdd = 0)."""
@@ -146,10 +147,14 @@ class Trajectory:
                 raise InvalidInputError(
                     f"t: resampling onto the smallest spacing h = {h:g} s needs "
                     f"{ratio:g} grid points, too many")
-            count = int(math.floor(ratio + 1e-9)) + 1
+            # The grid ends exactly at the last sample, spacing <= the smallest one.
+            intervals = max(1, int(math.ceil(ratio - 1e-9)))
+            count = intervals + 1
             check_memory(count * n * 8.0 * 6, f"from_samples: a grid of {count} samples "
                          f"(smallest spacing h = {h:g} s) for {n} joints")
+            h = float((t[-1] - t[0]) / intervals)
             grid = t[0] + h * np.arange(count)
+            grid[-1] = t[-1]
         try:  # samples too close together give derivatives beyond float64
             with np.errstate(all="ignore"):
                 q_spline = CubicSpline(t, q, axis=0, bc_type="not-a-knot")

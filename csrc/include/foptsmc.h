@@ -325,7 +325,9 @@ void fop_loop_config_default(fop_loop_config *cfg);
 /* Number of samples a run of cfg at controller period dt produces (n_steps + 1), or -1. */
 long long fop_loop_samples(const fop_loop_config *cfg, double dt);
 /* Resets the controller (a fresh run from t = 0 with zero fractional history) and the
- * plant's clock, then runs; controller, plant and trajectory must have the same nq.
+ * plant's clock, then runs; controller, plant and trajectory must have the same nq (they
+ * may be different robots of that size: a plant that differs from the controller's model
+ * is how model error is studied).
  * *n_written receives the number of samples logged (also on error: the log is valid up to
  * there).  On error the message is in fop_last_error(). */
 int fop_loop_run(fop_controller *c, fop_plant *p, const fop_loop_config *cfg, fop_log *log,
