@@ -75,20 +75,11 @@ def _new_c(dt: float):
 
 
 def bench_c_steps(n: int, dt: float = 1e-4) -> dict:
-    ctl, plant = _new_c(dt)
-    cfg = ffi.new("fop_loop_config *")
-    lib.fop_loop_config_default(cfg)
-    warm = np.zeros(min(n, 20000), dtype=np.int64)
-    lib.fop_bench_loop(ctl, plant, cfg, warm.size, ffi.cast("long long *", warm.ctypes.data),
-                       ffi.NULL)
-    c_ns = np.zeros(n, dtype=np.int64)
-    p_ns = np.zeros(n, dtype=np.int64)
-    status = lib.fop_bench_loop(ctl, plant, cfg, n, ffi.cast("long long *", c_ns.ctypes.data),
-                                ffi.cast("long long *", p_ns.ctypes.data))
-    if status:
-        raise RuntimeError(ffi.string(lib.fop_last_error()).decode())
-    return {"controller_step_ns": stats(c_ns), "plant_rk4_step_ns": stats(p_ns),
-            "closed_loop_step_ns": stats(c_ns + p_ns),
+    """The paper's PUMA 560 loop (:func:`bench_robot_steps`) and the timer pair's cost."""
+    r = bench_robot_steps("puma560", n, dt)
+    return {"controller_step_ns": r["controller_step_ns"],
+            "plant_rk4_step_ns": r["plant_rk4_step_ns"],
+            "closed_loop_step_ns": r["closed_loop_step_ns"],
             "timer_overhead_ns": lib.fop_bench_timer_overhead(100000)}
 
 
