@@ -59,6 +59,7 @@ set(FOPTSMC_SOURCES
   csrc/controller.cpp
   csrc/plant.cpp
   csrc/loop.cpp
+  csrc/loop_core.cpp
   csrc/model.cpp
   csrc/bench.cpp
   csrc/realtime.cpp

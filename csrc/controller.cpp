@@ -50,7 +50,7 @@ int create(const fop_robot *robot, int kind, double alpha, double dt,
 int step_foptsmc(fop_controller *c, const double *q, const double *qd, const double *q_des,
                  const double *qd_des, const double *qdd_des) {
     const fop_robot_desc *d = c->robot->desc;
-    if (c->ws.call(d->foptsmc_switch, {q, q_des}, {c->sign}) != FOP_OK) {
+    if (c->ws.call(d->foptsmc_switch, {q, q_des, c->p}, {c->sign}) != FOP_OK) {
         c->error = "fop_controller_step: generated foptsmc_switch failed";
         return FOP_ERR_GENERATED;
     }

@@ -27,6 +27,9 @@ void fop_foptsmc_params_default(fop_foptsmc_params *p) {
     p->phi3 = 0.61;
     // The paper's rule for |e|^(-eta/2) at e = 0.
     p->e_min = 0.0;
+    // sign(), as the paper (boundary layers are options beyond it).
+    p->boundary_layer = 0.0;
+    p->error_layer = 0.0;
 }
 
 }  // extern "C"
@@ -72,6 +75,8 @@ int fop_foptsmc_params_check(const fop_foptsmc_params *p) {
         {"mu", p->mu, 0.0, 1.0, false},        {"alpha", p->alpha, 0.0, 1.0, false},
         {"phi1", p->phi1, 0.0, INFINITY, true}, {"phi2", p->phi2, 0.0, INFINITY, true},
         {"phi3", p->phi3, 0.0, INFINITY, true}, {"e_min", p->e_min, 0.0, INFINITY, true},
+        {"boundary_layer", p->boundary_layer, 0.0, INFINITY, true},
+        {"error_layer", p->error_layer, 0.0, INFINITY, true},
     };
     return check_fields(fields);
 }
@@ -118,6 +123,8 @@ void pack_params(const fop_foptsmc_params &in, double *p) {
     p[FOPGEN_FOPTSMC_P_PHI2] = in.phi2;
     p[FOPGEN_FOPTSMC_P_PHI3] = in.phi3;
     p[FOPGEN_FOPTSMC_P_E_MIN] = in.e_min;
+    p[FOPGEN_FOPTSMC_P_BOUNDARY_LAYER] = in.boundary_layer;
+    p[FOPGEN_FOPTSMC_P_ERROR_LAYER] = in.error_layer;
 }
 
 void pack_params(const fop_baseline_params &in, double *p) {

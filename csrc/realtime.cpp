@@ -11,6 +11,7 @@
 
 #include "controller.hpp"
 #include "loop.hpp"
+#include "loop_core.hpp"
 #include "plant.hpp"
 #include "status.hpp"
 #include "trajectory.hpp"
@@ -42,6 +43,7 @@ extern "C" {
 
 void fop_rt_config_default(fop_rt_config *cfg) {
     if (!cfg) return;
+    *cfg = fop_rt_config{};  // io: no torque limit, exact measurements
     cfg->period = 1e-4;
     cfg->cycles = 100000;
     cfg->use_fifo = 1;
@@ -60,21 +62,21 @@ int fop_rt_run(fop_controller *c, fop_plant *p, const fop_rt_config *cfg, fop_rt
     fop::clear_last_error();
     if (!c || !p || !cfg || !out) return fop::fail(FOP_ERR_NULL, "fop_rt_run: NULL argument");
     std::memset(out, 0, sizeof *out);
-    if (!(cfg->period >= 1e-6 && cfg->period <= 1.0) || cfg->cycles < 1 || cfg->substeps < 1 ||
+    if (!(cfg->period >= 1e-6 && cfg->period <= 1.0) || cfg->cycles < 1 || cfg->cycles > 1000000000000LL || cfg->substeps < 1 ||
         cfg->substeps > FOP_MAX_SUBSTEPS ||
         (cfg->use_fifo && (cfg->fifo_priority < 1 || cfg->fifo_priority > 99)))
         return fop::fail(FOP_ERR_CONFIG,
-                         "fop_rt_run: need 1e-6 <= period <= 1 s, cycles >= 1, substeps >= 1, "
+                         "fop_rt_run: need 1e-6 <= period <= 1 s, 1 <= cycles <= 1e12, substeps >= 1, "
                          "fifo_priority in [1, 99]");
     const double dt = c->dt;
     if (cfg->period != dt)
         return fop::fail(FOP_ERR_DT, "fop_rt_run: period %g s differs from the controller's dt "
                          "%g s", cfg->period, dt);
-    const fop_trajectory *tr = nullptr;
-    int check = fop::check_loop_objects("fop_rt_run", c, p, cfg->trajectory, cfg->q0,
-                                        cfg->qd0, &tr);
+    // Checks everything (robot sizes, trajectory, start, io) before touching the scheduler.
+    fop::LoopCore L;
+    int check = fop::loop_core_init(L, "fop_rt_run", c, p, cfg->trajectory, cfg->q0, cfg->qd0,
+                                    cfg->substeps, cfg->io, cfg->cycles + 1);
     if (check != FOP_OK) return check;
-    const int nq = c->nq;
 
     // Real-time set-up, before the loop (may be refused without privileges).
     char fifo_msg[96] = "SCHED_FIFO not requested", lock_msg[96] = "mlockall not requested";
@@ -108,16 +110,7 @@ int fop_rt_run(fop_controller *c, fop_plant *p, const fop_rt_config *cfg, fop_rt
     std::snprintf(out->note, sizeof out->note, "%s; %s; timer slack %s", fifo_msg, lock_msg,
                   slack_set ? "1 ns" : "unchanged");
 
-    fop_controller_reset(c);
-    p->t = 0.0;
-    double q[FOP_MAX_JOINTS], qd[FOP_MAX_JOINTS], q_des[FOP_MAX_JOINTS],
-        qd_des[FOP_MAX_JOINTS], qdd_des[FOP_MAX_JOINTS], tau[FOP_MAX_JOINTS];
-    for (int i = 0; i < nq; ++i) {
-        q[i] = cfg->q0[i];
-        qd[i] = cfg->qd0[i];
-    }
     const long long period_ns = static_cast<long long>(cfg->period * 1e9 + 0.5);
-    const double h = dt / cfg->substeps;
     int status = FOP_OK;
     const char *stage = "";  // what failed, for the message after the loop
     long long deadline = now_ns() + period_ns;
@@ -126,19 +119,14 @@ int fop_rt_run(fop_controller *c, fop_plant *p, const fop_rt_config *cfg, fop_rt
         while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
         }
         const long long woke = now_ns();
-        const double t = static_cast<double>(k) * dt;
-        status = fop::trajectory_eval(tr, t, q_des, qd_des, qdd_des);
-        if (status != FOP_OK) {
-            stage = "the trajectory failed";
-        } else if ((status = fop_controller_step(c, q, qd, q_des, qd_des, qdd_des, tau,
-                                                 nullptr)) != FOP_OK) {
-            stage = fop_controller_error(c);
-        } else {
-            for (int j = 0; j < cfg->substeps && status == FOP_OK; ++j)
-                status = fop::plant_rk4(p, t + j * h, q, qd, tau, h);
-            if (status != FOP_OK) stage = p->error;
-            p->t = t + dt;
+        // One period: measure, control, limit, integrate (cycles + 1 samples, so the plant
+        // advances after every cycle, the last one included).
+        status = fop::loop_core_control(L);
+        if (status == FOP_OK) {
+            for (int i = 0; i < L.nq; ++i) out->saturated[i] += L.saturated[i];
+            status = fop::loop_core_integrate(L);
         }
+        if (status != FOP_OK) stage = L.stage;
         const long long done = now_ns();
         if (wake_ns) wake_ns[k] = woke - deadline;
         if (compute_ns) compute_ns[k] = done - woke;

@@ -30,7 +30,7 @@ const Spec kSpecs[] = {
     {"gravity", &fop_robot_desc::gravity, false, {kVec}, {kVec}},
     {"coriolis", &fop_robot_desc::coriolis, true, {kVec, kVec}, {kMat}},
     {"plant", &fop_robot_desc::plant, false, {kScalar, kVec, kVec, kVec, kPlantP}, {kMat, kVec}},
-    {"foptsmc_switch", &fop_robot_desc::foptsmc_switch, false, {kVec, kVec}, {kVec}},
+    {"foptsmc_switch", &fop_robot_desc::foptsmc_switch, false, {kVec, kVec, kFoptsmcP}, {kVec}},
     {"foptsmc_law", &fop_robot_desc::foptsmc_law, false,
      {kVec, kVec, kVec, kVec, kVec, kVec, kVec, kFoptsmcP}, {kVec, kVec}},
     {"baseline_switch", &fop_robot_desc::baseline_switch, false,

@@ -43,6 +43,7 @@ extern "C" {
 #define casadi_f9 CASADI_PREFIX(f9)
 #define casadi_fabs CASADI_PREFIX(fabs)
 #define casadi_fmax CASADI_PREFIX(fmax)
+#define casadi_fmin CASADI_PREFIX(fmin)
 #define casadi_s0 CASADI_PREFIX(s0)
 #define casadi_s1 CASADI_PREFIX(s1)
 #define casadi_s2 CASADI_PREFIX(s2)
@@ -68,6 +69,24 @@ extern "C" {
 
 casadi_real casadi_sq(casadi_real x) { return x*x;}
 
+casadi_real casadi_fmax(casadi_real x, casadi_real y) {
+/* Pre-c99 compatibility */
+#if __STDC_VERSION__ < 199901L
+  return x>y ? x : y;
+#else
+  return fmax(x, y);
+#endif
+}
+
+casadi_real casadi_fmin(casadi_real x, casadi_real y) {
+/* Pre-c99 compatibility */
+#if __STDC_VERSION__ < 199901L
+  return x<y ? x : y;
+#else
+  return fmin(x, y);
+#endif
+}
+
 casadi_real casadi_sign(casadi_real x) { return x<0 ? -1 : x>0 ? 1 : x;}
 
 casadi_real casadi_fabs(casadi_real x) {
@@ -76,15 +95,6 @@ casadi_real casadi_fabs(casadi_real x) {
   return x>0 ? x : -x;
 #else
   return fabs(x);
-#endif
-}
-
-casadi_real casadi_fmax(casadi_real x, casadi_real y) {
-/* Pre-c99 compatibility */
-#if __STDC_VERSION__ < 199901L
-  return x>y ? x : y;
-#else
-  return fmax(x, y);
 #endif
 }
 
@@ -100,7 +110,7 @@ CASADI_SYMBOL_EXPORT int fopgen_casadi_real_size(void) { return (int) sizeof(cas
 static const casadi_int casadi_s0[3] = {3, 1, 1};
 static const casadi_int casadi_s1[3] = {3, 3, 1};
 static const casadi_int casadi_s2[3] = {1, 1, 1};
-static const casadi_int casadi_s3[3] = {11, 1, 1};
+static const casadi_int casadi_s3[3] = {13, 1, 1};
 static const casadi_int casadi_s4[3] = {7, 1, 1};
 
 /* fopgen_mass:(q[3])->(M[3x3]) */
@@ -1153,23 +1163,50 @@ CASADI_SYMBOL_EXPORT int fopgen_plant_work_bytes(casadi_int *sz_arg, casadi_int*
   return 0;
 }
 
-/* fopgen_foptsmc_switch:(q[3],q_des[3])->(sign_e[3]) */
+/* fopgen_foptsmc_switch:(q[3],q_des[3],p[13])->(sign_e[3]) */
 static int casadi_f5(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
-  casadi_real a0, a1;
-  a0=arg[0]? arg[0][0] : 0;
-  a1=arg[1]? arg[1][0] : 0;
-  a0=(a0-a1);
-  a0=casadi_sign(a0);
-  if (res[0]!=0) res[0][0]=a0;
-  a0=arg[0]? arg[0][1] : 0;
-  a1=arg[1]? arg[1][1] : 0;
-  a0=(a0-a1);
-  a0=casadi_sign(a0);
-  if (res[0]!=0) res[0][1]=a0;
-  a0=arg[0]? arg[0][2] : 0;
-  a1=arg[1]? arg[1][2] : 0;
-  a0=(a0-a1);
-  a0=casadi_sign(a0);
+  casadi_real a0, a1, a2, a3, a4, a5, a6;
+  a0=0.;
+  a1=arg[2]? arg[2][12] : 0;
+  a0=(a0<a1);
+  a2=1.;
+  a3=-1.;
+  a4=arg[0]? arg[0][0] : 0;
+  a5=arg[1]? arg[1][0] : 0;
+  a4=(a4-a5);
+  a1=(a0?a1:0);
+  a5=(!a0);
+  a6=(a5?a2:0);
+  a1=(a1+a6);
+  a6=(a4/a1);
+  a6=casadi_fmax(a3,a6);
+  a6=casadi_fmin(a2,a6);
+  a6=(a0?a6:0);
+  a4=casadi_sign(a4);
+  a4=(a5?a4:0);
+  a6=(a6+a4);
+  if (res[0]!=0) res[0][0]=a6;
+  a6=arg[0]? arg[0][1] : 0;
+  a4=arg[1]? arg[1][1] : 0;
+  a6=(a6-a4);
+  a4=(a6/a1);
+  a4=casadi_fmax(a3,a4);
+  a4=casadi_fmin(a2,a4);
+  a4=(a0?a4:0);
+  a6=casadi_sign(a6);
+  a6=(a5?a6:0);
+  a4=(a4+a6);
+  if (res[0]!=0) res[0][1]=a4;
+  a4=arg[0]? arg[0][2] : 0;
+  a6=arg[1]? arg[1][2] : 0;
+  a4=(a4-a6);
+  a1=(a4/a1);
+  a3=casadi_fmax(a3,a1);
+  a2=casadi_fmin(a2,a3);
+  a0=(a0?a2:0);
+  a4=casadi_sign(a4);
+  a5=(a5?a4:0);
+  a0=(a0+a5);
   if (res[0]!=0) res[0][2]=a0;
   return 0;
 }
@@ -1191,7 +1228,7 @@ CASADI_SYMBOL_EXPORT void fopgen_foptsmc_switch_incref(void) {
 CASADI_SYMBOL_EXPORT void fopgen_foptsmc_switch_decref(void) {
 }
 
-CASADI_SYMBOL_EXPORT casadi_int fopgen_foptsmc_switch_n_in(void) { return 2;}
+CASADI_SYMBOL_EXPORT casadi_int fopgen_foptsmc_switch_n_in(void) { return 3;}
 
 CASADI_SYMBOL_EXPORT casadi_int fopgen_foptsmc_switch_n_out(void) { return 1;}
 
@@ -1205,6 +1242,7 @@ CASADI_SYMBOL_EXPORT const char* fopgen_foptsmc_switch_name_in(casadi_int i) {
   switch (i) {
     case 0: return "q";
     case 1: return "q_des";
+    case 2: return "p";
     default: return 0;
   }
 }
@@ -1220,6 +1258,7 @@ CASADI_SYMBOL_EXPORT const casadi_int* fopgen_foptsmc_switch_sparsity_in(casadi_
   switch (i) {
     case 0: return casadi_s0;
     case 1: return casadi_s0;
+    case 2: return casadi_s3;
     default: return 0;
   }
 }
@@ -1232,7 +1271,7 @@ CASADI_SYMBOL_EXPORT const casadi_int* fopgen_foptsmc_switch_sparsity_out(casadi
 }
 
 CASADI_SYMBOL_EXPORT int fopgen_foptsmc_switch_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
-  if (sz_arg) *sz_arg = 2;
+  if (sz_arg) *sz_arg = 3;
   if (sz_res) *sz_res = 1;
   if (sz_iw) *sz_iw = 0;
   if (sz_w) *sz_w = 0;
@@ -1240,19 +1279,20 @@ CASADI_SYMBOL_EXPORT int fopgen_foptsmc_switch_work(casadi_int *sz_arg, casadi_i
 }
 
 CASADI_SYMBOL_EXPORT int fopgen_foptsmc_switch_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
-  if (sz_arg) *sz_arg = 2*sizeof(const casadi_real*);
+  if (sz_arg) *sz_arg = 3*sizeof(const casadi_real*);
   if (sz_res) *sz_res = 1*sizeof(casadi_real*);
   if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
   if (sz_w) *sz_w = 0*sizeof(casadi_real);
   return 0;
 }
 
-/* fopgen_foptsmc_law:(q[3],qd[3],q_des[3],qd_des[3],qdd_des[3],d_alpha_sign_e[3],d_1alpha_sign_e[3],p[11])->(tau[3],sigma[3]) */
+/* fopgen_foptsmc_law:(q[3],qd[3],q_des[3],qd_des[3],qdd_des[3],d_alpha_sign_e[3],d_1alpha_sign_e[3],p[13])->(tau[3],sigma[3]) */
 static int casadi_f6(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
   casadi_real a24, a25, a26, a27, a28, a29, a30, a31, a32, a33, a34, a35;
-  casadi_real a36, a37, a38, a39, a40, a41, a42, a43, a44, a45;
+  casadi_real a36, a37, a38, a39, a40, a41, a42, a43, a44, a45, a46, a47;
+  casadi_real a48, a49;
   a00=5.0000000000000000e-01;
   a01=2.9799999999999999e-01;
   a02=arg[0]? arg[0][1] : 0;
@@ -1446,36 +1486,49 @@ static int casadi_f6(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a12=(a12+a42);
   a41=(a41*a12);
   a35=(a35+a41);
-  a41=pow(a33,a15);
+  a41=arg[7]? arg[7][11] : 0;
+  a12=(a27<a41);
+  a42=-1.;
+  a43=pow(a33,a15);
   a01=casadi_sign(a01);
-  a41=(a41*a01);
-  a41=(a28*a41);
+  a43=(a43*a01);
+  a43=(a28*a43);
   a33=pow(a33,a38);
   a33=(a33*a01);
   a33=(a37*a33);
-  a41=(a41+a33);
+  a43=(a43+a33);
   a33=arg[5]? arg[5][0] : 0;
   a33=(a36*a33);
+  a43=(a43+a33);
+  a43=(a43+a24);
+  a41=(a12?a41:0);
+  a24=(!a12);
+  a33=(a24?a26:0);
   a41=(a41+a33);
-  a41=(a41+a24);
-  a24=casadi_sign(a41);
-  a33=(a35*a24);
+  a33=(a43/a41);
+  a33=casadi_fmax(a42,a33);
+  a33=casadi_fmin(a26,a33);
+  a33=(a12?a33:0);
+  a01=casadi_sign(a43);
+  a44=(a24?a01:0);
+  a33=(a33+a44);
+  a33=(a35*a33);
   a18=(a18-a33);
   a33=arg[7]? arg[7][3] : 0;
-  a01=casadi_fabs(a41);
-  a12=arg[7]? arg[7][6] : 0;
-  a12=(a12/a23);
-  a23=(a26+a12);
-  a42=pow(a01,a23);
-  a42=(a42*a24);
-  a42=(a33*a42);
-  a18=(a18-a42);
-  a42=arg[7]? arg[7][4] : 0;
-  a12=(a26-a12);
-  a01=pow(a01,a12);
-  a01=(a01*a24);
-  a01=(a42*a01);
-  a18=(a18-a01);
+  a44=casadi_fabs(a43);
+  a45=arg[7]? arg[7][6] : 0;
+  a45=(a45/a23);
+  a23=(a26+a45);
+  a46=pow(a44,a23);
+  a46=(a46*a01);
+  a46=(a33*a46);
+  a18=(a18-a46);
+  a46=arg[7]? arg[7][4] : 0;
+  a45=(a26-a45);
+  a44=pow(a44,a45);
+  a44=(a44*a01);
+  a44=(a46*a44);
+  a18=(a18-a44);
   a31=(a31*a18);
   a29=(a29*a11);
   a06=(a06*a04);
@@ -1487,68 +1540,74 @@ static int casadi_f6(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a32=(a32*a04);
   a29=(a29-a32);
   a16=arg[4]? arg[4][1] : 0;
-  a01=arg[2]? arg[2][1] : 0;
-  a02=(a02-a01);
-  a01=casadi_fabs(a02);
-  a24=pow(a01,a08);
-  a24=(a14*a24);
-  a43=arg[3]? arg[3][1] : 0;
-  a43=(a20-a43);
-  a24=(a24*a43);
-  a16=(a16-a24);
-  a24=casadi_fmax(a01,a34);
-  a44=(a27<a24);
-  a24=(a44?a24:0);
-  a45=(!a44);
-  a45=(a45?a26:0);
-  a24=(a24+a45);
-  a24=pow(a24,a40);
-  a24=(a39*a24);
-  a24=(a24*a43);
-  a44=(a44?a24:0);
-  a16=(a16-a44);
-  a44=arg[6]? arg[6][1] : 0;
-  a44=(a36*a44);
-  a16=(a16-a44);
-  a44=pow(a01,a15);
-  a02=casadi_sign(a02);
-  a44=(a44*a02);
-  a44=(a28*a44);
-  a01=pow(a01,a38);
-  a01=(a01*a02);
-  a01=(a37*a01);
-  a44=(a44+a01);
-  a01=arg[5]? arg[5][1] : 0;
-  a01=(a36*a01);
-  a44=(a44+a01);
-  a44=(a44+a43);
-  a43=casadi_sign(a44);
-  a01=(a35*a43);
+  a44=arg[2]? arg[2][1] : 0;
+  a02=(a02-a44);
+  a44=casadi_fabs(a02);
+  a01=pow(a44,a08);
+  a01=(a14*a01);
+  a47=arg[3]? arg[3][1] : 0;
+  a47=(a20-a47);
+  a01=(a01*a47);
   a16=(a16-a01);
-  a01=casadi_fabs(a44);
-  a02=pow(a01,a23);
-  a02=(a02*a43);
+  a01=casadi_fmax(a44,a34);
+  a48=(a27<a01);
+  a01=(a48?a01:0);
+  a49=(!a48);
+  a49=(a49?a26:0);
+  a01=(a01+a49);
+  a01=pow(a01,a40);
+  a01=(a39*a01);
+  a01=(a01*a47);
+  a48=(a48?a01:0);
+  a16=(a16-a48);
+  a48=arg[6]? arg[6][1] : 0;
+  a48=(a36*a48);
+  a16=(a16-a48);
+  a48=pow(a44,a15);
+  a02=casadi_sign(a02);
+  a48=(a48*a02);
+  a48=(a28*a48);
+  a44=pow(a44,a38);
+  a44=(a44*a02);
+  a44=(a37*a44);
+  a48=(a48+a44);
+  a44=arg[5]? arg[5][1] : 0;
+  a44=(a36*a44);
+  a48=(a48+a44);
+  a48=(a48+a47);
+  a47=(a48/a41);
+  a47=casadi_fmax(a42,a47);
+  a47=casadi_fmin(a26,a47);
+  a47=(a12?a47:0);
+  a44=casadi_sign(a48);
+  a02=(a24?a44:0);
+  a47=(a47+a02);
+  a47=(a35*a47);
+  a16=(a16-a47);
+  a47=casadi_fabs(a48);
+  a02=pow(a47,a23);
+  a02=(a02*a44);
   a02=(a33*a02);
   a16=(a16-a02);
-  a01=pow(a01,a12);
-  a01=(a01*a43);
-  a01=(a42*a01);
-  a16=(a16-a01);
-  a01=(a29*a16);
-  a31=(a31+a01);
+  a47=pow(a47,a45);
+  a47=(a47*a44);
+  a47=(a46*a47);
+  a16=(a16-a47);
+  a47=(a29*a16);
+  a31=(a31+a47);
   a06=(a06+a13);
   a06=(a06-a32);
   a32=arg[4]? arg[4][2] : 0;
   a13=arg[2]? arg[2][2] : 0;
   a13=(a03-a13);
-  a01=casadi_fabs(a13);
-  a08=pow(a01,a08);
+  a47=casadi_fabs(a13);
+  a08=pow(a47,a08);
   a14=(a14*a08);
   a08=arg[3]? arg[3][2] : 0;
   a08=(a07-a08);
   a14=(a14*a08);
   a32=(a32-a14);
-  a34=casadi_fmax(a01,a34);
+  a34=casadi_fmax(a47,a34);
   a27=(a27<a34);
   a34=(a27?a34:0);
   a14=(!a27);
@@ -1562,54 +1621,60 @@ static int casadi_f6(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a27=arg[6]? arg[6][2] : 0;
   a27=(a36*a27);
   a32=(a32-a27);
-  a15=pow(a01,a15);
+  a15=pow(a47,a15);
   a13=casadi_sign(a13);
   a15=(a15*a13);
   a28=(a28*a15);
-  a01=pow(a01,a38);
-  a01=(a01*a13);
-  a37=(a37*a01);
+  a47=pow(a47,a38);
+  a47=(a47*a13);
+  a37=(a37*a47);
   a28=(a28+a37);
   a37=arg[5]? arg[5][2] : 0;
   a36=(a36*a37);
   a28=(a28+a36);
   a28=(a28+a08);
-  a08=casadi_sign(a28);
-  a35=(a35*a08);
+  a41=(a28/a41);
+  a42=casadi_fmax(a42,a41);
+  a26=casadi_fmin(a26,a42);
+  a12=(a12?a26:0);
+  a26=casadi_sign(a28);
+  a24=(a24?a26:0);
+  a12=(a12+a24);
+  a35=(a35*a12);
   a32=(a32-a35);
   a35=casadi_fabs(a28);
   a23=pow(a35,a23);
-  a23=(a23*a08);
+  a23=(a23*a26);
   a33=(a33*a23);
   a32=(a32-a33);
-  a35=pow(a35,a12);
-  a35=(a35*a08);
-  a42=(a42*a35);
-  a32=(a32-a42);
-  a42=(a06*a32);
-  a31=(a31+a42);
+  a35=pow(a35,a45);
+  a35=(a35*a26);
+  a46=(a46*a35);
+  a32=(a32-a46);
+  a46=(a06*a32);
+  a31=(a31+a46);
   a30=(a30+a31);
   if (res[0]!=0) res[0][0]=a30;
   a30=cos(a03);
   a31=(a17*a30);
   a03=sin(a03);
-  a42=(a21*a03);
-  a31=(a31-a42);
-  a42=(a25*a30);
-  a31=(a31+a42);
-  a42=(a31*a07);
-  a35=(a42*a20);
+  a46=(a21*a03);
+  a31=(a31-a46);
+  a46=(a25*a30);
+  a31=(a31+a46);
+  a46=(a31*a07);
+  a35=(a46*a20);
   a10=(a10*a19);
   a35=(a35-a10);
   a31=(a31*a20);
-  a42=(a31+a42);
-  a42=(a42*a07);
-  a35=(a35+a42);
-  a42=-3.7200000000000003e+01;
-  a42=(a42*a09);
+  a46=(a31+a46);
+  a46=(a46*a07);
+  a35=(a35+a46);
+  a46=-3.7200000000000003e+01;
+  a46=(a46*a09);
   a09=1.0200000000000000e+00;
   a09=(a09*a11);
-  a42=(a42+a09);
+  a46=(a46+a09);
   a09=-8.4399999999999995e+00;
   a09=(a09*a05);
   a11=2.4900000000000000e-01;
@@ -1618,10 +1683,10 @@ static int casadi_f6(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a11=-2.8199999999999999e-02;
   a11=(a11*a05);
   a09=(a09+a11);
-  a42=(a42+a09);
-  a35=(a35+a42);
+  a46=(a46+a09);
+  a35=(a35+a46);
   a29=(a29*a18);
-  a42=6.7930000000000001e+00;
+  a46=6.7930000000000001e+00;
   a17=(a17*a03);
   a21=(a21*a30);
   a30=(a17+a21);
@@ -1629,11 +1694,11 @@ static int casadi_f6(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a25=(a25*a03);
   a30=(a30+a25);
   a30=(2.*a30);
-  a42=(a42+a30);
-  a42=(a42*a16);
-  a29=(a29+a42);
-  a42=3.3300000000000002e-01;
-  a17=(a17+a42);
+  a46=(a46+a30);
+  a46=(a46*a16);
+  a29=(a29+a46);
+  a46=3.3300000000000002e-01;
+  a17=(a17+a46);
   a17=(a17+a21);
   a17=(a17+a25);
   a25=2.5000000000000001e-03;
@@ -1654,8 +1719,8 @@ static int casadi_f6(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a06=(a06+a17);
   a09=(a09+a06);
   if (res[0]!=0) res[0][2]=a09;
-  if (res[1]!=0) res[1][0]=a41;
-  if (res[1]!=0) res[1][1]=a44;
+  if (res[1]!=0) res[1][0]=a43;
+  if (res[1]!=0) res[1][1]=a48;
   if (res[1]!=0) res[1][2]=a28;
   return 0;
 }
@@ -2592,7 +2657,7 @@ CASADI_SYMBOL_EXPORT int fopgen_sinusoid_work_bytes(casadi_int *sz_arg, casadi_i
   return 0;
 }
 
-/* fopgen_predefined_time_bound:(p[11],n)->(T1,T2) */
+/* fopgen_predefined_time_bound:(p[13],n)->(T1,T2) */
 static int casadi_f11(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a0, a1, a2, a3, a4, a5;
   a0=3.1415926535897931e+00;

@@ -121,7 +121,7 @@ const casadi_int* fopgen_foptsmc_switch_sparsity_in(casadi_int i);
 const casadi_int* fopgen_foptsmc_switch_sparsity_out(casadi_int i);
 int fopgen_foptsmc_switch_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
 int fopgen_foptsmc_switch_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
-#define fopgen_foptsmc_switch_SZ_ARG 2
+#define fopgen_foptsmc_switch_SZ_ARG 3
 #define fopgen_foptsmc_switch_SZ_RES 1
 #define fopgen_foptsmc_switch_SZ_IW 0
 #define fopgen_foptsmc_switch_SZ_W 0

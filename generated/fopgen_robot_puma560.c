@@ -12,9 +12,9 @@ static const double torque_limit[3] = {97.6, 186.4, 89.4};
 static const double home[3] = {0.0, 0.0, 0.0};
 
 static const fop_robot_desc desc = {
-    1, 3, "puma560", joint_names,
+    2, 3, "puma560", joint_names,
     torque_limit, 0, 0, 0, home,
-    "0e27c0c21f42bd1a", "3.8.2",
+    "bf52dd0395eb1d20", "3.8.2",
     FOP_FUNCTION(fopgen_mass),
     FOP_FUNCTION(fopgen_bias),
     FOP_FUNCTION(fopgen_gravity),

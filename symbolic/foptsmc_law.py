@@ -25,6 +25,23 @@ provides.  The gains are a runtime parameter vector laid out as :data:`PARAM_NAM
 The singular term ``|e|^(-eta/2) edot`` (paper: "= 0 if e = 0") is controlled by the
 parameter ``e_min``: ``e_min = 0`` is the paper's rule (0 at e = 0 exactly, |e|^(-eta/2)
 otherwise); ``e_min > 0`` floors |e| at e_min, so the factor never exceeds e_min^(-eta/2).
+
+Boundary layers (options beyond the paper; 0, the default, is the paper's law bit for bit),
+with sat(y) = min(1, max(-1, y)):
+
+* ``boundary_layer = phi > 0`` replaces sign(sigma) in the robust term rho sign(sigma) of
+  eq. (10) by sat(sigma / phi);
+* ``error_layer = eps > 0`` replaces sign(e), the input of the fractional terms
+  D^alpha sign(e) (eq. 6) and D^(1+alpha) sign(e) (eq. 10), by sat(e / eps).
+
+What they cost in theory: the finite- and predefined-time arguments of Section 3 (eq. 12-28)
+use sign() -- the reaching argument needs rho sign(sigma) to dominate the disturbance for
+every sigma != 0, and D^(1+alpha) sign(e) is the impulse train that makes the sliding
+motion exact.  Inside a layer the corrective action is proportional, so sigma (and then e)
+converges in predefined time only to a band of the order of the layer, not to 0; outside
+the layer the law is the paper's.  What they buy (chattering: total variation and
+high-frequency content of tau) is measured, not proved: ``foptsmc reproduce``'s practice
+section and the README.
 """
 from __future__ import annotations
 
@@ -34,7 +51,8 @@ from .bounds import gains_for_settling_time  # noqa: F401  (casadi-free, re-expo
 from .robot import RobotModel
 
 #: Order of the runtime parameter vector ``p`` of the generated law.
-PARAM_NAMES = ("a1", "a2", "a3", "b1", "b2", "eta", "mu", "phi1", "phi2", "phi3", "e_min")
+PARAM_NAMES = ("a1", "a2", "a3", "b1", "b2", "eta", "mu", "phi1", "phi2", "phi3", "e_min",
+               "boundary_layer", "error_layer")
 
 
 def param_symbols() -> tuple[ca.SX, dict[str, ca.SX]]:
@@ -57,9 +75,26 @@ def singular_factor(e: ca.SX, eta, e_min) -> ca.SX:
     return ca.if_else(floored > 0, safe ** (-eta / 2), 0)
 
 
-def switching_signal(q: ca.SX, q_des: ca.SX) -> ca.SX:
-    """sign(e), e = x - x_d: the signal whose fractional derivatives the law needs."""
-    return ca.sign(q - q_des)
+def sat(y: ca.SX) -> ca.SX:
+    """sat(y) = min(1, max(-1, y)), elementwise."""
+    return ca.fmin(1, ca.fmax(-1, y))
+
+
+def layered_sign(z: ca.SX, layer) -> ca.SX:
+    """sign(z) for ``layer = 0`` (the paper's law, bit for bit: the other branch adds an
+    exact 0), sat(z / layer) for ``layer > 0`` (a boundary layer of half-width ``layer``)."""
+    safe = ca.if_else(layer > 0, layer, 1)  # no 0/0 in the branch that is not taken
+    return ca.if_else(layer > 0, sat(z / safe), ca.sign(z))
+
+
+def switching_signal(q: ca.SX, q_des: ca.SX, k=None) -> ca.SX:
+    """sign(e), e = x - x_d: the signal whose fractional derivatives the law needs
+    (D^alpha sign(e) in eq. 6, D^(1+alpha) sign(e) in eq. 10); with the option
+    ``error_layer = eps > 0``, sat(e / eps) instead (see the module docstring)."""
+    e = q - q_des
+    if k is None:
+        return ca.sign(e)
+    return layered_sign(e, k["error_layer"])
 
 
 def sliding_surface(e, edot, d_alpha_sign_e, k) -> ca.SX:
@@ -88,7 +123,7 @@ def control_law(robot: RobotModel, q, qd, q_des, qd_des, qdd_des, d_alpha_sign_e
         - k["a1"] * (1 + eta / 2) * ca.fabs(e) ** (eta / 2) * edot
         - k["a2"] * (1 - eta / 2) * singular_factor(e, eta, k["e_min"]) * edot
         - k["a3"] * d_1alpha_sign_e
-        - rho * ca.sign(sigma)
+        - rho * layered_sign(sigma, k["boundary_layer"])
         - k["b1"] * sig(sigma, 1 + mu / 2)
         - k["b2"] * sig(sigma, 1 - mu / 2)
     )

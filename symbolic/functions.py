@@ -38,7 +38,7 @@ ROBOT_SIGNATURES = {
     "gravity": (("q",), ("G",)),
     "coriolis": (("q", "qd"), ("C",)),
     "plant": (("t", "q", "qd", "tau", "p"), ("M", "force")),
-    "foptsmc_switch": (("q", "q_des"), ("sign_e",)),
+    "foptsmc_switch": (("q", "q_des", "p"), ("sign_e",)),
     "foptsmc_law": (("q", "qd", "q_des", "qd_des", "qdd_des", "d_alpha_sign_e",
                      "d_1alpha_sign_e", "p"), ("tau", "sigma")),
     "baseline_switch": (("q", "qd", "q_des", "qd_des", "p"), ("sign_s",)),
@@ -50,16 +50,16 @@ ROBOT_SIGNATURES = {
 def plant_force(robot: RobotModel, t, q, qd, tau, p) -> ca.SX:
     """Right-hand side of eq. (3) solved for M qdd:
     ``M qdd = tau + s (v_1 + ...) - h``, with the robot's uncertainty terms v_i (the paper's
-    v_d, v_u for the PUMA) scaled by the runtime disturbance scale s = p[0].
+    v_d, v_u for the PUMA, or a user's disturbance d(t, q, qd), see
+    :meth:`RobotModel.plant_uncertainty`) scaled by the runtime disturbance scale s = p[0].
 
     The n x n solve is done by the caller (Cholesky in C, LAPACK in the Python reference),
     which also detects an inertia matrix that is not positive definite.  ``t`` is an input
-    so that time-varying terms can be generated into the plant.
+    so that time-varying terms are generated into the plant.
     """
-    del t  # no time-varying term in the models of this release
     scale = p[0]
     force = tau
-    for term in robot.uncertainty_terms(q, qd):
+    for term in robot.plant_uncertainty(t, q, qd):
         force = force + scale * term
     for term in robot.bias_terms(q, qd):
         force = force - term
@@ -86,8 +86,8 @@ def robot_functions(robot: RobotModel, prefix: str) -> dict[str, ca.Function]:
         "bias": ([q, qd], [ca.densify(robot.bias(q, qd))]),
         "gravity": ([q], [ca.densify(robot.gravity(q))]),
         "plant": ([t, q, qd, tau, pp], [m, ca.densify(plant_force(robot, t, q, qd, tau, pp))]),
-        "foptsmc_switch": ([q, q_des],
-                           [ca.densify(foptsmc_law.switching_signal(q, q_des))]),
+        "foptsmc_switch": ([q, q_des, p],
+                           [ca.densify(foptsmc_law.switching_signal(q, q_des, k))]),
         "foptsmc_law": ([q, qd, q_des, qd_des, qdd_des, da, d1a, p],
                         [ca.densify(v) for v in foptsmc_law.control_law(
                             robot, q, qd, q_des, qd_des, qdd_des, da, d1a, k)]),

@@ -58,6 +58,10 @@ class RobotModel:
         A pose inside the position limits, the centre of the default trajectory.
     source:
         Where the model came from (for messages and the generated manifest).
+    disturbance:
+        ``(t, q, qd) -> d`` (n-vector), a plant-only generalised force that replaces
+        :attr:`uncertainty_terms` in the plant (a user's disturbance or model error), or
+        None.  See :func:`symbolic.variants.plant_variant`.
     """
 
     name: str
@@ -74,6 +78,7 @@ class RobotModel:
     velocity_limit: Optional[tuple[float, ...]] = None
     home: Optional[tuple[float, ...]] = None
     source: str = ""
+    disturbance: Optional[Callable[[ca.SX, ca.SX, ca.SX], ca.SX]] = None
 
     def __post_init__(self):
         if not _C_IDENT.match(self.name):
@@ -90,6 +95,13 @@ class RobotModel:
                 raise ValueError(f"{field} has {len(value)} values for {self.n} joints")
         if self.torque_limit is not None and not all(v > 0 for v in self.torque_limit):
             raise ValueError(f"torque limits must be positive, got {self.torque_limit}")
+
+    def plant_uncertainty(self, t: ca.SX, q: ca.SX, qd: ca.SX) -> Sequence[ca.SX]:
+        """The plant-only terms at (t, q, qd): [disturbance] if given, else
+        :attr:`uncertainty_terms`."""
+        if self.disturbance is not None:
+            return (self.disturbance(t, q, qd),)
+        return tuple(self.uncertainty_terms(q, qd))
 
     def bias(self, q: ca.SX, qd: ca.SX) -> ca.SX:
         """h(q, qd) = C(q, qd) qd + G(q): the sum of :attr:`bias_terms`, left to right."""

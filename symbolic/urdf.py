@@ -161,6 +161,34 @@ def _read(urdf: Union[str, bytes, pathlib.Path]) -> tuple[ET.Element, str]:
     return root, source
 
 
+def _attach_payload(tree: ET.Element, link: str, payload, taken: set) -> None:
+    """Add a point mass on ``link``: a massless-inertia link with the mass at the offset,
+    joined to ``link`` by a fixed joint."""
+    try:
+        mass, offset = payload
+        mass = float(mass)
+        offset = [float(v) for v in offset]
+    except (TypeError, ValueError):
+        raise URDFError(f"payload must be (mass, (x, y, z)), got {payload!r}") from None
+    if not (math.isfinite(mass) and mass > 0) or len(offset) != 3 \
+            or not all(math.isfinite(v) for v in offset):
+        raise URDFError(f"payload mass must be > 0 (kg) and its offset three finite numbers "
+                        f"(m), got {payload!r}")
+    pname = "foptsmc_payload"
+    while pname in taken:
+        pname += "_"
+    el = ET.SubElement(tree, "link", {"name": pname})
+    inertial = ET.SubElement(el, "inertial")
+    ET.SubElement(inertial, "origin", {"xyz": " ".join(repr(v) for v in offset),
+                                       "rpy": "0 0 0"})
+    ET.SubElement(inertial, "mass", {"value": repr(mass)})
+    ET.SubElement(inertial, "inertia", {k: "0" for k in _INERTIA_KEYS})
+    joint = ET.SubElement(tree, "joint", {"name": pname + "_joint", "type": "fixed"})
+    ET.SubElement(joint, "parent", {"link": link})
+    ET.SubElement(joint, "child", {"link": pname})
+    ET.SubElement(joint, "origin", {"xyz": "0 0 0", "rpy": "0 0 0"})
+
+
 def _sanitise(name: str) -> str:
     ident = re.sub(r"[^a-z0-9_]+", "_", name.lower()).strip("_")
     ident = re.sub(r"_+", "_", ident)
@@ -174,7 +202,8 @@ def _sanitise(name: str) -> str:
 def load(urdf: Union[str, bytes, pathlib.Path], joints: Optional[Sequence[str]] = None,
          root: Optional[str] = None, tip: Optional[str] = None,
          name: Optional[str] = None,
-         home: Optional[Sequence[float]] = None) -> RobotModel:
+         home: Optional[Sequence[float]] = None,
+         payload: Optional[tuple[float, Sequence[float]]] = None) -> RobotModel:
     """The fixed-base dynamics of a serial chain of a URDF, as a :class:`RobotModel`.
 
     Parameters
@@ -194,6 +223,11 @@ def load(urdf: Union[str, bytes, pathlib.Path], joints: Optional[Sequence[str]] 
         sanitised.
     home:
         Optional home pose, inside the position limits.
+    payload:
+        Optional ``(mass, (x, y, z))``: a point mass (kg) rigidly attached to the link the
+        chain's last joint moves, at (x, y, z) in that link's frame (m) -- a fixed link
+        added to the tree before adam computes the dynamics, so M, h and G include it
+        exactly.  For a plant that differs from the controller's model.
 
     Without ``joints``, ``root`` or ``tip``, the chain is all movable joints of the file,
     which must form one serial chain.  Raises :class:`URDFError` on any problem.
@@ -357,6 +391,8 @@ def load(urdf: Union[str, bytes, pathlib.Path], joints: Optional[Sequence[str]] 
     for el in list(tree):
         if el.tag not in ("link", "joint"):
             tree.remove(el)
+    if payload is not None:
+        _attach_payload(tree, chain[-1].child, payload, set(links))
     clean = ET.tostring(tree, encoding="unicode")
 
     names = [j.name for j in chain]

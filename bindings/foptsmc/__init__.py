@@ -26,6 +26,7 @@ from . import model
 from .controller import Controller
 from .errors import FoptsmcError, InvalidInputError
 from .fractional import FractionalDerivative
+from .loop import Loop
 from .params import BaselineParams, FoPtSMCParams, gains_for_settling_time, predefined_time_bound
 from .robot import Robot
 from .simulate import SimulationResult, simulate
@@ -49,7 +50,7 @@ def __getattr__(name: str):
 
 __all__ = [
     "BaselineParams", "Controller", "FoPtSMCParams", "gains_for_settling_time", "FoptsmcError", "FractionalDerivative",
-    "InvalidInputError", "Robot", "SimulationResult", "Trajectory", "model",
+    "InvalidInputError", "Loop", "Robot", "SimulationResult", "Trajectory", "model",
     "predefined_time_bound", "simulate",
     "__version__",
 ]

@@ -75,6 +75,13 @@ class FoPtSMCParams(_CParams):
     |M^-1 (v_u + v_d)| (not in the paper; derived in the README);
     e_min >= 0: floor on |e| in the singular term |e|^(-eta/2) (0: the paper's rule,
     the term is 0 at e = 0).
+
+    Boundary layers, beyond the paper (0, the default: the paper's law, bit for bit):
+    boundary_layer = phi > 0 replaces sign(sigma) in rho sign(sigma) by sat(sigma / phi);
+    error_layer = eps > 0 replaces sign(e), the input of the fractional terms D^alpha and
+    D^(1+alpha), by sat(e / eps).  They trade the predefined-time convergence to 0 for
+    convergence to a band of the layer's order (the proof needs sign()), against far less
+    chattering; measured in the README ("Boundary layers").
     """
 
     _c_type = "fop_foptsmc_params"
@@ -93,6 +100,8 @@ class FoPtSMCParams(_CParams):
     phi2: float = _D.phi2
     phi3: float = _D.phi3
     e_min: float = _D.e_min
+    boundary_layer: float = _D.boundary_layer
+    error_layer: float = _D.error_layer
 
 
 @dataclasses.dataclass(frozen=True)

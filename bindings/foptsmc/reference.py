@@ -23,7 +23,7 @@ def _fail(t: float, what: str):
     raise FoptsmcError(f"reference: at t = {t:g}: {what}", _NUMERIC)
 
 
-#: The plant's runtime parameters in the reference: the disturbance scale 1 (the default).
+#: The plant's default runtime parameters: the disturbance scale 1.
 PLANT_PARAMS = np.array([1.0])
 
 
@@ -67,11 +67,12 @@ class FullMemoryGL:
 class ReferencePlant:
     """M qdd = tau + v - h (eq. 3; for the PUMA Section 4's v = v_d + v_u), RK4 with ZOH."""
 
-    def __init__(self, fns):
+    def __init__(self, fns, disturbance_scale: float = 1.0):
         self._plant = fns["plant"]
+        self._p = np.array([disturbance_scale])
 
     def acceleration(self, t, q, qd, tau) -> np.ndarray:
-        m, force = self._plant(t, q, qd, tau, PLANT_PARAMS)
+        m, force = self._plant(t, q, qd, tau, self._p)
         m, force = np.asarray(m), np.asarray(force).ravel()
         if not (np.all(np.isfinite(m)) and np.all(np.isfinite(force))):
             _fail(t, "plant: the acceleration is not finite (inputs too large?)")
@@ -110,7 +111,7 @@ class FoPtSMCReference:
         self._p = params.law_vector()
 
     def step(self, q, qd, q_des, qd_des, qdd_des):
-        d_alpha, d_1alpha = self._frac.step(_col(self._switch(q, q_des)))
+        d_alpha, d_1alpha = self._frac.step(_col(self._switch(q, q_des, self._p)))
         tau, sigma = self._law(q, qd, q_des, qd_des, qdd_des, d_alpha, d_1alpha, self._p)
         return _col(tau), _col(sigma)
 
@@ -138,12 +139,17 @@ REFERENCES = {"foptsmc": FoPtSMCReference, "baseline": BaselineReference}
 
 
 def simulate(controller: str, params, dt: float, n: int, q0, qd0, substeps: int = 1,
-             progress=None, robot=None, trajectory=None) -> dict[str, np.ndarray]:
+             progress=None, robot=None, trajectory=None, io=None,
+             disturbance_scale: float = 1.0, plant_robot=None,
+             log_every: int = 1) -> dict[str, np.ndarray]:
     """Closed loop, n samples t_k = k dt, for ``robot`` (a :class:`foptsmc.Robot`, default
-    the PUMA 560) on ``trajectory`` (``t -> (q_d, qd_d, qdd_d)``, default the paper's).
+    the PUMA 560) on ``trajectory`` (``t -> (q_d, qd_d, qdd_d)``, default the paper's),
+    with the loop options ``io`` (:class:`foptsmc.loop_io.LoopIO`: torque limits, noise,
+    quantisation), the plant's disturbance scale and a plant robot (model error).
 
     Same sampling convention as ``fop_loop_run``: sample k logs the state at t_k and the
-    torque held over [t_k, t_k + dt).
+    torque held over [t_k, t_k + dt); every ``log_every``-th sample is returned;
+    ``saturated`` counts, per joint, the samples whose command exceeded its limit.
     """
     if robot is None:
         fns, nq = _functions.puma560_functions(), 3
@@ -152,10 +158,17 @@ def simulate(controller: str, params, dt: float, n: int, q0, qd0, substeps: int 
     if trajectory is None:
         paper = _functions.get("paper_trajectory")
         trajectory = lambda t: tuple(_col(v) for v in paper(t))  # noqa: E731
+    if io is None:
+        from .loop_io import LoopIO
+        io = LoopIO.from_options(nq)
+    plant_fns = fns if plant_robot is None else plant_robot.functions
     ctl = REFERENCES[controller](params, dt, n, fns, nq)
-    plant = ReferencePlant(fns)
-    out = {name: np.zeros((n, nq)) for name in ("q", "qd", "q_des", "qd_des", "e", "tau", "sigma")}
+    plant = ReferencePlant(plant_fns, disturbance_scale)
+    rng = io.source()
+    names = ("q", "qd", "q_des", "qd_des", "e", "tau", "sigma", "tau_command")
+    out = {name: np.zeros((n, nq)) for name in names}
     out["t"] = np.arange(n) * dt
+    saturated = np.zeros(nq)
     q, qd = np.array(q0, dtype=float), np.array(qd0, dtype=float)
     h = dt / substeps
     for k in range(n):
@@ -163,12 +176,16 @@ def simulate(controller: str, params, dt: float, n: int, q0, qd0, substeps: int 
         if not (np.all(np.isfinite(q_des)) and np.all(np.isfinite(qd_des))
                 and np.all(np.isfinite(qdd_des))):
             _fail(out["t"][k], "the trajectory is not finite")
+        q_meas, qd_meas = io.measure(q, qd, rng)
         with np.errstate(all="ignore"):  # overflow is detected below, as in C
-            tau, sigma = ctl.step(q, qd, q_des, qd_des, qdd_des)
-        if not (np.all(np.isfinite(tau)) and np.all(np.isfinite(sigma))):
+            command, sigma = ctl.step(q_meas, qd_meas, q_des, qd_des, qdd_des)
+        if not (np.all(np.isfinite(command)) and np.all(np.isfinite(sigma))):
             _fail(out["t"][k], "fop_controller_step: the law produced a non-finite torque")
+        tau, sat = io.apply_limit(command)
+        saturated += sat
         out["q"][k], out["qd"][k], out["q_des"][k], out["qd_des"][k] = q, qd, q_des, qd_des
         out["e"][k], out["tau"][k], out["sigma"][k] = q - q_des, tau, sigma
+        out["tau_command"][k] = command
         if k + 1 < n:
             for j in range(substeps):
                 with np.errstate(all="ignore"):
@@ -177,4 +194,7 @@ def simulate(controller: str, params, dt: float, n: int, q0, qd0, substeps: int 
                     _fail(out["t"][k] + j * h, "plant: the integrated state is not finite")
         if progress is not None:
             progress.update(1)
+    if log_every > 1:
+        out = {name: v[::log_every] for name, v in out.items()}
+    out["saturated"] = saturated
     return out

@@ -48,6 +48,7 @@ class Robot:
         self._ptr = ptr               # const fop_robot *
         self._keepalive = keepalive   # the dlopen'd library and its FFI, if any
         self.key = key
+        self._origin = None           # how to rebuild it: (urdf source, options) or None
         desc = lib.fop_robot_desc_of(ptr)
         self.n = int(lib.fop_robot_nq(ptr))
         self.name = ffi.string(desc.name).decode()
@@ -109,6 +110,13 @@ class Robot:
         key = robot_build.cache_key(source, options)
         if key in _LOADED:
             return _LOADED[key]
+        robot = cls._load(model, key)
+        robot._origin = (source, options)
+        return robot
+
+    @classmethod
+    def _load(cls, model, key: str) -> "Robot":
+        """Generate, compile (or find in the cache) and load the library of ``model``."""
         so = robot_build.library_for(model, key)
         robot_ffi = cffi.FFI()
         robot_ffi.include(ffi)
@@ -120,6 +128,72 @@ class Robot:
         ptr = ffi.gc(out[0], lib.fop_robot_destroy)
         robot = cls(model, ptr, keepalive=(robot_ffi, handle), key=key)
         _LOADED[key] = robot
+        return robot
+
+    def variant(self, *, disturbance=None, mass_scale: float = 1.0, payload=None,
+                name: str | None = None) -> "Robot":
+        """The same arm with a different plant, for ``simulate(robot=self, plant=...)``:
+        the controller keeps this robot's model, the loop simulates the variant.
+
+        ``disturbance``: a function ``(t, q, qd) -> n values`` of CasADi symbols (e.g.
+        ``lambda t, q, qd: 5 * ca.sin(2 * t) * ca.DM.ones(n)``), generated into the plant in
+        place of the robot's own uncertainty terms (the PUMA's v_u + v_d), still scaled by
+        ``simulate(disturbance_scale=...)``; ``mass_scale``: every link's mass and inertia
+        times this factor (M, C qd + G, G scale exactly); ``payload``: ``(mass, (x, y, z))``,
+        a point mass (kg) on the last link at that offset (m) -- URDF robots only (the
+        PUMA's closed-form model has no link frames).  Generated and compiled like
+        :meth:`from_urdf` (cached)."""
+        variants = _symbolic("variants")
+        if payload is not None and self._origin is None:
+            raise InvalidInputError(f"payload needs a URDF robot; {self.name} is a closed-form "
+                                    "model (use mass_scale or a disturbance)")
+        try:
+            scale = float(mass_scale)
+        except (TypeError, ValueError):
+            raise InvalidInputError(f"mass_scale = {mass_scale!r} must be a number") from None
+        spec = {"mass_scale": scale, "payload": None}
+        if payload is not None:
+            try:
+                mass, offset = payload
+                spec["payload"] = (float(mass), tuple(float(v) for v in offset))
+            except (TypeError, ValueError):
+                raise InvalidInputError(f"payload must be (mass, (x, y, z)), got "
+                                        f"{payload!r}") from None
+        try:
+            spec["disturbance"] = (None if disturbance is None else
+                                   variants.disturbance_text(disturbance, self.n))
+        except ValueError as exc:
+            raise InvalidInputError(str(exc)) from None
+        if self._origin is None:  # the built-in PUMA 560
+            source, options = b"builtin:puma560", {}
+        else:
+            source, options = self._origin
+        options = dict(options, variant=repr(sorted(spec.items())))
+        key = robot_build.cache_key(source, options)
+        if name is None:
+            name = f"{self.name[:28]}_v{key[:8]}"
+        options["variant_name"] = name
+        key = robot_build.cache_key(source, options)
+        if key in _LOADED:
+            return _LOADED[key]
+        if spec["payload"] is not None:
+            urdf = _symbolic("urdf")
+            o = self._origin[1]
+            try:
+                base = urdf.load(self._origin[0], joints=o["joints"], root=o["root"],
+                                 tip=o["tip"], name=o["name"], home=o["home"],
+                                 payload=spec["payload"])
+            except urdf.URDFError as exc:
+                raise InvalidInputError(f"URDF: {exc}") from None
+        else:
+            base = self.model
+        try:
+            model = variants.plant_variant(base, name, disturbance, scale,
+                                           source=f"{base.source} (plant variant {spec})")
+        except ValueError as exc:
+            raise InvalidInputError(str(exc)) from None
+        robot = self._load(model, key)
+        robot._origin = self._origin
         return robot
 
     @staticmethod

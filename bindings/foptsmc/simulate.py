@@ -11,6 +11,7 @@ from ._ffi import as_ptr, ffi, lib
 from .arrays import check_memory, integer, positive_dt, real_scalar, show, vector
 from .controller import checked_params, create_c_controller
 from .errors import InvalidInputError, check_create
+from .loop_io import LoopIO
 from . import _layout
 from .robot import resolve as resolve_robot
 from .trajectory import Trajectory
@@ -18,13 +19,19 @@ from .trajectory import Trajectory
 #: The C loop's limit on RK4 substeps per controller period (fop_loop_run checks it too).
 MAX_SUBSTEPS = int(lib.FOP_MAX_SUBSTEPS)
 
-LOGGED = ("q", "qd", "q_des", "qd_des", "e", "tau", "sigma")
+LOGGED = ("q", "qd", "q_des", "qd_des", "e", "tau", "sigma", "tau_command")
 
 
 @dataclasses.dataclass
 class SimulationResult:
     """Time series of one run: ``t`` (N,), the others (N, n); sample k holds the state at
-    t_k = k dt and the torque applied over [t_k, t_k + dt)."""
+    t_k = k dt and the torque applied over [t_k, t_k + dt) (every ``log_every``-th sample
+    of the run is logged).
+
+    ``tau`` is the torque the plant received, ``tau_command`` the controller's command
+    (equal without torque limits); ``saturation[i]`` is the fraction of all the run's
+    samples (logged or not) at which joint i's command exceeded its limit.  ``seed`` is the
+    noise seed used (None without noise); ``options`` the scenario options of the run."""
 
     t: np.ndarray
     q: np.ndarray
@@ -40,6 +47,12 @@ class SimulationResult:
     params: object
     robot: str = "puma560"
     trajectory: str = "paper"
+    tau_command: np.ndarray | None = None
+    saturation: np.ndarray | None = None
+    seed: int | None = None
+    log_every: int = 1
+    plant: str | None = None
+    options: dict = dataclasses.field(default_factory=dict)
 
     def max_abs_error_after(self, t0: float) -> float:
         """max |e_i(t)| over joints and t >= t0 (rad)."""
@@ -47,20 +60,23 @@ class SimulationResult:
         return float(np.max(np.abs(self.e[mask]))) if mask.any() else float("nan")
 
 
-def _samples(t_final: float, dt: float) -> int:
+def _samples(t_final: float, dt: float, log_every: int = 1) -> tuple[int, int]:
+    """(samples of the run, samples logged)."""
     t_final = real_scalar(t_final, "t_final", finite=False)
     if not math.isfinite(t_final) or t_final < 0:
         raise InvalidInputError(f"t_final = {t_final!r} must be finite and >= 0")
     cfg = ffi.new("fop_loop_config *")
+    lib.fop_loop_config_default(cfg)
     cfg.t_final = t_final
-    n = lib.fop_loop_samples(cfg, dt)
+    cfg.log_every = log_every
+    n = lib.fop_loop_steps(cfg, dt)
     if n < 0:
         raise InvalidInputError(f"t_final / dt = {t_final / dt:g} samples is too many")
-    return int(n)
+    return int(n), int(lib.fop_loop_samples(cfg, dt))
 
 
 def log_bytes(samples: int, nq: int) -> int:
-    """Bytes of the logged arrays of a run: t and the seven (samples, nq) series."""
+    """Bytes of the logged arrays of a run: t and the (samples, nq) series."""
     return samples * (1 + len(LOGGED) * nq) * 8
 
 
@@ -77,30 +93,62 @@ def initial_state(robot, trajectory, q0, qd0):
     return vector(q0, "q0", n), vector(qd0, "qd0", n)
 
 
-def simulate(controller: str = "foptsmc", backend: str = "c", t_final: float = 10.0,
-             dt: float = 1e-4, q0=None, qd0=None, params=None,
-             substeps: int = 1, fractional: dict | None = None,
-             progress: bool = False, robot=None, trajectory=None) -> SimulationResult:
-    """Run one closed loop and return the logged time series.
+def _plant_robot(plant, robot):
+    if plant is None:
+        return robot
+    plant = resolve_robot(plant)
+    if plant.n != robot.n:
+        raise InvalidInputError(f"the plant {plant.name} has {plant.n} joints, the "
+                                f"controller's robot {robot.name} {robot.n}")
+    return plant
 
-    Defaults are the paper's scenario (Section 4): the PUMA 560, the paper's trajectory,
-    x(0) = (-0.2, -0.2, -0.2) rad, xd(0) = 0.  ``robot``: a :class:`Robot` or a built-in name
-    (``"puma560"``, ``"ur5"``, ``"panda"``); ``trajectory``: a :class:`Trajectory` (default:
-    the robot's, :meth:`Robot.default_trajectory`); ``q0`` default: 0.2 rad below the
-    trajectory's start.
 
-    ``backend="c"``: the whole run is one call into the C loop (``fop_loop_run``); it is
-    not interruptible -- Ctrl-C takes effect when the call returns.  Its cost is bounded
-    before it starts (at most ``FOP_MAX_SUBSTEPS`` RK4 substeps per sample and 8 GiB of
-    logs): about 1.3 us x samples x substeps for the PUMA 560 on a 2-core VM, so a 10 s run
-    at 10 kHz takes 0.14 s; split longer studies into several calls.
-    ``backend="python"``: the reference simulation of :mod:`foptsmc.reference` (full-memory
-    fractional derivative; minutes-scale for 10 s -- it is the oracle, not the product).
-    """
+@dataclasses.dataclass
+class Scenario:
+    """The checked inputs of one closed-loop run (see :func:`simulate`)."""
+
+    dt: float
+    t_final: float
+    robot: object
+    plant: object
+    trajectory: Trajectory
+    q0: np.ndarray
+    qd0: np.ndarray
+    substeps: int
+    log_every: int
+    disturbance_scale: float
+    io: LoopIO
+    steps: int      # samples of the run
+    samples: int    # samples logged
+
+    def options(self) -> dict:
+        io = self.io
+        return {"torque_limit": None if io.torque_limit is None else io.torque_limit.tolist(),
+                "disturbance_scale": self.disturbance_scale,
+                "noise_std_q": None if not io.noisy else io.noise_std_q.tolist(),
+                "noise_std_qd": None if not io.noisy else io.noise_std_qd.tolist(),
+                "quantization": None if io.quantum_q is None else io.quantum_q.tolist()}
+
+    def c_config(self):
+        """(cdata fop_loop_config, buffers it points to: keep them alive)."""
+        cfg = ffi.new("fop_loop_config *")
+        lib.fop_loop_config_default(cfg)
+        cfg.t_final, cfg.substeps, cfg.log_every = self.t_final, self.substeps, self.log_every
+        for i in range(self.robot.n):
+            cfg.q0[i], cfg.qd0[i] = self.q0[i], self.qd0[i]
+        cfg.trajectory = self.trajectory._ptr
+        keep = [self.trajectory]
+        self.io.fill_c(cfg.io, keep)
+        return cfg, keep
+
+
+def prepare(dt, t_final, q0, qd0, substeps, robot, trajectory, torque_limit=None,
+            disturbance_scale=1.0, noise_std=0.0, quantization=None, seed=None,
+            log_every=1, plant=None) -> Scenario:
+    """Check and complete the inputs of a run (defaults: the paper's scenario)."""
     dt = positive_dt(dt)
-    if backend not in ("c", "python"):
-        raise InvalidInputError(f"backend = {show(backend)} must be 'c' or 'python'")
     robot = resolve_robot(robot)
+    plant_robot = _plant_robot(plant, robot)
     if trajectory is None:
         trajectory = robot.default_trajectory()
     if not isinstance(trajectory, Trajectory):
@@ -115,33 +163,86 @@ def simulate(controller: str = "foptsmc", backend: str = "c", t_final: float = 1
         raise InvalidInputError(f"substeps = {show(substeps)} must be an integer in "
                                 f"[1, {MAX_SUBSTEPS}] (FOP_MAX_SUBSTEPS)")
     substeps = integer(substeps, "substeps", 1, MAX_SUBSTEPS)
-    n = _samples(t_final, dt)
-    nq = robot.n
+    log_every = integer(log_every, "log_every", 1, 2**62)
+    scale = real_scalar(disturbance_scale, "disturbance_scale")
+    io = LoopIO.from_options(robot.n, torque_limit, noise_std, quantization, seed)
+    steps, n = _samples(t_final, dt, log_every)
+    return Scenario(dt=dt, t_final=float(t_final), robot=robot, plant=plant_robot,
+                    trajectory=trajectory, q0=q0, qd0=qd0, substeps=substeps,
+                    log_every=log_every, disturbance_scale=scale, io=io, steps=steps,
+                    samples=n)
+
+
+def simulate(controller: str = "foptsmc", backend: str = "c", t_final: float = 10.0,
+             dt: float = 1e-4, q0=None, qd0=None, params=None,
+             substeps: int = 1, fractional: dict | None = None,
+             progress: bool = False, robot=None, trajectory=None, *,
+             torque_limit=None, disturbance_scale: float = 1.0, noise_std=0.0,
+             quantization=None, seed=None, log_every: int = 1, plant=None
+             ) -> SimulationResult:
+    """Run one closed loop and return the logged time series.
+
+    Defaults are the paper's scenario (Section 4): the PUMA 560, the paper's trajectory,
+    x(0) = (-0.2, -0.2, -0.2) rad, xd(0) = 0.  ``robot``: a :class:`Robot` or a built-in name
+    (``"puma560"``, ``"ur5"``, ``"panda"``); ``trajectory``: a :class:`Trajectory` (default:
+    the robot's, :meth:`Robot.default_trajectory`); ``q0`` default: 0.2 rad below the
+    trajectory's start.
+
+    A real arm's scenario (every option's default is the paper's loop, bit for bit):
+
+    * ``torque_limit``: None, or limits (N m; a number or n values, inf = unlimited joint;
+      ``Robot.puma560().torque_limit`` is AKB Table 7): the plant receives the clipped
+      torque; ``run.tau`` is what it received, ``run.tau_command`` the command,
+      ``run.saturation`` the fraction of samples each joint was saturated;
+    * ``disturbance_scale``: factor on the plant's uncertainty terms (the PUMA's v_u + v_d
+      of Section 4; 0 switches them off) -- no regeneration;
+    * ``plant``: a different :class:`Robot` of the same size to simulate (model error: the
+      controller keeps ``robot``'s model), e.g. ``robot.variant(payload=...)``;
+    * ``noise_std``: Gaussian noise on the measured q and qd the controller sees (a number,
+      n values, or a pair (std_q, std_qd) of those; the plant's state stays exact),
+      ``quantization``: encoder resolution of the measured q (rad), ``seed``: noise seed
+      (None: drawn, and kept in ``run.seed``); same seed, same run, bit for bit;
+    * ``log_every``: log every k-th sample only (long runs in bounded memory; the
+      saturation fractions still count every sample).
+
+    ``backend="c"``: the whole run is one call into the C loop (``fop_loop_run``); it is
+    not interruptible -- Ctrl-C takes effect when the call returns.  Its cost is bounded
+    before it starts (at most ``FOP_MAX_SUBSTEPS`` RK4 substeps per sample and 8 GiB of
+    logs): about 1.3 us x samples x substeps for the PUMA 560 on a 2-core VM, so a 10 s run
+    at 10 kHz takes 0.14 s; for longer runs in chunks see :class:`foptsmc.Loop`.
+    ``backend="python"``: the reference simulation of :mod:`foptsmc.reference` (full-memory
+    fractional derivative; minutes-scale for 10 s -- it is the oracle, not the product),
+    with the same options.
+    """
+    if backend not in ("c", "python"):
+        raise InvalidInputError(f"backend = {show(backend)} must be 'c' or 'python'")
+    sc = prepare(dt, t_final, q0, qd0, substeps, robot, trajectory, torque_limit,
+                 disturbance_scale, noise_std, quantization, seed, log_every, plant)
+    dt, robot, plant_robot, trajectory = sc.dt, sc.robot, sc.plant, sc.trajectory
+    q0, qd0, substeps, log_every, scale, io = (sc.q0, sc.qd0, sc.substeps, sc.log_every,
+                                               sc.disturbance_scale, sc.io)
+    steps, n, nq = sc.steps, sc.samples, robot.n
     # Refuse before allocating: the logged arrays (and, in the reference, the full-memory
     # history and weights of the fractional sum).
-    need = log_bytes(n, nq) + (n * (nq + 1) * 8 if backend == "python" else 0)
+    need = log_bytes(n, nq) + (steps * (nq + 1) * 8 + log_bytes(steps, nq)
+                               if backend == "python" else 0)
     check_memory(need, f"simulate(t_final={t_final!r}, dt={dt!r}): {n} samples of "
                  f"{nq} joints")
+    options = sc.options()
     if backend == "c":
         ptr, params = create_c_controller(controller, params, dt, fractional, robot)
         out = {name: np.zeros((n, nq)) for name in LOGGED}
         t = np.zeros(n)
-        cfg = ffi.new("fop_loop_config *")
-        lib.fop_loop_config_default(cfg)
-        cfg.t_final, cfg.substeps = float(t_final), substeps
-        for i in range(nq):
-            cfg.q0[i], cfg.qd0[i] = q0[i], qd0[i]
-        cfg.trajectory = trajectory._ptr
+        cfg, keep = sc.c_config()
         log = ffi.new("fop_log *")
         log.capacity = n
         log.t = as_ptr(t)
         for name in LOGGED:
             setattr(log, name, as_ptr(out[name]))
-        plant = ffi.new("fop_plant **")
-        check_create(lib.fop_plant_create_for(robot._ptr, plant))
-        plant_ptr = ffi.gc(plant[0], lib.fop_plant_destroy)
+        plant_ptr = create_c_plant(plant_robot, scale)
         written = ffi.new("long long *")
         check_create(lib.fop_loop_run(ptr, plant_ptr, cfg, log, written))
+        saturated = np.array([log.saturated[i] for i in range(nq)], dtype=float)
     elif backend == "python":
         from . import reference  # the oracle: loads CasADi
 
@@ -152,16 +253,31 @@ def simulate(controller: str = "foptsmc", backend: str = "c", t_final: float = 1
         bar = None
         if progress:
             from tqdm import tqdm
-            bar = tqdm(total=n, desc=f"python reference ({controller})", unit="step")
+            bar = tqdm(total=steps, desc=f"python reference ({controller})", unit="step")
         try:
-            out = reference.simulate(controller, params, dt, n, q0, qd0, int(substeps), bar,
-                                     robot=robot, trajectory=trajectory.reference_evaluator())
+            out = reference.simulate(controller, params, dt, steps, q0, qd0, int(substeps),
+                                     bar, robot=robot, trajectory=trajectory.reference_evaluator(),
+                                     io=io, disturbance_scale=scale, plant_robot=plant_robot,
+                                     log_every=log_every)
         finally:
             if bar is not None:
                 bar.close()
         t = out.pop("t")
+        saturated = out.pop("saturated")
     else:
         raise InvalidInputError(f"backend = {show(backend)} must be 'c' or 'python'")
     return SimulationResult(t=t, controller=controller, backend=backend, dt=dt,
                             params=params, robot=robot.name, trajectory=trajectory.kind,
+                            saturation=saturated / steps, seed=io.seed, log_every=log_every,
+                            plant=plant_robot.name, options=options,
                             **{k: out[k] for k in LOGGED})
+
+
+def create_c_plant(robot, disturbance_scale: float = 1.0):
+    """A C plant (cdata fop_plant*, owned by the GC) for ``robot`` with the given scale of
+    its uncertainty terms."""
+    plant = ffi.new("fop_plant **")
+    check_create(lib.fop_plant_create_for(robot._ptr, plant))
+    ptr = ffi.gc(plant[0], lib.fop_plant_destroy)
+    check_create(lib.fop_plant_set_disturbance_scale(ptr, disturbance_scale))
+    return ptr

@@ -58,7 +58,7 @@ enum { FOP_MAX_JOINTS = 32 };
 enum { FOP_MAX_SUBSTEPS = 10000 };
 /* Version of the fop_robot_desc layout; a generated descriptor records the one it was made
  * for, and fop_robot_create refuses any other. */
-enum { FOP_ROBOT_ABI_VERSION = 1 };
+enum { FOP_ROBOT_ABI_VERSION = 2 };
 
 /* Library version, e.g. "0.1.0". */
 const char *fop_version(void);
@@ -88,7 +88,7 @@ typedef struct fop_function {
  *   mass            q -> M (n x n)               bias     q, qd -> h = C qd + G
  *   gravity         q -> G                       coriolis q, qd -> C (n x n), eval may be NULL
  *   plant           t, q, qd, tau, p[plant_np] -> M, force  (M qdd = force, eq. 3)
- *   foptsmc_switch  q, q_des -> sign(e)
+ *   foptsmc_switch  q, q_des, p -> sign(e) (or sat(e / error_layer))
  *   foptsmc_law     q, qd, q_des, qd_des, qdd_des, D^a sign e, D^(1+a) sign e, p -> tau, sigma
  *   baseline_switch q, qd, q_des, qd_des, p -> sign(s)
  *   baseline_law    q, qd, q_des, qd_des, qdd_des, D^a sign s, khat, p -> tau, s, khat_dot
@@ -207,12 +207,18 @@ const char *fop_frac_error(const fop_frac *f);
  * FoPtSMC parameters (paper Table 1 and the bound rho = phi1 + phi2 |x| + phi3 |xd|^2).
  * Valid ranges (paper, Section 5): a1, a2, a3, b1, b2 > 0; 0 < eta, mu, alpha < 1;
  * phi1, phi2, phi3 >= 0; e_min >= 0 (0: the paper's rule |e|^(-eta/2) = 0 at e = 0).
+ * Boundary layers (beyond the paper; 0, the default, is the paper's law bit for bit):
+ * boundary_layer = phi > 0 replaces sign(sigma) in rho sign(sigma) by sat(sigma / phi);
+ * error_layer = eps > 0 replaces sign(e), the input of the fractional terms, by sat(e / eps).
+ * Inside a layer the error converges to a band of the layer's order, not to 0 (the
+ * predefined-time argument needs sign()); see symbolic/foptsmc_law.py.
  */
 typedef struct fop_foptsmc_params {
     double a1, a2, a3, b1, b2;
     double eta, mu, alpha;
     double phi1, phi2, phi3;
     double e_min;
+    double boundary_layer, error_layer;
 } fop_foptsmc_params;
 
 void fop_foptsmc_params_default(fop_foptsmc_params *p);
@@ -301,9 +307,32 @@ void fop_plant_destroy(fop_plant *p);
 const char *fop_plant_error(const fop_plant *p);
 
 /* ---------------------------------------------------------------------------------------
+ * How the controller meets the arm in the closed loops (fop_loop_*, fop_rt_run): limits on
+ * the torque it commands and noise on what it measures.  All zero (fop_loop_config_default,
+ * fop_rt_config_default): the paper's loop, exact measurements and unlimited torque.
+ *
+ * Torque limits: the plant receives clip(tau_i, -L_i, L_i) (HUGE_VAL: joint i unlimited);
+ * joint i counts as saturated at a sample when |tau_i| > L_i.
+ * Measurements: the controller sees q_i + s_q,i z and qd_i + s_qd,i z' (z, z' standard
+ * normal), then q rounded to the encoder resolution Q_i (Q_i floor(q_i / Q_i + 1/2)); the
+ * plant's state stays exact.  Noise: while any s is nonzero, every sample draws 2 nq normals
+ * in the order z_1..z_nq (for q), z'_1..z'_nq (for qd), each by Box-Muller from two
+ * uniforms u = ((x >> 11) + 1) 2^-53 of splitmix64 seeded with `seed`
+ * (z = sqrt(-2 ln u1) cos(2 pi u2)): bit-reproducible, and restated by the Python reference.
+ */
+typedef struct fop_loop_io {
+    const double *torque_limit;          /* nq limits L_i > 0 (N m), or NULL: unlimited */
+    double noise_std_q[FOP_MAX_JOINTS];  /* s_q,i >= 0 (rad) */
+    double noise_std_qd[FOP_MAX_JOINTS]; /* s_qd,i >= 0 (rad/s) */
+    double quantum_q[FOP_MAX_JOINTS];    /* Q_i >= 0 (rad); 0: no quantisation */
+    unsigned long long seed;
+} fop_loop_io;
+
+/* ---------------------------------------------------------------------------------------
  * Closed loop: controller at 1/dt with zero-order hold on a desired trajectory, plant by
  * RK4.  Sample k (t_k = k dt, k = 0..n_steps) logs the state, the desired values, the error
- * and the torque applied over [t_k, t_k + dt).  n_steps = round(t_final / dt).
+ * and the torque applied over [t_k, t_k + dt).  n_steps = round(t_final / dt); every
+ * log_every-th sample is logged (k = 0, log_every, 2 log_every, ...).
  * Every log pointer is optional (NULL: not logged); each non-NULL one must hold
  * `capacity` samples (t: capacity doubles; the others: nq * capacity, row-major).
  */
@@ -313,17 +342,27 @@ typedef struct fop_loop_config {
     double q0[FOP_MAX_JOINTS];          /* first nq entries used */
     double qd0[FOP_MAX_JOINTS];
     const fop_trajectory *trajectory;   /* NULL: the paper's (3-joint robots only) */
+    long long log_every;                /* >= 1 (default 1: every sample) */
+    fop_loop_io io;                     /* default: all off */
 } fop_loop_config;
 
 typedef struct fop_log {
     long long capacity;
     double *t, *q, *qd, *q_des, *qd_des, *e, *tau, *sigma;
+    double *tau_command;  /* the controller's command (tau is what the plant received) */
+    /* Out: for each joint, the samples (all processed ones, logged or not) at which its
+     * command exceeded its torque limit. */
+    long long saturated[FOP_MAX_JOINTS];
 } fop_log;
 
-/* The paper's: 10 s, 1 substep, x(0) = (-0.2, -0.2, -0.2) rad, xd(0) = 0, its trajectory. */
+/* The paper's: 10 s, 1 substep, x(0) = (-0.2, -0.2, -0.2) rad, xd(0) = 0, its trajectory,
+ * every sample logged, no torque limit, exact measurements. */
 void fop_loop_config_default(fop_loop_config *cfg);
-/* Number of samples a run of cfg at controller period dt produces (n_steps + 1), or -1. */
+/* Number of samples a run of cfg at controller period dt logs (all n_steps + 1 of them for
+ * log_every = 1), or -1 if t_final, dt or log_every is invalid. */
 long long fop_loop_samples(const fop_loop_config *cfg, double dt);
+/* Number of samples the run has (n_steps + 1, whatever log_every), or -1. */
+long long fop_loop_steps(const fop_loop_config *cfg, double dt);
 /* Resets the controller (a fresh run from t = 0 with zero fractional history) and the
  * plant's clock, then runs; controller, plant and trajectory must have the same nq (they
  * may be different robots of that size: a plant that differs from the controller's model
@@ -332,6 +371,31 @@ long long fop_loop_samples(const fop_loop_config *cfg, double dt);
  * there).  On error the message is in fop_last_error(). */
 int fop_loop_run(fop_controller *c, fop_plant *p, const fop_loop_config *cfg, fop_log *log,
                  long long *n_written);
+
+/* The same run advanced in chunks, for long runs in bounded memory: create resets the
+ * controller and the plant's clock and sets the state to cfg's q0, qd0 (it copies cfg and
+ * the torque limits; c, p and the trajectory must outlive the loop); each advance processes
+ * the next samples of the run, logs those due (k % log_every == 0) from log index 0 and
+ * adds to nothing else; a run advanced in chunks gives the same samples, bit for bit, as
+ * fop_loop_run.  Only create allocates.  Do not step c or p yourself between advances. */
+typedef struct fop_loop fop_loop;
+int fop_loop_create(fop_controller *c, fop_plant *p, const fop_loop_config *cfg,
+                    fop_loop **out);
+/* Process up to max_samples samples (fewer at the end of the run; 0 once it is done).
+ * log may be NULL; its capacity must hold the samples due in the chunk (at most
+ * ceil(max_samples / log_every)).  *n_done (optional): samples processed; *n_written:
+ * samples logged; log->saturated: counts over the processed samples.  On error the loop
+ * stops for good (FOP_ERR_CONFIG afterwards); message in fop_loop_error(). */
+int fop_loop_advance(fop_loop *l, long long max_samples, fop_log *log, long long *n_done,
+                     long long *n_written);
+/* Samples processed so far, and samples the run has in all. */
+long long fop_loop_position(const fop_loop *l);
+long long fop_loop_length(const fop_loop *l);
+/* State at the next sample to process (t = position x dt), or at the last sample once the
+ * run is done; q and qd hold nq values (either may be NULL). */
+int fop_loop_state(const fop_loop *l, double *t, double *q, double *qd);
+void fop_loop_destroy(fop_loop *l);
+const char *fop_loop_error(const fop_loop *l);
 
 /* ---------------------------------------------------------------------------------------
  * Model (generated code) of the built-in PUMA 560: M(q), C(q, qd), G(q) (3 joints).
@@ -369,6 +433,7 @@ typedef struct fop_rt_config {
     double q0[FOP_MAX_JOINTS];          /* initial state, first nq entries used */
     double qd0[FOP_MAX_JOINTS];
     const fop_trajectory *trajectory;   /* NULL: the paper's (3-joint robots only) */
+    fop_loop_io io;                     /* torque limits, measurement noise; default off */
 } fop_rt_config;
 
 typedef struct fop_rt_result {
@@ -377,6 +442,7 @@ typedef struct fop_rt_result {
     int fifo_active;             /* SCHED_FIFO was granted */
     int mlock_active;            /* mlockall succeeded */
     char note[256];              /* what was requested and what the system granted */
+    long long saturated[FOP_MAX_JOINTS];  /* cycles at which joint i's command was clipped */
 } fop_rt_result;
 
 /* 10 kHz, 1e5 cycles, SCHED_FIFO 80 and mlockall requested, the paper's x(0) and x_d. */

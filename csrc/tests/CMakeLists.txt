@@ -1,5 +1,5 @@
 foreach(name test_model test_fractional test_controller test_robot test_trajectory
-             test_generic_loop)
+             test_generic_loop test_loop_options)
   add_executable(${name} ${name}.c)
   target_link_libraries(${name} PRIVATE foptsmc_static)
   add_test(NAME ${name} COMMAND ${name})

@@ -1,6 +1,7 @@
 /* Proof of the real-time contract: no heap allocation in fop_frac_step,
- * fop_controller_step, fop_plant_step, fop_trajectory_eval or fop_loop_run (for the
- * built-in robot, a robot created from a descriptor, and every kind of trajectory).
+ * fop_controller_step, fop_plant_step, fop_trajectory_eval, fop_loop_run or
+ * fop_loop_advance (for the built-in robot, a robot created from a descriptor, every kind of
+ * trajectory, and with torque limits, noise, quantisation and decimation switched on).
  *
  * This program interposes malloc and friends (forwarding to glibc's __libc_* entry points)
  * and counts every call made while `counting` is set.  Built without sanitizers, which
@@ -205,6 +206,40 @@ int main(void) {
     int status = fop_loop_run(c, plant, &cfg, &log, &written);
     int status_b = fop_loop_run(b, plant, &cfg, &log, &written);
     counting = 0;
+
+    /* Every scenario option on, and the chunked loop (created before counting). */
+    const double limit[3] = {97.6, 186.4, 89.4};
+    fop_loop_config opt = cfg;
+    opt.io.torque_limit = limit;
+    opt.log_every = 3;
+    opt.io.seed = 9;
+    for (int i = 0; i < 3; ++i) {
+        opt.io.noise_std_q[i] = 1e-4;
+        opt.io.noise_std_qd[i] = 1e-2;
+        opt.io.quantum_q[i] = 1e-5;
+    }
+    double *cmd = calloc(3 * n, sizeof(double));
+    fop_log log_opt = log;
+    log_opt.tau_command = cmd;
+    fop_loop *chunked = NULL;
+    CHECK_STATUS(fop_loop_create(c, plant, &opt, &chunked), FOP_OK);
+    long long written_opt = 0, done_chunks = 0, step_done = 0;
+    counting = 1;
+    int status_opt = fop_loop_run(b, plant, &opt, &log_opt, &written_opt);
+    int status_chunk = FOP_OK;
+    do {
+        status_chunk = fop_loop_advance(chunked, 777, &log_opt, &step_done, NULL);
+        done_chunks += step_done;
+    } while (status_chunk == FOP_OK && step_done > 0);
+    double t_state, q_state[3];
+    fop_loop_state(chunked, &t_state, q_state, NULL);
+    counting = 0;
+    CHECK_STATUS(status_opt, FOP_OK);
+    CHECK_STATUS(status_chunk, FOP_OK);
+    CHECK(written_opt == (n - 1) / 3 + 1);
+    CHECK(done_chunks == fop_loop_steps(&opt, 1e-4));
+    fop_loop_destroy(chunked);
+    free(cmd);
     CHECK_STATUS(status_b, FOP_OK);
     CHECK_STATUS(status, FOP_OK);
     CHECK(written == n);

@@ -1,0 +1,98 @@
+"""A closed loop advanced in chunks (``fop_loop_create`` / ``fop_loop_advance``): long runs
+in bounded memory, the same samples, bit for bit, as one :func:`foptsmc.simulate` call."""
+from __future__ import annotations
+
+import numpy as np
+
+from ._ffi import as_ptr, ffi, lib
+from .arrays import integer
+from .controller import create_c_controller
+from .errors import check_create, raise_for_status
+from .simulate import LOGGED, SimulationResult, create_c_plant, log_bytes, prepare
+from .arrays import check_memory
+
+
+class Loop:
+    """One run of :func:`foptsmc.simulate`'s scenario (same arguments, C backend), advanced
+    chunk by chunk::
+
+        loop = foptsmc.Loop(t_final=1000.0, log_every=100, torque_limit=...)
+        while not loop.done:
+            chunk = loop.advance(1_000_000)   # 100 s of samples, 10 000 logged
+            ...                               # reduce or store the chunk
+
+    :meth:`advance` returns a :class:`SimulationResult` of the logged samples of the
+    chunk (``saturation``: fractions over the chunk's samples); :meth:`state` is the
+    state at the next sample.  Memory is the chunk's, whatever the run's length.
+    """
+
+    def __init__(self, controller: str = "foptsmc", t_final: float = 10.0, dt: float = 1e-4,
+                 q0=None, qd0=None, params=None, substeps: int = 1,
+                 fractional: dict | None = None, robot=None, trajectory=None, *,
+                 torque_limit=None, disturbance_scale: float = 1.0, noise_std=0.0,
+                 quantization=None, seed=None, log_every: int = 1, plant=None):
+        self._sc = sc = prepare(dt, t_final, q0, qd0, substeps, robot, trajectory,
+                                torque_limit, disturbance_scale, noise_std, quantization,
+                                seed, log_every, plant)
+        self.controller = controller
+        self._ctl, self.params = create_c_controller(controller, params, sc.dt, fractional,
+                                                     sc.robot)
+        self._plant = create_c_plant(sc.plant, sc.disturbance_scale)
+        cfg, self._keep = sc.c_config()
+        out = ffi.new("fop_loop **")
+        check_create(lib.fop_loop_create(self._ctl, self._plant, cfg, out))
+        self._ptr = ffi.gc(out[0], lib.fop_loop_destroy)
+        self.seed = sc.io.seed
+
+    @property
+    def position(self) -> int:
+        """Samples processed so far."""
+        return int(lib.fop_loop_position(self._ptr))
+
+    @property
+    def length(self) -> int:
+        """Samples of the whole run."""
+        return int(lib.fop_loop_length(self._ptr))
+
+    @property
+    def done(self) -> bool:
+        return self.position >= self.length
+
+    def state(self) -> tuple[float, np.ndarray, np.ndarray]:
+        """(t, q, qd) at the next sample to process (the last one once done)."""
+        n = self._sc.robot.n
+        t = ffi.new("double *")
+        q, qd = np.empty(n), np.empty(n)
+        check_create(lib.fop_loop_state(self._ptr, t, as_ptr(q), as_ptr(qd)))
+        return float(t[0]), q, qd
+
+    def advance(self, samples: int) -> SimulationResult:
+        """Process the next ``samples`` samples (fewer at the end) and return the logged
+        ones."""
+        sc = self._sc
+        samples = integer(samples, "samples", 0, 2**62)
+        every, k0, nq = sc.log_every, self.position, sc.robot.n
+        m = min(samples, self.length - k0)
+        due = 0 if m <= 0 else (k0 + m - 1) // every - (k0 + every - 1) // every + 1
+        check_memory(log_bytes(due, nq), f"Loop.advance({samples}): {due} logged samples")
+        out = {name: np.zeros((due, nq)) for name in LOGGED}
+        t = np.zeros(due)
+        log = ffi.new("fop_log *")
+        log.capacity = due
+        log.t = as_ptr(t)
+        for name in LOGGED:
+            setattr(log, name, as_ptr(out[name]))
+        done, written = ffi.new("long long *"), ffi.new("long long *")
+        status = lib.fop_loop_advance(self._ptr, samples, log, done, written)
+        raise_for_status(status, lib.fop_loop_error(self._ptr))
+        sat = np.array([log.saturated[i] for i in range(nq)], dtype=float)
+        return SimulationResult(t=t, controller=self.controller, backend="c", dt=sc.dt,
+                                params=self.params, robot=sc.robot.name,
+                                trajectory=sc.trajectory.kind,
+                                saturation=sat / max(int(done[0]), 1), seed=sc.io.seed,
+                                log_every=every, plant=sc.plant.name, options=sc.options(),
+                                **{k: out[k] for k in LOGGED})
+
+    def __repr__(self) -> str:
+        return (f"Loop({self.controller!r}, robot={self._sc.robot.name!r}, "
+                f"{self.position}/{self.length} samples)")

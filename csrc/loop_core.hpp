@@ -1,0 +1,48 @@
+// One closed-loop run, sample by sample, shared by fop_loop_run, the chunked fop_loop and
+// the real-time runner fop_rt_run: trajectory at t_k, measurement (noise, quantisation),
+// controller, torque limits, plant over [t_k, t_k + dt).  Fixed-size, no allocation: it
+// lives on the stack of fop_loop_run / fop_rt_run or inside a fop_loop.
+#ifndef FOP_LOOP_CORE_HPP
+#define FOP_LOOP_CORE_HPP
+
+#include <cstdint>
+
+#include "foptsmc.h"
+
+namespace fop {
+
+struct LoopCore {
+    fop_controller *c = nullptr;
+    fop_plant *p = nullptr;
+    const fop_trajectory *tr = nullptr;
+    int nq = 0, substeps = 1;
+    double dt = 0, h = 0;
+    long long n = 0;  // samples of the run
+    long long k = 0;  // next sample to process
+    double q[FOP_MAX_JOINTS] = {}, qd[FOP_MAX_JOINTS] = {};
+    // fop_loop_io, checked and expanded.
+    bool limited = false, noisy = false, quantised = false;
+    double limit[FOP_MAX_JOINTS] = {}, std_q[FOP_MAX_JOINTS] = {}, std_qd[FOP_MAX_JOINTS] = {},
+           quantum[FOP_MAX_JOINTS] = {};
+    uint64_t rng = 0;
+    // Results of the last control(): time, desired values, command, applied torque, sigma.
+    double t = 0, q_des[FOP_MAX_JOINTS] = {}, qd_des[FOP_MAX_JOINTS] = {},
+           qdd_des[FOP_MAX_JOINTS] = {}, tau_cmd[FOP_MAX_JOINTS] = {}, tau[FOP_MAX_JOINTS] = {},
+           sigma[FOP_MAX_JOINTS] = {};
+    bool saturated[FOP_MAX_JOINTS] = {};
+    const char *stage = "";  // what failed (static text or the object's error message)
+};
+
+// Check c, p, the trajectory (NULL: the paper's), the start and io (message via fail(),
+// prefixed with fn), then reset the controller and the plant's clock and set the state.
+int loop_core_init(LoopCore &L, const char *fn, fop_controller *c, fop_plant *p,
+                   const fop_trajectory *trajectory, const double *q0, const double *qd0,
+                   int substeps, const fop_loop_io &io, long long n_samples);
+// Sample k: desired values at t_k, measurement, controller step, torque limits.
+int loop_core_control(LoopCore &L);
+// Plant over [t_k, t_k + dt) with the applied torque (skipped after the last sample), k + 1.
+int loop_core_integrate(LoopCore &L);
+
+}  // namespace fop
+
+#endif
