@@ -21,7 +21,10 @@ import numpy as np
 
 from . import metrics
 from .params import BaselineParams, FoPtSMCParams, predefined_time_bound
-from .simulate import LOGGED, simulate
+from .simulate import simulate
+
+#: The series saved for the paper's runs (no torque limit: tau_command would equal tau).
+SAVED = ("q", "qd", "q_des", "qd_des", "e", "tau", "sigma")
 
 LABELS = {"foptsmc": "FoPtSMC (Table 1)",
           "baseline": "baseline, restated ref. 31 (reference gains)",
@@ -184,7 +187,7 @@ def figures(runs: dict, out: pathlib.Path, t_bound: float) -> list[pathlib.Path]
 def save_data(runs: dict, out: pathlib.Path) -> pathlib.Path:
     arrays = {"t": runs["foptsmc"].t}
     for name, r in runs.items():
-        for key in LOGGED:
+        for key in SAVED:
             arrays[f"{name}__{key}"] = getattr(r, key)
     path = out / "reproduce_data.npz"
     np.savez_compressed(path, **arrays)
