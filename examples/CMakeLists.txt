@@ -6,3 +6,7 @@ add_executable(rt_loop rt_loop.c)
 target_link_libraries(rt_loop PRIVATE foptsmc::foptsmc_static)
 # Smoke run only: it must run and report; no jitter figure is asserted.
 add_test(NAME rt_loop_smoke COMMAND rt_loop 0.2)
+
+add_executable(long_run long_run.c)
+target_link_libraries(long_run PRIVATE foptsmc::foptsmc_static)
+add_test(NAME long_run COMMAND long_run 20)

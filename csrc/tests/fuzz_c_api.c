@@ -966,6 +966,12 @@ static void case_model(void) {
 
 /* --------------------------------------------------------------------------- loop cases */
 
+/* Continue advancing a chunked loop: after a refused negative chunk (try again), or while
+ * the last chunk processed samples. */
+static int chunk_more(int status, long long done) {
+    return status == FOP_ERR_CONFIG ? 1 : (status == FOP_OK && done > 0);
+}
+
 static void case_loop(void) {
     const int kind = below(2);
     fop_foptsmc_params fp;
@@ -995,7 +1001,7 @@ static void case_loop(void) {
     if (chance(0.3)) fop_plant_set_disturbance_scale(p, chance(0.5) ? 0.0 : unif_in(0.0, 5.0));
     fop_loop_config cfg;
     fop_loop_config_default(&cfg);
-    int expect_bad = 0;
+    int expect_bad = 0, bad_log = 0;
     if (chance(0.85)) cfg.t_final = chance(0.1) ? 0.0 : unif_in(0.0, 5e-3);
     else {
         const double tf[] = {-1.0, NAN, INFINITY, -INFINITY, 1e300, DBL_MAX, -1e-3};
@@ -1031,6 +1037,34 @@ static void case_loop(void) {
         }
         default: cfg.trajectory = NULL; break;
     }
+    /* Scenario options: decimation, torque limits, noise, quantisation. */
+    if (chance(0.3)) {
+        const long long every[] = {1, 2, 3, 7, 0, -1, LLONG_MIN};
+        cfg.log_every = every[below(7)];
+        if (cfg.log_every < 1) expect_bad = 1;
+    }
+    static double limit[FOP_MAX_JOINTS];
+    if (chance(0.4)) {
+        for (int i = 0; i < FOP_MAX_JOINTS; ++i) limit[i] = unif_in(1.0, 300.0);
+        if (chance(0.2)) limit[below(3)] = HUGE_VAL;
+        if (chance(0.15)) {
+            const double bad[] = {0.0, -1.0, NAN, -INFINITY, -0.0};
+            limit[below(3)] = bad[below(5)];
+            expect_bad = 1;
+        }
+        cfg.io.torque_limit = limit;
+    }
+    if (chance(0.3)) {
+        double *arrays[] = {cfg.io.noise_std_q, cfg.io.noise_std_qd, cfg.io.quantum_q};
+        for (int a = 0; a < 3; ++a)
+            for (int i = 0; i < 3; ++i) arrays[a][i] = chance(0.5) ? 0.0 : unif_in(0.0, 1e-2);
+        if (chance(0.15)) {
+            const double bad[] = {-1e-3, NAN, INFINITY, -INFINITY};
+            arrays[below(3)][below(3)] = bad[below(4)];
+            expect_bad = 1;
+        }
+        cfg.io.seed = next_u64();
+    }
     const long long n = fop_loop_samples(&cfg, dt);
     ++calls[E_LOOP_SAMPLES];
     ++oks[E_LOOP_SAMPLES];
@@ -1044,22 +1078,58 @@ static void case_loop(void) {
         const long long nn = n > 0 ? n : 1;
         const long long caps[] = {nn, nn, nn + 3, nn - 1, 0, -1};
         log.capacity = caps[below(6)];
-        double **ptrs[] = {&log.q, &log.qd, &log.q_des, &log.qd_des, &log.e, &log.tau, &log.sigma};
+        double **ptrs[] = {&log.q, &log.qd, &log.q_des, &log.qd_des, &log.e, &log.tau, &log.sigma,
+                           &log.tau_command};
         if (chance(0.7)) log.t = lt;
         int any = log.t != NULL;
-        for (int j = 0; j < 7; ++j)
+        for (int j = 0; j < 8; ++j)
             if (chance(0.6)) {
                 *ptrs[j] = lq[j];
                 any = 1;
             }
-        if (any && log.capacity < n) expect_bad = 1;
+        if (any && log.capacity < n) bad_log = 1;
+    }
+    if (chance(0.3)) {
+        /* The chunked loop: the same configuration advanced in random chunks. */
+        fop_loop *l = NULL;
+        s = record(E_LOOP_RUN, fop_loop_create(c, p, &cfg, &l));
+        if (expect_bad) expect_refused(E_LOOP_RUN, s, "invalid chunked loop configuration");
+        if (s != FOP_OK && !fop_last_error()[0]) violation(&bad_status, "fop_loop_create", "no message");
+        if (s == FOP_OK) {
+            long long total = 0, logged = 0, done = 0, written = 0;
+            do {
+                const long long chunk = chance(0.1) ? -1 - below(3) : 1 + below(40);
+                fop_log clog = log;
+                clog.capacity = 128;
+                s = fop_loop_advance(l, chunk, use_log ? &clog : NULL, &done, &written);
+                ++calls[E_LOOP_RUN];
+                if (chunk < 0 && s != FOP_ERR_CONFIG)
+                    violation(&silent_acceptances, "fop_loop_advance", "negative chunk accepted");
+                if (s == FOP_OK) {
+                    total += done;
+                    logged += written;
+                    if (done > chunk) violation(&bad_status, "fop_loop_advance", "chunk overrun");
+                    if (use_log && clog.tau && cfg.io.torque_limit)
+                        for (long long k = 0; k < written * 3; ++k)
+                            if (!(fabs(clog.tau[k]) <= limit[k % 3]))
+                                violation(&bad_status, "fop_loop_advance", "torque beyond limit");
+                } else if (chunk >= 0) {
+                    if (!fop_loop_error(l)[0]) violation(&bad_status, "fop_loop_advance", "no message");
+                    break;
+                }
+            } while (chunk_more(s, done));
+            if (s == FOP_OK && (total != fop_loop_length(l) || logged != n))
+                violation(&twin_mismatch, "fop_loop_advance", "chunks inconsistent with the run");
+        }
+        fop_loop_destroy(l);
     }
     const int null_which = below(40);
     long long n_written = -5;
     long long *pw = chance(0.9) ? &n_written : NULL;
     s = record(E_LOOP_RUN, fop_loop_run(null_which == 0 ? NULL : c, null_which == 1 ? NULL : p,
                                         null_which == 2 ? NULL : &cfg, use_log ? &log : NULL, pw));
-    if (null_which <= 2 || expect_bad) expect_refused(E_LOOP_RUN, s, "invalid loop arguments");
+    if (null_which <= 2 || expect_bad || bad_log)
+        expect_refused(E_LOOP_RUN, s, "invalid loop arguments");
     if (s != FOP_OK && !fop_last_error()[0]) violation(&bad_status, "fop_loop_run", "no message");
     if (pw) {
         if (n_written < 0 || (n >= 0 && n_written > n) || (s == FOP_OK && n_written != n))
