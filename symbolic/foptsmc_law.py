@@ -66,13 +66,37 @@ def sig(z: ca.SX, power) -> ca.SX:
     return ca.fabs(z) ** power * ca.sign(z)
 
 
-def singular_factor(e: ca.SX, eta, e_min) -> ca.SX:
-    """|e|^(-eta/2) with the behaviour at e = 0 made explicit (see module docstring)."""
-    abs_e = ca.fabs(e)
-    floored = ca.fmax(abs_e, e_min)
-    # Guard the base so that no branch evaluates 0^(-eta/2) = inf.
+class Powers:
+    """|z|^p, |z|^(1+p) and |z|^(1-p) (0 < p < 1) of one base from a single pow:
+    |z|^(1+p) = |z| |z|^p and |z|^(1-p) = |z| / |z|^p (0 at z = 0), elementwise.  The law
+    needs exactly these of e (p = eta/2) and of sigma (p = mu/2): two pow per joint instead
+    of six; the results differ from separate pow calls by rounding only."""
+
+    def __init__(self, z: ca.SX, p):
+        self.abs = ca.fabs(z)
+        self.sign = ca.sign(z)
+        self.p = self.abs ** p
+        self.up = self.abs * self.p
+        safe = ca.if_else(self.p > 0, self.p, 1)  # no 0/0 in the branch not taken
+        self.down = ca.if_else(self.p > 0, self.abs / safe, 0)
+
+    def sig_up(self) -> ca.SX:
+        """sig(z)^(1+p)."""
+        return self.up * self.sign
+
+    def sig_down(self) -> ca.SX:
+        """sig(z)^(1-p)."""
+        return self.down * self.sign
+
+
+def singular_factor(e_powers: Powers, eta, e_min) -> ca.SX:
+    """|e|^(-eta/2) with the behaviour at e = 0 made explicit (see module docstring), from
+    |e|^(eta/2): max(|e|, e_min)^(eta/2) = max(|e|^(eta/2), e_min^(eta/2)) (pow is
+    increasing), and the reciprocal of that."""
+    floored = ca.fmax(e_powers.p, e_min ** (eta / 2))
+    # Guard the base so that no branch evaluates 1 / 0 = inf.
     safe = ca.if_else(floored > 0, floored, 1)
-    return ca.if_else(floored > 0, safe ** (-eta / 2), 0)
+    return ca.if_else(floored > 0, 1 / safe, 0)
 
 
 def sat(y: ca.SX) -> ca.SX:
@@ -97,10 +121,11 @@ def switching_signal(q: ca.SX, q_des: ca.SX, k=None) -> ca.SX:
     return layered_sign(e, k["error_layer"])
 
 
-def sliding_surface(e, edot, d_alpha_sign_e, k) -> ca.SX:
-    """sigma(t) of eq. (6)."""
-    eta = k["eta"]
-    return (k["a1"] * sig(e, 1 + eta / 2) + k["a2"] * sig(e, 1 - eta / 2)
+def sliding_surface(e, edot, d_alpha_sign_e, k, e_powers: Powers | None = None) -> ca.SX:
+    """sigma(t) of eq. (6) (``e_powers``: :class:`Powers` of e with p = eta/2, if the caller
+    has them)."""
+    pw = e_powers if e_powers is not None else Powers(e, k["eta"] / 2)
+    return (k["a1"] * pw.sig_up() + k["a2"] * pw.sig_down()
             + k["a3"] * d_alpha_sign_e + edot)
 
 
@@ -116,16 +141,18 @@ def control_law(robot: RobotModel, q, qd, q_des, qd_des, qdd_des, d_alpha_sign_e
     e = q - q_des
     edot = qd - qd_des
     eta, mu = k["eta"], k["mu"]
-    sigma = sliding_surface(e, edot, d_alpha_sign_e, k)
+    pe = Powers(e, eta / 2)  # |e|^(eta/2) and the powers of e derived from it
+    sigma = sliding_surface(e, edot, d_alpha_sign_e, k, pe)
+    ps = Powers(sigma, mu / 2)
     rho = robust_gain(q, qd, k)
     bracket = (
         qdd_des
-        - k["a1"] * (1 + eta / 2) * ca.fabs(e) ** (eta / 2) * edot
-        - k["a2"] * (1 - eta / 2) * singular_factor(e, eta, k["e_min"]) * edot
+        - k["a1"] * (1 + eta / 2) * pe.p * edot
+        - k["a2"] * (1 - eta / 2) * singular_factor(pe, eta, k["e_min"]) * edot
         - k["a3"] * d_1alpha_sign_e
         - rho * layered_sign(sigma, k["boundary_layer"])
-        - k["b1"] * sig(sigma, 1 + mu / 2)
-        - k["b2"] * sig(sigma, 1 - mu / 2)
+        - k["b1"] * ps.sig_up()
+        - k["b2"] * ps.sig_down()
     )
     m = robot.mass(q)
     tau = robot.bias(q, qd) + ca.mtimes(m, bracket)
