@@ -14,7 +14,7 @@ static const double home[3] = {0.0, 0.0, 0.0};
 static const fop_robot_desc desc = {
     2, 3, "puma560", joint_names,
     torque_limit, 0, 0, 0, home,
-    "381409c0dc36c661", "3.8.2",
+    "d2fe586d164698e9", "3.8.2",
     FOP_FUNCTION(fopgen_mass),
     FOP_FUNCTION(fopgen_bias),
     FOP_FUNCTION(fopgen_gravity),

@@ -21,7 +21,6 @@ from __future__ import annotations
 
 import casadi as ca
 
-from .foptsmc_law import sig
 from .robot import RobotModel
 
 #: Order of the runtime parameter vector of the generated baseline law.
@@ -33,9 +32,25 @@ def param_symbols() -> tuple[ca.SX, dict[str, ca.SX]]:
     return p, {name: p[i] for i, name in enumerate(PARAM_NAMES)}
 
 
-def sliding_variable(e, edot, k) -> ca.SX:
+class _Powers:
+    """The powers the law needs from one pow per base (elementwise):
+    |e|^(g1-1) and |e|^g1 = |e| |e|^(g1-1); |edot|^(2-g2) and
+    |edot|^g2 = |edot|^2 / |edot|^(2-g2) (0 at edot = 0).  Rounding-level differences only."""
+
+    def __init__(self, e, edot, k):
+        abs_e, abs_v = ca.fabs(e), ca.fabs(edot)
+        self.e_g1m1 = abs_e ** (k["g1"] - 1)
+        self.sig_e_g1 = abs_e * self.e_g1m1 * ca.sign(e)
+        v_low = abs_v ** (2 - k["g2"])
+        safe = ca.if_else(v_low > 0, v_low, 1)
+        self.sig_v_2mg2 = v_low * ca.sign(edot)
+        self.sig_v_g2 = ca.if_else(v_low > 0, abs_v * abs_v / safe, 0) * ca.sign(edot)
+
+
+def sliding_variable(e, edot, k, powers: _Powers | None = None) -> ca.SX:
     """s = e + k1 sig(e)^g1 + k2 sig(edot)^g2 (nonsingular fast terminal manifold)."""
-    return e + k["k1"] * sig(e, k["g1"]) + k["k2"] * sig(edot, k["g2"])
+    pw = powers if powers is not None else _Powers(e, edot, k)
+    return e + k["k1"] * pw.sig_e_g1 + k["k2"] * pw.sig_v_g2
 
 
 def switching_signal(q, qd, q_des, qd_des, k) -> ca.SX:
@@ -47,11 +62,12 @@ def control_law(robot: RobotModel, q, qd, q_des, qd_des, qdd_des, d_alpha_sign_s
     """(tau, s, khat_dot) of the restated comparison controller for ``robot``
     (h = C qd + G)."""
     e, edot = q - q_des, qd - qd_des
-    s = sliding_variable(e, edot, k)
+    pw = _Powers(e, edot, k)
+    s = sliding_variable(e, edot, k, pw)
     bracket = (
         qdd_des
-        - (1 / (k["k2"] * k["g2"])) * sig(edot, 2 - k["g2"])
-        * (1 + k["k1"] * k["g1"] * ca.fabs(e) ** (k["g1"] - 1))
+        - (1 / (k["k2"] * k["g2"])) * pw.sig_v_2mg2
+        * (1 + k["k1"] * k["g1"] * pw.e_g1m1)
         - (khat + k["kappa0"]) * d_alpha_sign_s
         - k["kappa1"] * s
     )
