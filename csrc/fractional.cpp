@@ -3,7 +3,10 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <cstdlib>
+#include <algorithm>
 #include <cstring>
+#include <Eigen/Eigenvalues>
+#include <vector>
 #include <new>
 #include <utility>
 
@@ -16,9 +19,27 @@ double *alloc_doubles(long long n) {
     return static_cast<double *>(std::calloc(static_cast<size_t>(n > 0 ? n : 1), sizeof(double)));
 }
 
-double dot(const double *a, const double *b, int n) {
-    if (n <= 0) return 0.0;
-    return Eigen::Map<const Eigen::VectorXd>(a, n).dot(Eigen::Map<const Eigen::VectorXd>(b, n));
+// Dot product of the exact window: four accumulators (two SIMD pairs at -O3), so that
+// short windows pay no call overhead and long GL windows still vectorise.
+double dot(const double *__restrict a, const double *__restrict b, int n) {
+    double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+    int k = 0;
+    if (n < 16) {  // the SOE window (8 taps by default): two accumulators suffice
+        for (; k + 2 <= n; k += 2) {
+            s0 += a[k] * b[k];
+            s1 += a[k + 1] * b[k + 1];
+        }
+        if (k < n) s0 += a[k] * b[k];
+        return s0 + s1;
+    }
+    for (; k + 4 <= n; k += 4) {
+        s0 += a[k] * b[k];
+        s1 += a[k + 1] * b[k + 1];
+        s2 += a[k + 2] * b[k + 2];
+        s3 += a[k + 3] * b[k + 3];
+    }
+    for (; k < n; ++k) s0 += a[k] * b[k];
+    return (s0 + s1) + (s2 + s3);
 }
 
 }  // namespace
@@ -58,6 +79,7 @@ int FracEngine::init(double alpha, double dt, int channels, const fop_frac_confi
     alpha_ = alpha;
     dt_ = dt;
     scale_ = std::pow(dt, -alpha);
+    inv_dt_ = 1.0 / dt;
     if (!std::isfinite(scale_) || !std::isfinite(1.0 / dt))
         return fail(FOP_ERR_DT, "dt = %g is too small: dt^-alpha or 1/dt overflows", dt);
     channels_ = channels;
@@ -98,16 +120,80 @@ int FracEngine::init(double alpha, double dt, int channels, const fop_frac_confi
     return FOP_OK;
 }
 
-// Trapezoid rule in u = ln s for the integral representation of w_k, k in [W, N]:
+// Node design, two stages.
+//
+// 1. Trapezoid rule in u = ln s for the integral representation of w_k, k in [W, N]:
 //   lower end  s_min = tol^(1/(1+alpha)) / (3 N): the neglected part int_0^s_min is below
 //              tol relative to w_N ~ N^-(1+alpha);
 //   upper end  s_max = (ln(1/tol) + 3) / W: e^(-k s) < tol e^-3 for every k >= W beyond it;
 //   step       du = pi^2 / (ln(1/tol) + 3): the integrand is analytic in the strip
 //              |Im u| < pi/2, so the trapezoid error decays like exp(-pi^2 / du).
-// Measured relative error of the kernel ~ tol for alpha <= 0.5, ~ 13 tol at alpha = 0.9.
+//   Measured relative error of the kernel ~ tol for alpha <= 0.5, ~ 13 tol at alpha = 0.9.
+//   Most of these nodes (about 60 of 108 at alpha = 0.01, h = 1e-4, one hour) lie far below
+//   1/N, where the integrand only decays like s^(1+alpha): there e^(-k s) hardly varies
+//   over the whole horizon (k s <= c for every k <= N).
+// 2. Gauss compression of that cluster: the nodes with s_j < c / N carry the discrete
+//   measure sum_j |c_j| delta(s - s_j); its m-point Gauss rule (Lanczos on diag(s_j) from
+//   sqrt(|c_j|), then the eigen-decomposition of the m x m Jacobi matrix: Golub-Welsch)
+//   integrates e^(-k s) = a polynomial of degree < 2m in s to an error ~ (c/4)^(2m)/(2m)!
+//   of the cluster's mass, with nodes inside the cluster and positive weights.  c and m
+//   are chosen at init, a posteriori: for c in {1, 2, 4, ..., 64}, the least m whose
+//   compressed kernel agrees with the stage-1 kernel to tol/10 relative on 160
+//   log-spaced lags in [W, N] (and at N); the c giving the fewest terms wins; if none
+//   does, stage 1 is kept as it is.  K = 46 instead of 108 for the controller's design,
+//   the accuracy against the exact weights unchanged (tests/test_fractional.py checks the
+//   rule for orders across (0, 1)).
+namespace {
+
+// m-point Gauss rule of the discrete measure sum_j w_j delta(x - x_j) (w_j > 0, x_j in
+// (0, 1]); false if Lanczos breaks down or a node is not positive.
+bool gauss_rule(const std::vector<double> &x, const std::vector<double> &w, int m,
+                std::vector<double> &nodes, std::vector<double> &weights) {
+    const int n = static_cast<int>(x.size());
+    double mass = 0.0;
+    for (double v : w) mass += v;
+    Eigen::MatrixXd V = Eigen::MatrixXd::Zero(n, m);
+    for (int i = 0; i < n; ++i) V(i, 0) = std::sqrt(w[i] / mass);
+    Eigen::VectorXd a = Eigen::VectorXd::Zero(m), b = Eigen::VectorXd::Zero(m);
+    const Eigen::Map<const Eigen::VectorXd> X(x.data(), n);
+    for (int i = 0; i < m; ++i) {
+        Eigen::VectorXd z = X.cwiseProduct(V.col(i));
+        a(i) = V.col(i).dot(z);
+        for (int pass = 0; pass < 2; ++pass)  // full reorthogonalisation, twice
+            for (int j = 0; j <= i; ++j) z -= V.col(j).dot(z) * V.col(j);
+        if (i + 1 < m) {
+            b(i) = z.norm();
+            if (!(b(i) > 1e-300)) return false;
+            V.col(i + 1) = z / b(i);
+        }
+    }
+    Eigen::MatrixXd T = Eigen::MatrixXd::Zero(m, m);
+    for (int i = 0; i < m; ++i) {
+        T(i, i) = a(i);
+        if (i + 1 < m) T(i, i + 1) = T(i + 1, i) = b(i);
+    }
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(T);
+    if (eig.info() != Eigen::Success) return false;
+    nodes.resize(m);
+    weights.resize(m);
+    for (int i = 0; i < m; ++i) {
+        nodes[i] = eig.eigenvalues()(i);
+        const double v0 = eig.eigenvectors()(0, i);
+        weights[i] = mass * v0 * v0;
+        if (!(nodes[i] > 0.0) || !(weights[i] > 0.0)) return false;
+    }
+    return true;
+}
+
+}  // namespace
+
+// Margin (in e-folds) of the trapezoid rule beyond ln(1/tol): 5 puts the kernel error at
+// ~0.15 tol for alpha = 0.01 (3, the earlier rule, gave ~1 tol).
+constexpr double kSoeMargin = 5.0;
+
 int FracEngine::design_soe_nodes(double horizon, double tolerance) {
     const double n_max = std::ceil(horizon / dt_) + window_;
-    const double log_tol = std::log(1.0 / tolerance) + 3.0;
+    const double log_tol = std::log(1.0 / tolerance) + kSoeMargin;
     const double s_min = std::pow(tolerance, 1.0 / (1.0 + alpha_)) / (3.0 * n_max);
     const double s_max = log_tol / window_;
     const double du = M_PI * M_PI / log_tol;
@@ -117,31 +203,105 @@ int FracEngine::design_soe_nodes(double horizon, double tolerance) {
         return fail(FOP_ERR_CONFIG,
                     "SOE design needs %g terms (max %d): reduce the horizon or the accuracy",
                     k_real, kFracMaxTerms);
-    terms_ = static_cast<int>(k_real);
-    coef_ = alloc_doubles(terms_);
-    decay_ = alloc_doubles(terms_);
-    decay_w_ = alloc_doubles(terms_);
-    tail_ = alloc_doubles(static_cast<long long>(terms_) * channels_);
-    tail_next_ = alloc_doubles(static_cast<long long>(terms_) * channels_);
-    if (!coef_ || !decay_ || !decay_w_ || !tail_ || !tail_next_)
+    // Stage 1: trapezoid nodes (s ascending) and weights (all of the sign of -sin(pi a)).
+    std::vector<double> s, c;
+    try {
+        const int k1 = static_cast<int>(k_real);
+        s.resize(k1);
+        c.resize(k1);
+        const double front = -std::sin(M_PI * alpha_) / M_PI * du;
+        for (int j = 0; j < k1; ++j) {
+            s[j] = std::exp(u_min + j * du);
+            c[j] = front * s[j] * std::pow(std::expm1(s[j]), alpha_);
+        }
+        compress_low_cluster(n_max, tolerance, s, c);
+    } catch (...) {
+        return fail(FOP_ERR_NOMEM, "cannot allocate the SOE design");
+    }
+    terms_ = static_cast<int>(s.size());
+    // Storage padded to a multiple of 4 terms with r = g = 0 (they stay 0): the step's loop
+    // then has no scalar remainder.
+    stride_ = (terms_ + 3) / 4 * 4;
+    decay_ = alloc_doubles(stride_);
+    gain_ = alloc_doubles(stride_);
+    tail_ = alloc_doubles(static_cast<long long>(stride_) * channels_);
+    tail_next_ = alloc_doubles(static_cast<long long>(stride_) * channels_);
+    if (!decay_ || !gain_ || !tail_ || !tail_next_)
         return fail(FOP_ERR_NOMEM, "cannot allocate %d SOE terms", terms_);
-    const double front = -std::sin(M_PI * alpha_) / M_PI * du;
     for (int j = 0; j < terms_; ++j) {
-        const double s = std::exp(u_min + j * du);
-        coef_[j] = front * s * std::pow(std::expm1(s), alpha_);
-        decay_[j] = std::exp(-s);
-        decay_w_[j] = std::exp(-s * window_);
+        decay_[j] = std::exp(-s[j]);
+        gain_[j] = c[j] * std::exp(-s[j] * window_);
     }
     return FOP_OK;
 }
 
+void FracEngine::compress_low_cluster(double n_max, double tolerance, std::vector<double> &s,
+                                      std::vector<double> &c) {
+    const int k1 = static_cast<int>(s.size());
+    // Lags at which the compressed kernel is checked (the largest first: the compression
+    // error grows with the lag, so a failing rule fails at once), and the stage-1 kernel.
+    constexpr int kLags = 160;
+    std::vector<double> lags(kLags + 1), ref(kLags + 1, 0.0), part(kLags + 1);
+    lags[0] = n_max;
+    for (int i = 1; i <= kLags; ++i)
+        lags[i] = std::round(n_max * std::pow(window_ / n_max, (i - 1.0) / (kLags - 1.0)));
+    for (int i = 0; i <= kLags; ++i)
+        for (int j = 0; j < k1; ++j) ref[i] += c[j] * std::exp(-lags[i] * s[j]);
+    const double sign = c[0] < 0 ? -1.0 : 1.0;
+    const double accept = 0.1 * tolerance;
+    int best_terms = k1;
+    std::vector<double> best_s, best_c, x, w, gn, gw;
+    for (double cut_c = 1.0; cut_c <= 64.0; cut_c *= 2.0) {
+        const double cut = cut_c / n_max;
+        int lo = 0;
+        while (lo < k1 && s[lo] < cut) ++lo;
+        if (lo < 3) continue;
+        x.assign(s.begin(), s.begin() + lo);
+        w.assign(c.begin(), c.begin() + lo);
+        for (int j = 0; j < lo; ++j) {
+            x[j] /= cut;
+            w[j] = std::fabs(w[j]);
+        }
+        // The cluster's part of the stage-1 kernel at each lag.
+        for (int i = 0; i <= kLags; ++i) {
+            part[i] = 0.0;
+            for (int j = 0; j < lo; ++j) part[i] += c[j] * std::exp(-lags[i] * s[j]);
+        }
+        for (int m = 2; m < lo && m + (k1 - lo) < best_terms; ++m) {
+            if (!gauss_rule(x, w, m, gn, gw)) break;
+            bool ok = true;
+            for (int i = 0; i <= kLags && ok; ++i) {
+                double diff = part[i];
+                for (int j = 0; j < m; ++j) diff -= sign * gw[j] * std::exp(-lags[i] * gn[j] * cut);
+                ok = std::fabs(diff) <= accept * std::fabs(ref[i]);
+            }
+            if (ok) {
+                best_terms = m + (k1 - lo);
+                best_s.assign(m, 0.0);
+                best_c.assign(m, 0.0);
+                for (int j = 0; j < m; ++j) {
+                    best_s[j] = gn[j] * cut;
+                    best_c[j] = sign * gw[j];
+                }
+                best_s.insert(best_s.end(), s.begin() + lo, s.end());
+                best_c.insert(best_c.end(), c.begin() + lo, c.end());
+                break;
+            }
+        }
+    }
+    if (best_terms < k1) {
+        s.swap(best_s);
+        c.swap(best_c);
+    }
+}
+
 void FracEngine::release() {
-    for (double **p : {&weights_, &history_, &coef_, &decay_, &decay_w_, &tail_, &tail_next_,
+    for (double **p : {&weights_, &history_, &decay_, &gain_, &tail_, &tail_next_,
                        &y_prev_, &y_next_, &x_next_}) {
         std::free(*p);
         *p = nullptr;
     }
-    channels_ = window_ = terms_ = head_ = 0;
+    channels_ = window_ = terms_ = stride_ = head_ = 0;
     samples_ = 0;
     horizon_ = 0;
 }
@@ -149,8 +309,8 @@ void FracEngine::release() {
 void FracEngine::reset() {
     std::memset(history_, 0, sizeof(double) * 2 * window_ * channels_);
     if (terms_ > 0) {
-        std::memset(tail_, 0, sizeof(double) * terms_ * channels_);
-        std::memset(tail_next_, 0, sizeof(double) * terms_ * channels_);
+        std::memset(tail_, 0, sizeof(double) * stride_ * channels_);
+        std::memset(tail_next_, 0, sizeof(double) * stride_ * channels_);
     }
     std::memset(y_prev_, 0, sizeof(double) * channels_);
     std::memset(y_next_, 0, sizeof(double) * channels_);
@@ -160,33 +320,51 @@ void FracEngine::reset() {
 }
 
 void FracEngine::evaluate(const double *x, double *d_alpha, double *d_1alpha) {
-    const int W = window_, K = terms_;
+    const int W = window_, K = stride_;
+    bool finite = true;
     for (int c = 0; c < channels_; ++c) {
         const double *hist = history_ + 2LL * W * c + head_;  // hist[k-1] = x_(n+1-k)
         double sum = weights_[0] * x[c] + dot(weights_ + 1, hist, W - 1);
         if (K > 0) {
             // The sample at lag W-1 now moves to lag W: it leaves the window for the tail.
+            // tail_j = c_j sum_(k >= W) r_j^(k-W) x_(n-k): the weights are folded in, so the
+            // tail's contribution is the plain sum of the updated terms.
             const double leaving = hist[W - 1];
-            using Arr = Eigen::Map<Eigen::ArrayXd>;
-            using CArr = Eigen::Map<const Eigen::ArrayXd>;
-            Arr next(tail_next_ + static_cast<long long>(K) * c, K);
-            next = CArr(decay_, K) * CArr(tail_ + static_cast<long long>(K) * c, K) +
-                   CArr(decay_w_, K) * leaving;
-            sum += dot(coef_, next.data(), K);
+            const double *__restrict r = decay_;
+            const double *__restrict g = gain_;
+            const double *__restrict old = tail_ + static_cast<long long>(K) * c;
+            double *__restrict next = tail_next_ + static_cast<long long>(K) * c;
+            double acc0 = 0.0, acc1 = 0.0, acc2 = 0.0, acc3 = 0.0;
+            int j = 0;
+            for (; j + 4 <= K; j += 4) {
+                const double n0 = r[j] * old[j] + g[j] * leaving;
+                const double n1 = r[j + 1] * old[j + 1] + g[j + 1] * leaving;
+                const double n2 = r[j + 2] * old[j + 2] + g[j + 2] * leaving;
+                const double n3 = r[j + 3] * old[j + 3] + g[j + 3] * leaving;
+                next[j] = n0;
+                next[j + 1] = n1;
+                next[j + 2] = n2;
+                next[j + 3] = n3;
+                acc0 += n0;
+                acc1 += n1;
+                acc2 += n2;
+                acc3 += n3;
+            }
+            for (; j < K; ++j) {
+                const double nj = r[j] * old[j] + g[j] * leaving;
+                next[j] = nj;
+                acc0 += nj;
+            }
+            sum += (acc0 + acc1) + (acc2 + acc3);
         }
-        const double y = scale_ * sum;
+        const double y = scale_ * sum, dy = (y - y_prev_[c]) * inv_dt_;
         x_next_[c] = x[c];
         y_next_[c] = y;
+        finite = finite && std::isfinite(y) && std::isfinite(dy);
         if (d_alpha) d_alpha[c] = y;
-        if (d_1alpha) d_1alpha[c] = (y - y_prev_[c]) / dt_;
+        if (d_1alpha) d_1alpha[c] = dy;
     }
-}
-
-bool FracEngine::pending_finite() const {
-    for (int c = 0; c < channels_; ++c)
-        if (!std::isfinite(y_next_[c]) || !std::isfinite((y_next_[c] - y_prev_[c]) / dt_))
-            return false;
-    return true;
+    pending_finite_ = finite;
 }
 
 void FracEngine::commit() {

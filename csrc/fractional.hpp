@@ -11,17 +11,20 @@
 //   SOE -- full memory: samples older than W are carried by K decaying exponentials,
 //          w_k ~= sum_j c_j r_j^k for k >= W, from the integral representation
 //          w_k = -(sin(pi alpha)/pi) int_0^inf e^(-k s) (e^s - 1)^alpha ds
-//          discretised by the trapezoid rule in u = ln s (nodes designed at init from
-//          alpha, the horizon and the tolerance).  Cost per sample O(W + K), fixed.
+//          discretised by the trapezoid rule in u = ln s, the nodes far below 1/N then
+//          compressed into a few Gauss nodes (designed at init from alpha, the horizon and
+//          the tolerance; see design_soe_nodes).  Cost per sample O(W + K), fixed.
 #ifndef FOP_FRACTIONAL_HPP
 #define FOP_FRACTIONAL_HPP
+
+#include <vector>
 
 #include "foptsmc.h"
 
 namespace fop {
 
 constexpr int kFracMaxChannels = 64;
-constexpr int kFracDefaultWindow = 64;         // SOE exact window M0
+constexpr int kFracDefaultWindow = 8;          // SOE exact window M0
 constexpr int kFracDefaultGlMemory = 1000;     // GL taps
 constexpr double kFracDefaultHorizon = 3600.0; // s
 constexpr double kFracDefaultTolerance = 1e-10;
@@ -45,7 +48,7 @@ class FracEngine {
     // (either output may be NULL).  commit() then accepts the sample.
     void evaluate(const double *x, double *d_alpha, double *d_1alpha);
     // After evaluate(): the pending D^alpha and D^(1+alpha) are finite (else do not commit).
-    bool pending_finite() const;
+    bool pending_finite() const { return pending_finite_; }
     void commit();
     void reset();
 
@@ -60,18 +63,21 @@ class FracEngine {
 
   private:
     int design_soe_nodes(double horizon, double tolerance);
+    // Stage 2 of the design (fractional.cpp): s ascending, c the stage-1 weights.
+    void compress_low_cluster(double n_max, double tolerance, std::vector<double> &s,
+                              std::vector<double> &c);
 
-    double alpha_ = 0, dt_ = 0, scale_ = 0;  // scale_ = dt^-alpha
+    double alpha_ = 0, dt_ = 0, scale_ = 0, inv_dt_ = 0;  // scale_ = dt^-alpha, inv_dt_ = 1/dt
     double horizon_ = 0;                     // SOE design horizon (s); 0 for GL
-    int channels_ = 0, window_ = 0, terms_ = 0, head_ = 0;
+    int channels_ = 0, window_ = 0, terms_ = 0, stride_ = 0, head_ = 0;  // stride_: terms_ padded to 4
     long long samples_ = 0;
+    bool pending_finite_ = false;  // set by evaluate()
     double *weights_ = nullptr;    // [window_]            w_0 .. w_(W-1)
     double *history_ = nullptr;    // [channels_][2 W]     mirrored ring, newest at head_
-    double *coef_ = nullptr;       // [terms_]             c_j
-    double *decay_ = nullptr;      // [terms_]             r_j
-    double *decay_w_ = nullptr;    // [terms_]             r_j^W
-    double *tail_ = nullptr;       // [channels_][terms_]  committed tail sums
-    double *tail_next_ = nullptr;  // [channels_][terms_]  pending tail sums
+    double *decay_ = nullptr;      // [stride_]            r_j
+    double *gain_ = nullptr;       // [stride_]            c_j r_j^W
+    double *tail_ = nullptr;       // [channels_][stride_]  committed tail sums (times c_j)
+    double *tail_next_ = nullptr;  // [channels_][stride_]  pending tail sums
     double *y_prev_ = nullptr;     // [channels_]          committed D^alpha
     double *y_next_ = nullptr;     // [channels_]          pending D^alpha
     double *x_next_ = nullptr;     // [channels_]          pending sample

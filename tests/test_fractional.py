@@ -14,6 +14,7 @@ rounding.
 """
 from __future__ import annotations
 
+import math
 
 import numpy as np
 import pytest
@@ -96,6 +97,34 @@ def test_soe_matches_direct_full_memory_sum(alpha):
     for k in range(n):
         err = max(err, abs(soe.step(x[k])[0] - ref.step(x[k : k + 1])[0][0]))
     assert err < 1e-8
+
+
+def _trapezoid_only_terms(alpha, dt=1e-4, horizon=3600.0, tol=1e-10, window=64):
+    """K of the earlier design (trapezoid rule in ln s alone, margin 3, window 64)."""
+    n_max = math.ceil(horizon / dt) + window
+    lt = math.log(1 / tol) + 3.0
+    s_min = tol ** (1 / (1 + alpha)) / (3 * n_max)
+    return math.ceil((math.log(lt / window) - math.log(s_min)) / (math.pi ** 2 / lt)) + 1
+
+
+@pytest.mark.parametrize("alpha", [0.01, 0.05, 0.2, 0.5, 0.8, 0.95, 0.99])
+def test_soe_design_rule_kernel(alpha):
+    """The design rule for orders across (0, 1): the engine's response to a unit impulse is
+    dt^-alpha times its kernel, so it must equal the exact GL weights -- to rounding inside
+    the exact window, to 3 x the design tolerance (1e-10) beyond it (measured: 1.8e-11 at
+    alpha = 0.01 ... 2.5e-10 at 0.99) -- with fewer terms than the trapezoid rule alone
+    (at most 60 % of its 108 for the controller's alpha = 0.01)."""
+    n, dt = 300_000, 1e-4
+    d = foptsmc.FractionalDerivative(alpha, dt)
+    x = np.zeros(n)
+    x[0] = 1.0
+    kernel = d.run(x)[:, 0] * dt ** alpha
+    rel = np.abs(kernel / gl_weights(alpha, n) - 1.0)
+    assert rel[: d.window].max() < 1e-14
+    assert rel[d.window:].max() < 3e-10
+    assert d.terms < _trapezoid_only_terms(alpha)
+    if alpha == 0.01:
+        assert d.terms <= 0.6 * _trapezoid_only_terms(alpha) and d.terms <= 64
 
 
 def test_differencing_identity():

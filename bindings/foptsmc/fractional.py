@@ -4,7 +4,7 @@ Riemann-Liouville derivative with lower terminal 0 (paper Definition 1 with b = 
 discretised by Gruenwald-Letnikov (see ``shared/reference/fractional.md``):
 
 * ``method="soe"`` (default): full memory at a fixed cost per sample -- an exact window of
-  the last ``memory`` samples (default 64) plus a sum of exponentials designed at creation
+  the last ``memory`` samples (default 8) plus a sum of exponentials designed at creation
   for runs up to ``horizon`` seconds (default 3600 s) and kernel accuracy ``tolerance``
   (default 1e-10);
 * ``method="gl"``: a ring buffer of ``memory`` taps (default 1000); older samples are

@@ -1,5 +1,6 @@
 /* Fractional engine: analytic Riemann-Liouville values, SOE against the full GL sum,
  * the differencing identity, errors. */
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -64,6 +65,40 @@ int main(void) {
     CHECK(fop_frac_samples(a) == n);
     fop_frac_reset(a);
     CHECK(fop_frac_samples(a) == 0);
+
+    /* The design rule for orders across (0, 1): the response to a unit impulse is
+     * dt^-alpha times the engine's kernel; against the exact GL weights it is exact inside
+     * the window and within 3 x the design tolerance (1e-10) beyond it, with at most 60 %
+     * of the trapezoid-only design's 108 terms at the controller's alpha = 0.01. */
+    {
+        const double alphas[] = {0.01, 0.3, 0.7, 0.99};
+        const long m = 100000;
+        for (int ia = 0; ia < 4; ++ia) {
+            const double al = alphas[ia];
+            fop_frac *e = NULL;
+            CHECK_STATUS(fop_frac_create(al, h, 1, &soe, &e), FOP_OK);
+            if (!e) continue;
+            double w = 1.0, worst_in = 0.0, worst_out = 0.0;
+            const double scale = pow(h, -al);
+            for (long k = 0; k < m; ++k) {
+                if (k > 0) w *= 1.0 - (al + 1.0) / (double)k;
+                double xi = k == 0 ? 1.0 : 0.0, y;
+                fop_frac_step(e, &xi, &y, NULL);
+                const double rel = fabs(y / scale / w - 1.0);
+                if (k < fop_frac_window(e)) {
+                    if (rel > worst_in) worst_in = rel;
+                } else if (rel > worst_out) {
+                    worst_out = rel;
+                }
+            }
+            printf("alpha = %g: K = %d, kernel rel. error %.2g (window), %.2g (tail)\n", al,
+                   fop_frac_terms(e), worst_in, worst_out);
+            CHECK(worst_in < 1e-14);
+            CHECK(worst_out < 3e-10);
+            if (ia == 0) CHECK(fop_frac_terms(e) <= 64);
+            fop_frac_destroy(e);
+        }
+    }
 
     /* Bad input: state unchanged after a rejected sample. */
     double nan_x = NAN, y;
