@@ -14,7 +14,7 @@ static const double home[3] = {0.0, 0.0, 0.0};
 static const fop_robot_desc desc = {
     1, 3, "puma560", joint_names,
     torque_limit, 0, 0, 0, home,
-    "0e27c0c21f42bd1a", "3.8.2",
+    "ac05182c1ea4b876", "3.8.2",
     FOP_FUNCTION(fopgen_mass),
     FOP_FUNCTION(fopgen_bias),
     FOP_FUNCTION(fopgen_gravity),

@@ -34,11 +34,18 @@ IM = (1.14, 4.71, 0.827)
 GC = {1: -37.2, 2: -8.44, 3: 1.02, 4: 0.249, 5: -0.0282}
 
 
-def mass_matrix(q: ca.SX) -> ca.SX:
-    """Inertia matrix M(q) (3x3, symmetric positive definite), AKB with the M22 erratum fixed."""
+def trig(q: ca.SX) -> tuple[ca.SX, ca.SX, ca.SX, ca.SX, ca.SX, ca.SX]:
+    """(s2, c2, s3, c3, s23, c23): sin and cos of q2, q3 and q2 + q3, the last two by the
+    angle-sum identities, so that the model costs two sin/cos pairs (one sincos each in the
+    generated C), not three."""
     s2, c2 = ca.sin(q[1]), ca.cos(q[1])
     s3, c3 = ca.sin(q[2]), ca.cos(q[2])
-    s23, c23 = ca.sin(q[1] + q[2]), ca.cos(q[1] + q[2])
+    return s2, c2, s3, c3, s2 * c3 + c2 * s3, c2 * c3 - s2 * s3
+
+
+def mass_matrix(q: ca.SX) -> ca.SX:
+    """Inertia matrix M(q) (3x3, symmetric positive definite), AKB with the M22 erratum fixed."""
+    s2, c2, s3, c3, s23, c23 = trig(q)
 
     m11 = (IM[0] + I[1] + I[3] * c2**2 + I[7] * s23**2 + I[10] * s23 * c23
            + I[11] * s2 * c2 + I[21] * s23**2
@@ -79,8 +86,7 @@ def coriolis_matrix(q: ca.SX, qd: ca.SX) -> ca.SX:
 
 def gravity(q: ca.SX) -> ca.SX:
     """Gravity torque G(q), the torque that holds the arm still (AKB)."""
-    s2, c2 = ca.sin(q[1]), ca.cos(q[1])
-    s23, c23 = ca.sin(q[1] + q[2]), ca.cos(q[1] + q[2])
+    s2, c2, _, _, s23, c23 = trig(q)
     g3 = GC[2] * s23 + GC[4] * c23 + GC[5] * s23
     g2 = GC[1] * c2 + GC[3] * s2 + g3
     return ca.vertcat(0, g2, g3)

@@ -26,8 +26,9 @@ def test_fractional_dt_overflow_refused_at_create():
 
 
 def test_model_outputs_are_checked():
-    with pytest.raises(foptsmc.FoptsmcError, match="not finite"):
-        model.mass_matrix([0, 1.79e308, 1.79e308])
+    # M(q) needs sin and cos of q2 and q3 only (q2 + q3 by the angle-sum identities): it is
+    # finite for every finite q.  The trajectory and h = C qd + G can overflow.
+    assert np.all(np.isfinite(model.mass_matrix([0, 1.79e308, 1.79e308])))
     with pytest.raises(foptsmc.FoptsmcError, match="not finite"):
         model.paper_trajectory(1.79e308)
     with pytest.raises(foptsmc.FoptsmcError, match="not finite"):

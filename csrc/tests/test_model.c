@@ -29,8 +29,12 @@ int main(void) {
      * FOP_OK with Inf or NaN. */
     const double huge_qd[3] = {DBL_MAX, DBL_MAX, DBL_MAX}, huge_q[3] = {0, 1.79e308, 1.79e308};
     CHECK_STATUS(fop_model_coriolis(q0, huge_qd, c), FOP_ERR_NUMERIC);
-    CHECK_STATUS(fop_model_mass(huge_q, m), FOP_ERR_NUMERIC);
-    CHECK_STATUS(fop_robot_mass(fop_robot_puma560(), huge_q, m), FOP_ERR_NUMERIC);
+    /* M(q) needs only sin and cos of q2 and q3 (q2 + q3 by the angle-sum identities), so
+     * it is finite for every finite q, 1.79e308 included. */
+    CHECK_STATUS(fop_model_mass(huge_q, m), FOP_OK);
+    for (int i = 0; i < 9; ++i) CHECK(isfinite(m[i]));
+    double h_big[3];
+    CHECK_STATUS(fop_robot_bias(fop_robot_puma560(), q0, huge_qd, h_big), FOP_ERR_NUMERIC);
     CHECK(strstr(fop_last_error(), "not finite") != NULL);
     double qd_big[3] = {1e200, 1e200, 1e200}, tau0[3] = {0, 0, 0}, qdd[3];
     fop_plant *plant = NULL;
