@@ -1,12 +1,10 @@
 // Plant of paper eq. (3)/(4) for any robot: the generated M(q) and
-// force = tau + s v - h (v: the robot's uncertainty terms), the n x n solve by Eigen's
-// Cholesky (LLT; fixed-size for the common arm sizes n = 3, 6, 7, in place otherwise: no
-// allocation either way; each fixed size costs seconds of compile time), integrated by
-// classical fixed-step RK4 with tau held constant (zero-order hold).
+// force = tau + s v - h (v: the robot's uncertainty terms), the n x n solve by a
+// square-root-free LDL^T (unrolled at compile time for the common arm sizes n = 3, 6, 7,
+// run-time n otherwise; no allocation either way), integrated by classical fixed-step RK4
+// with tau held constant (zero-order hold).
 #include "plant.hpp"
 
-#include <Eigen/Cholesky>
-#include <Eigen/Core>
 #include <cmath>
 #include <cstdlib>
 #include <new>
@@ -15,19 +13,78 @@
 
 namespace {
 
-// In-place Cholesky of m (destroyed) and solve into x (b and x may not alias m).
-bool solve_dynamic(int n, double *m, const double *b, double *x) {
-    Eigen::Map<Eigen::MatrixXd> mat(m, n, n);
-    Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(mat);
-    if (llt.info() != Eigen::Success) return false;
-    Eigen::Map<Eigen::VectorXd> out(x, n);
-    out = Eigen::Map<const Eigen::VectorXd>(b, n);
-    llt.solveInPlace(out);
-    return true;
+// x = M^-1 b for a symmetric positive definite M (column-major, only its lower triangle is
+// read; destroyed), by LDL^T without square roots: one factorisation per call and n
+// divisions.  N > 0: n = N at compile time, the loops fully unrolled (n = 3 has its own
+// closed form below); N = 0: n at run time.  M is positive definite exactly when every
+// pivot d_j is > 0: 0 then, kNotPositive if a pivot is <= 0, kNotFinite if one is NaN or
+// infinite (M or the factorisation not finite); x untouched on failure.  No allocation.
+constexpr int kNotPositive = 1, kNotFinite = 2;
+
+inline int pivot_status(double d) {
+    return std::isfinite(d) ? kNotPositive : kNotFinite;
 }
 
-// qdd = M^-1 force.  N > 0: n = N at compile time, M and force on the stack, fixed-size
-// Eigen LLT; N = 0: the plant's buffers and an in-place LLT (no allocation either way).
+template <int N>
+int spd_solve(int n_rt, double *__restrict m, const double *__restrict b, double *__restrict x) {
+    const int n = N > 0 ? N : n_rt;
+    double d_[N > 0 ? N : FOP_MAX_JOINTS], inv_d[N > 0 ? N : FOP_MAX_JOINTS];
+    double v[N > 0 ? N : FOP_MAX_JOINTS];
+    // m(i, j) for i > j becomes L(i, j); d_j is kept as its inverse.
+    for (int j = 0; j < n; ++j) {
+        double d = m[j + j * n];
+        for (int k = 0; k < j; ++k) {
+            v[k] = m[j + k * n] * d_[k];  // L(j, k) d_k
+            d -= m[j + k * n] * v[k];
+        }
+        if (!(d > 0.0 && d < HUGE_VAL)) return pivot_status(d);
+        d_[j] = d;
+        inv_d[j] = 1.0 / d;
+        for (int i = j + 1; i < n; ++i) {
+            double a = m[i + j * n];
+            for (int k = 0; k < j; ++k) a -= m[i + k * n] * v[k];
+            m[i + j * n] = a * inv_d[j];
+        }
+    }
+    double y[N > 0 ? N : FOP_MAX_JOINTS];
+    for (int i = 0; i < n; ++i) {  // L y = b
+        double a = b[i];
+        for (int k = 0; k < i; ++k) a -= m[i + k * n] * y[k];
+        y[i] = a;
+    }
+    for (int i = n - 1; i >= 0; --i) {  // L^T x = D^-1 y
+        double a = y[i] * inv_d[i];
+        for (int k = i + 1; k < n; ++k) a -= m[k + i * n] * y[k];
+        y[i] = a;
+    }
+    for (int i = 0; i < n; ++i) x[i] = y[i];
+    return 0;
+}
+
+// n = 3 in closed form: positive definite by Sylvester's criterion (m00, the leading 2 x 2
+// minor and det M all > 0, exact for a symmetric matrix), then x = adj(M) b / det M: one
+// division, no dependent chain of pivots.  Only the lower triangle is read.
+template <>
+int spd_solve<3>(int, double *__restrict m, const double *__restrict b, double *__restrict x) {
+    const double a = m[0], p = m[1], c = m[2], d = m[4], e = m[5], f = m[8];
+    const double A00 = d * f - e * e, A01 = c * e - p * f, A02 = p * e - c * d;
+    const double A11 = a * f - c * c, A12 = p * c - a * e, A22 = a * d - p * p;
+    const double det = a * A00 + p * A01 + c * A02;
+    if (!(a > 0.0 && A22 > 0.0 && det > 0.0 && det < HUGE_VAL))
+        return std::isfinite(a) && std::isfinite(A22) && std::isfinite(det) ? kNotPositive
+                                                                            : kNotFinite;
+    const double inv = 1.0 / det;
+    const double x0 = (A00 * b[0] + A01 * b[1] + A02 * b[2]) * inv;
+    const double x1 = (A01 * b[0] + A11 * b[1] + A12 * b[2]) * inv;
+    const double x2 = (A02 * b[0] + A12 * b[1] + A22 * b[2]) * inv;
+    x[0] = x0;
+    x[1] = x1;
+    x[2] = x2;
+    return 0;
+}
+
+// qdd = M^-1 force.  N > 0: n = N at compile time, M and force on the stack; N = 0: the
+// plant's buffers.  Same arithmetic either way.
 template <int N>
 int acceleration(fop_plant *p, double t, const double *q, const double *qd, const double *tau,
                  double *qdd) {
@@ -37,20 +94,10 @@ int acceleration(fop_plant *p, double t, const double *q, const double *qd, cons
         p->error = "plant: generated plant function failed";
         return FOP_ERR_GENERATED;
     }
-    bool ok;
-    if constexpr (N > 0) {
-        const Eigen::Map<const Eigen::Matrix<double, N, N>> mat(m);
-        const Eigen::LLT<Eigen::Matrix<double, N, N>> llt(mat);
-        ok = llt.info() == Eigen::Success;
-        if (ok) {
-            Eigen::Map<Eigen::Matrix<double, N, 1>> out(qdd);
-            out = llt.solve(Eigen::Map<const Eigen::Matrix<double, N, 1>>(force));
-        }
-    } else {
-        ok = solve_dynamic(p->nq, m, force, qdd);
-    }
-    if (!ok) {
-        p->error = "plant: the inertia matrix is not positive definite";
+    if (const int s = spd_solve<N>(p->nq, m, force, qdd)) {
+        p->error = s == kNotFinite
+                       ? "plant: the inertia matrix is not finite (the state diverged)"
+                       : "plant: the inertia matrix is not positive definite";
         return FOP_ERR_NUMERIC;
     }
     return FOP_OK;
@@ -118,6 +165,20 @@ int plant_rk4(fop_plant *p, double t, double *q, double *qd, const double *tau, 
         case 6: return rk4<6>(p, t, q, qd, tau, h);
         case 7: return rk4<7>(p, t, q, qd, tau, h);
         default: return rk4<0>(p, t, q, qd, tau, h);
+    }
+}
+
+int plant_terms(fop_plant *p, double t, const double *q, const double *qd, const double *tau,
+                double *m, double *force) {
+    return p->ws.call(p->robot->desc->plant, {&t, q, qd, tau, p->pp}, {m, force});
+}
+
+bool plant_solve(fop_plant *p, double *m, const double *force, double *qdd) {
+    switch (p->nq) {
+        case 3: return spd_solve<3>(3, m, force, qdd) == 0;
+        case 6: return spd_solve<6>(6, m, force, qdd) == 0;
+        case 7: return spd_solve<7>(7, m, force, qdd) == 0;
+        default: return spd_solve<0>(p->nq, m, force, qdd) == 0;
     }
 }
 

@@ -3,7 +3,58 @@
 #include "check.h"
 #include "foptsmc.h"
 
+/* The PUMA's plant with its inertia matrix spoiled after evaluation (mode 1: an indefinite
+ * M, the (2,2) entry made negative; mode 2: M singular, all ones; mode 3: a NaN pivot). */
+static int spoil_mode = 0;
+static int (*plant_eval)(const double **, double **, long long *, double *, int);
+static int spoiled_plant(const double **arg, double **res, long long *iw, double *w, int mem) {
+    int r = plant_eval(arg, res, iw, w, mem);
+    if (res[0]) {
+        if (spoil_mode == 1) res[0][4] = -res[0][4];
+        if (spoil_mode == 2)
+            for (int i = 0; i < 9; ++i) res[0][i] = 1.0;
+        if (spoil_mode == 3) res[0][8] = NAN;
+    }
+    return r;
+}
+
+/* qdd from the plant of a robot against a direct solve of M qdd = force (Cramer, n = 3). */
+static void check_not_positive_definite(void) {
+    fop_robot_desc d = *fop_robot_desc_puma560();
+    plant_eval = d.plant.eval;
+    d.plant.eval = spoiled_plant;
+    fop_robot *r = NULL;
+    CHECK_STATUS(fop_robot_create(&d, &r), FOP_OK);
+    fop_plant *p = NULL;
+    CHECK_STATUS(fop_plant_create_for(r, &p), FOP_OK);
+    double q[3] = {0.1, -0.2, 0.3}, qd[3] = {0.5, 0.1, -0.4}, tau[3] = {1, 2, 3}, qdd[3];
+    for (spoil_mode = 1; spoil_mode <= 3; ++spoil_mode) {
+        double q1[3] = {q[0], q[1], q[2]}, qd1[3] = {qd[0], qd[1], qd[2]};
+        CHECK_STATUS(fop_plant_step(p, q1, qd1, tau, 1e-4, 1), FOP_ERR_NUMERIC);
+        CHECK(strstr(fop_plant_error(p), spoil_mode == 3 ? "not finite" : "not positive definite")
+              != NULL);
+        for (int i = 0; i < 3; ++i) CHECK(q1[i] == q[i] && qd1[i] == qd[i]); /* unchanged */
+        CHECK_STATUS(fop_plant_acceleration(p, q, qd, tau, qdd), FOP_ERR_NUMERIC);
+    }
+    spoil_mode = 0;
+    CHECK_STATUS(fop_plant_acceleration(p, q, qd, tau, qdd), FOP_OK);
+    /* The solve itself: without the disturbance, M qdd = tau - h to rounding. */
+    CHECK_STATUS(fop_plant_set_disturbance_scale(p, 0.0), FOP_OK);
+    CHECK_STATUS(fop_plant_acceleration(p, q, qd, tau, qdd), FOP_OK);
+    double m[9], h[3];
+    CHECK_STATUS(fop_robot_mass(r, q, m), FOP_OK);
+    CHECK_STATUS(fop_robot_bias(r, q, qd, h), FOP_OK);
+    for (int i = 0; i < 3; ++i) {
+        double mq = 0;
+        for (int j = 0; j < 3; ++j) mq += m[i + 3 * j] * qdd[j];
+        CHECK_CLOSE(mq, tau[i] - h[i], 1e-12 * (1 + fabs(tau[i] - h[i])));
+    }
+    fop_plant_destroy(p);
+    fop_robot_destroy(r);
+}
+
 int main(void) {
+    check_not_positive_definite();
     const double q0[3] = {0, 0, 0}, ones[3] = {1, 1, 1};
     double m[9], c[9], g[3];
     const double m_ref[9] = {3.928, -0.110631, -0.134431, -0.110631, 6.7735,
