@@ -32,6 +32,10 @@ option(FOPTSMC_BUILD_TESTS "Build the C tests, the example programs and the cons
 option(FOPTSMC_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(FOPTSMC_INSTALL "Install rules, CMake package and pkg-config file"
        ${FOPTSMC_IS_TOP_LEVEL})
+# -march=native: the library for this machine's CPU only (AVX2/FMA where it has them).
+# OFF by default so that wheels and installed libraries stay portable; `foptsmc bench
+# --native-lib` compares such a build with the portable one.
+option(FOPTSMC_NATIVE "Compile the library with -march=native (not portable)" OFF)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -75,8 +79,16 @@ target_compile_definitions(foptsmc_objects PRIVATE FOPTSMC_VERSION="${PROJECT_VE
 # preset: a hidden fop_* function could not be exported by the version script below, and
 # the header (whose cffi block is plain C) carries no export macro.
 set_target_properties(foptsmc_objects PROPERTIES VISIBILITY_INLINES_HIDDEN ON)
+if(FOPTSMC_NATIVE)
+  # Eigen's AVX-512 headers trip -Wmaybe-uninitialized in gcc 12: theirs, not ours.
+  target_compile_options(foptsmc_objects PRIVATE -march=native
+                         $<$<COMPILE_LANGUAGE:CXX>:-Wno-maybe-uninitialized>)
+  set(_native_flag " -march=native")
+else()
+  set(_native_flag "")
+endif()
 string(TOUPPER "${CMAKE_BUILD_TYPE}" _bt)
-string(STRIP "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_bt}}" FOPTSMC_FLAGS)
+string(STRIP "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_bt}}${_native_flag}" FOPTSMC_FLAGS)
 configure_file(csrc/build_info.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated_build/foptsmc_build_info.h)
 target_include_directories(foptsmc_objects PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated_build)
 target_compile_options(foptsmc_objects PRIVATE

@@ -2,6 +2,7 @@
 // inside C with CLOCK_MONOTONIC, and the build description recorded with the results.
 #include <Eigen/Core>
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <ctime>
 #include <vector>
@@ -90,6 +91,164 @@ int fop_bench_loop(fop_controller *c, fop_plant *p, const fop_loop_config *cfg, 
         if (ctl_ns) ctl_ns[k] = t1 - t0;
         if (plant_ns) plant_ns[k] = t2 - t1;
     }
+    return FOP_OK;
+}
+
+int fop_bench_breakdown(fop_controller *c, fop_plant *p, const fop_loop_config *cfg,
+                        long long n, int passes, double *out) {
+    fop::clear_last_error();
+    if (!c || !p || !cfg || !out) return fop::fail(FOP_ERR_NULL, "fop_bench_breakdown: NULL argument");
+    if (n < 16 || n > 10000000LL || passes < 1 || passes > 1000 || cfg->substeps != 1)
+        return fop::fail(FOP_ERR_CONFIG,
+                         "fop_bench_breakdown: n in [16, 1e7], passes in [1, 1000], substeps = 1");
+    const fop_trajectory *tr = nullptr;
+    int check = fop::check_loop_objects("fop_bench_breakdown", c, p, cfg->trajectory, cfg->q0,
+                                        cfg->qd0, &tr);
+    if (check != FOP_OK) return check;
+    const int nq = c->nq;
+    const size_t N = static_cast<size_t>(n), Q = static_cast<size_t>(nq);
+    // Recorded per cycle: q, qd, q_des, qd_des, qdd_des, sign, d_alpha, d_1alpha, tau, force
+    // (10 nq) and M (nq^2).
+    std::vector<double> rec, mrec, scratch(Q * Q + 4 * Q);
+    try {
+        rec.resize(N * 10 * Q);
+        mrec.resize(N * Q * Q);
+    } catch (...) {
+        return fop::fail(FOP_ERR_NOMEM, "fop_bench_breakdown: cannot allocate the recording");
+    }
+    auto at = [&](long long k, int slot) { return rec.data() + (static_cast<size_t>(k) * 10 + slot) * Q; };
+    enum { Sq, Sqd, Sqdes, Sqddes, Sqdddes, Ssign, Sda, Sd1a, Stau, Sforce };
+    // Record the closed loop.
+    fop_controller_reset(c);
+    p->t = 0.0;
+    double q[FOP_MAX_JOINTS], qd[FOP_MAX_JOINTS];
+    for (int i = 0; i < nq; ++i) {
+        q[i] = cfg->q0[i];
+        qd[i] = cfg->qd0[i];
+    }
+    const double dt = c->dt;
+    const bool base = c->kind == FOP_CONTROLLER_BASELINE;
+    for (long long k = 0; k < n; ++k) {
+        const double t = static_cast<double>(k) * dt;
+        double *r = at(k, 0);
+        for (int i = 0; i < nq; ++i) {
+            r[Sq * nq + i] = q[i];
+            r[Sqd * nq + i] = qd[i];
+        }
+        if (fop::trajectory_eval(tr, t, at(k, Sqdes), at(k, Sqddes), at(k, Sqdddes)) != FOP_OK)
+            return fop::fail(FOP_ERR_NUMERIC, "fop_bench_breakdown: trajectory failed at t = %g", t);
+        int s = fop_controller_step(c, q, qd, at(k, Sqdes), at(k, Sqddes), at(k, Sqdddes),
+                                    at(k, Stau), nullptr);
+        if (s != FOP_OK) return fop::fail(s, "fop_bench_breakdown: %s", fop_controller_error(c));
+        for (int i = 0; i < nq; ++i) {
+            r[Ssign * nq + i] = c->sign[i];
+            r[Sda * nq + i] = c->d_alpha[i];
+            r[Sd1a * nq + i] = c->d_1alpha[i];
+        }
+        if (fop::plant_terms(p, t, q, qd, at(k, Stau), mrec.data() + static_cast<size_t>(k) * Q * Q,
+                             at(k, Sforce)) != FOP_OK)
+            return fop::fail(FOP_ERR_GENERATED, "fop_bench_breakdown: plant terms failed");
+        s = fop::plant_rk4(p, t, q, qd, at(k, Stau), dt);
+        p->t = t + dt;
+        if (s != FOP_OK) return fop::fail(s, "fop_bench_breakdown: %s", p->error);
+    }
+    const fop_robot_desc *d = c->robot->desc;
+    double sink = 0.0;  // keeps results observable
+    // Each pass replays a block of B consecutive recorded cycles (a different block per
+    // pass, spread over the run) `reps` times: a working set that stays in cache, as the
+    // real step's does.  Timed in groups of G cycles; the result is the median over all
+    // groups of the group's time / G, so that a group the scheduler interrupted (a shared
+    // machine) does not count, and the timer's own cost is shared by G cycles.
+    constexpr long long G = 16;
+    const long long B = n < 1024 ? (n / G) * G : 1024;
+    constexpr int reps = 10;
+    std::vector<double> groups;
+    try {
+        groups.reserve(static_cast<size_t>(passes) * reps * (B / G));
+    } catch (...) {
+        return fop::fail(FOP_ERR_NOMEM, "fop_bench_breakdown: cannot allocate");
+    }
+    auto median_of_passes = [&](auto &&prepare, auto &&body) {
+        groups.clear();
+        for (int r = 0; r < passes; ++r) {
+            long long b0 = passes > 1 ? (n - B) * r / (passes - 1) : 0;
+            prepare();
+            for (int rep = 0; rep < reps; ++rep)
+                for (long long g = b0; g < b0 + B; g += G) {
+                    const long long t0 = now_ns();
+                    for (long long k = g; k < g + G; ++k) body(k);
+                    groups.push_back(static_cast<double>(now_ns() - t0) / G);
+                }
+        }
+        std::nth_element(groups.begin(), groups.begin() + groups.size() / 2, groups.end());
+        return groups[groups.size() / 2];
+    };
+    auto nothing = [] {};
+    double *sign = scratch.data(), *tau = sign + Q, *sig = tau + Q, *khd = sig + Q;
+    int fail_status = FOP_OK;
+    out[FOP_BENCH_SWITCH] = median_of_passes(nothing, [&](long long k) {
+        int s = base ? c->ws.call(d->baseline_switch,
+                                  {at(k, Sq), at(k, Sqd), at(k, Sqdes), at(k, Sqddes), c->p},
+                                  {sign})
+                     : c->ws.call(d->foptsmc_switch, {at(k, Sq), at(k, Sqdes)}, {sign});
+        if (s != FOP_OK) fail_status = s;
+        sink += sign[0];
+    });
+    out[FOP_BENCH_ENGINE] = median_of_passes([&] { c->frac.reset(); }, [&](long long k) {
+        c->frac.evaluate(at(k, Ssign), sign, base ? nullptr : tau);
+        c->frac.commit();
+        sink += sign[0];
+    });
+    out[FOP_BENCH_LAW] = median_of_passes(nothing, [&](long long k) {
+        int s = base ? c->ws.call(d->baseline_law,
+                                  {at(k, Sq), at(k, Sqd), at(k, Sqdes), at(k, Sqddes),
+                                   at(k, Sqdddes), at(k, Sda), c->khat, c->p},
+                                  {tau, sig, khd})
+                     : c->ws.call(d->foptsmc_law,
+                                  {at(k, Sq), at(k, Sqd), at(k, Sqdes), at(k, Sqddes),
+                                   at(k, Sqdddes), at(k, Sda), at(k, Sd1a), c->p},
+                                  {tau, sig});
+        if (s != FOP_OK) fail_status = s;
+        sink += tau[0];
+    });
+    out[FOP_BENCH_CONTROLLER] = median_of_passes([&] { fop_controller_reset(c); }, [&](long long k) {
+        int s = fop_controller_step(c, at(k, Sq), at(k, Sqd), at(k, Sqdes), at(k, Sqddes),
+                                    at(k, Sqdddes), tau, nullptr);
+        if (s != FOP_OK) fail_status = s;
+        sink += tau[0];
+    });
+    double *m = scratch.data() + 4 * Q;  // nq^2 (after the four vectors)
+    std::vector<double> mbuf(Q * Q), fbuf(Q), qdd(Q);
+    out[FOP_BENCH_PLANT_TERMS] = median_of_passes(nothing, [&](long long k) {
+        for (int j = 0; j < 4; ++j) {
+            if (fop::plant_terms(p, k * dt, at(k, Sq), at(k, Sqd), at(k, Stau), mbuf.data(),
+                                 fbuf.data()) != FOP_OK)
+                fail_status = FOP_ERR_GENERATED;
+            sink += fbuf[0];
+        }
+    });
+    out[FOP_BENCH_PLANT_SOLVE] = median_of_passes(nothing, [&](long long k) {
+        for (int j = 0; j < 4; ++j) {
+            const double *mk = mrec.data() + static_cast<size_t>(k) * Q * Q;
+            if (!fop::plant_solve(p, mk, at(k, Sforce), qdd.data(), m))
+                fail_status = FOP_ERR_NUMERIC;
+            sink += qdd[0];
+        }
+    });
+    out[FOP_BENCH_PLANT_STEP] = median_of_passes(nothing, [&](long long k) {
+        double qs[FOP_MAX_JOINTS], vs[FOP_MAX_JOINTS];
+        for (int i = 0; i < nq; ++i) {
+            qs[i] = at(k, Sq)[i];
+            vs[i] = at(k, Sqd)[i];
+        }
+        if (fop::plant_rk4(p, k * dt, qs, vs, at(k, Stau), dt) != FOP_OK)
+            fail_status = FOP_ERR_NUMERIC;
+        sink += qs[0];
+    });
+    fop_controller_reset(c);
+    if (fail_status != FOP_OK || !std::isfinite(sink))
+        return fop::fail(fail_status != FOP_OK ? fail_status : FOP_ERR_NUMERIC,
+                         "fop_bench_breakdown: a replayed part failed");
     return FOP_OK;
 }
 

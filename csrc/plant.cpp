@@ -173,12 +173,15 @@ int plant_terms(fop_plant *p, double t, const double *q, const double *qd, const
     return p->ws.call(p->robot->desc->plant, {&t, q, qd, tau, p->pp}, {m, force});
 }
 
-bool plant_solve(fop_plant *p, double *m, const double *force, double *qdd) {
+bool plant_solve(fop_plant *p, const double *m, const double *force, double *qdd,
+                 double *work) {
+    // n = 3 reads M only; the LDL^T sizes factorise a copy in work (n^2 doubles).
+    if (p->nq == 3) return spd_solve<3>(3, const_cast<double *>(m), force, qdd) == 0;
+    for (int i = 0; i < p->nq * p->nq; ++i) work[i] = m[i];
     switch (p->nq) {
-        case 3: return spd_solve<3>(3, m, force, qdd) == 0;
-        case 6: return spd_solve<6>(6, m, force, qdd) == 0;
-        case 7: return spd_solve<7>(7, m, force, qdd) == 0;
-        default: return spd_solve<0>(p->nq, m, force, qdd) == 0;
+        case 6: return spd_solve<6>(6, work, force, qdd) == 0;
+        case 7: return spd_solve<7>(7, work, force, qdd) == 0;
+        default: return spd_solve<0>(p->nq, work, force, qdd) == 0;
     }
 }
 

@@ -27,8 +27,10 @@ int plant_acceleration(fop_plant *p, double t, const double *q, const double *qd
 // The generated plant terms M (n x n, column-major) and force at (t, q, qd, tau).
 int plant_terms(fop_plant *p, double t, const double *q, const double *qd, const double *tau,
                 double *m, double *force);
-// qdd = M^-1 force (m destroyed); false if M is not positive definite.
-bool plant_solve(fop_plant *p, double *m, const double *force, double *qdd);
+// qdd = M^-1 force, m unchanged (work: nq^2 doubles of scratch); false if M is not
+// positive definite or not finite.
+bool plant_solve(fop_plant *p, const double *m, const double *force, double *qdd,
+                 double *work);
 // One RK4 step of length h from time t with tau held constant; (q, qd) updated in place
 // only on success.
 int plant_rk4(fop_plant *p, double t, double *q, double *qd, const double *tau, double h);

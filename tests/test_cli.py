@@ -169,13 +169,54 @@ def test_bench_robot_steps_small():
     assert both["ur5"]["controller_step_ratio"] > 0
 
 
+def test_bench_breakdown_and_second_library():
+    """fop_bench_breakdown's parts are positive and finite (no timing is asserted); a second
+    library (here the package's own file, standing in for a -DFOPTSMC_NATIVE=ON build) is
+    loaded beside the first and measured the same way."""
+    import importlib.resources
+
+    from foptsmc._ffi import ffi, lib
+
+    r = bench.bench_breakdown(n=2000, passes=2)
+    parts = r["mean_ns_per_cycle"]
+    for key in bench.BREAKDOWN_PARTS:
+        assert 0 < parts[key] < 1e7, key
+    other = bench.load_library(importlib.resources.files("foptsmc") / "libfoptsmc.so")
+    b = bench.bench_build(other, n=2000, scenario_repeats=1)
+    assert b["controller_step_ns"]["n"] == 2000 and b["breakdown"]["cycles"] == 50000
+    assert "| controller: fractional engine (3 channels) |" in "\n".join(
+        bench.builds_markdown({"portable": b, "native": b}))
+    with pytest.raises(FileNotFoundError):
+        bench.load_library("/nonexistent/libfoptsmc.so")
+    # substeps other than 1 and too few cycles are refused with a message.
+    ctl, plant = bench._lib_puma_objects(lib)
+    cfg = ffi.new("fop_loop_config *")
+    lib.fop_loop_config_default(cfg)
+    out = ffi.new("double[]", len(bench.BREAKDOWN_PARTS))
+    assert lib.fop_bench_breakdown(ctl, plant, cfg, 8, 1, out) == lib.FOP_ERR_CONFIG
+    cfg.substeps = 2
+    assert lib.fop_bench_breakdown(ctl, plant, cfg, 2000, 1, out) == lib.FOP_ERR_CONFIG
+    assert b"substeps" in ffi.string(lib.fop_last_error())
+    # The comparison controller's parts (its switch and law) replay too.
+    cfg.substeps = 1
+    base = ffi.new("fop_controller **")
+    assert lib.fop_controller_create_baseline(ffi.NULL, 1e-4, ffi.NULL, base) == 0
+    base = ffi.gc(base[0], lib.fop_controller_destroy)
+    assert lib.fop_bench_breakdown(base, plant, cfg, 2000, 1, out) == 0
+    assert all(0 < out[i] < 1e7 for i in range(len(bench.BREAKDOWN_PARTS)))
+
+
 @pytest.mark.slow
 def test_bench_quick_with_robot(tmp_path, capsys):
     rc, out, _ = _run(capsys, "bench", "--quick", "--robot", "ur5", "--out", str(tmp_path))
     assert rc == 0
     r = json.loads((tmp_path / "bench.json").read_text())
-    for key in ("machine", "c", "scenario_10s", "python", "ratios_median", "fractional"):
+    for key in ("machine", "c", "scenario_10s", "python", "ratios_median", "fractional",
+                "builds"):
         assert key in r
+    assert set(r["builds"]) == {"portable"}
+    assert set(r["builds"]["portable"]["breakdown"]["mean_ns_per_cycle"]) >= set(
+        bench.BREAKDOWN_PARTS)
     assert r["c"]["controller_step_ns"]["n"] == 100000
     assert set(r["robots"]) == {"puma560", "ur5"}
     assert r["robots"]["ur5"]["n"] == 6

@@ -144,6 +144,100 @@ def bench_robots(names, n: int, puma_c: dict | None = None, progress: bool = Tru
     return out
 
 
+BREAKDOWN_PARTS = ("switch", "engine", "law", "controller", "plant_terms", "plant_solve",
+                   "plant_step")
+
+
+def _lib_puma_objects(clib, dt: float = 1e-4):
+    """A FoPtSMC controller (Table 1) and a plant of the built-in PUMA 560 from the library
+    ``clib`` (the package's, or another build loaded with :func:`load_library`)."""
+    ctl = ffi.new("fop_controller **")
+    plant = ffi.new("fop_plant **")
+    if clib.fop_controller_create_foptsmc(FoPtSMCParams().to_c(), dt, ffi.NULL, ctl) \
+            or clib.fop_plant_create(plant):
+        raise RuntimeError(ffi.string(clib.fop_last_error()).decode())
+    return (ffi.gc(ctl[0], clib.fop_controller_destroy),
+            ffi.gc(plant[0], clib.fop_plant_destroy))
+
+
+def bench_breakdown(clib=lib, n: int = 50_000, passes: int = 7) -> dict:
+    """Where the PUMA 560's controller and plant steps spend their time
+    (``fop_bench_breakdown``): each part replayed alone over n recorded closed-loop cycles,
+    median over ``passes`` of the mean ns per cycle.  ``controller - switch - engine - law``
+    is the step's own checks and copies; ``plant_step - plant_terms - plant_solve`` the
+    RK4 arithmetic."""
+    ctl, plant = _lib_puma_objects(clib)
+    cfg = ffi.new("fop_loop_config *")
+    clib.fop_loop_config_default(cfg)
+    out = ffi.new("double[]", len(BREAKDOWN_PARTS))
+    if clib.fop_bench_breakdown(ctl, plant, cfg, n, passes, out):
+        raise RuntimeError(ffi.string(clib.fop_last_error()).decode())
+    parts = {k: float(out[i]) for i, k in enumerate(BREAKDOWN_PARTS)}
+    parts["controller_rest"] = parts["controller"] - parts["switch"] - parts["engine"] \
+        - parts["law"]
+    parts["plant_rest"] = parts["plant_step"] - parts["plant_terms"] - parts["plant_solve"]
+    return {"cycles": n, "passes": passes, "mean_ns_per_cycle": parts}
+
+
+def load_library(path):
+    """Another build of libfoptsmc.so (e.g. ``cmake -DFOPTSMC_NATIVE=ON``), loaded beside
+    the package's with the same declarations; only the PUMA 560 built into it is used."""
+    path = pathlib.Path(path).resolve()
+    if not path.is_file():
+        raise FileNotFoundError(f"no library at {path}")
+    return ffi.dlopen(str(path))
+
+
+def bench_build(clib=lib, n: int = 200_000, scenario_repeats: int = 5) -> dict:
+    """One build's figures for the PUMA 560: fop_bench_loop step latencies (n cycles after
+    20 000 warm-up), the whole 10 s scenario (fop_loop_run, median of repeats, logging t, e
+    and tau), and :func:`bench_breakdown`."""
+    ctl, plant = _lib_puma_objects(clib)
+    cfg = ffi.new("fop_loop_config *")
+    clib.fop_loop_config_default(cfg)
+    w = np.zeros(20_000, dtype=np.int64)
+    clib.fop_bench_loop(ctl, plant, cfg, w.size, ffi.cast("long long *", w.ctypes.data),
+                        ffi.NULL)
+    c_ns = np.zeros(n, dtype=np.int64)
+    p_ns = np.zeros(n, dtype=np.int64)
+    if clib.fop_bench_loop(ctl, plant, cfg, n, ffi.cast("long long *", c_ns.ctypes.data),
+                           ffi.cast("long long *", p_ns.ctypes.data)):
+        raise RuntimeError(ffi.string(clib.fop_last_error()).decode())
+    samples = clib.fop_loop_samples(cfg, 1e-4)
+    t = np.zeros(samples)
+    e = np.zeros((samples, 3))
+    tau = np.zeros((samples, 3))
+    log = ffi.new("fop_log *")
+    log.capacity = samples
+    log.t, log.e, log.tau = (ffi.cast("double *", a.ctypes.data) for a in (t, e, tau))
+    written = ffi.new("long long *")
+    walls = []
+    for _ in range(scenario_repeats):
+        t0 = time.perf_counter()
+        if clib.fop_loop_run(ctl, plant, cfg, log, written):
+            raise RuntimeError(ffi.string(clib.fop_last_error()).decode())
+        walls.append(time.perf_counter() - t0)
+    return {"build": ffi.string(clib.fop_build_info()).decode(),
+            "controller_step_ns": stats(c_ns), "plant_rk4_step_ns": stats(p_ns),
+            "closed_loop_step_ns": stats(c_ns + p_ns),
+            "scenario_10s_fop_loop_run_s": stats(walls),
+            "breakdown": bench_breakdown(clib)}
+
+
+def bench_builds(native_lib=None, n: int = 200_000) -> dict:
+    """:func:`bench_build` of the package's library (portable, -O3) and, if given, of a
+    -march=native build (``FOPTSMC_NATIVE=ON``), measured alternately in this process."""
+    out = {"portable": bench_build(lib, n)}
+    if native_lib is not None:
+        other = load_library(native_lib)
+        out["native"] = bench_build(other, n)
+        again = bench_build(lib, n)  # the portable build once more, after the native one
+        for key in ("controller_step_ns", "plant_rk4_step_ns", "closed_loop_step_ns"):
+            out["portable"][key + "_repeat"] = again[key]
+        out["native_library"] = str(pathlib.Path(native_lib).resolve())
+    return out
+
+
 def bench_scenario(repeats: int = 5) -> dict:
     simulate(t_final=1.0)  # warm-up
     walls = []
@@ -230,7 +324,7 @@ def bench_realtime(seconds: float) -> dict:
 
 
 def run(quick: bool = False, realtime: float | None = None, progress: bool = True,
-        robots=("puma560",)) -> dict:
+        robots=("puma560",), native_lib=None) -> dict:
     n_c = 100_000 if quick else 1_000_000
     n_py = 2_000 if quick else 20_000
     say = print if progress else (lambda *a, **k: None)
@@ -239,6 +333,9 @@ def run(quick: bool = False, realtime: float | None = None, progress: bool = Tru
     robots_r = bench_robots(robots, n_c, puma_c=c, progress=progress)
     say("whole 10 s scenario ...")
     scen = bench_scenario(2 if quick else 5)
+    say("builds: step breakdown" + (" and the -march=native build" if native_lib else "")
+        + " ...")
+    builds = bench_builds(native_lib, 20_000 if quick else 200_000)
     say(f"Python-side paths over {n_py:,} calls each ...")
     py = bench_python_paths(n_py)
     med = c["controller_step_ns"]["median"]
@@ -253,7 +350,7 @@ def run(quick: bool = False, realtime: float | None = None, progress: bool = Tru
     frac = bench_fractional.run(n_steps=100_000 if quick else 1_000_000, progress=progress)
     report = {"benchmark": "foptsmc", "machine": machine_info(), "quick": quick,
               "c": c, "scenario_10s": scen, "python": py, "ratios_median": ratios,
-              "fractional": frac, "robots": robots_r,
+              "fractional": frac, "robots": robots_r, "builds": builds,
               "ratios_robot_over_puma560_controller_step_median":
                   {k: v["controller_step_ratio"] for k, v in robots_r.items()}}
     if realtime:
@@ -311,6 +408,8 @@ def to_markdown(r: dict) -> str:
         lines += ["", "Per robot: fop_bench_loop on the robot's default trajectory (the "
                   "paper's for the PUMA 560, sinusoids around home otherwise), "
                   f"{next(iter(r['robots'].values()))['cycles']:,} cycles each."]
+    if "builds" in r:
+        lines += ["", *builds_markdown(r["builds"])]
     lines += ["", bench_fractional.to_markdown(r["fractional"])]
     if "realtime" in r:
         rt = r["realtime"]
@@ -322,6 +421,39 @@ def to_markdown(r: dict) -> str:
                   _row("wake-up latency", rt["wake_latency_ns"]),
                   _row("compute per cycle", rt["compute_ns"]), ""]
     return "\n".join(lines) + "\n"
+
+
+def builds_markdown(b: dict) -> list[str]:
+    """The PUMA 560's steps and their breakdown per build, side by side."""
+    names = [k for k in ("portable", "native") if k in b]
+    def flags(build: str) -> str:  # "GNU 12.2.0, Release (-O3 -DNDEBUG); Eigen ..." -> flags
+        return build.split("(", 1)[-1].split(")", 1)[0]
+
+    head = "| PUMA 560, per step (ns, medians) | " + " | ".join(
+        f"{k}: `{flags(b[k]['build'])}`" for k in names) + " |"
+    lines = [head, "|---|" + "---|" * len(names)]
+    rows = [("controller step (fop_bench_loop)", lambda e: e["controller_step_ns"]["median"]),
+            ("plant step, RK4 (fop_bench_loop)", lambda e: e["plant_rk4_step_ns"]["median"]),
+            ("closed-loop step", lambda e: e["closed_loop_step_ns"]["median"])]
+    labels = {"switch": "controller: switching signal", "engine": "controller: fractional "
+              "engine (3 channels)", "law": "controller: generated law",
+              "controller_rest": "controller: checks and copies",
+              "controller": "controller step (replayed)",
+              "plant_terms": "plant: generated terms (4 evaluations)",
+              "plant_solve": "plant: SPD solves (4)", "plant_rest": "plant: RK4 arithmetic",
+              "plant_step": "plant step (replayed)"}
+    for key in ("switch", "engine", "law", "controller_rest", "controller", "plant_terms",
+                "plant_solve", "plant_rest", "plant_step"):
+        rows.append((labels[key],
+                     lambda e, key=key: e["breakdown"]["mean_ns_per_cycle"][key]))
+    for label, get in rows:
+        lines.append(f"| {label} | " + " | ".join(f"{get(b[k]):,.0f}" for k in names) + " |")
+    lines.append("| whole 10 s scenario, fop_loop_run (ms) | " + " | ".join(
+        f"{1e3 * b[k]['scenario_10s_fop_loop_run_s']['median']:.1f}" for k in names) + " |")
+    lines += ["", "Breakdown: each part replayed alone over recorded closed-loop cycles "
+              "(fop_bench_breakdown): median over groups of 16 cycles of the group's time / "
+              "16. The rest rows are differences (whole step minus its parts)."]
+    return lines
 
 
 def write(report: dict, out: pathlib.Path) -> list[pathlib.Path]:

@@ -379,7 +379,8 @@ def _cmd_bench(args) -> int:
     from . import bench
 
     robots = args.robot or ["puma560"]
-    report = bench.run(quick=args.quick, realtime=args.realtime, robots=robots)
+    report = bench.run(quick=args.quick, realtime=args.realtime, robots=robots,
+                       native_lib=args.native_lib)
     for path in bench.write(report, pathlib.Path(args.out)):
         print(f"wrote {path}")
     print(bench.to_markdown(report))
@@ -448,6 +449,9 @@ def main(argv: list[str] | None = None) -> int:
     bb.add_argument("--robot", action="append", choices=ROBOTS, metavar="NAME",
                     help="per-step latencies for this robot too (repeatable; "
                          f"{', '.join(ROBOTS)}); the PUMA 560 is always measured")
+    bb.add_argument("--native-lib", metavar="PATH",
+                    help="libfoptsmc.so of a build with -DFOPTSMC_NATIVE=ON (-march=native): "
+                         "its PUMA 560 steps, breakdown and scenario beside the package's")
     bb.set_defaults(func=_cmd_bench)
     b = sub.add_parser("bench-fractional", help="fractional engine: cost and accuracy")
     b.add_argument("--out", type=out_dir, default="results", metavar="DIR",

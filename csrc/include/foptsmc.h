@@ -354,6 +354,26 @@ double fop_bench_timer_overhead(long long n);
  * CLOCK_MONOTONIC; ctl_ns and plant_ns receive n values each (either may be NULL). */
 int fop_bench_loop(fop_controller *c, fop_plant *p, const fop_loop_config *cfg, long long n,
                    long long *ctl_ns, long long *plant_ns);
+/* Where a step's time goes: the closed loop of fop_bench_loop is run for n cycles and
+ * recorded (allocates), then each part is replayed alone, `passes` times, over blocks of
+ * 1024 recorded cycles (10 times each), timed in groups of 16 cycles; out[FOP_BENCH_PARTS]
+ * receives each part's median over all groups of the group's time / 16 (ns per cycle):
+ *   switch      the generated switching signal (sign(e), or sign(s) for the baseline)
+ *   engine      the fractional engine, evaluate + commit (nq channels)
+ *   law         the generated law
+ *   controller  the whole fop_controller_step (checks, copies included)
+ *   plant_terms the generated plant function (M, force), 4 evaluations (one RK4 step)
+ *   plant_solve the n x n solve M qdd = force, 4 solves (one RK4 step; for n other than
+ *               3 the copy of M that the in-place LDL^T factorises is included)
+ *   plant_step  one whole plant step (RK4, 4 evaluations and 4 solves)
+ * n in [16, 10^7], passes in [1, 1000], cfg->substeps must be 1. */
+enum {
+    FOP_BENCH_SWITCH = 0, FOP_BENCH_ENGINE = 1, FOP_BENCH_LAW = 2, FOP_BENCH_CONTROLLER = 3,
+    FOP_BENCH_PLANT_TERMS = 4, FOP_BENCH_PLANT_SOLVE = 5, FOP_BENCH_PLANT_STEP = 6,
+    FOP_BENCH_PARTS = 7
+};
+int fop_bench_breakdown(fop_controller *c, fop_plant *p, const fop_loop_config *cfg,
+                        long long n, int passes, double *out);
 
 /* ---------------------------------------------------------------------------------------
  * Wall-clock real-time loop: the controller against the simulated plant at a fixed period,
