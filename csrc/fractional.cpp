@@ -267,7 +267,9 @@ void FracEngine::compress_low_cluster(double n_max, double tolerance, std::vecto
             part[i] = 0.0;
             for (int j = 0; j < lo; ++j) part[i] += c[j] * std::exp(-lags[i] * s[j]);
         }
-        for (int m = 2; m < lo && m + (k1 - lo) < best_terms; ++m) {
+        // At most 40 Gauss nodes (about 10 are needed): bounds the design's cost (full
+        // reorthogonalisation is O(lo m^2) per m) for any horizon and tolerance.
+        for (int m = 2; m <= 40 && m < lo && m + (k1 - lo) < best_terms; ++m) {
             if (!gauss_rule(x, w, m, gn, gw)) break;
             bool ok = true;
             for (int i = 0; i <= kLags && ok; ++i) {

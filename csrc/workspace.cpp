@@ -45,16 +45,4 @@ void Workspace::release() {
     n_arg_ = n_res_ = 0;
 }
 
-int Workspace::call(const fop_function &f, std::initializer_list<const double *> args,
-                    std::initializer_list<double *> res) {
-    if (static_cast<long long>(args.size()) > n_arg_ ||
-        static_cast<long long>(res.size()) > n_res_)
-        return FOP_ERR_GENERATED;
-    long long i = 0;
-    for (const double *a : args) arg_[i++] = a;
-    i = 0;
-    for (double *r : res) res_[i++] = r;
-    return f.eval(arg_, res_, iw_, w_, 0) == 0 ? FOP_OK : FOP_ERR_GENERATED;
-}
-
 }  // namespace fop
