@@ -3,6 +3,7 @@
   foptsmc reproduce         the paper's Section 4: figures, data and metrics table (main job)
   foptsmc montecarlo        the predefined-time bound from many initial conditions
   foptsmc run               one scenario run with a short summary (any robot)
+  foptsmc budget            gains for a torque budget: shortest predefined time, largest box
   foptsmc codegen           a robot's self-contained C project (CMake) from a URDF
   foptsmc bench             latency and throughput (C, cffi, Python, CasADi), real-time loop
   foptsmc bench-fractional  fractional engine only: cost per step and accuracy
@@ -73,6 +74,13 @@ def positive_int(text: str) -> int:
     value = _number(text, int, "a positive integer")
     if value <= 0:
         raise argparse.ArgumentTypeError(f"must be a positive integer, got {text!r}")
+    return value
+
+
+def nonnegative_float(text: str) -> float:
+    value = _number(text, float, "a number >= 0")
+    if not (math.isfinite(value) and value >= 0):
+        raise argparse.ArgumentTypeError(f"must be a finite number >= 0, got {text!r}")
     return value
 
 
@@ -215,6 +223,12 @@ def _cmd_run(args) -> int:
     robot = _robot(args)
     paper = robot.key == "builtin"  # the PUMA 560 on the paper's trajectory
     params = foptsmc.FoPtSMCParams()
+    scenario = _scenario_options(args, robot)
+    if args.controller == "foptsmc" and (args.boundary_layer or args.error_layer):
+        params = params.replace(boundary_layer=args.boundary_layer,
+                                error_layer=args.error_layer)
+    elif args.boundary_layer or args.error_layer:
+        raise CLIError("--boundary-layer and --error-layer apply to --controller foptsmc")
     t1, t2 = foptsmc.predefined_time_bound(params, n=robot.n)
     bound = t1 + t2
     t_final = args.t_final
@@ -224,9 +238,16 @@ def _cmd_run(args) -> int:
     t0 = time.perf_counter()
     res = foptsmc.simulate(controller=args.controller, backend=args.backend, t_final=t_final,
                            dt=args.dt, robot=robot, trajectory=trajectory,
-                           progress=args.backend == "python" and _progress())
+                           params=params if args.controller == "foptsmc" else None,
+                           progress=args.backend == "python" and _progress(), **scenario)
     wall = time.perf_counter() - t0
     n_samples = len(res.t)
+    if res.log_every > 1:  # the run's samples, of which n_samples were logged
+        from .simulate import _samples
+
+        n_run = _samples(t_final, args.dt)[0]
+    else:
+        n_run = n_samples
     e_after = res.max_abs_error_after(bound)
     peak = np.abs(res.tau).max(axis=0)
     band = 1e-3
@@ -239,8 +260,8 @@ def _cmd_run(args) -> int:
         print(f"{law}, robot {robot.name} ({robot.n} joints), trajectory: "
               f"{trajectory.kind} around home; backend: {args.backend}")
     print(f"  robot {robot.name}, n = {robot.n}: {', '.join(robot.joint_names)}")
-    print(f"  {n_samples} samples, dt = {args.dt:g} s, t_final = {t_final:g} s, "
-          f"wall time {wall:.3f} s")
+    print(f"  {n_run} samples" + (f" ({n_samples} logged)" if n_run != n_samples else "")
+          + f", dt = {args.dt:g} s, t_final = {t_final:g} s, wall time {wall:.3f} s")
     print(f"  predefined-time bound T1 + T2 = {t1:.4f} + {t2:.4f} = {bound:.4f} s"
           + ("" if robot.n == 3 else f" (n = {robot.n})"))
     if settle is None:
@@ -257,6 +278,7 @@ def _cmd_run(args) -> int:
     else:
         print(f"  max |e| for t >= T1 + T2: n/a (t_final < T1 + T2)")
     print("  peak |tau| (N m): " + "  ".join(f"{v:.1f}" for v in peak))
+    _print_scenario(res, scenario, params)
     limits = robot.torque_limit
     for i, (jn, v) in enumerate(zip(robot.joint_names, peak)):
         lim = "" if limits is None else f"   (limit {_fmt(limits[i])}, {100 * v / limits[i]:.0f}%)"
@@ -266,7 +288,7 @@ def _cmd_run(args) -> int:
               "impulses of the printed law; see README)")
     where = "C run" if args.backend == "c" else "Python reference"
     print(f"  per-step cost ({where}, wall / samples): "
-          f"{1e6 * wall / max(n_samples, 1):.3f} us")
+          f"{1e6 * wall / max(n_run, 1):.3f} us")
     if args.bench_cycles > 0:
         b = bench.bench_robot_steps(robot, args.bench_cycles, dt=args.dt,
                                     controller=args.controller,
@@ -286,6 +308,115 @@ def _cmd_run(args) -> int:
                  joint_names=np.array(robot.joint_names))
         print(f"  data written to {path}")
     return 0
+
+
+def _torque_limit(values, robot):
+    """--torque-limit: None, 'robot' (the robot's URDF / AKB limits) or 1 or n numbers."""
+    if values is None:
+        return None
+    if len(values) == 1 and values[0].lower() == "robot":
+        if robot.torque_limit is None:
+            raise CLIError(f"--torque-limit robot: robot {robot.name} has no torque limits")
+        return np.array(robot.torque_limit, dtype=float)
+    try:
+        lim = np.array([float(v) for v in values])
+    except ValueError:
+        raise CLIError(f"--torque-limit {' '.join(values)}: give 'robot' or 1 or "
+                       f"{robot.n} numbers (N m; inf: unlimited joint)") from None
+    if lim.size not in (1, robot.n) or np.any(np.isnan(lim)) or np.any(lim <= 0):
+        raise CLIError(f"--torque-limit {' '.join(values)}: give 'robot' or 1 or "
+                       f"{robot.n} positive numbers (N m; inf: unlimited joint)")
+    return lim if lim.size == robot.n else np.full(robot.n, lim[0])
+
+
+def _scenario_options(args, robot) -> dict:
+    """simulate()'s real-arm options from run's flags (only those given)."""
+    opts = {}
+    lim = _torque_limit(args.torque_limit, robot)
+    if lim is not None:
+        opts["torque_limit"] = lim
+    if args.disturbance_scale != 1.0:
+        opts["disturbance_scale"] = args.disturbance_scale
+    if args.noise_std is not None:
+        if len(args.noise_std) > 2:
+            raise CLIError("--noise-std takes Q or Q QD (rad, rad/s)")
+        opts["noise_std"] = tuple(args.noise_std) if len(args.noise_std) == 2 \
+            else args.noise_std[0]
+    if args.quantization is not None:
+        opts["quantization"] = args.quantization
+    if args.seed is not None:
+        opts["seed"] = args.seed
+    if args.log_every != 1:
+        opts["log_every"] = args.log_every
+    return opts
+
+
+def _print_scenario(res, scenario, params) -> None:
+    """The real-arm options of a run and what they did (saturation)."""
+    if not scenario and not (getattr(params, "boundary_layer", 0)
+                             or getattr(params, "error_layer", 0)):
+        return
+    parts = []
+    if "torque_limit" in scenario:
+        parts.append("torque limit " + " / ".join(_fmt(v) for v in scenario["torque_limit"])
+                     + " N m")
+    if getattr(params, "boundary_layer", 0) or getattr(params, "error_layer", 0):
+        parts.append(f"boundary layer {params.boundary_layer:g}, error layer "
+                     f"{params.error_layer:g}")
+    if "disturbance_scale" in scenario:
+        parts.append(f"disturbance x{scenario['disturbance_scale']:g}")
+    if "noise_std" in scenario:
+        parts.append(f"noise std {scenario['noise_std']}")
+    if "quantization" in scenario:
+        parts.append(f"quantization {scenario['quantization']:g} rad")
+    if res.seed is not None:
+        parts.append(f"seed {res.seed}")
+    if "log_every" in scenario:
+        parts.append(f"logged every {scenario['log_every']} samples")
+    print("  scenario: " + "; ".join(parts))
+    if "torque_limit" in scenario:
+        cmd = np.abs(res.tau_command).max(axis=0)
+        print("  peak |tau_command| (N m): " + "  ".join(f"{v:.1f}" for v in cmd))
+        print("  saturated fraction of samples: "
+              + "  ".join(f"{100 * v:.2f}%" for v in res.saturation))
+
+
+def _cmd_budget(args) -> int:
+    from . import budget
+
+    robot = _robot(args)
+    lim = _torque_limit(args.torque_limit, robot) if args.torque_limit else None
+    if (args.T1 is None) != (args.T2 is None):
+        raise CLIError("give both --T1 and --T2 (largest box for that design) or neither "
+                       "(shortest time for the box)")
+    if args.T1 is not None and args.ratio is not None:
+        raise CLIError("--ratio applies without --T1/--T2 (the shortest-time search)")
+    for name, v in (("--error", args.error), ("--speed", args.speed)):
+        if len(v) not in (1, robot.n):
+            raise CLIError(f"{name}: give 1 or {robot.n} values, got {len(v)}")
+    error = args.error[0] if len(args.error) == 1 else args.error
+    speed = args.speed[0] if len(args.speed) == 1 else args.speed
+    common = dict(robot=robot, torque_limit=lim, error=error, speed=speed, dt=args.dt,
+                  samples=args.samples, seed=args.seed, band=args.band, rtol=args.rtol)
+    t0 = time.perf_counter()
+    if args.T1 is None:
+        print("searching the shortest predefined time for the torque budget ...")
+        res = budget.shortest_time_for_budget(ratio=args.ratio, **common)
+    else:
+        print(f"searching the largest box for T1 = {args.T1:g}, T2 = {args.T2:g} s ...")
+        res = budget.largest_box_for_budget(args.T1, args.T2, **common)
+    wall = time.perf_counter() - t0
+    print(res.summary())
+    print(f"  {len(res.evaluations)} designs tried, wall time {wall:.1f} s")
+    if args.out:
+        import json
+
+        out = pathlib.Path(args.out)
+        out.mkdir(parents=True, exist_ok=True)
+        path = out / "budget.json"
+        path.write_text(json.dumps({**res.to_dict(), "wall_s": wall}, indent=2))
+        print(f"wrote {path}")
+    return 0 if res.feasible else 3
 
 
 def _cmd_codegen(args) -> int:
@@ -343,11 +474,14 @@ def _cmd_codegen(args) -> int:
 def _cmd_reproduce(args) -> int:
     from . import reproduce
 
-    print(f"reproducing the paper's Section 4 ({args.t_final:g} s at 10 kHz, in C) ...")
+    print(f"reproducing the paper's Section 4 ({args.t_final:g} s at 10 kHz, in C)"
+          + ("" if args.no_practice else ", then the practice section") + " ...")
     result = reproduce.reproduce(out=args.out, t_final=args.t_final, match=not args.no_match,
-                                 progress=_progress())
-    md = next(p for p in result["files"] if p.name == "metrics.md")
-    print(md.read_text())
+                                 progress=_progress(), practice=not args.no_practice)
+    for name in ("metrics.md", "practice.md"):
+        md = next((p for p in result["files"] if p.name == name), None)
+        if md is not None:
+            print(md.read_text())
     for path in result["files"]:
         print(f"wrote {path}")
     print(f"output folder: {pathlib.Path(args.out).resolve()}")
@@ -415,7 +549,51 @@ def main(argv: list[str] | None = None) -> int:
                    help="also time N C controller steps (fop_bench_loop), default 20000; "
                         "0: skip")
     r.add_argument("--out", type=out_dir, metavar="DIR", help="folder for the run's data (NPZ)")
+    r.add_argument("--torque-limit", nargs="+", metavar="N_M",
+                   help="clip the applied torque: 'robot' (the robot's URDF / AKB Table 7 "
+                        "limits) or 1 or n values in N m (inf: unlimited joint)")
+    r.add_argument("--boundary-layer", type=nonnegative_float, default=0.0, metavar="PHI",
+                   help="sat(sigma / PHI) for sign(sigma) (0: the paper's sign)")
+    r.add_argument("--error-layer", type=nonnegative_float, default=0.0, metavar="EPS",
+                   help="sat(e / EPS) for sign(e) in the fractional terms (0: sign)")
+    r.add_argument("--disturbance-scale", type=nonnegative_float, default=1.0, metavar="S",
+                   help="factor on the plant's uncertainty terms (default 1; 0: none)")
+    r.add_argument("--noise-std", type=nonnegative_float, nargs="+", metavar="STD",
+                   help="measurement noise std: Q (rad) [QD (rad/s)]")
+    r.add_argument("--quantization", type=nonnegative_float, metavar="RAD",
+                   help="encoder resolution of the measured q (rad)")
+    r.add_argument("--seed", type=nonnegative_int, help="noise seed (default: drawn)")
+    r.add_argument("--log-every", type=positive_int, default=1, metavar="K",
+                   help="log every K-th sample (default 1)")
     r.set_defaults(func=_cmd_run)
+    bg = sub.add_parser("budget", help="gains for a torque budget: shortest predefined time "
+                                       "for a box of initial conditions, or largest box for "
+                                       "--T1/--T2")
+    _add_robot_args(bg, "puma560")
+    bg.add_argument("--error", type=nonnegative_float, nargs="+", default=[0.5],
+                    metavar="RAD", help="box half-side of q0 - q_des(0): 1 or n values "
+                                        "(default 0.5 rad)")
+    bg.add_argument("--speed", type=nonnegative_float, nargs="+", default=[0.0],
+                    metavar="RAD_S", help="box half-side of qd0: 1 or n values "
+                                          "(default 0)")
+    bg.add_argument("--torque-limit", nargs="+", metavar="N_M",
+                    help="'robot' (default: the robot's limits) or 1 or n values (N m)")
+    bg.add_argument("--T1", type=positive_float, help="with --T2: find the largest box "
+                                                      "(error, speed scaled together)")
+    bg.add_argument("--T2", type=positive_float, help="see --T1")
+    bg.add_argument("--ratio", type=positive_float,
+                    help="T1 / T2 of the shortest-time search (default the paper's 1.7131)")
+    bg.add_argument("--dt", type=positive_float, default=1e-4, help="controller period (s)")
+    bg.add_argument("--samples", type=nonnegative_int, default=16,
+                    help="seeded random initial conditions besides corners and centre "
+                         "(default 16)")
+    bg.add_argument("--seed", type=nonnegative_int, default=0, help="seed of the sample")
+    bg.add_argument("--band", type=positive_float, default=1e-3,
+                    help="error band of the settling times (rad)")
+    bg.add_argument("--rtol", type=positive_float, default=0.01,
+                    help="relative tolerance of the bisection (default 0.01)")
+    bg.add_argument("--out", type=out_dir, metavar="DIR", help="write budget.json there")
+    bg.set_defaults(func=_cmd_budget)
     cg = sub.add_parser("codegen", help="write a robot's C project (library + example loop)")
     _add_robot_args(cg, None)
     cg.add_argument("--out", type=out_dir, required=True, metavar="DIR",
@@ -428,6 +606,9 @@ def main(argv: list[str] | None = None) -> int:
     rp.add_argument("--t-final", type=positive_float, default=10.0, help="duration (s), default 10")
     rp.add_argument("--no-match", action="store_true",
                     help="skip the peak-torque-matched baseline")
+    rp.add_argument("--no-practice", action="store_true",
+                    help="skip the practice section (torque limits, boundary layers, dt; "
+                         "its runs last --t-final too)")
     rp.set_defaults(func=_cmd_reproduce)
     mc = sub.add_parser("montecarlo", help="settling times from random initial conditions")
     mc.add_argument("--n", type=positive_int, default=200, help="initial conditions, default 200")

@@ -195,8 +195,17 @@ def save_data(runs: dict, out: pathlib.Path) -> pathlib.Path:
 
 
 def reproduce(out: str | pathlib.Path = "results/reproduce", t_final: float = 10.0,
-              dt: float = 1e-4, match: bool = True, progress: bool = False) -> dict:
-    """Run, plot, tabulate; return {"files": [...], "table": rows}."""
+              dt: float = 1e-4, match: bool = True, progress: bool = False,
+              practice: bool = False, practice_options: dict | None = None) -> dict:
+    """Run, plot, tabulate; return {"files": [...], "table": rows} (and "practice": the
+    practice report when ``practice``).
+
+    ``practice``: also the practice section (:mod:`foptsmc.practice`: the PUMA 560 under
+    its torque limits, boundary layers, dt), with runs of ``t_final`` at ``dt`` and
+    ``practice_options`` passed to :func:`foptsmc.practice.run`; its files
+    (``practice.md``, ``practice.json``, ``practice_*.png``) are written beside the
+    paper's, which it leaves unchanged.  ``foptsmc reproduce`` turns it on
+    (``--no-practice`` skips it)."""
     out = pathlib.Path(out)
     out.mkdir(parents=True, exist_ok=True)
     t1, t2 = predefined_time_bound()
@@ -210,4 +219,12 @@ def reproduce(out: str | pathlib.Path = "results/reproduce", t_final: float = 10
     js.write_text(json.dumps({"t_final": t_final, "dt": dt, "T1": t1, "T2": t2,
                               "controllers": rows}, indent=2))
     files += [md, js]
-    return {"files": files, "table": rows}
+    result = {"files": files, "table": rows}
+    if practice:
+        from . import practice as _practice
+
+        report = _practice.run(t_final=t_final, dt=dt, progress=progress,
+                               **(practice_options or {}))
+        result["files"] += _practice.write(report, out)
+        result["practice"] = report
+    return result
