@@ -270,6 +270,7 @@ def figures(report: dict, out: pathlib.Path) -> list[pathlib.Path]:
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    import matplotlib.ticker
 
     lim, bl = report["limits"], report["boundary_layers"]
     bound, tf = report["bound"], lim["t_final"]
@@ -298,6 +299,9 @@ def figures(report: dict, out: pathlib.Path) -> list[pathlib.Path]:
         ax.axhline(bound, color="k", ls="--", lw=1, label=f"T1 + T2 = {bound:.2f} s")
         ax.axhline(tf, color="0.6", ls=":", lw=1)
         ax.set_xscale("log")
+        ax.set_xticks(lim["sizes"])
+        ax.set_xticklabels([f"{e:g}" for e in lim["sizes"]])
+        ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
         ax.set_xlabel("initial error |e0| per joint (rad)")
         ax.set_title(f"initial speed {v:g} rad/s")
         ax.grid(alpha=0.3, which="both")
