@@ -93,6 +93,20 @@ def test_boundary_layer_study_trade_off(report):
     assert by_dt[1e-4]["tv_per_s"] == layers[(0.0, 0.0)]["tv_per_s"]  # one run, both rows
 
 
+def test_threads_change_no_number():
+    small = dict(t_final=0.6, sizes=(0.5, 3.0), speeds=(10.0,), patterns=((1, -1, 1),),
+                 dts=(1e-3, 1e-4), phis=(0.0, 1e-2), error_layers=(0.0, 1e-4))
+
+    def strip(rep):
+        rep = json.loads(json.dumps(rep))
+        rep.pop("wall_s"), rep.pop("workers")
+        for r in rep["boundary_layers"]["rows"]:
+            r.pop("wall_s", None)
+        return rep
+
+    assert strip(practice.run(workers=1, **small)) == strip(practice.run(workers=2, **small))
+
+
 def test_files_written_and_table_from_the_json(written):
     out, files = written
     names = {p.name for p in files}

@@ -28,6 +28,7 @@ import time
 
 import numpy as np
 
+from .arrays import integer
 from .errors import FoptsmcError
 from .metrics import settling_time
 from .params import FoPtSMCParams, predefined_time_bound
@@ -43,6 +44,7 @@ DTS = (1e-3, 1e-4, 1e-5)
 JOINT = 1           # joint 2 (0-based index)
 WINDOW_START = 3.0  # s
 MOVING_MEAN = 0.01  # s
+WORKERS = 2         # threads running the independent runs (1: one after the other)
 
 
 # --- study 1: torque limits ------------------------------------------------------------------
@@ -60,28 +62,52 @@ def _one_settling_run(q0, qd0, limit, t_final, dt, band):
             "final_error": float(np.abs(r.e[-1]).max())}
 
 
+def _map(fn, tasks, workers, progress, desc):
+    """[fn(t) for t in tasks], in order, on ``workers`` threads (each run is one C call
+    that releases the GIL and owns its controller and plant: the results are the serial
+    ones, bit for bit)."""
+    bar = None
+    if progress:
+        from tqdm import tqdm
+        bar = tqdm(total=len(tasks), desc=desc, unit="run", disable=None)
+
+    def step(t):
+        r = fn(t)
+        if bar is not None:
+            bar.update()
+        return r
+
+    try:
+        if workers <= 1 or len(tasks) <= 1:
+            return [step(t) for t in tasks]
+        from concurrent.futures import ThreadPoolExecutor
+
+        with ThreadPoolExecutor(max_workers=workers) as ex:
+            return list(ex.map(step, tasks))
+    finally:
+        if bar is not None:
+            bar.close()
+
+
 def limits_study(t_final=10.0, dt=1e-4, sizes=SIZES, speeds=SPEEDS, patterns=PATTERNS,
-                 band=1e-3, progress=False) -> dict:
+                 band=1e-3, progress=False, workers=WORKERS) -> dict:
     robot = Robot.puma560()
     limit = np.array(robot.torque_limit, dtype=float)
     q_des0 = robot.default_trajectory().evaluate(0.0)[0]
     cases = [(v, e, lim) for v in speeds for e in sizes for lim in ("none", "robot")]
-    bar = None
-    if progress:
-        from tqdm import tqdm
-        bar = tqdm(total=len(cases) * len(patterns), desc="practice: torque limits",
-                   unit="run", disable=None)
+    tasks = [(v, e, lim, np.asarray(s, dtype=float)) for v, e, lim in cases for s in patterns]
+
+    def one(task):
+        v, e, lim, s = task
+        res = _one_settling_run(q_des0 + e * s, v * s, None if lim == "none" else limit,
+                                t_final, dt, band)
+        res["pattern"] = s.tolist()
+        return res
+
+    results = _map(one, tasks, workers, progress, "practice: torque limits")
     rows = []
-    for v, e, lim in cases:
-        runs = []
-        for s in patterns:
-            s = np.asarray(s, dtype=float)
-            res = _one_settling_run(q_des0 + e * s, v * s, None if lim == "none" else limit,
-                                    t_final, dt, band)
-            res["pattern"] = s.tolist()
-            runs.append(res)
-            if bar is not None:
-                bar.update()
+    for k, (v, e, lim) in enumerate(cases):
+        runs = results[k * len(patterns):(k + 1) * len(patterns)]
         ts = [r["settling_time"] for r in runs if r["settling_time"] is not None]
         peaks = [max(r["peak_command"]) for r in runs if r["peak_command"] is not None]
         rows.append({"error": e, "speed": v, "limits": lim,
@@ -97,8 +123,6 @@ def limits_study(t_final=10.0, dt=1e-4, sizes=SIZES, speeds=SPEEDS, patterns=PAT
                          (max(r["saturation"]) for r in runs if r["saturation"] is not None),
                          default=None),
                      "details": runs})
-    if bar is not None:
-        bar.close()
     return {"t_final": t_final, "dt": dt, "band": band, "torque_limit": limit.tolist(),
             "sizes": list(sizes), "speeds": list(speeds),
             "patterns": [list(p) for p in patterns], "rows": rows}
@@ -142,7 +166,8 @@ def _chatter_run(label, group, params, dt, t_final, start, band):
 
 
 def boundary_layer_study(t_final=10.0, dt=1e-4, phis=PHIS, error_layers=ERROR_LAYERS,
-                         dts=DTS, band=1e-3, relay=True, progress=False) -> dict:
+                         dts=DTS, band=1e-3, relay=True, progress=False,
+                         workers=WORKERS) -> dict:
     start = WINDOW_START if t_final > WINDOW_START + 0.5 else 0.5 * t_final
     cases = []
     for d in dts:
@@ -159,34 +184,35 @@ def boundary_layer_study(t_final=10.0, dt=1e-4, phis=PHIS, error_layers=ERROR_LA
                     (f", error_layer = {eps:g}" if eps else "")
             cases.append((label, "layers", FoPtSMCParams(boundary_layer=phi, error_layer=eps),
                           dt))
-    it = cases
-    if progress:
-        from tqdm import tqdm
-        it = tqdm(cases, desc="practice: boundary layers", unit="run", disable=None)
-    rows = []
-    cache = {}
-    for label, group, p, d in it:
-        key = (p, d)
-        if key in cache:  # the paper's law at dt appears in both groups: run it once
-            rows.append({**cache[key], "label": label, "group": group})
-            continue
-        cache[key] = row = _chatter_run(label, group, p, d, t_final, start, band)
-        rows.append(row)
+    # the paper's law at dt appears in both groups: run it once
+    unique = list(dict.fromkeys((p, d) for _, _, p, d in cases))
+    # the longest runs (smallest dt) first, so that the threads finish together
+    order = sorted(range(len(unique)), key=lambda i: unique[i][1])
+    done = _map(lambda i: _chatter_run("", "", unique[i][0], unique[i][1], t_final, start,
+                                       band), order, workers, progress,
+                "practice: boundary layers")
+    by_key = {unique[i]: row for i, row in zip(order, done)}
+    rows = [{**by_key[(p, d)], "label": label, "group": group}
+            for label, group, p, d in cases]
     return {"t_final": t_final, "dt": dt, "window": [start, t_final], "joint": JOINT + 1,
             "moving_mean_s": MOVING_MEAN, "band": band, "rows": rows}
 
 
 def run(t_final=10.0, dt=1e-4, sizes=SIZES, speeds=SPEEDS, patterns=PATTERNS, phis=PHIS,
-        error_layers=ERROR_LAYERS, dts=DTS, band=1e-3, progress=False) -> dict:
-    """Both studies; returns the report that :func:`write` writes."""
+        error_layers=ERROR_LAYERS, dts=DTS, band=1e-3, progress=False,
+        workers=WORKERS) -> dict:
+    """Both studies; returns the report that :func:`write` writes.  ``workers``: threads
+    for the independent runs (the numbers do not depend on it)."""
+    workers = integer(workers, "workers", 1, 64)
     t0 = time.perf_counter()
     t1, t2 = predefined_time_bound()
-    lim = limits_study(t_final, dt, sizes, speeds, patterns, band, progress)
+    lim = limits_study(t_final, dt, sizes, speeds, patterns, band, progress, workers)
     t_mid = time.perf_counter()
-    bl = boundary_layer_study(t_final, dt, phis, error_layers, dts, band, progress=progress)
+    bl = boundary_layer_study(t_final, dt, phis, error_layers, dts, band, progress=progress,
+                              workers=workers)
     end = time.perf_counter()
     return {"T1": t1, "T2": t2, "bound": t1 + t2, "limits": lim, "boundary_layers": bl,
-            "wall_s": {"limits": t_mid - t0, "boundary_layers": end - t_mid,
+            "workers": workers, "wall_s": {"limits": t_mid - t0, "boundary_layers": end - t_mid,
                        "total": end - t0}}
 
 
@@ -262,7 +288,8 @@ def to_markdown(report: dict) -> str:
                   "(the proof needs sign()): the error converges to a band, not to zero.", "",
               f"Measured in {report['wall_s']['total']:.1f} s (torque limits "
               f"{report['wall_s']['limits']:.1f} s, boundary layers "
-              f"{report['wall_s']['boundary_layers']:.1f} s)."]
+              f"{report['wall_s']['boundary_layers']:.1f} s) on {report['workers']} "
+              f"thread{'s' if report['workers'] > 1 else ''}."]
     return "\n".join(lines) + "\n"
 
 
