@@ -75,6 +75,13 @@ def test_largest_box_of_the_shortest_design_is_the_designed_box(shortest):
     assert d["scale"] == res.scale and len(d["runs"]) == len(res.settling_time)
 
 
+def test_threads_give_the_same_design(shortest):
+    one = budget.shortest_time_for_budget(error=0.2, speed=0.0, workers=1, **FAST)
+    assert (one.T1, one.T2) == (shortest.T1, shortest.T2)
+    np.testing.assert_array_equal(one.peak_ratio, shortest.peak_ratio)
+    assert one.settling_time == shortest.settling_time
+
+
 def test_a_larger_budget_buys_a_shorter_time(shortest):
     res = budget.shortest_time_for_budget(error=0.2, torque_limit=4 * PUMA_LIMIT, **FAST)
     assert res.feasible and res.bound < 0.75 * shortest.bound

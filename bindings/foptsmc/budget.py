@@ -295,23 +295,39 @@ def _run_point(params, robot, trajectory, q0, qd0, dt, t_final, limit, band, sto
 
 
 def check_design(params, robot, trajectory, e0, qd0, dt, t_final, limit, band,
-                 stop_early=True, order=None):
+                 stop_early=True, order=None, workers=1):
     """Run the test set for one design.  Returns (ratios (m, n), settling times, failed,
-    worst ratio).  With ``stop_early``, stops at the first run above the budget (its
-    remaining rows are NaN); ``order`` is the order to try the points in (worst first)."""
+    worst ratio).  With ``stop_early``, no run starts once one is above the budget (the
+    rows of runs not made are NaN, and the worst ratio is then a lower bound); ``order``
+    is the order to try the points in (worst first).  ``workers`` threads run the points
+    (each run is its own C loop; whether the design passes does not depend on it)."""
     m, n = e0.shape
     q_des0 = trajectory.evaluate(0.0)[0]
     ratios = np.full((m, n), np.nan)
     settle = [None] * m
     failed = {}
-    for i in (range(m) if order is None else order):
+    over = []
+
+    def one(i):
+        if stop_early and over:
+            return
         r, s, msg = _run_point(params, robot, trajectory, q_des0 + e0[i], qd0[i], dt, t_final,
                                limit, band, 1.0 if stop_early else None)
         ratios[i], settle[i] = r, s
         if msg is not None:
             failed[int(i)] = msg
-        if stop_early and r.max() > 1.0:
-            break
+        if r.max() > 1.0:
+            over.append(i)
+
+    points = list(range(m) if order is None else order)
+    if workers <= 1 or m <= 1:
+        for i in points:
+            one(i)
+    else:
+        from concurrent.futures import ThreadPoolExecutor
+
+        with ThreadPoolExecutor(max_workers=workers) as ex:
+            list(ex.map(one, points))
     return ratios, settle, failed, float(np.nanmax(ratios))
 
 
@@ -319,7 +335,8 @@ class _Search:
     """Shared state of one bisection: robot, set, budget and the cache of evaluations."""
 
     def __init__(self, robot, trajectory, torque_limit, error, speed, dt, band, samples,
-                 max_corners, seed, t_final):
+                 max_corners, seed, t_final, workers=1):
+        self.workers = integer(workers, "workers", 1, 64)
         self.robot = resolve_robot(robot if robot is not None else "puma560")
         n = self.robot.n
         self.trajectory = trajectory if trajectory is not None else \
@@ -347,7 +364,7 @@ class _Search:
         tf = self.t_final(t1 + t2)
         ratios, settle, failed, worst = check_design(
             params, self.robot, self.trajectory, e0, qd0, self.dt, tf, self.limit, self.band,
-            stop_early, self.order)
+            stop_early, self.order, self.workers)
         ok = bool(worst <= 1.0)
         if ok or not stop_early:
             # worst first next time: the design that fails fails on its first run
@@ -381,7 +398,8 @@ def shortest_time_for_budget(robot=None, torque_limit=None, error=0.5, speed=0.0
                              t_min: float = 0.05, t_max: float = 60.0, rtol: float = 0.01,
                              start: float | None = None, band: float = 1e-3,
                              samples: int = 16, max_corners: int = 64, seed: int = 0,
-                             t_final: float | None = None) -> BudgetResult:
+                             t_final: float | None = None, workers: int = 2
+                             ) -> BudgetResult:
     """The shortest predefined time T = T1 + T2 (T1 / T2 = ``ratio``, default the paper's
     1.8187 / 1.0617) whose design keeps the command within ``torque_limit`` from the box
     ``q0 - q_des(0) in [-error, error]^n, qd0 in [-speed, speed]^n``.
@@ -398,10 +416,12 @@ def shortest_time_for_budget(robot=None, torque_limit=None, error=0.5, speed=0.0
     (default: the paper's 2.88 s) by factors of 2 inside [t_min, t_max], then bisected in
     log T until the passing and the failing T differ by less than ``rtol``.  Returns a
     :class:`BudgetResult` (``feasible`` False if even t_max fails; ``neighbour`` is the
-    failing design just shorter).  See the module docstring for what is guaranteed.
+    failing design just shorter; its worst ratio is a lower bound, since its runs stop at
+    the first excess).  ``workers``: threads for the runs of a design (the answer does not
+    depend on it).  See the module docstring for what is guaranteed.
     """
     s = _Search(robot, trajectory, torque_limit, error, speed, dt, band, samples,
-                max_corners, seed, t_final)
+                max_corners, seed, t_final, workers)
     n = s.robot.n
     r = _ratio(s.robot, params, n, ratio)
     base = _base_params(params)
@@ -459,7 +479,8 @@ def largest_box_for_budget(T1: float, T2: float, robot=None, torque_limit=None, 
                            speed=0.0, *, params=None, trajectory=None, dt: float = 1e-4,
                            s_max: float = 1e3, s_min: float = 1e-3, rtol: float = 0.01,
                            band: float = 1e-3, samples: int = 16, max_corners: int = 64,
-                           seed: int = 0, t_final: float | None = None) -> BudgetResult:
+                           seed: int = 0, t_final: float | None = None, workers: int = 2
+                           ) -> BudgetResult:
     """The largest scale s such that the design for (T1, T2) (:func:`gains_for_settling_time`)
     keeps the command within ``torque_limit`` from the box (s error, s speed) -- ``error``
     and ``speed`` give the box's shape (E and V scale together).
@@ -471,7 +492,7 @@ def largest_box_for_budget(T1: float, T2: float, robot=None, torque_limit=None, 
     budget), and True with scale s_max if s_max passes.
     """
     s = _Search(robot, trajectory, torque_limit, error, speed, dt, band, samples,
-                max_corners, seed, t_final)
+                max_corners, seed, t_final, workers)
     n = s.robot.n
     if not (np.any(s.error > 0) or np.any(s.speed > 0)):
         raise InvalidInputError("error and speed are all 0: the box has no size to scale")

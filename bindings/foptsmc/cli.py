@@ -397,7 +397,8 @@ def _cmd_budget(args) -> int:
     error = args.error[0] if len(args.error) == 1 else args.error
     speed = args.speed[0] if len(args.speed) == 1 else args.speed
     common = dict(robot=robot, torque_limit=lim, error=error, speed=speed, dt=args.dt,
-                  samples=args.samples, seed=args.seed, band=args.band, rtol=args.rtol)
+                  samples=args.samples, seed=args.seed, band=args.band, rtol=args.rtol,
+                  workers=args.workers)
     t0 = time.perf_counter()
     if args.T1 is None:
         print("searching the shortest predefined time for the torque budget ...")
@@ -592,6 +593,9 @@ def main(argv: list[str] | None = None) -> int:
                     help="error band of the settling times (rad)")
     bg.add_argument("--rtol", type=positive_float, default=0.01,
                     help="relative tolerance of the bisection (default 0.01)")
+    bg.add_argument("--workers", type=positive_int, default=2,
+                    help="threads running a design's runs (default 2; the answer does not "
+                         "depend on it)")
     bg.add_argument("--out", type=out_dir, metavar="DIR", help="write budget.json there")
     bg.set_defaults(func=_cmd_budget)
     cg = sub.add_parser("codegen", help="write a robot's C project (library + example loop)")
