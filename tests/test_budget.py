@@ -95,6 +95,22 @@ def test_user_ratio_and_kept_gains():
     assert res.params.phi1 == 4.0 and res.params.a3 == 1e-4
 
 
+def test_speed_about_the_trajectory():
+    # The paper's trajectory starts at qd_des(0) = (1.05, 0.42, 0) rad/s: from rest even the
+    # box's centre asks more than AKB's limits of the paper's design (T1 + T2 = 2.88 s);
+    # about the trajectory's velocity it serves a small box (about 16 mrad at dt = 1e-4).
+    t1, t2 = foptsmc.predefined_time_bound()
+    rest = budget.largest_box_for_budget(t1, t2, error=1.0, s_min=0.01, **FAST)
+    assert not rest.feasible and rest.worst_ratio > 1.0
+    assert "NO box" in rest.summary()
+    moving = budget.largest_box_for_budget(t1, t2, error=1.0, speed_about="trajectory",
+                                           **FAST)
+    assert moving.feasible and 0.005 < moving.scale < 0.1
+    assert moving.to_dict()["speed_about"] == "trajectory"
+    with pytest.raises(foptsmc.InvalidInputError, match="speed_about"):
+        budget.largest_box_for_budget(t1, t2, speed_about="moving")
+
+
 def test_an_impossible_budget_is_reported_not_hidden():
     # 5 N m cannot even hold the PUMA against gravity: no T in range passes
     res = budget.shortest_time_for_budget(error=0.1, torque_limit=5.0, dt=1e-3, samples=0,

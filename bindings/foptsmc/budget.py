@@ -5,7 +5,8 @@ The paper's gains assume unlimited torque: Table 1 asks 774 / 1174 / 201 N m at 
 its own scenario, six times the PUMA 560's joint-2 limit (AKB Table 7).  With a torque
 budget L (N m per joint) and a box of initial conditions
 
-    q0 - q_des(0) in [-E, E]^n,    qd0 in [-V, V]^n,
+    q0 - q_des(0) in [-E, E]^n,    qd0 in [-V, V]^n   (speed_about="rest", the default;
+                                    "trajectory": qd0 - qd_des(0) in [-V, V]^n),
 
 this module searches, by bisection over closed-loop simulations,
 
@@ -62,8 +63,8 @@ class BudgetResult:
     ``scale``: the box scale it serves (1 for :func:`shortest_time_for_budget`), so the box
     is ``error`` = scale E, ``speed`` = scale V; ``feasible``: whether the test set stays
     within the budget (False when no design in the searched range does: then the fields
-    describe the best one tried); ``e0``, ``qd0`` (m, n): the test set's initial errors and
-    velocities; ``peak_ratio`` (m, n): max_t |tau_command_i| / L_i of each run (inf for a
+    describe the best one tried); ``e0``, ``qd0`` (m, n): the test set's initial errors
+    q0 - q_des(0) and velocities (qd0, or qd0 - qd_des(0) with ``speed_about="trajectory"``); ``peak_ratio`` (m, n): max_t |tau_command_i| / L_i of each run (inf for a
     run that diverged); ``settling_time`` (m,): time after which max_i |e_i| stays below
     ``band`` (None: not settled by ``t_final`` or diverged); ``failed``: messages of runs
     that diverged (index -> message); ``neighbour``: the nearest failing design of the
@@ -91,6 +92,7 @@ class BudgetResult:
     dt: float
     t_final: float
     band: float
+    speed_about: str = "rest"
     guarantee: str = GUARANTEE
 
     @property
@@ -129,7 +131,7 @@ class BudgetResult:
             "failed": {str(k): v for k, v in self.failed.items()},
             "neighbour": self.neighbour, "evaluations": self.evaluations,
             "dt": self.dt, "t_final": self.t_final, "band": self.band,
-            "guarantee": self.guarantee,
+            "speed_about": self.speed_about, "guarantee": self.guarantee,
         }
 
     def summary(self) -> str:
@@ -138,14 +140,18 @@ class BudgetResult:
         what = ("shortest predefined time for the budget" if self.kind == "shortest_time"
                 else "largest box for the budget")
         lines = [f"{what}: robot {self.robot}, torque limit {lim} N m"]
-        if not self.feasible:
+        if not self.feasible and self.kind == "shortest_time":
             lines.append("  NO design in the searched range keeps the command within the "
-                         "budget; the best one tried:")
+                         "budget; the longest one tried:")
+        elif not self.feasible:
+            lines.append("  NO box: even the smallest box tried exceeds the budget (the "
+                         "start itself, e.g. the trajectory's initial velocity, needs more):")
         lines += [
             f"  T1 + T2 = {self.T1:.4f} + {self.T2:.4f} = {self.bound:.4f} s "
             f"(a1 = a2 = {self.params.a1:.6g}, b1 = b2 = {self.params.b1:.6g})",
             "  box: |q0 - q_des(0)| <= " + " / ".join(f"{v:.4g}" for v in self.error)
-            + " rad, |qd0| <= " + " / ".join(f"{v:.4g}" for v in self.speed)
+            + (" rad, |qd0| <= " if self.speed_about == "rest" else
+               " rad, |qd0 - qd_des(0)| <= ") + " / ".join(f"{v:.4g}" for v in self.speed)
             + f" rad/s (scale {self.scale:.4g})",
             f"  test set: {len(self.settling_time)} initial conditions, dt = {self.dt:g} s, "
             f"t_final = {self.t_final:.4g} s",
@@ -295,14 +301,15 @@ def _run_point(params, robot, trajectory, q0, qd0, dt, t_final, limit, band, sto
 
 
 def check_design(params, robot, trajectory, e0, qd0, dt, t_final, limit, band,
-                 stop_early=True, order=None, workers=1):
+                 stop_early=True, order=None, workers=1, speed_about="rest"):
     """Run the test set for one design.  Returns (ratios (m, n), settling times, failed,
     worst ratio).  With ``stop_early``, no run starts once one is above the budget (the
     rows of runs not made are NaN, and the worst ratio is then a lower bound); ``order``
     is the order to try the points in (worst first).  ``workers`` threads run the points
     (each run is its own C loop; whether the design passes does not depend on it)."""
     m, n = e0.shape
-    q_des0 = trajectory.evaluate(0.0)[0]
+    q_des0, qd_des0, _ = trajectory.evaluate(0.0)
+    qd_base = qd_des0 if speed_about == "trajectory" else np.zeros(n)
     ratios = np.full((m, n), np.nan)
     settle = [None] * m
     failed = {}
@@ -311,7 +318,8 @@ def check_design(params, robot, trajectory, e0, qd0, dt, t_final, limit, band,
     def one(i):
         if stop_early and over:
             return
-        r, s, msg = _run_point(params, robot, trajectory, q_des0 + e0[i], qd0[i], dt, t_final,
+        r, s, msg = _run_point(params, robot, trajectory, q_des0 + e0[i], qd_base + qd0[i],
+                               dt, t_final,
                                limit, band, 1.0 if stop_early else None)
         ratios[i], settle[i] = r, s
         if msg is not None:
@@ -335,8 +343,13 @@ class _Search:
     """Shared state of one bisection: robot, set, budget and the cache of evaluations."""
 
     def __init__(self, robot, trajectory, torque_limit, error, speed, dt, band, samples,
-                 max_corners, seed, t_final, workers=1):
+                 max_corners, seed, t_final, workers=1, speed_about="rest"):
         self.workers = integer(workers, "workers", 1, 64)
+        if speed_about not in ("rest", "trajectory"):
+            raise InvalidInputError(f"speed_about = {show(speed_about)} must be 'rest' "
+                                    "(qd0 in [-V, V]) or 'trajectory' (qd0 - qd_des(0) in "
+                                    "[-V, V])")
+        self.speed_about = speed_about
         self.robot = resolve_robot(robot if robot is not None else "puma560")
         n = self.robot.n
         self.trajectory = trajectory if trajectory is not None else \
@@ -364,7 +377,7 @@ class _Search:
         tf = self.t_final(t1 + t2)
         ratios, settle, failed, worst = check_design(
             params, self.robot, self.trajectory, e0, qd0, self.dt, tf, self.limit, self.band,
-            stop_early, self.order, self.workers)
+            stop_early, self.order, self.workers, self.speed_about)
         ok = bool(worst <= 1.0)
         if ok or not stop_early:
             # worst first next time: the design that fails fails on its first run
@@ -390,7 +403,8 @@ class _Search:
                 "T1": neighbour["T1"], "T2": neighbour["T2"], "scale": neighbour["scale"],
                 "worst_ratio": None if not math.isfinite(neighbour["worst"])
                 else neighbour["worst"]},
-            evaluations=self.evaluations, dt=self.dt, t_final=best["t_final"], band=self.band)
+            evaluations=self.evaluations, dt=self.dt, t_final=best["t_final"], band=self.band,
+            speed_about=self.speed_about)
 
 
 def shortest_time_for_budget(robot=None, torque_limit=None, error=0.5, speed=0.0, *,
@@ -398,8 +412,8 @@ def shortest_time_for_budget(robot=None, torque_limit=None, error=0.5, speed=0.0
                              t_min: float = 0.05, t_max: float = 60.0, rtol: float = 0.01,
                              start: float | None = None, band: float = 1e-3,
                              samples: int = 16, max_corners: int = 64, seed: int = 0,
-                             t_final: float | None = None, workers: int = 2
-                             ) -> BudgetResult:
+                             t_final: float | None = None, workers: int = 2,
+                             speed_about: str = "rest") -> BudgetResult:
     """The shortest predefined time T = T1 + T2 (T1 / T2 = ``ratio``, default the paper's
     1.8187 / 1.0617) whose design keeps the command within ``torque_limit`` from the box
     ``q0 - q_des(0) in [-error, error]^n, qd0 in [-speed, speed]^n``.
@@ -407,7 +421,10 @@ def shortest_time_for_budget(robot=None, torque_limit=None, error=0.5, speed=0.0
     ``robot``: a :class:`Robot` or built-in name (default the PUMA 560, on its default
     trajectory -- the paper's); ``torque_limit``: n values in N m (inf: unlimited joint;
     default the robot's, AKB Table 7 for the PUMA); ``error``, ``speed``: the box's
-    half-sides (a number or n values, >= 0); ``params``: the other gains (a3, alpha, phi,
+    half-sides (a number or n values, >= 0); ``speed_about``: "rest" (qd0 in [-V, V]^n, as
+    an arm starting at rest; on the paper's trajectory qd_des(0) = (1.05, 0.42, 0) rad/s,
+    so even the box's centre starts with a velocity error) or "trajectory"
+    (qd0 - qd_des(0) in [-V, V]^n); ``params``: the other gains (a3, alpha, phi,
     eta, mu, layers) to keep -- a1 = a2, b1 = b2 come from :func:`gains_for_settling_time`.
 
     Each design runs the test set (:func:`initial_conditions`: corners, centre, ``samples`` seeded
@@ -421,7 +438,7 @@ def shortest_time_for_budget(robot=None, torque_limit=None, error=0.5, speed=0.0
     depend on it).  See the module docstring for what is guaranteed.
     """
     s = _Search(robot, trajectory, torque_limit, error, speed, dt, band, samples,
-                max_corners, seed, t_final, workers)
+                max_corners, seed, t_final, workers, speed_about)
     n = s.robot.n
     r = _ratio(s.robot, params, n, ratio)
     base = _base_params(params)
@@ -479,8 +496,8 @@ def largest_box_for_budget(T1: float, T2: float, robot=None, torque_limit=None, 
                            speed=0.0, *, params=None, trajectory=None, dt: float = 1e-4,
                            s_max: float = 1e3, s_min: float = 1e-3, rtol: float = 0.01,
                            band: float = 1e-3, samples: int = 16, max_corners: int = 64,
-                           seed: int = 0, t_final: float | None = None, workers: int = 2
-                           ) -> BudgetResult:
+                           seed: int = 0, t_final: float | None = None, workers: int = 2,
+                           speed_about: str = "rest") -> BudgetResult:
     """The largest scale s such that the design for (T1, T2) (:func:`gains_for_settling_time`)
     keeps the command within ``torque_limit`` from the box (s error, s speed) -- ``error``
     and ``speed`` give the box's shape (E and V scale together).
@@ -492,7 +509,7 @@ def largest_box_for_budget(T1: float, T2: float, robot=None, torque_limit=None, 
     budget), and True with scale s_max if s_max passes.
     """
     s = _Search(robot, trajectory, torque_limit, error, speed, dt, band, samples,
-                max_corners, seed, t_final, workers)
+                max_corners, seed, t_final, workers, speed_about)
     n = s.robot.n
     if not (np.any(s.error > 0) or np.any(s.speed > 0)):
         raise InvalidInputError("error and speed are all 0: the box has no size to scale")

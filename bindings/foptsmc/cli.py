@@ -398,7 +398,7 @@ def _cmd_budget(args) -> int:
     speed = args.speed[0] if len(args.speed) == 1 else args.speed
     common = dict(robot=robot, torque_limit=lim, error=error, speed=speed, dt=args.dt,
                   samples=args.samples, seed=args.seed, band=args.band, rtol=args.rtol,
-                  workers=args.workers)
+                  workers=args.workers, speed_about=args.speed_about)
     t0 = time.perf_counter()
     if args.T1 is None:
         print("searching the shortest predefined time for the torque budget ...")
@@ -593,6 +593,9 @@ def main(argv: list[str] | None = None) -> int:
                     help="error band of the settling times (rad)")
     bg.add_argument("--rtol", type=positive_float, default=0.01,
                     help="relative tolerance of the bisection (default 0.01)")
+    bg.add_argument("--speed-about", choices=("rest", "trajectory"), default="rest",
+                    help="the speed box is about rest (qd0 in [-V, V], default) or about "
+                         "the trajectory's initial velocity (qd0 - qd_des(0) in [-V, V])")
     bg.add_argument("--workers", type=positive_int, default=2,
                     help="threads running a design's runs (default 2; the answer does not "
                          "depend on it)")
