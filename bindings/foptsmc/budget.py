@@ -214,7 +214,7 @@ def _limits(robot, torque_limit) -> np.ndarray:
     return lim
 
 
-def _ratio(robot, params, n: int, ratio) -> float:
+def _ratio(n: int, ratio) -> float:
     if ratio is None:
         t1, t2 = predefined_time_bound(FoPtSMCParams(), n=n)  # Table 1: 1.8187 / 1.0617
         return t1 / t2
@@ -440,7 +440,7 @@ def shortest_time_for_budget(robot=None, torque_limit=None, error=0.5, speed=0.0
     s = _Search(robot, trajectory, torque_limit, error, speed, dt, band, samples,
                 max_corners, seed, t_final, workers, speed_about)
     n = s.robot.n
-    r = _ratio(s.robot, params, n, ratio)
+    r = _ratio(n, ratio)
     base = _base_params(params)
     eta, mu = base.pop("eta", FoPtSMCParams().eta), base.pop("mu", FoPtSMCParams().mu)
     t_min = _positive_scalar(t_min, "t_min")

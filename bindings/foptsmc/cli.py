@@ -1,6 +1,7 @@
 """Command line of foptsmc.
 
-  foptsmc reproduce         the paper's Section 4: figures, data and metrics table (main job)
+  foptsmc reproduce         the paper's Section 4: figures, data and metrics table (main job),
+                            then the practice section (torque limits, boundary layers, dt)
   foptsmc montecarlo        the predefined-time bound from many initial conditions
   foptsmc run               one scenario run with a short summary (any robot)
   foptsmc budget            gains for a torque budget: shortest predefined time, largest box
@@ -569,7 +570,7 @@ def main(argv: list[str] | None = None) -> int:
     r.set_defaults(func=_cmd_run)
     bg = sub.add_parser("budget", help="gains for a torque budget: shortest predefined time "
                                        "for a box of initial conditions, or largest box for "
-                                       "--T1/--T2")
+                                       "--T1/--T2 (exit status 3: none passes)")
     _add_robot_args(bg, "puma560")
     bg.add_argument("--error", type=nonnegative_float, nargs="+", default=[0.5],
                     metavar="RAD", help="box half-side of q0 - q_des(0): 1 or n values "

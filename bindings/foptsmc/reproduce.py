@@ -10,6 +10,11 @@ Controllers compared (10 s, 10 kHz, Table 1, x(0) = (-0.2, -0.2, -0.2), xd(0) = 
 * ``baseline_matched`` -- the same with kappa1 raised until its largest peak |tau| equals
   FoPtSMC's (within 2 %, by bisection): the "similar peak torque" criterion of a fair
   comparison, computed, not chosen by hand.
+
+With ``practice=True`` (the command line's default; ``--no-practice`` skips it) the
+practice section of :mod:`foptsmc.practice` follows -- the PUMA 560 under its real torque
+limits, boundary layers, dt -- and writes its own files beside these, which it leaves
+unchanged.
 """
 from __future__ import annotations
 
