@@ -10,6 +10,11 @@ Controllers compared (10 s, 10 kHz, Table 1, x(0) = (-0.2, -0.2, -0.2), xd(0) = 
 * ``baseline_matched`` -- the same with kappa1 raised until its largest peak |tau| equals
   FoPtSMC's (within 2 %, by bisection): the "similar peak torque" criterion of a fair
   comparison, computed, not chosen by hand.
+
+With ``practice=True`` (the command line's default; ``--no-practice`` skips it) the
+practice section of :mod:`foptsmc.practice` follows -- the PUMA 560 under its real torque
+limits, boundary layers, dt -- and writes its own files beside these, which it leaves
+unchanged.
 """
 from __future__ import annotations
 
@@ -195,8 +200,17 @@ def save_data(runs: dict, out: pathlib.Path) -> pathlib.Path:
 
 
 def reproduce(out: str | pathlib.Path = "results/reproduce", t_final: float = 10.0,
-              dt: float = 1e-4, match: bool = True, progress: bool = False) -> dict:
-    """Run, plot, tabulate; return {"files": [...], "table": rows}."""
+              dt: float = 1e-4, match: bool = True, progress: bool = False,
+              practice: bool = False, practice_options: dict | None = None) -> dict:
+    """Run, plot, tabulate; return {"files": [...], "table": rows} (and "practice": the
+    practice report when ``practice``).
+
+    ``practice``: also the practice section (:mod:`foptsmc.practice`: the PUMA 560 under
+    its torque limits, boundary layers, dt), with runs of ``t_final`` at ``dt`` and
+    ``practice_options`` passed to :func:`foptsmc.practice.run`; its files
+    (``practice.md``, ``practice.json``, ``practice_*.png``) are written beside the
+    paper's, which it leaves unchanged.  ``foptsmc reproduce`` turns it on
+    (``--no-practice`` skips it)."""
     out = pathlib.Path(out)
     out.mkdir(parents=True, exist_ok=True)
     t1, t2 = predefined_time_bound()
@@ -210,4 +224,12 @@ def reproduce(out: str | pathlib.Path = "results/reproduce", t_final: float = 10
     js.write_text(json.dumps({"t_final": t_final, "dt": dt, "T1": t1, "T2": t2,
                               "controllers": rows}, indent=2))
     files += [md, js]
-    return {"files": files, "table": rows}
+    result = {"files": files, "table": rows}
+    if practice:
+        from . import practice as _practice
+
+        report = _practice.run(t_final=t_final, dt=dt, progress=progress,
+                               **(practice_options or {}))
+        result["files"] += _practice.write(report, out)
+        result["practice"] = report
+    return result
