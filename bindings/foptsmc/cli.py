@@ -2,6 +2,7 @@
 
   foptsmc reproduce         the paper's Section 4: figures, data and metrics table (main job)
   foptsmc montecarlo        the predefined-time bound from many initial conditions
+  foptsmc sweep             a parameter sweep (TOML spec) fanned out with Dask
   foptsmc run               one scenario run with a short summary (any robot)
   foptsmc codegen           a robot's self-contained C project (CMake) from a URDF
   foptsmc bench             latency and throughput (C, cffi, Python, CasADi), real-time loop
@@ -363,7 +364,7 @@ def _cmd_montecarlo(args) -> int:
         raise CLIError(f"--t-final {args.t_final:g} must exceed the predefined-time bound "
                        f"T1 + T2 = {bound:.4f} s")
     report = montecarlo.run(n=args.n, seed=args.seed, band=args.band, t_final=args.t_final,
-                            progress=_progress())
+                            progress=_progress(), workers=args.workers)
     for name, s in report["summary"].items():
         print(f"{name:8s}: {100 * s['fraction_inside_band_after_bound']:.1f}% of {args.n} "
               f"inside |e| < {args.band:g} rad from T1 + T2 = {report['bound']:.4f} s on; "
@@ -438,7 +439,11 @@ def main(argv: list[str] | None = None) -> int:
                     help="duration (s), default 6; must exceed T1 + T2")
     mc.add_argument("--out", type=out_dir, default="results/montecarlo", metavar="DIR",
                     help="output folder")
+    mc.add_argument("--workers", type=positive_int, default=None, metavar="N",
+                    help="run on a local Dask cluster of N processes (default: in-process)")
     mc.set_defaults(func=_cmd_montecarlo)
+    from .sweep.cli import add_parser as _add_sweep
+    _add_sweep(sub, positive_int, out_dir)
     bb = sub.add_parser("bench", help="timing benchmarks, written as JSON and Markdown")
     bb.add_argument("--out", type=out_dir, default="results/bench", metavar="DIR",
                     help="output folder")

@@ -2,27 +2,32 @@
 
 For N initial conditions drawn with a seed -- positions uniform within +-1.5 rad of
 x_d(0), velocities uniform in [-2, 2] rad/s -- both controllers run the paper's scenario in
-C.  Reported per controller: the fraction of runs whose max_i |e_i| stays below the error
+C.  The study is a sweep (:func:`spec`, run by :mod:`foptsmc.sweep`): in this process by
+default, or fanned out on Dask workers.  Reported per controller: the fraction of runs whose max_i |e_i| stays below the error
 band from T1 + T2 on, and the distribution of settling times (the time after which the
 error stays in the band) against the bound.  Runs that fail numerically are counted and
 reported, not dropped.
 """
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 import pathlib
 
 import numpy as np
 
-from .errors import FoptsmcError
-from .metrics import settling_time
 from .model import paper_trajectory
 from .params import BaselineParams, FoPtSMCParams, predefined_time_bound
-from .simulate import simulate
 
 
-def draw_initial_conditions(n: int, seed: int, q_spread: float = 1.5, qd_spread: float = 2.0):
+Q_SPREAD, QD_SPREAD = 1.5, 2.0
+
+
+def draw_initial_conditions(n: int, seed: int, q_spread: float = Q_SPREAD,
+                            qd_spread: float = QD_SPREAD):
+    """(q0, qd0), each (n, 3): the initial conditions of :func:`run` -- the ones its sweep
+    spec (:func:`spec`) expands to."""
     rng = np.random.default_rng(seed)
     q_des0 = paper_trajectory(0.0)[0]
     q0 = q_des0 + rng.uniform(-q_spread, q_spread, size=(n, 3))
@@ -30,9 +35,37 @@ def draw_initial_conditions(n: int, seed: int, q_spread: float = 1.5, qd_spread:
     return q0, qd0
 
 
+def spec(n: int = 200, seed: int = 1, band: float = 1e-3, t_final: float = 6.0,
+         dt: float = 1e-4, params: FoPtSMCParams | None = None,
+         baseline: BaselineParams | None = None, batch_size: int = 8) -> dict:
+    """The Monte Carlo study as a sweep spec (:mod:`foptsmc.sweep.spec`): the PUMA 560 on
+    the paper's trajectory, both controllers, ``n`` random draws of q(0) - x_d(0) in
+    [-1.5, 1.5]^3 rad and qd(0) in [-2, 2]^3 rad/s (in this order, from
+    ``default_rng(seed)``)."""
+    params = params or FoPtSMCParams()
+    baseline = baseline or BaselineParams()
+    return {
+        "sweep": {"name": "montecarlo", "mode": "random", "samples": n, "seed": seed,
+                  "batch_size": batch_size, "band": band},
+        "robot": {"name": "puma560"},
+        "trajectory": {"kind": "paper"},
+        "run": {"t_final": t_final, "dt": dt},
+        "controllers": [
+            {"label": "foptsmc", "kind": "foptsmc", "params": dataclasses.asdict(params)},
+            {"label": "baseline", "kind": "baseline", "params": dataclasses.asdict(baseline)}],
+        "axes": {"q0_offset": {"uniform": [-Q_SPREAD, Q_SPREAD]},
+                 "qd0": {"uniform": [-QD_SPREAD, QD_SPREAD]}},
+    }
+
+
 def run(n: int = 200, seed: int = 1, band: float = 1e-3, t_final: float = 6.0,
         dt: float = 1e-4, params: FoPtSMCParams | None = None,
-        baseline: BaselineParams | None = None, progress: bool = True) -> dict:
+        baseline: BaselineParams | None = None, progress: bool = True,
+        workers: int | None = None, scheduler: str | None = None) -> dict:
+    """The study, run as a sweep: in this process (``workers`` None or 0), on a local Dask
+    cluster of ``workers`` processes, or on the cluster at ``scheduler``."""
+    from . import sweep
+
     params = params or FoPtSMCParams()
     baseline = baseline or BaselineParams()
     t1, t2 = predefined_time_bound(params)
@@ -47,27 +80,25 @@ def run(n: int = 200, seed: int = 1, band: float = 1e-3, t_final: float = 6.0,
             raise ValueError(f"{name} = {value!r} must be a positive finite number")
     if t_final <= bound:
         raise ValueError(f"t_final = {t_final:g} s must exceed T1 + T2 = {bound:.4f} s")
-    q0s, qd0s = draw_initial_conditions(n, seed)
-    ctrls = {"foptsmc": params, "baseline": baseline}
-    per = {name: {"settling_time": [], "inside_band_after_bound": [], "failed": []}
-           for name in ctrls}
-    iterator = range(n)
-    if progress:
-        from tqdm import tqdm
-        # disable=None: no bar when stderr is not a terminal (logs, CI, pipes).
-        iterator = tqdm(iterator, desc="monte carlo", unit="initial condition", disable=None)
-    for i in iterator:
-        for name, p in ctrls.items():
-            try:
-                r = simulate(name, t_final=t_final, dt=dt, q0=q0s[i], qd0=qd0s[i], params=p)
-            except FoptsmcError as exc:
-                per[name]["settling_time"].append(None)
-                per[name]["inside_band_after_bound"].append(False)
-                per[name]["failed"].append({"index": i, "error": str(exc)})
-                continue
-            ts = settling_time(r.t, r.e, band)
-            per[name]["settling_time"].append(ts)
-            per[name]["inside_band_after_bound"].append(bool(ts is not None and ts <= bound))
+    study = spec(int(n), int(seed), float(band), float(t_final), float(dt), params, baseline)
+    outcome = sweep.execute(study, workers=0 if workers is None and scheduler is None
+                            else workers, scheduler=scheduler, progress=progress,
+                            desc="monte carlo")
+    rows = outcome.table.to_pydict()
+    q0s, qd0s = (np.column_stack([rows[f"{k}_{j}"] for j in range(3)])
+                 for k in ("q0", "qd0"))
+    per = {}
+    for name in ("foptsmc", "baseline"):
+        mine = [i for i, c in enumerate(rows["controller"]) if c == name]
+        d = per[name] = {"settling_time": [], "inside_band_after_bound": [], "failed": []}
+        for i in mine:
+            ts = rows["settling_time"][i]
+            ts = None if math.isnan(ts) else ts
+            d["settling_time"].append(ts)
+            d["inside_band_after_bound"].append(bool(ts is not None and ts <= bound))
+            if rows["error"][i]:
+                d["failed"].append({"index": rows["sample"][i], "error": rows["error"][i]})
+    q0s, qd0s = q0s[:n], qd0s[:n]  # the foptsmc rows: one per draw, in draw order
     summary = {}
     for name, d in per.items():
         ts = np.array([np.nan if v is None else v for v in d["settling_time"]])
@@ -83,7 +114,7 @@ def run(n: int = 200, seed: int = 1, band: float = 1e-3, t_final: float = 6.0,
     return {"n": n, "seed": seed, "band_rad": band, "t_final": t_final, "dt": dt,
             "T1": t1, "T2": t2, "bound": bound,
             "initial_conditions": {"q0": q0s.tolist(), "qd0": qd0s.tolist(),
-                                   "q_spread_rad": 1.5, "qd_spread_rad_s": 2.0},
+                                   "q_spread_rad": Q_SPREAD, "qd_spread_rad_s": QD_SPREAD},
             "summary": summary, "runs": per}
 
 

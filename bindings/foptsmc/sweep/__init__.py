@@ -10,16 +10,25 @@
 """
 from __future__ import annotations
 
-from .spec import Plan, Spec, SpecError, expand, load
-from .store import SweepError
-
 __all__ = ["Plan", "Spec", "SpecError", "SweepError", "expand", "load", "execute"]
+
+
+def __getattr__(name: str):
+    # Lazy: ``foptsmc --help`` imports .cli without loading the C library or Dask.
+    if name in ("Plan", "Spec", "SpecError", "expand", "load"):
+        from . import spec
+        return getattr(spec, name)
+    if name == "SweepError":
+        from .store import SweepError
+        return SweepError
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 def execute(spec, out=None, workers=None, scheduler=None, progress=True, desc="sweep"):
     """Load ``spec`` (a :class:`Spec`, a TOML path or a dict) and run it; see
     :func:`foptsmc.sweep.engine.execute`."""
     from . import engine
+    from .spec import Spec, load
     if not isinstance(spec, Spec):
         spec = load(spec)
     return engine.execute(spec, out=out, workers=workers, scheduler=scheduler,
