@@ -154,8 +154,7 @@ def draw_map(table, spec, m: dict, path: pathlib.Path) -> pathlib.Path | None:
         xs, ys = np.unique(x), np.unique(y)
         bound = np.asarray(cols["bound"], float)[sel]
         within = np.asarray(cols["settled_within_bound"])[sel]
-        cmap = plt.get_cmap("viridis").copy()
-        cmap.set_bad("0.8")
+        cmap = plt.get_cmap("viridis").with_extremes(bad="0.8")
         if random or xs.size * ys.size != x.size:
             im = ax.scatter(x, y, c=np.where(np.isfinite(v), v, np.nan), cmap=cmap, vmin=vmin,
                             vmax=vmax, s=18, plotnonfinite=True)

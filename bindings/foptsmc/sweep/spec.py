@@ -412,8 +412,10 @@ def load(source, base: pathlib.Path | None = None) -> Spec:
 
     run = dict(_table(raw.get("run", {}), "run"))
     _unknown(run, SIMULATE_OPTIONS, "run")
-    run.setdefault("t_final", 6.0)
-    run.setdefault("dt", 1e-4)
+    axes_given = set(_table(raw.get("axes", {}), "axes"))
+    for k, default in (("t_final", 6.0), ("dt", 1e-4)):
+        if k not in axes_given:
+            run.setdefault(k, default)
     for k in list(run):
         if k not in ("t_final", "dt", "substeps"):
             _require(k, f"run.{k}")
