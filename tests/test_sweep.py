@@ -17,7 +17,7 @@ import pytest
 import foptsmc
 from foptsmc import cli, montecarlo, sweep
 from foptsmc.sweep import engine, report, run as sweep_run, spec as sweep_spec
-from foptsmc.sweep.store import SweepError
+from foptsmc.sweep.store import SweepError, rows_identical
 
 SIM_OPTIONS = set(inspect.signature(foptsmc.simulate).parameters)
 
@@ -46,6 +46,7 @@ def assert_rows_identical(a, b):
             assert np.array_equal(x.view(np.int64), y.view(np.int64)), name
         else:
             assert list(x) == list(y), name
+    assert rows_identical(a, b)
 
 
 # --- the spec ------------------------------------------------------------------------------

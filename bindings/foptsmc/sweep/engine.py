@@ -88,7 +88,9 @@ def execute(spec: Spec, out=None, workers: int | None = None, scheduler: str | N
                 bar.update(len(rows["run"]))
         elif todo:
             from dask.distributed import as_completed
+            tc = time.perf_counter()
             client, cluster = _client(workers, scheduler)
+            stats["cluster_start_s"] = time.perf_counter() - tc
             try:
                 threads = sum(client.nthreads().values())
                 stats["workers"] = len(client.nthreads())
@@ -125,6 +127,7 @@ def execute(spec: Spec, out=None, workers: int | None = None, scheduler: str | N
     finally:
         bar.close()
     stats["elapsed_s"] = time.perf_counter() - t0
+    stats["cluster_start_s"] = stats.get("cluster_start_s", 0.0)
     runs_run = plan.runs - rows_done
     stats["runs_run"] = runs_run
     stats["runs_per_s"] = runs_run / stats["elapsed_s"] if runs_run else None

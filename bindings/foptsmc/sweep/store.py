@@ -32,6 +32,24 @@ def to_table(rows: dict) -> pa.Table:
     return pa.table({k: pa.array(v) for k, v in rows.items()})
 
 
+def rows_identical(a: pa.Table, b: pa.Table, ignore=("wall_time_s",)) -> bool:
+    """Same columns and, except ``ignore``, the same values bit for bit (NaN included)."""
+    import numpy as np
+    if a.column_names != b.column_names or a.num_rows != b.num_rows:
+        return False
+    for name in a.column_names:
+        if name in ignore:
+            continue
+        x = a[name].to_numpy(zero_copy_only=False)
+        y = b[name].to_numpy(zero_copy_only=False)
+        if x.dtype == np.float64 and y.dtype == np.float64:
+            if not np.array_equal(x.view(np.int64), y.view(np.int64)):
+                return False
+        elif list(x) != list(y):
+            return False
+    return True
+
+
 class Store:
     """Batch files under ``out`` for the sweep ``spec``."""
 
