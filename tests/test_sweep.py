@@ -426,3 +426,18 @@ def test_summary_of_rows():
     assert s["fop"]["runs"] == 8 and s["fop"]["bound_s"] == [pytest.approx(0.45)]
     assert s["base"]["fraction_settled_within_bound"] is None
     assert "| fop | 8 | 0 / 0 |" in report.markdown(s, out.stats, 1e-3)
+
+
+STUDIES = sorted((pathlib.Path(__file__).resolve().parent.parent / "studies").glob("*.toml"))
+
+
+@pytest.mark.parametrize("path", STUDIES, ids=[p.stem for p in STUDIES])
+def test_published_studies_are_valid_specs(path):
+    """The studies load -- or, needing simulate(torque_limit=...), are refused for that
+    reason only (until the options of issue 9 are in)."""
+    if "torque_limit" in path.read_text() and "torque_limit" not in SIM_OPTIONS:
+        with pytest.raises(sweep.SpecError, match="option torque_limit needs a foptsmc with"):
+            sweep.load(path)
+        return
+    plan = sweep.expand(sweep.load(path))
+    assert plan.runs >= 100

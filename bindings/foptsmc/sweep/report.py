@@ -20,6 +20,13 @@ import pathlib
 import numpy as np
 
 MAX_PANELS = 24
+UNITS = {"error_size": "rad", "speed": "rad/s", "dt": "s", "t_final": "s",
+         "torque_limit_scale": "x the torque limit", "quantization": "rad",
+         "disturbance_scale": "x v_u, v_d"}
+
+
+def _label(name: str) -> str:
+    return f"{name} ({UNITS[name]})" if name in UNITS else name
 
 
 def _q(x: np.ndarray, p: float):
@@ -176,8 +183,10 @@ def draw_map(table, spec, m: dict, path: pathlib.Path) -> pathlib.Path | None:
             ax.legend(fontsize=7, loc="upper right")
         ax.set_title(title + (f" (T1+T2 = {bound[0]:.2f} s)" if c["kind"] == "foptsmc"
                               and math.isfinite(bound[0]) else ""), fontsize=9)
-        ax.set_xlabel(m["x"])
-        ax.set_ylabel(m["y"])
+        ax.set_xlabel(_label(m["x"]))
+        ax.set_ylabel(_label(m["y"]))
+        if m["y"] == "torque_limit_scale" or m["x"] == "torque_limit_scale":
+            (ax.set_yscale if m["y"] == "torque_limit_scale" else ax.set_xscale)("log")
         cb = fig.colorbar(im, ax=ax)
         cb.set_label(m["value"] + (" (s; grey: never)" if m["value"] == "settling_time"
                                    else ""), fontsize=8)
