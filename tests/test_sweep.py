@@ -35,10 +35,10 @@ def small(**over) -> dict:
 
 
 def assert_rows_identical(a, b):
-    """Every column bit for bit (NaN included) except the wall time."""
+    """Every column bit for bit (NaN included) except the timings."""
     assert a.column_names == b.column_names
     for name in a.column_names:
-        if name == "wall_time_s":
+        if name in ("wall_time_s", "cpu_time_s"):
             continue
         x = a[name].to_numpy(zero_copy_only=False)
         y = b[name].to_numpy(zero_copy_only=False)

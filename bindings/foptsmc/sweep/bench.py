@@ -49,6 +49,11 @@ def study(runs: int, t_final: float, batch_size: int, dt: float = 1e-4) -> dict:
             "axes": {"q0_offset": {"uniform": [-1.0, 1.0]}, "qd0": {"uniform": [-1.0, 1.0]}}}
 
 
+def report_overhead(report: dict, batch_size: int) -> float:
+    """Per-run share of the per-task overhead (s)."""
+    return max(report["per_task_overhead"]["overhead_s_per_task"], 0.0) / batch_size
+
+
 def main(argv=None) -> int:
     from . import engine, load
     from .store import rows_identical
@@ -74,12 +79,14 @@ def main(argv=None) -> int:
         out = engine.execute(spec, workers=w, progress=False)
         st = out.stats
         in_worker = sum(out.table["wall_time_s"].to_pylist())
+        cpu = sum(out.table["cpu_time_s"].to_pylist())
         compute = st["elapsed_s"] - st["cluster_start_s"]
         report["throughput"][f"workers_{w}"] = {
             "elapsed_s": st["elapsed_s"], "cluster_start_s": st["cluster_start_s"],
             "runs_per_s_total": args.runs / st["elapsed_s"],
             "runs_per_s_after_start": args.runs / compute,
             "in_worker_s_per_run": in_worker / args.runs,
+            "in_worker_cpu_s_per_run": cpu / args.runs,
             "load_average_after": _load()}
         tables[w] = out.table
         print(f"{w} worker(s): {args.runs} runs in {st['elapsed_s']:.1f} s "
@@ -109,17 +116,24 @@ def main(argv=None) -> int:
           f"({100 * report['per_task_overhead']['overhead_fraction_of_a_batch']:.2f}% of a "
           f"batch of {args.batch_size} runs of {args.t_final:g} s)")
 
-    per_run = t1["in_worker_s_per_run"]
+    per_run = t1["in_worker_cpu_s_per_run"]
     eff = speedup / 2
     report["estimate_1e6_runs"] = {
         "s_per_run_one_core": 1 / t1["runs_per_s_after_start"],
+        "cpu_s_per_run": per_run,
         "parallel_efficiency_measured_2_cores": eff,
-        "hours_on": {str(n): 1e6 / (n * min(eff, 1.0) * t1["runs_per_s_after_start"]) / 3600
-                     for n in (2, 16, 64, 256)},
-        "note": f"{args.t_final:g} s runs at dt = 1e-4 (PUMA 560); assumes the measured "
-                "2-core efficiency holds for N cores (the batches are independent; the "
-                "driver writes one Parquet file per batch); per-run time in a worker "
-                f"{per_run * 1e3:.1f} ms",
+        "hours_on_measured_efficiency": {
+            str(n): 1e6 / (n * min(eff, 1.0) * t1["runs_per_s_after_start"]) / 3600
+            for n in (2, 16, 64, 256)},
+        "hours_on_dedicated_cores": {
+            str(n): 1e6 * (per_run + report_overhead(report, args.batch_size)) / n / 3600
+            for n in (2, 16, 64, 256)},
+        "note": f"{args.t_final:g} s runs at dt = 1e-4 (PUMA 560). 'measured efficiency': the "
+                "1-worker rate x N x the measured 2-worker efficiency (on this shared "
+                "machine, including other users' load); 'dedicated cores': the CPU time "
+                "per run in a worker plus the per-task overhead shared by a batch, N cores "
+                "doing nothing else (the batches are independent; the driver only writes "
+                "one Parquet file per batch)",
     }
     report["load_average_after"] = _load()
     path = pathlib.Path(args.out)

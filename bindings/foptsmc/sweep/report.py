@@ -41,6 +41,7 @@ def summary(table, spec) -> dict:
     """Per-controller summary of the rows ``table`` (pyarrow) of ``spec``."""
     cols = table.to_pydict()
     ctrl = np.array(cols["controller"], dtype=object)
+    designs = sorted({float(b) for b in cols["bound"] if math.isfinite(b)})
     out = {}
     for c in spec.data["controllers"]:
         m = ctrl == c["label"]
@@ -63,6 +64,9 @@ def summary(table, spec) -> dict:
             "fraction_settled": float(settled.mean()),
             "fraction_settled_within_bound": float(np.asarray(
                 cols["settled_within_bound"])[m].mean()) if c["kind"] == "foptsmc" else None,
+            # against every FoPtSMC design's bound (the baseline has none of its own)
+            "fraction_settled_by": {f"{b:.4g}": float(np.mean(settled & (ts <= b)))
+                                    for b in designs},
             "settling_time_median": _q(ts[settled], 0.5),
             "settling_time_p95": _q(ts[settled], 0.95),
             "settling_time_max": _q(ts[settled], 1.0),
@@ -93,6 +97,9 @@ def markdown(summ: dict, stats: dict, band: float) -> str:
     for label, s in summ.items():
         within = "n/a" if s["fraction_settled_within_bound"] is None else \
             f"{100 * s['fraction_settled_within_bound']:.1f}%"
+        if s["fraction_settled_within_bound"] is None and s["fraction_settled_by"]:
+            within = ", ".join(f"{100 * f:.1f}% by {b} s"
+                               for b, f in s["fraction_settled_by"].items())
         lines.append(
             f"| {label} | {s['runs']} | {s['failed']} / {s['diverged']} | "
             f"{_fmt(s['bound_s'])} | {100 * s['fraction_settled']:.1f}% | {within} | "

@@ -154,7 +154,7 @@ def run_batch(data: dict, cols: dict) -> dict:
         else:
             error = ""
         bound = t1 + t2
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         res = None
         if params is not None:
             try:
@@ -163,7 +163,7 @@ def run_batch(data: dict, cols: dict) -> dict:
             except FoptsmcError as exc:
                 error = str(exc) or type(exc).__name__
         m = _metrics(res, band, bound) if res is not None else None
-        wall = time.perf_counter() - t0
+        wall, cpu = time.perf_counter() - t0, time.process_time() - c0
         put("run", int(runs[i]))
         put("controller", c["label"])
         put("kind", c["kind"])
@@ -202,4 +202,5 @@ def run_batch(data: dict, cols: dict) -> dict:
             agg = float(np.sum(per)) if key == "total_variation_tau" else float(np.max(per))
             put(key, agg)
         put("wall_time_s", wall)
+        put("cpu_time_s", cpu)
     return out

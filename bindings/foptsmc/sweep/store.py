@@ -32,8 +32,8 @@ def to_table(rows: dict) -> pa.Table:
     return pa.table({k: pa.array(v) for k, v in rows.items()})
 
 
-def rows_identical(a: pa.Table, b: pa.Table, ignore=("wall_time_s",)) -> bool:
-    """Same columns and, except ``ignore``, the same values bit for bit (NaN included)."""
+def rows_identical(a: pa.Table, b: pa.Table, ignore=("wall_time_s", "cpu_time_s")) -> bool:
+    """Same columns and, except ``ignore`` (the timings), the same values bit for bit (NaN included)."""
     import numpy as np
     if a.column_names != b.column_names or a.num_rows != b.num_rows:
         return False
