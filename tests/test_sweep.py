@@ -441,3 +441,12 @@ def test_published_studies_are_valid_specs(path):
         return
     plan = sweep.expand(sweep.load(path))
     assert plan.runs >= 100
+
+
+def test_saturation_from_a_result_that_reports_it():
+    assert np.isnan(sweep_run._saturation(None, 3)).all()
+    assert sweep_run._saturation([0.0, 0.5, 1.0], 3).tolist() == [0.0, 0.5, 1.0]
+    flags = np.array([[True, False, False], [True, True, False]])
+    assert sweep_run._saturation(flags, 3).tolist() == [1.0, 0.5, 0.0]
+    with pytest.raises(ValueError, match="saturation has shape"):
+        sweep_run._saturation([0.1, 0.2], 3)

@@ -72,6 +72,20 @@ def _value(cols: dict, name: str, i: int):
     return None if np.all(np.isnan(v)) else np.asarray(v, dtype=float)
 
 
+def _saturation(sat, n: int) -> np.ndarray:
+    """Fraction of samples each joint saturated: ``SimulationResult.saturation`` as the
+    fractions (n,) or as per-sample flags (N, n); NaN where the result has none."""
+    if sat is None:
+        return np.full(n, math.nan)
+    sat = np.asarray(sat, dtype=float)
+    if sat.ndim == 2:
+        sat = sat.mean(axis=0)
+    if sat.shape != (n,):
+        raise ValueError(f"SimulationResult.saturation has shape {sat.shape}; expected "
+                         f"({n},) fractions or (samples, {n}) flags")
+    return sat
+
+
 def _metrics(res, band: float, bound: float) -> dict:
     t, e, tau = res.t, res.e, res.tau
     finite = bool(np.isfinite(e).all() and np.isfinite(tau).all())
@@ -87,7 +101,7 @@ def _metrics(res, band: float, bound: float) -> dict:
         "peak_abs_tau_j": np.max(np.abs(tau), axis=0),
         "rms_tau_j": np.sqrt(np.mean(tau ** 2, axis=0)),
         "total_variation_tau_j": np.sum(np.abs(np.diff(tau, axis=0)), axis=0),
-        "saturation_j": np.full(n, math.nan) if sat is None else np.asarray(sat, float),
+        "saturation_j": _saturation(sat, n),
         "diverged": not finite,
     }
 
