@@ -4,7 +4,9 @@ Measured (and written as JSON, with the machine and its load average):
 
 * ``throughput``: the same sweep of ``--runs`` FoPtSMC runs of ``--t-final`` s (PUMA 560,
   paper's trajectory, dt = 1e-4, random initial conditions) on a LocalCluster of 1 and of
-  2 worker processes: runs/s with and without the cluster's start-up, and the speed-up;
+  2 worker processes: runs/s with and without the cluster's start-up, the speed-up, and
+  the share of a core each worker got (CPU time / wall time: other processes on the
+  machine lower it, and the speed-up with it);
 * ``per_task_overhead``: tasks of one 2-sample run (1e-4 s of simulated time, batch size
   1) on one worker, against the same runs in-process: the cost of a task round trip
   (scheduling, serialisation, the driver writing nothing);
@@ -87,11 +89,16 @@ def main(argv=None) -> int:
             "runs_per_s_after_start": args.runs / compute,
             "in_worker_s_per_run": in_worker / args.runs,
             "in_worker_cpu_s_per_run": cpu / args.runs,
+            # CPU time the workers got / (elapsed x workers): below 1 when other processes
+            # share the cores (the speed-up can then not reach the worker count)
+            "core_share_per_worker": cpu / (compute * w),
             "load_average_after": _load()}
         tables[w] = out.table
         print(f"{w} worker(s): {args.runs} runs in {st['elapsed_s']:.1f} s "
               f"({args.runs / compute:.2f} runs/s after a {st['cluster_start_s']:.1f} s "
-              f"start), {in_worker / args.runs * 1e3:.1f} ms per run in the worker")
+              f"start), {in_worker / args.runs * 1e3:.1f} ms per run in the worker "
+              f"({cpu / args.runs * 1e3:.1f} ms CPU; each worker got "
+              f"{100 * cpu / (compute * w):.0f}% of a core)")
     t1, t2 = (report["throughput"][f"workers_{w}"] for w in (1, 2))
     speedup = t2["runs_per_s_after_start"] / t1["runs_per_s_after_start"]
     report["throughput"]["speedup_2_vs_1"] = speedup
