@@ -450,3 +450,36 @@ def test_saturation_from_a_result_that_reports_it():
     assert sweep_run._saturation(flags, 3).tolist() == [1.0, 0.5, 0.0]
     with pytest.raises(ValueError, match="saturation has shape"):
         sweep_run._saturation([0.1, 0.2], 3)
+
+
+def test_interrupted_cli_sweep_resumes(tmp_path):
+    """Ctrl-C (SIGINT) stops `foptsmc sweep` with status 130, finished batches kept; the
+    same command then runs only the rest."""
+    import signal
+    spec_path = tmp_path / "s.toml"
+    spec_path.write_text("""
+[sweep]
+batch_size = 1
+[run]
+t_final = 1.0
+[[controllers]]
+kind = "foptsmc"
+[axes]
+error_size = { linspace = [0.1, 1.0, 40] }
+""")
+    out = tmp_path / "out"
+    cmd = [_exe("foptsmc"), "sweep", str(spec_path), "--out", str(out), "--in-process"]
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline and not list((out / "batches").glob("batch-*.parquet")):
+        time.sleep(0.02)
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130, err
+    assert "interrupted;" in err and "rerun the same command to resume" in err
+    kept = len(list((out / "batches").glob("batch-*.parquet")))
+    assert 1 <= kept < 40
+    done = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    assert f"({40 - kept} batches; {kept} already done)" in done.stdout
+    assert pq.read_table(out / "results.parquet").num_rows == 40

@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import os
 import pathlib
+import sys
 
 
 def add_parser(sub, positive_int, out_dir) -> None:
@@ -35,8 +36,16 @@ def run_command(args) -> int:
         raise CLIError("--in-process runs without workers: not with --workers")
     spec = load(pathlib.Path(args.spec))
     workers = 0 if args.in_process else args.workers
-    outcome = engine.execute(spec, out=args.out, workers=workers, scheduler=args.scheduler,
-                             progress=_progress())
+    try:
+        outcome = engine.execute(spec, out=args.out, workers=workers,
+                                 scheduler=args.scheduler, progress=_progress())
+    except KeyboardInterrupt:
+        from .spec import expand
+        from .store import Store
+        done = len(Store(args.out, spec).done())
+        print(f"foptsmc sweep: interrupted; {done} of {expand(spec).batches} batches are in "
+              f"{args.out}: rerun the same command to resume", file=sys.stderr)
+        return 130
     st = outcome.stats
     where = (f"on {args.scheduler}" if args.scheduler else "in this process"
              if workers == 0 else f"on {st['workers']} local workers")
