@@ -4,7 +4,6 @@ whatever the number of workers, and the CLI.  Runs are 0.5 s long: the file take
 from __future__ import annotations
 
 import inspect
-import os
 import pathlib
 import subprocess
 import sys
@@ -324,13 +323,12 @@ def test_sweep_through_a_real_dask_scheduler_and_worker(tmp_path):
     """`dask scheduler` and `dask worker` as separate processes; `foptsmc sweep
     --scheduler` runs the sweep on them."""
     sched_file = tmp_path / "scheduler.json"
-    env = {**os.environ, "DASK_DISTRIBUTED__WORKER__DAEMON": "False"}
     procs = []
     try:
         procs.append(subprocess.Popen(
             [_exe("dask"), "scheduler", "--host", "127.0.0.1", "--port", "0",
              "--no-dashboard", "--scheduler-file", str(sched_file)],
-            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env))
+            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
         deadline = time.monotonic() + 30
         while not sched_file.exists() and time.monotonic() < deadline:
             time.sleep(0.1)
@@ -340,7 +338,7 @@ def test_sweep_through_a_real_dask_scheduler_and_worker(tmp_path):
         procs.append(subprocess.Popen(
             [_exe("dask"), "worker", address, "--nworkers", "1", "--nthreads", "1",
              "--no-dashboard", "--local-directory", str(tmp_path / "w")],
-            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env))
+            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
         spec_path = tmp_path / "s.toml"
         spec_path.write_text("""
 [sweep]
