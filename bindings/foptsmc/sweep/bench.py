@@ -6,7 +6,8 @@ Measured (and written as JSON, with the machine and its load average):
   paper's trajectory, dt = 1e-4, random initial conditions) on a LocalCluster of 1 and of
   2 worker processes: runs/s with and without the cluster's start-up, the speed-up, and
   the share of a core each worker got (CPU time / wall time: other processes on the
-  machine lower it, and the speed-up with it);
+  machine lower it, and the speed-up with it); with ``--repeats R`` the two are measured
+  R times alternately and the best of each is reported;
 * ``per_task_overhead``: tasks of one 2-sample run (1e-4 s of simulated time, batch size
   1) on one worker, against the same runs in-process: the cost of a task round trip
   (scheduling, serialisation, the driver writing nothing);
@@ -67,6 +68,9 @@ def main(argv=None) -> int:
     ap.add_argument("--t-final", type=float, default=10.0)
     ap.add_argument("--batch-size", type=int, default=8)
     ap.add_argument("--overhead-tasks", type=int, default=200)
+    ap.add_argument("--repeats", type=int, default=1,
+                    help="measure 1 and 2 workers this many times, alternated; the best "
+                         "of each is reported (all are in the JSON)")
     args = ap.parse_args(argv)
 
     report = {"machine": _machine(), "date": time.strftime("%Y-%m-%d %H:%M:%S"),
@@ -77,13 +81,14 @@ def main(argv=None) -> int:
     tables = {}
     report["throughput"] = {"runs": args.runs, "t_final_s": args.t_final, "dt": 1e-4,
                             "batch_size": args.batch_size}
-    for w in (1, 2):
+    runs_of = {1: [], 2: []}
+    for w in [1, 2] * args.repeats:  # alternated: a load spike hits both counts alike
         out = engine.execute(spec, workers=w, progress=False)
         st = out.stats
         in_worker = sum(out.table["wall_time_s"].to_pylist())
         cpu = sum(out.table["cpu_time_s"].to_pylist())
         compute = st["elapsed_s"] - st["cluster_start_s"]
-        report["throughput"][f"workers_{w}"] = {
+        runs_of[w].append({
             "elapsed_s": st["elapsed_s"], "cluster_start_s": st["cluster_start_s"],
             "runs_per_s_total": args.runs / st["elapsed_s"],
             "runs_per_s_after_start": args.runs / compute,
@@ -92,13 +97,16 @@ def main(argv=None) -> int:
             # CPU time the workers got / (elapsed x workers): below 1 when other processes
             # share the cores (the speed-up can then not reach the worker count)
             "core_share_per_worker": cpu / (compute * w),
-            "load_average_after": _load()}
+            "load_average_after": _load()})
         tables[w] = out.table
         print(f"{w} worker(s): {args.runs} runs in {st['elapsed_s']:.1f} s "
               f"({args.runs / compute:.2f} runs/s after a {st['cluster_start_s']:.1f} s "
               f"start), {in_worker / args.runs * 1e3:.1f} ms per run in the worker "
               f"({cpu / args.runs * 1e3:.1f} ms CPU; each worker got "
               f"{100 * cpu / (compute * w):.0f}% of a core)")
+    for w in (1, 2):  # the best repeat of each (the least disturbed by other processes)
+        best = max(runs_of[w], key=lambda r: r["runs_per_s_after_start"])
+        report["throughput"][f"workers_{w}"] = best | {"repeats": runs_of[w]}
     t1, t2 = (report["throughput"][f"workers_{w}"] for w in (1, 2))
     speedup = t2["runs_per_s_after_start"] / t1["runs_per_s_after_start"]
     report["throughput"]["speedup_2_vs_1"] = speedup
