@@ -11,6 +11,8 @@ Measured (and written as JSON, with the machine and its load average):
 * ``per_task_overhead``: tasks of one 2-sample run (1e-4 s of simulated time, batch size
   1) on one worker, against the same runs in-process: the cost of a task round trip
   (scheduling, serialisation, the driver writing nothing);
+* ``control_before`` / ``control_after``: a pure-Python loop in 1, then 2 processes -- the
+  speed-up the machine offers at that moment, to read the sweep's against;
 * ``estimate_1e6_runs``: what a 10^6-run map of such runs costs on N cores, from the
   measured in-worker time per run and the measured parallel efficiency.
 """
@@ -42,6 +44,33 @@ def _load() -> list[float] | None:
         return [round(x, 2) for x in os.getloadavg()]
     except OSError:  # pragma: no cover
         return None
+
+
+def _burn(n: int) -> tuple[float, float]:
+    """(CPU s, wall s) of a pure-Python loop: the control of the machine's parallelism."""
+    c, w = time.process_time(), time.perf_counter()
+    x = 0
+    for i in range(n):
+        x += i * i
+    return time.process_time() - c, time.perf_counter() - w
+
+
+def control(n: int = 20_000_000) -> dict:
+    """The same CPU-bound loop in 1 process, then in 2 at once: the speed-up the machine
+    itself offers right now (1.0 when other processes hold the second core)."""
+    import multiprocessing as mp
+    w1 = time.perf_counter()
+    _burn(n)
+    w1 = time.perf_counter() - w1
+    ctx = mp.get_context("spawn")
+    with ctx.Pool(2) as pool:
+        pool.map(_burn, [1000, 1000])  # start-up outside the timing
+        w2 = time.perf_counter()
+        cpu = pool.map(_burn, [n, n])
+        w2 = time.perf_counter() - w2
+    return {"one_process_s": w1, "two_processes_s": w2,
+            "machine_speedup_2_vs_1": 2 * w1 / w2,
+            "core_share_per_process": sum(c for c, _ in cpu) / (2 * w2)}
 
 
 def study(runs: int, t_final: float, batch_size: int, dt: float = 1e-4) -> dict:
@@ -81,6 +110,7 @@ def main(argv=None) -> int:
     tables = {}
     report["throughput"] = {"runs": args.runs, "t_final_s": args.t_final, "dt": 1e-4,
                             "batch_size": args.batch_size}
+    report["control_before"] = control()
     runs_of = {1: [], 2: []}
     for w in [1, 2] * args.repeats:  # alternated: a load spike hits both counts alike
         out = engine.execute(spec, workers=w, progress=False)
@@ -150,6 +180,10 @@ def main(argv=None) -> int:
                 "doing nothing else (the batches are independent; the driver only writes "
                 "one Parquet file per batch)",
     }
+    report["control_after"] = control()
+    print("control (pure-Python loop, 1 vs 2 processes): machine speed-up "
+          f"{report['control_before']['machine_speedup_2_vs_1']:.2f}x before, "
+          f"{report['control_after']['machine_speedup_2_vs_1']:.2f}x after")
     report["load_average_after"] = _load()
     path = pathlib.Path(args.out)
     path.parent.mkdir(parents=True, exist_ok=True)
