@@ -4,19 +4,12 @@ writes (so that the README shows measured numbers, regenerated, not typed).
 Run: .venv/bin/python scripts/practice_readme_tables.py results/reproduce/practice.json
 """
 import json, sys
+
+from foptsmc.practice import settling_cell as cell
+
 r = json.load(open(sys.argv[1]))
 lim, bl = r["limits"], r["boundary_layers"]
 by = {(x["error"], x["speed"], x["limits"]): x for x in lim["rows"]}
-def cell(row):
-    parts = []
-    if row["settled"]:
-        lo, hi = row["settling_min"], row["settling_max"]
-        parts.append(f"{lo:.3f}" if abs(hi - lo) < 5e-4 else f"{lo:.3f}-{hi:.3f}")
-    if row["not_settled"]:
-        parts.append(f"{row['not_settled']} not settled")
-    if row["diverged"]:
-        parts.append(f"{row['diverged']} diverged")
-    return "; ".join(parts)
 print(f"Torque limits: settling time to 1e-3 rad (s), min-max over the sign patterns "
       f"(-,-,-), (+,+,+), (+,-,+), (-,+,-) of q0 = q_des(0) + e0 s, qd0 = v s; 10 s runs at "
       f"dt = 1e-4; T1 + T2 = {r['bound']:.4f} s; runs beyond it in bold.")

@@ -221,15 +221,18 @@ def _g(v, spec=".3g"):
     return "n/a" if v is None else format(v, spec)
 
 
-def _settling_cell(row, t_final):
+def settling_cell(row, t_final=None) -> str:
+    """A table cell of one (error, speed, limits) row: the settling-time range over its
+    runs, and how many did not settle or diverged (the run length given: said in full)."""
     parts = []
     if row["settled"]:
         lo, hi = row["settling_min"], row["settling_max"]
         parts.append(f"{lo:.3f}" if abs(hi - lo) < 5e-4 else f"{lo:.3f}-{hi:.3f}")
     if row["not_settled"]:
-        parts.append(f"{row['not_settled']} not settled by {t_final:g} s")
+        parts.append(f"{row['not_settled']} not settled"
+                     + (f" by {t_final:g} s" if t_final is not None else ""))
     if row["diverged"]:
-        parts.append(f"{row['diverged']} diverged (non-finite)")
+        parts.append(f"{row['diverged']} diverged" + (" (non-finite)" if t_final else ""))
     return "; ".join(parts)
 
 
@@ -260,9 +263,9 @@ def to_markdown(report: dict) -> str:
             late = [x for x in cap["details"] if x["status"] != "settled"
                     or x["settling_time"] > bound]
             lines.append(
-                f"| {e:g} | {v:g} | {_settling_cell(free, lim['t_final'])} "
+                f"| {e:g} | {v:g} | {settling_cell(free, lim['t_final'])} "
                 f"| {_g(free['peak_command_max'], '.3g')} "
-                f"| {_settling_cell(cap, lim['t_final'])} | {len(late)} of {cap['runs']} "
+                f"| {settling_cell(cap, lim['t_final'])} | {len(late)} of {cap['runs']} "
                 f"| {_g(cap['saturation_joint_max'], '.2f')} |")
     lines += [
         "",
