@@ -185,7 +185,7 @@ int fop_loop_advance(fop_loop *l, long long max_samples, fop_log *log, long long
     if (n_done) *n_done = 0;
     if (n_written) *n_written = 0;
     if (!l) return FOP_ERR_NULL;
-    if (l->failed) return FOP_ERR_CONFIG;  // the message of the failure stays
+    if (l->failed) return FOP_ERR_CONFIG;  // the failure's message stays in l->error
     if (max_samples < 0) {
         std::snprintf(l->error, sizeof l->error,
                       "fop_loop_advance: max_samples = %lld must be >= 0", max_samples);
@@ -229,6 +229,8 @@ int fop_loop_state(const fop_loop *l, double *t, double *q, double *qd) {
     }
     return FOP_OK;
 }
+
+int fop_loop_failed(const fop_loop *l) { return l && l->failed ? 1 : 0; }
 
 void fop_loop_destroy(fop_loop *l) { delete l; }
 

@@ -50,6 +50,10 @@ int check_io(const char *fn, int nq, const fop_loop_io &io) {
             if (!std::isfinite(a.v[i]) || a.v[i] < 0.0)
                 return fail(std::isfinite(a.v[i]) ? FOP_ERR_PARAM : FOP_ERR_NONFINITE,
                             "%s: %s[%d] = %g must be finite and >= 0", fn, a.name, i, a.v[i]);
+    for (int i = 0; i < nq; ++i)
+        if (io.quantum_q[i] != 0.0 && io.quantum_q[i] < 1e-12)  // q / Q must stay finite
+            return fail(FOP_ERR_PARAM, "%s: quantum_q[%d] = %g must be 0 or >= 1e-12 rad", fn,
+                        i, io.quantum_q[i]);
     return FOP_OK;
 }
 

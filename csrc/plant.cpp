@@ -96,7 +96,8 @@ int acceleration(fop_plant *p, double t, const double *q, const double *qd, cons
     }
     if (const int s = spd_solve<N>(p->nq, m, force, qdd)) {
         p->error = s == kNotFinite
-                       ? "plant: the inertia matrix is not finite (the state diverged)"
+                       ? "plant: M(q), the force or the acceleration is not finite (the state, the "
+                         "torque or the disturbance diverged)"
                        : "plant: the inertia matrix is not positive definite";
         return FOP_ERR_NUMERIC;
     }

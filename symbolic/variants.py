@@ -28,10 +28,16 @@ def check_disturbance(disturbance: Callable, n: int) -> ca.Function:
     of those symbols only."""
     t, q, qd = ca.SX.sym("t"), ca.SX.sym("q", n), ca.SX.sym("qd", n)
     try:
-        expr = ca.SX(disturbance(t, q, qd))
+        value = disturbance(t, q, qd)
+        if isinstance(value, (list, tuple)):
+            value = ca.vertcat(*value)
+        expr = ca.SX(value)
     except Exception as exc:
-        raise ValueError(f"disturbance(t, q, qd) failed on CasADi symbols: "
-                         f"{type(exc).__name__}: {exc}") from None
+        text = str(exc).strip().splitlines()
+        brief = text[0][:200] if text else ""
+        raise ValueError(f"disturbance(t, q, qd) must build a CasADi expression of its "
+                         f"arguments (n = {n} values), but it failed: "
+                         f"{type(exc).__name__}: {brief}") from None
     if expr.shape == (1, n) and n > 1:
         expr = expr.T
     if expr.shape != (n, 1):
@@ -56,7 +62,8 @@ def plant_variant(model: RobotModel, name: str, disturbance: Optional[Callable] 
     if not (math.isfinite(s) and s > 0):
         raise ValueError(f"mass_scale = {mass_scale!r} must be a positive number")
     if disturbance is not None:
-        check_disturbance(disturbance, model.n)
+        fn = check_disturbance(disturbance, model.n)  # normalised to an (n, 1) column
+        disturbance = lambda t, q, qd: fn(t, q, qd)  # noqa: E731
     base = model
     changes = {"name": name, "source": source or f"{model.source} (plant variant)"}
     if s != 1.0:

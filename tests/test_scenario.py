@@ -284,3 +284,90 @@ def test_loop_io_options_are_validated_once():
     np.testing.assert_array_equal(io.torque_limit, [100.0] * 3)
     assert io.noisy and io.seed == 1 and io.quantum_q is None
     assert LoopIO.from_options(3).seed is None
+
+
+# --- refusals and behaviours found by a new-user probe ---------------------------------
+def test_disturbance_scale_needs_uncertainty_terms_to_scale():
+    with pytest.raises(foptsmc.InvalidInputError, match="no uncertainty terms"):
+        foptsmc.simulate(robot="ur5", t_final=0.01, disturbance_scale=5.0)
+    ur5 = foptsmc.Robot.ur5()
+    shaken = ur5.variant(disturbance=lambda t, q, qd: 5 * ca.sin(3 * t) * ca.DM.ones(6))
+    a = foptsmc.simulate(robot=ur5, plant=shaken, t_final=0.05)
+    b = foptsmc.simulate(robot=ur5, plant=shaken, t_final=0.05, disturbance_scale=3.0)
+    assert not np.array_equal(a.q, b.q)
+
+
+def test_zero_dimensional_arrays_and_robot_limits_are_accepted():
+    a = foptsmc.simulate(t_final=0.02, torque_limit=np.array(100.0), noise_std=np.array(1e-5),
+                         seed=1, quantization=np.array(1e-6))
+    assert a.options["torque_limit"] == [100.0] * 3
+    b = foptsmc.simulate(t_final=0.02, torque_limit="robot")
+    assert b.options["torque_limit"] == list(PUMA_LIMIT)
+    with pytest.raises(foptsmc.InvalidInputError, match="'robot'"):
+        foptsmc.simulate(t_final=0.02, torque_limit="max")
+
+
+def test_a_pair_of_noise_stds_is_a_tuple_and_the_message_says_so():
+    with pytest.raises(foptsmc.InvalidInputError, match="tuple"):
+        foptsmc.simulate(t_final=0.01, noise_std=[1e-5, 1e-3])
+
+
+def test_encoder_resolution_below_a_picoradian_is_refused_in_python_and_c():
+    with pytest.raises(foptsmc.InvalidInputError, match="quantization"):
+        foptsmc.simulate(t_final=0.01, quantization=1e-320)
+
+
+def test_one_c_call_is_capped_and_points_to_loop(monkeypatch):
+    with pytest.raises(foptsmc.InvalidInputError, match="foptsmc.Loop"):
+        foptsmc.simulate(t_final=1e7, log_every=10**6)
+    monkeypatch.setenv("FOPTSMC_MAX_RUN_STEPS", "100")
+    with pytest.raises(foptsmc.InvalidInputError, match="cap of 100"):
+        foptsmc.simulate(t_final=0.1)
+    foptsmc.Loop(t_final=0.1).advance(10)  # chunks are not capped
+
+
+def test_a_failed_loop_says_so_and_is_done():
+    loop = foptsmc.Loop(t_final=0.01, noise_std=1e300, seed=1)
+    with pytest.raises(foptsmc.FoptsmcError, match="non-finite"):
+        loop.advance(10)
+    assert loop.failed and loop.done
+    with pytest.raises(foptsmc.FoptsmcError, match="failed earlier") as err:
+        loop.advance(10)
+    assert not isinstance(err.value, foptsmc.InvalidInputError)
+
+
+def test_variant_inputs_are_checked():
+    puma = foptsmc.Robot.puma560()
+    for bad, match in ((dict(mass_scale="1.2"), "mass_scale"), (dict(mass_scale=True), "mass_scale"),
+                       (dict(name=5), "name"), (dict(name="puma560"), "taken"),
+                       (dict(name="ur5"), "taken"),
+                       (dict(disturbance=lambda t, q, qd: "x"), "CasADi expression")):
+        with pytest.raises(foptsmc.InvalidInputError, match=match):
+            puma.variant(**bad)
+    with pytest.raises(foptsmc.InvalidInputError, match="payload mass"):
+        foptsmc.Robot.ur5().variant(payload=("5", (0, 0, 0)))
+    # a row or a list is an n-vector too, and a PUMA variant keeps the paper's trajectory
+    row = puma.variant(disturbance=lambda t, q, qd: ca.horzcat(ca.sin(t), 0, 0))
+    listed = puma.variant(disturbance=lambda t, q, qd: [ca.sin(t), 0, 0])
+    assert row.name == listed.name and row.default_trajectory().kind == "paper"
+    foptsmc.simulate(t_final=0.01, plant=row)
+
+
+def test_budget_refuses_boundary_layers():
+    from foptsmc import budget
+    with pytest.raises(foptsmc.InvalidInputError, match="boundary_layer"):
+        budget.shortest_time_for_budget(params=foptsmc.FoPtSMCParams(boundary_layer=0.1))
+
+
+def test_run_data_file_holds_the_scenario(tmp_path):
+    import json
+    from foptsmc import cli
+    assert cli.main(["run", "--t-final", "0.05", "--torque-limit", "robot", "--noise-std",
+                     "1e-5", "1e-3", "--out", str(tmp_path)]) == 0
+    data = np.load(next(tmp_path.glob("*.npz")))
+    scenario = json.loads(str(data["scenario"]))
+    assert isinstance(scenario["seed"], int) and scenario["torque_limit"] == list(PUMA_LIMIT)
+    assert data["tau_command"].shape == data["tau"].shape and data["saturation"].shape == (3,)
+    rerun = foptsmc.simulate(t_final=0.05, torque_limit="robot", noise_std=(1e-5, 1e-3),
+                             seed=scenario["seed"])
+    assert np.array_equal(rerun.tau, data["tau"])

@@ -481,3 +481,11 @@ error_size = { linspace = [0.1, 1.0, 40] }
     assert done.returncode == 0, done.stderr
     assert f"({40 - kept} batches; {kept} already done)" in done.stdout
     assert pq.read_table(out / "results.parquet").num_rows == 40
+
+
+def test_log_every_is_not_a_sweep_option():
+    from foptsmc.sweep import spec as sweep_spec
+    raw = {"sweep": {"name": "x"}, "run": {"log_every": 10, "t_final": 0.1},
+           "controllers": [{"label": "f", "kind": "foptsmc"}]}
+    with pytest.raises(Exception, match="run.log_every"):
+        sweep_spec.load(raw)

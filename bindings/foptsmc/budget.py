@@ -226,6 +226,14 @@ def _base_params(params) -> dict:
         return {}
     if not isinstance(params, FoPtSMCParams):
         raise InvalidInputError(f"params must be FoPtSMCParams, got {type(params).__name__}")
+    if params.boundary_layer or params.error_layer:
+        # The budget's guarantee is the paper's argument for an unclipped run, which needs
+        # sign(): with a layer the error only reaches a band, so "settles within T1 + T2"
+        # would not follow.
+        raise InvalidInputError(
+            f"params has boundary_layer = {params.boundary_layer:g}, error_layer = "
+            f"{params.error_layer:g}: a torque budget is designed for the paper's law "
+            "(sign(); the predefined-time guarantee does not hold inside a layer); use 0")
     d = dataclasses.asdict(params)
     return {k: v for k, v in d.items() if k not in _DESIGNED}
 

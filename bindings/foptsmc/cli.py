@@ -13,6 +13,7 @@
 from __future__ import annotations
 
 import argparse
+import json
 import math
 import os
 import pathlib
@@ -281,13 +282,17 @@ def _cmd_run(args) -> int:
         print(f"  max |e| for t >= T1 + T2: n/a (t_final < T1 + T2)")
     print("  peak |tau| (N m): " + "  ".join(f"{v:.1f}" for v in peak))
     _print_scenario(res, scenario, params)
-    limits = robot.torque_limit
+    user_limit = res.options.get("torque_limit")
+    limits = user_limit if user_limit is not None else robot.torque_limit
     for i, (jn, v) in enumerate(zip(robot.joint_names, peak)):
         lim = "" if limits is None else f"   (limit {_fmt(limits[i])}, {100 * v / limits[i]:.0f}%)"
         print(f"    {jn:24s} {v:10.2f}{lim}")
-    if paper:
+    if paper and not (getattr(params, "error_layer", 0.0) or user_limit is not None):
         print("  (peaks come from the start-up transient and the D^(1+alpha) sign(e) "
               "impulses of the printed law; see README)")
+    if res.log_every > 1:
+        print(f"  (settling time, max |e| and peaks are of the logged samples: every "
+              f"{res.log_every}th, a resolution of {res.log_every * args.dt:g} s)")
     where = "C run" if args.backend == "c" else "Python reference"
     print(f"  per-step cost ({where}, wall / samples): "
           f"{1e6 * wall / max(n_run, 1):.3f} us")
@@ -306,8 +311,10 @@ def _cmd_run(args) -> int:
             f"{robot.name}_{args.controller}"
         path = out / f"{stem}_{args.backend}.npz"
         np.savez(path, t=res.t, q=res.q, qd=res.qd, q_des=res.q_des, qd_des=res.qd_des,
-                 e=res.e, tau=res.tau, sigma=res.sigma,
-                 joint_names=np.array(robot.joint_names))
+                 e=res.e, tau=res.tau, sigma=res.sigma, tau_command=res.tau_command,
+                 saturation=res.saturation, joint_names=np.array(robot.joint_names),
+                 scenario=json.dumps({"seed": res.seed, "log_every": res.log_every,
+                                      "dt": res.dt, "plant": res.plant, **res.options}))
         print(f"  data written to {path}")
     return 0
 
@@ -563,7 +570,8 @@ def main(argv: list[str] | None = None) -> int:
     r.add_argument("--disturbance-scale", type=nonnegative_float, default=1.0, metavar="S",
                    help="factor on the plant's uncertainty terms (default 1; 0: none)")
     r.add_argument("--noise-std", type=nonnegative_float, nargs="+", metavar="STD",
-                   help="measurement noise std: Q (rad) [QD (rad/s)]")
+                   help="measurement noise std: Q (rad) [QD (rad/s)]; one value is used "
+                        "for both q (rad) and qd (rad/s)")
     r.add_argument("--quantization", type=nonnegative_float, metavar="RAD",
                    help="encoder resolution of the measured q (rad)")
     r.add_argument("--seed", type=nonnegative_int, help="noise seed (default: drawn)")

@@ -7,7 +7,7 @@ import numpy as np
 from ._ffi import as_ptr, ffi, lib
 from .arrays import integer
 from .controller import create_c_controller
-from .errors import check_create, raise_for_status
+from .errors import FoptsmcError, check_create, raise_for_status
 from .simulate import LOGGED, SimulationResult, create_c_plant, log_bytes, prepare
 from .arrays import check_memory
 
@@ -55,8 +55,16 @@ class Loop:
         return int(lib.fop_loop_length(self._ptr))
 
     @property
+    def failed(self) -> bool:
+        """True once a failure inside the run (a non-finite state or torque) has stopped
+        the loop: :meth:`advance` then raises :class:`FoptsmcError` again."""
+        return bool(lib.fop_loop_failed(self._ptr))
+
+    @property
     def done(self) -> bool:
-        return self.position >= self.length
+        """True when every sample has been processed, or the loop has :attr:`failed`
+        (so that ``while not loop.done`` ends)."""
+        return self.position >= self.length or self.failed
 
     def state(self) -> tuple[float, np.ndarray, np.ndarray]:
         """(t, q, qd) at the next sample to process (the last one once done)."""
@@ -71,6 +79,10 @@ class Loop:
         ones."""
         sc = self._sc
         samples = integer(samples, "samples", 0, 2**62)
+        if self.failed:
+            message = ffi.string(lib.fop_loop_error(self._ptr)).decode()
+            raise FoptsmcError(f"the loop failed earlier and cannot go on ({message})",
+                               lib.FOP_ERR_NUMERIC)
         every, k0, nq = sc.log_every, self.position, sc.robot.n
         m = min(samples, self.length - k0)
         due = 0 if m <= 0 else (k0 + m - 1) // every - (k0 + every - 1) // every + 1

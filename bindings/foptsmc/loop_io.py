@@ -19,6 +19,8 @@ from .arrays import real_array, show
 from .errors import InvalidInputError
 
 _MASK = (1 << 64) - 1
+#: Smallest encoder resolution (rad) the loops accept (q / Q must stay finite).
+MIN_QUANTUM = 1e-12
 _TWO_PI = 6.283185307179586
 
 
@@ -50,12 +52,16 @@ class SplitMix64:
 
 def _per_joint(value, name: str, n: int, *, positive: bool) -> np.ndarray:
     """A scalar (every joint) or an array of n, real; >= 0 (or > 0 with ``positive``)."""
+    if isinstance(value, np.ndarray) and value.ndim == 0:
+        value = value[()]  # a 0-d array is a number
     arr = real_array(value, name)
     if arr.ndim == 0:
         arr = np.full(n, float(arr))
     if arr.shape != (n,):
+        hint = (" (a pair (std_q, std_qd) must be given as a tuple)"
+                if name.startswith("noise_std") and arr.shape == (2,) else "")
         raise InvalidInputError(f"{name} must be a number or have shape ({n},), got shape "
-                                f"{arr.shape}")
+                                f"{arr.shape}{hint}")
     if positive:
         if np.any(np.isnan(arr)) or np.any(arr <= 0):
             raise InvalidInputError(f"{name} must be > 0 for every joint (N m; inf for an "
@@ -73,9 +79,10 @@ class LoopIO:
     ``torque_limit``: None (unlimited, the paper) or limits L_i > 0 (N m): the plant receives
     clip(tau, -L, L).  ``noise_std``: std of the Gaussian noise added to the measured q and
     qd -- a number or an array of n for both, or a pair ``(std_q, std_qd)`` of those.
-    ``quantization``: None or the encoder resolution of q (rad; number or array of n).
-    ``seed``: the noise seed (0 <= seed < 2^64); None draws one (kept in :attr:`seed`, so
-    the run can be repeated) when there is noise.
+    ``quantization``: None or the encoder resolution of q (rad; number or array of n; 0 or
+    >= 1e-12 rad per joint).  ``seed``: the noise seed (0 <= seed < 2^64), kept as given;
+    None draws one when there is noise (kept in :attr:`seed`, so the run can be repeated)
+    and stays None without noise.
     """
 
     n: int
@@ -98,6 +105,9 @@ class LoopIO:
         std_qd = _per_joint(std_qd, "noise_std (qd)", n, positive=False)
         quantum = None if quantization is None else _per_joint(quantization, "quantization",
                                                                n, positive=False)
+        if quantum is not None and np.any((quantum != 0) & (quantum < MIN_QUANTUM)):
+            raise InvalidInputError(f"quantization must be 0 or >= {MIN_QUANTUM:g} rad for "
+                                    f"every joint, got {quantum.tolist()}")
         noisy = bool(np.any(std_q != 0) or np.any(std_qd != 0))
         if seed is not None:
             if isinstance(seed, (bool, np.bool_)) or not isinstance(seed, (int, np.integer)) \

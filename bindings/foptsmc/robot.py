@@ -49,6 +49,10 @@ class Robot:
         self._keepalive = keepalive   # the dlopen'd library and its FFI, if any
         self.key = key
         self._origin = None           # how to rebuild it: (urdf source, options) or None
+        # Whether the plant has uncertainty terms for disturbance_scale to scale: the PUMA's
+        # v_u + v_d (Section 4), or a variant's disturbance; URDF arms have none.
+        self.has_uncertainty = key == "builtin"
+        self._paper_arm = key == "builtin"  # the PUMA 560 or a plant variant of it
         desc = lib.fop_robot_desc_of(ptr)
         self.n = int(lib.fop_robot_nq(ptr))
         self.name = ffi.string(desc.name).decode()
@@ -144,21 +148,27 @@ class Robot:
         PUMA's closed-form model has no link frames).  Generated and compiled like
         :meth:`from_urdf` (cached)."""
         variants = _symbolic("variants")
+        if name is not None:
+            if not isinstance(name, str):
+                raise InvalidInputError(f"name must be a string, got {type(name).__name__}")
+            taken = {"puma560", self.name, *_robots.names()}
+            if name in taken:
+                raise InvalidInputError(f"name {name!r} is taken (a built-in robot or this "
+                                        "robot's own); choose another")
         if payload is not None and self._origin is None:
             raise InvalidInputError(f"payload needs a URDF robot; {self.name} is a closed-form "
                                     "model (use mass_scale or a disturbance)")
-        try:
-            scale = float(mass_scale)
-        except (TypeError, ValueError):
-            raise InvalidInputError(f"mass_scale = {mass_scale!r} must be a number") from None
+        scale = _real_number(mass_scale, "mass_scale")
         spec = {"mass_scale": scale, "payload": None}
         if payload is not None:
             try:
                 mass, offset = payload
-                spec["payload"] = (float(mass), tuple(float(v) for v in offset))
+                offset = tuple(offset)
             except (TypeError, ValueError):
                 raise InvalidInputError(f"payload must be (mass, (x, y, z)), got "
                                         f"{payload!r}") from None
+            spec["payload"] = (_real_number(mass, "payload mass"),
+                               tuple(_real_number(v, "payload offset") for v in offset))
         try:
             spec["disturbance"] = (None if disturbance is None else
                                    variants.disturbance_text(disturbance, self.n))
@@ -194,6 +204,8 @@ class Robot:
             raise InvalidInputError(str(exc)) from None
         robot = self._load(model, key)
         robot._origin = self._origin
+        robot.has_uncertainty = disturbance is not None or self.has_uncertainty
+        robot._paper_arm = self._paper_arm
         return robot
 
     @staticmethod
@@ -259,12 +271,20 @@ class Robot:
         """The paper's trajectory for the PUMA 560; else per-joint sinusoids around
         :attr:`home` (see :meth:`Trajectory.around`)."""
         from .trajectory import Trajectory
-        if self.key == "builtin":
+        if self._paper_arm:  # the PUMA 560 and its plant variants
             return Trajectory.paper()
         return Trajectory.around(self)
 
     def __repr__(self) -> str:
         return f"Robot({self.name!r}, n={self.n})"
+
+
+def _real_number(value, name: str) -> float:
+    """A real number (bool, str, bytes refused) as float."""
+    if isinstance(value, (bool, np.bool_, str, bytes)) or not isinstance(
+            value, (int, float, np.integer, np.floating)):
+        raise InvalidInputError(f"{name} = {value!r} must be a number")
+    return float(value)
 
 
 def resolve(robot) -> Robot:

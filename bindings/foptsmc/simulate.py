@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import os
 
 import numpy as np
 
@@ -31,7 +32,8 @@ class SimulationResult:
     ``tau`` is the torque the plant received, ``tau_command`` the controller's command
     (equal without torque limits); ``saturation[i]`` is the fraction of all the run's
     samples (logged or not) at which joint i's command exceeded its limit.  ``seed`` is the
-    noise seed used (None without noise); ``options`` the scenario options of the run."""
+    noise seed (the one given, or the one drawn when there is noise and none was given);
+    ``options`` the scenario options of the run."""
 
     t: np.ndarray
     q: np.ndarray
@@ -91,6 +93,21 @@ def initial_state(robot, trajectory, q0, qd0):
     if qd0 is None:
         qd0 = np.zeros(n)
     return vector(q0, "q0", n), vector(qd0, "qd0", n)
+
+
+def max_run_steps() -> int:
+    """Cap on samples x substeps of one ``simulate`` call in C: FOPTSMC_MAX_RUN_STEPS, or
+    10^9 (a call cannot be interrupted; :class:`foptsmc.Loop` runs any length in chunks)."""
+    text = os.environ.get("FOPTSMC_MAX_RUN_STEPS")
+    if not text:
+        return 10**9
+    try:
+        value = int(float(text))
+    except (ValueError, OverflowError):
+        raise InvalidInputError(f"FOPTSMC_MAX_RUN_STEPS = {text!r} must be a number") from None
+    if value <= 0:
+        raise InvalidInputError(f"FOPTSMC_MAX_RUN_STEPS = {text!r} must be positive")
+    return value
 
 
 def _plant_robot(plant, robot):
@@ -165,6 +182,19 @@ def prepare(dt, t_final, q0, qd0, substeps, robot, trajectory, torque_limit=None
     substeps = integer(substeps, "substeps", 1, MAX_SUBSTEPS)
     log_every = integer(log_every, "log_every", 1, 2**62)
     scale = real_scalar(disturbance_scale, "disturbance_scale")
+    if scale != 1.0 and not plant_robot.has_uncertainty:
+        raise InvalidInputError(
+            f"disturbance_scale = {scale:g} would change nothing: the plant {plant_robot.name} "
+            "has no uncertainty terms (URDF robots have none); give the plant a disturbance "
+            "with Robot.variant(disturbance=...)")
+    if isinstance(torque_limit, str):
+        if torque_limit != "robot":
+            raise InvalidInputError(f"torque_limit = {torque_limit!r}: give 'robot', None or "
+                                    "numbers (N m)")
+        if robot.torque_limit is None:
+            raise InvalidInputError(f"torque_limit = 'robot': {robot.name} has no torque "
+                                    "limits")
+        torque_limit = robot.torque_limit
     io = LoopIO.from_options(robot.n, torque_limit, noise_std, quantization, seed)
     steps, n = _samples(t_final, dt, log_every)
     return Scenario(dt=dt, t_final=float(t_final), robot=robot, plant=plant_robot,
@@ -202,8 +232,10 @@ def simulate(controller: str = "foptsmc", backend: str = "c", t_final: float = 1
       n values, or a pair (std_q, std_qd) of those; the plant's state stays exact),
       ``quantization``: encoder resolution of the measured q (rad), ``seed``: noise seed
       (None: drawn, and kept in ``run.seed``); same seed, same run, bit for bit;
-    * ``log_every``: log every k-th sample only (long runs in bounded memory; the
-      saturation fractions still count every sample).
+    * ``log_every``: log every k-th sample only, k = 0, log_every, 2 log_every, ... (long
+      runs in bounded memory; the last sample is logged only if log_every divides the
+      number of steps; the saturation fractions still count every sample, metrics computed
+      from the log see the logged samples only).
 
     ``backend="c"``: the whole run is one call into the C loop (``fop_loop_run``); it is
     not interruptible -- Ctrl-C takes effect when the call returns.  Its cost is bounded
@@ -228,6 +260,13 @@ def simulate(controller: str = "foptsmc", backend: str = "c", t_final: float = 1
                                if backend == "python" else 0)
     check_memory(need, f"simulate(t_final={t_final!r}, dt={dt!r}): {n} samples of "
                  f"{nq} joints")
+    work = steps * substeps
+    if backend == "c" and work > max_run_steps():
+        raise InvalidInputError(
+            f"simulate(t_final={t_final!r}, dt={dt!r}, substeps={substeps}): {work:.3g} RK4 "
+            f"steps in one uninterruptible C call, more than the cap of {max_run_steps():.3g} "
+            "(about 20 min for the PUMA 560); run it in chunks with foptsmc.Loop, or set "
+            "FOPTSMC_MAX_RUN_STEPS")
     options = sc.options()
     if backend == "c":
         ptr, params = create_c_controller(controller, params, dt, fractional, robot)

@@ -324,7 +324,7 @@ typedef struct fop_loop_io {
     const double *torque_limit;          /* nq limits L_i > 0 (N m), or NULL: unlimited */
     double noise_std_q[FOP_MAX_JOINTS];  /* s_q,i >= 0 (rad) */
     double noise_std_qd[FOP_MAX_JOINTS]; /* s_qd,i >= 0 (rad/s) */
-    double quantum_q[FOP_MAX_JOINTS];    /* Q_i >= 0 (rad); 0: no quantisation */
+    double quantum_q[FOP_MAX_JOINTS];    /* Q_i = 0 (no quantisation) or >= 1e-12 rad */
     unsigned long long seed;
 } fop_loop_io;
 
@@ -384,8 +384,11 @@ int fop_loop_create(fop_controller *c, fop_plant *p, const fop_loop_config *cfg,
 /* Process up to max_samples samples (fewer at the end of the run; 0 once it is done).
  * log may be NULL; its capacity must hold the samples due in the chunk (at most
  * ceil(max_samples / log_every)).  *n_done (optional): samples processed; *n_written:
- * samples logged; log->saturated: counts over the processed samples.  On error the loop
- * stops for good (FOP_ERR_CONFIG afterwards); message in fop_loop_error(). */
+ * samples due for logging (counted also when log is NULL); log->saturated: counts over the
+ * processed samples.  A refused call (max_samples < 0: FOP_ERR_CONFIG; a log too small for
+ * the chunk: FOP_ERR_SIZE) processes nothing and leaves the loop usable; a failure inside
+ * the run (a non-finite state or torque) stops the loop for good (every later call returns
+ * FOP_ERR_CONFIG).  Message in fop_loop_error(). */
 int fop_loop_advance(fop_loop *l, long long max_samples, fop_log *log, long long *n_done,
                      long long *n_written);
 /* Samples processed so far, and samples the run has in all. */
@@ -394,6 +397,8 @@ long long fop_loop_length(const fop_loop *l);
 /* State at the next sample to process (t = position x dt), or at the last sample once the
  * run is done; q and qd hold nq values (either may be NULL). */
 int fop_loop_state(const fop_loop *l, double *t, double *q, double *qd);
+/* 1 once a failure inside the run has stopped the loop (0 otherwise, and for NULL). */
+int fop_loop_failed(const fop_loop *l);
 void fop_loop_destroy(fop_loop *l);
 const char *fop_loop_error(const fop_loop *l);
 

@@ -191,6 +191,22 @@ int main(void) {
     bad.io.quantum_q[0] = -1e-3;
     CHECK_STATUS(fop_loop_run(c, p, &bad, &none, NULL), FOP_ERR_PARAM);
     bad = base;
+    bad.io.quantum_q[1] = 1e-320;  /* q / Q would overflow */
+    CHECK_STATUS(fop_loop_run(c, p, &bad, &none, NULL), FOP_ERR_PARAM);
+    CHECK(strstr(fop_last_error(), "quantum_q[1]") != NULL);
+    /* A failure inside a chunked run stops the loop for good, and says so. */
+    fop_loop_config wild = base;
+    for (int i = 0; i < NQ; ++i) wild.io.noise_std_q[i] = 1e300;
+    fop_loop *lf = NULL;
+    CHECK_STATUS(fop_loop_create(c, p, &wild, &lf), FOP_OK);
+    CHECK(fop_loop_failed(lf) == 0);
+    CHECK(fop_loop_advance(lf, 10, NULL, NULL, NULL) == FOP_ERR_NUMERIC);
+    CHECK(fop_loop_failed(lf) == 1);
+    CHECK_STATUS(fop_loop_advance(lf, 10, NULL, NULL, NULL), FOP_ERR_CONFIG);
+    CHECK(strstr(fop_loop_error(lf), "non-finite") != NULL);
+    fop_loop_destroy(lf);
+    CHECK(fop_loop_failed(NULL) == 0);
+    bad = base;
     bad.log_every = 0;
     CHECK_STATUS(fop_loop_run(c, p, &bad, &none, NULL), FOP_ERR_CONFIG);
     CHECK(strstr(fop_last_error(), "log_every") != NULL);

@@ -411,6 +411,11 @@ def load(source, base: pathlib.Path | None = None) -> Spec:
                                           "initial.speed_direction", n)}
 
     run = dict(_table(raw.get("run", {}), "run"))
+    if "log_every" in run:
+        # The row's metrics (settling time, total variation, RMS) are of the logged samples:
+        # a decimated log would change them silently.
+        _fail("run.log_every", "is not a sweep option: every run's metrics are computed "
+                               "from all of its samples")
     _unknown(run, SIMULATE_OPTIONS, "run")
     axes_given = set(_table(raw.get("axes", {}), "axes"))
     for k, default in (("t_final", 6.0), ("dt", 1e-4)):
