@@ -5,11 +5,10 @@ from __future__ import annotations
 import numpy as np
 
 from ._ffi import as_ptr, ffi, lib
-from .arrays import integer
+from .arrays import check_memory, integer
 from .controller import create_c_controller
 from .errors import FoptsmcError, check_create, raise_for_status
 from .simulate import LOGGED, SimulationResult, create_c_plant, log_bytes, prepare
-from .arrays import check_memory
 
 
 class Loop:
