@@ -94,8 +94,21 @@ configure_file(csrc/build_info.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated_build/
 target_include_directories(foptsmc_objects PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated_build)
 target_compile_options(foptsmc_objects PRIVATE
   $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic>)
-# CasADi's output has unused parameters by design.
-set_source_files_properties(generated/fopgen.c PROPERTIES COMPILE_OPTIONS "-w")
+# CasADi's output has unused parameters by design (-w).  The objects are
+# position-independent (they go into the shared library too), and with -fPIC alone the
+# compiler must assume that any global function may be interposed at load time: it then
+# calls CasADi's helpers (casadi_sq, casadi_sign, casadi_fmax, ...: global functions of the
+# generated file) through the PLT, about 200 calls, instead of inlining them.  Nothing is
+# interposed (the version script exports only fop_*): -fno-semantic-interposition says so
+# (measured: the PUMA's generated law 201 -> 183 ns, its switching signal 18 -> 6 ns).
+include(CheckCCompilerFlag)
+check_c_compiler_flag(-fno-semantic-interposition FOPTSMC_HAVE_NO_SEMANTIC_INTERPOSITION)
+if(FOPTSMC_HAVE_NO_SEMANTIC_INTERPOSITION)
+  set_source_files_properties(generated/fopgen.c PROPERTIES COMPILE_OPTIONS
+                              "-w;-fno-semantic-interposition")
+else()
+  set_source_files_properties(generated/fopgen.c PROPERTIES COMPILE_OPTIONS "-w")
+endif()
 
 add_library(foptsmc SHARED $<TARGET_OBJECTS:foptsmc_objects>)
 add_library(foptsmc_static STATIC $<TARGET_OBJECTS:foptsmc_objects>)

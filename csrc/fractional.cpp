@@ -15,8 +15,13 @@
 namespace fop {
 namespace {
 
+// Zeroed doubles on a 64-byte boundary (a cache line; full-width vector loads of the SOE
+// arrays never straddle two).  Freed with std::free.
 double *alloc_doubles(long long n) {
-    return static_cast<double *>(std::calloc(static_cast<size_t>(n > 0 ? n : 1), sizeof(double)));
+    const size_t bytes = (static_cast<size_t>(n > 0 ? n : 1) * sizeof(double) + 63) / 64 * 64;
+    void *p = std::aligned_alloc(64, bytes);
+    if (p) std::memset(p, 0, bytes);
+    return static_cast<double *>(p);
 }
 
 // Dot product of the exact window: four accumulators (two SIMD pairs at -O3), so that
@@ -40,6 +45,32 @@ double dot(const double *__restrict a, const double *__restrict b, int n) {
     }
     for (; k < n; ++k) s0 += a[k] * b[k];
     return (s0 + s1) + (s2 + s3);
+}
+
+// One channel's tail update: next_j = r_j old_j + g_j leaving for the K nodes (K a
+// multiple of 8: the storage is padded), returning the sum of the next_j over eight
+// accumulators (j mod 8), added in a fixed order.  Eight, not four: the sum is a chain of
+// dependent additions, and two independent vector chains halve its latency.  The same
+// operations in the same order on every build, so the same bits: the AVX2 clone (chosen at
+// load time on CPUs that have it, gcc's target_clones) holds the accumulators in two
+// 256-bit registers instead of four 128-bit ones.  No FMA in either: a fused multiply-add
+// would round differently.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__) && \
+    !defined(FOPTSMC_NO_CLONES)
+__attribute__((target_clones("avx2", "default")))
+#endif
+double tail_update(const double *__restrict r, const double *__restrict g,
+                   const double *__restrict old, double *__restrict next, double leaving,
+                   int K) {
+    double acc[8] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    for (int j = 0; j + 8 <= K; j += 8) {
+        for (int l = 0; l < 8; ++l) {
+            const double nj = r[j + l] * old[j + l] + g[j + l] * leaving;
+            next[j + l] = nj;
+            acc[l] += nj;
+        }
+    }
+    return ((acc[0] + acc[4]) + (acc[1] + acc[5])) + ((acc[2] + acc[6]) + (acc[3] + acc[7]));
 }
 
 }  // namespace
@@ -219,9 +250,9 @@ int FracEngine::design_soe_nodes(double horizon, double tolerance) {
         return fail(FOP_ERR_NOMEM, "cannot allocate the SOE design");
     }
     terms_ = static_cast<int>(s.size());
-    // Storage padded to a multiple of 4 terms with r = g = 0 (they stay 0): the step's loop
-    // then has no scalar remainder.
-    stride_ = (terms_ + 3) / 4 * 4;
+    // Storage padded to a multiple of 8 terms with r = g = 0 (they stay 0): the step's loop
+    // (tail_update) then has no remainder.
+    stride_ = (terms_ + 7) / 8 * 8;
     decay_ = alloc_doubles(stride_);
     gain_ = alloc_doubles(stride_);
     tail_ = alloc_doubles(static_cast<long long>(stride_) * channels_);
@@ -331,33 +362,9 @@ void FracEngine::evaluate(const double *x, double *d_alpha, double *d_1alpha) {
             // The sample at lag W-1 now moves to lag W: it leaves the window for the tail.
             // tail_j = c_j sum_(k >= W) r_j^(k-W) x_(n-k): the weights are folded in, so the
             // tail's contribution is the plain sum of the updated terms.
-            const double leaving = hist[W - 1];
-            const double *__restrict r = decay_;
-            const double *__restrict g = gain_;
-            const double *__restrict old = tail_ + static_cast<long long>(K) * c;
-            double *__restrict next = tail_next_ + static_cast<long long>(K) * c;
-            double acc0 = 0.0, acc1 = 0.0, acc2 = 0.0, acc3 = 0.0;
-            int j = 0;
-            for (; j + 4 <= K; j += 4) {
-                const double n0 = r[j] * old[j] + g[j] * leaving;
-                const double n1 = r[j + 1] * old[j + 1] + g[j + 1] * leaving;
-                const double n2 = r[j + 2] * old[j + 2] + g[j + 2] * leaving;
-                const double n3 = r[j + 3] * old[j + 3] + g[j + 3] * leaving;
-                next[j] = n0;
-                next[j + 1] = n1;
-                next[j + 2] = n2;
-                next[j + 3] = n3;
-                acc0 += n0;
-                acc1 += n1;
-                acc2 += n2;
-                acc3 += n3;
-            }
-            for (; j < K; ++j) {
-                const double nj = r[j] * old[j] + g[j] * leaving;
-                next[j] = nj;
-                acc0 += nj;
-            }
-            sum += (acc0 + acc1) + (acc2 + acc3);
+            const long long offset = static_cast<long long>(K) * c;
+            sum += tail_update(decay_, gain_, tail_ + offset, tail_next_ + offset, hist[W - 1],
+                               K);
         }
         const double y = scale_ * sum, dy = (y - y_prev_[c]) * inv_dt_;
         x_next_[c] = x[c];

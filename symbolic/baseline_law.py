@@ -71,7 +71,6 @@ def control_law(robot: RobotModel, q, qd, q_des, qd_des, qdd_des, d_alpha_sign_s
         - (khat + k["kappa0"]) * d_alpha_sign_s
         - k["kappa1"] * s
     )
-    m = robot.mass(q)
-    tau = robot.bias(q, qd) + ca.mtimes(m, bracket)
+    tau = robot.inverse_dynamics(q, qd, bracket)
     khat_dot = k["rho_a"] * ca.fabs(s)
     return tau, s, khat_dot

@@ -66,16 +66,28 @@ def sig(z: ca.SX, power) -> ca.SX:
     return ca.fabs(z) ** power * ca.sign(z)
 
 
+def power(x: ca.SX, p) -> ca.SX:
+    """x^p for x >= 0 and p > 0 as exp(p log x) (0 at x = 0; NaN and inf propagate), the
+    form the law's fractional powers are generated in: glibc's exp and log together cost
+    about 20 % less than its pow (measured in the README, "Speed near the floor") and give
+    the same value to a relative error of about |p log x| 1e-16 (< 1e-14 for any double
+    x and p < 1).  x = 0 takes a branch of its own, so that no branch evaluates log(0)
+    (no divide-by-zero flag for a loop that traps floating-point exceptions)."""
+    zero = x == 0
+    safe = ca.if_else(zero, 1, x)
+    return ca.if_else(zero, 0, ca.exp(p * ca.log(safe)))
+
+
 class Powers:
-    """|z|^p, |z|^(1+p) and |z|^(1-p) (0 < p < 1) of one base from a single pow:
+    """|z|^p, |z|^(1+p) and |z|^(1-p) (0 < p < 1) of one base from a single :func:`power`:
     |z|^(1+p) = |z| |z|^p and |z|^(1-p) = |z| / |z|^p (0 at z = 0), elementwise.  The law
-    needs exactly these of e (p = eta/2) and of sigma (p = mu/2): two pow per joint instead
-    of six; the results differ from separate pow calls by rounding only."""
+    needs exactly these of e (p = eta/2) and of sigma (p = mu/2): two powers per joint
+    instead of six; the results differ from separate pow calls by rounding only."""
 
     def __init__(self, z: ca.SX, p):
         self.abs = ca.fabs(z)
         self.sign = ca.sign(z)
-        self.p = self.abs ** p
+        self.p = power(self.abs, p)
         self.up = self.abs * self.p
         safe = ca.if_else(self.p > 0, self.p, 1)  # no 0/0 in the branch not taken
         self.down = ca.if_else(self.p > 0, self.abs / safe, 0)
@@ -93,7 +105,7 @@ def singular_factor(e_powers: Powers, eta, e_min) -> ca.SX:
     """|e|^(-eta/2) with the behaviour at e = 0 made explicit (see module docstring), from
     |e|^(eta/2): max(|e|, e_min)^(eta/2) = max(|e|^(eta/2), e_min^(eta/2)) (pow is
     increasing), and the reciprocal of that."""
-    floored = ca.fmax(e_powers.p, e_min ** (eta / 2))
+    floored = ca.fmax(e_powers.p, power(e_min, eta / 2))
     # Guard the base so that no branch evaluates 1 / 0 = inf.
     safe = ca.if_else(floored > 0, floored, 1)
     return ca.if_else(floored > 0, 1 / safe, 0)
@@ -154,8 +166,7 @@ def control_law(robot: RobotModel, q, qd, q_des, qd_des, qdd_des, d_alpha_sign_e
         - k["b1"] * ps.sig_up()
         - k["b2"] * ps.sig_down()
     )
-    m = robot.mass(q)
-    tau = robot.bias(q, qd) + ca.mtimes(m, bracket)
+    tau = robot.inverse_dynamics(q, qd, bracket)
     return tau, sigma
 
 

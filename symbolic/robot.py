@@ -62,6 +62,11 @@ class RobotModel:
         ``(t, q, qd) -> d`` (n-vector), a plant-only generalised force that replaces
         :attr:`uncertainty_terms` in the plant (a user's disturbance or model error), or
         None.  See :func:`symbolic.variants.plant_variant`.
+    recursive_inverse_dynamics:
+        ``(q, qd, a) -> M(q) a + h(q, qd)`` by a recursive algorithm (URDF models: the
+        Newton-Euler pass of :mod:`symbolic.rnea`, O(n)), or None: then
+        :meth:`inverse_dynamics` forms M(q) a + h from :attr:`mass` and :attr:`bias_terms`
+        (the PUMA's closed forms, where that is the cheap way).
     """
 
     name: str
@@ -79,6 +84,7 @@ class RobotModel:
     home: Optional[tuple[float, ...]] = None
     source: str = ""
     disturbance: Optional[Callable[[ca.SX, ca.SX, ca.SX], ca.SX]] = None
+    recursive_inverse_dynamics: Optional[Callable[[ca.SX, ca.SX, ca.SX], ca.SX]] = None
 
     def __post_init__(self):
         if not _C_IDENT.match(self.name):
@@ -109,6 +115,14 @@ class RobotModel:
         for term in self.bias_terms(q, qd):
             total = term if total is None else total + term
         return total
+
+    def inverse_dynamics(self, q: ca.SX, qd: ca.SX, a: ca.SX) -> ca.SX:
+        """M(q) a + h(q, qd): the torque the laws apply (eq. 10 with a = the bracket).
+        :attr:`recursive_inverse_dynamics` if the model has it, else h + M a from the
+        matrix (the arithmetic the PUMA's law has always had)."""
+        if self.recursive_inverse_dynamics is not None:
+            return self.recursive_inverse_dynamics(q, qd, a)
+        return self.bias(q, qd) + ca.mtimes(self.mass(q), a)
 
     def home_pose(self) -> tuple[float, ...]:
         """:attr:`home`, or the middle of finite position limits (0 where there are none)."""

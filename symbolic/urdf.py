@@ -3,7 +3,8 @@
 :func:`load` reads the URDF itself (``xml.etree.ElementTree``), checks the kinematic tree
 and the chosen chain, and hands a cleaned copy of the file to adam-robotics
 (``adam.casadi.KinDynComputations``), which writes M(q), h(q, qd) = C(q, qd) qd + G(q) and
-G(q) as CasADi SX expressions.  Conventions:
+G(q) as CasADi SX expressions; the laws' torque M(q) a + h(q, qd) is one Newton-Euler pass
+over adam's tree (:mod:`symbolic.rnea`).  Conventions:
 
 * The base is fixed: the root link of the URDF's tree is the world frame, gravity is
   (0, 0, -9.81) m/s^2 in it.  adam's floating-base quantities are evaluated at base pose
@@ -31,6 +32,7 @@ from typing import Optional, Sequence, Union
 import casadi as ca
 import numpy as np
 
+from . import rnea
 from .robot import RobotModel
 
 #: Gravity in the root frame of the URDF, as Pinocchio's default.
@@ -406,6 +408,8 @@ def load(urdf: Union[str, bytes, pathlib.Path], joints: Optional[Sequence[str]] 
         m_expr = kd.mass_matrix(H, q)[6:, 6:]
         h_expr = kd.bias_force(H, q, ca.SX.zeros(6), qd)[6:]
         g_expr = kd.gravity_term(H, q)[6:]
+        qdd = ca.SX.sym("qdd", n)
+        id_expr = rnea.inverse_dynamics(kd, kd.g, q, qd, qdd)
     except URDFError:
         raise
     except Exception as exc:  # adam / urdf_parser_py: report, don't dump their internals
@@ -414,6 +418,7 @@ def load(urdf: Union[str, bytes, pathlib.Path], joints: Optional[Sequence[str]] 
     f_mass = ca.Function("urdf_M", [q], [m_expr])
     f_bias = ca.Function("urdf_h", [q, qd], [h_expr])
     f_grav = ca.Function("urdf_G", [q], [g_expr])
+    f_id = ca.Function("urdf_ID", [q, qd, qdd], [id_expr])
 
     # -- M must be positive definite: a joint that moves no inertia makes it singular ----
     lower = tuple(float(j.lower) for j in chain)
@@ -447,6 +452,7 @@ def load(urdf: Union[str, bytes, pathlib.Path], joints: Optional[Sequence[str]] 
             mass=lambda q: f_mass(q),
             bias_terms=lambda q, qd: (f_bias(q, qd),),
             gravity=lambda q: f_grav(q),
+            recursive_inverse_dynamics=lambda q, qd, a: f_id(q, qd, a),
             torque_limit=(tuple(efforts) if all(e is not None and e > 0 for e in efforts)
                           else None),
             position_lower=lower, position_upper=upper,

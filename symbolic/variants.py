@@ -71,7 +71,9 @@ def plant_variant(model: RobotModel, name: str, disturbance: Optional[Callable] 
             mass=lambda q: s * base.mass(q),
             bias_terms=lambda q, qd: tuple(s * term for term in base.bias_terms(q, qd)),
             gravity=lambda q: s * base.gravity(q),
-            coriolis=None if base.coriolis is None else (lambda q, qd: s * base.coriolis(q, qd)))
+            coriolis=None if base.coriolis is None else (lambda q, qd: s * base.coriolis(q, qd)),
+            recursive_inverse_dynamics=None if base.recursive_inverse_dynamics is None else (
+                lambda q, qd, a: s * base.recursive_inverse_dynamics(q, qd, a)))
     if disturbance is not None:
         changes["disturbance"] = disturbance
     return dataclasses.replace(model, **changes)

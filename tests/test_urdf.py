@@ -106,6 +106,42 @@ def test_against_pinocchio(case):
     assert np.all(errors <= TOL_ORACLE), errors
 
 
+@pytest.mark.parametrize("case", sorted(CASES))
+def test_inverse_dynamics_against_pinocchio_rnea(case):
+    """The laws' torque M(q) a + h(q, qd) by one Newton-Euler pass (symbolic/rnea.py)
+    equals Pinocchio's RNEA and the model's own M a + h."""
+    path = CASES[case]()
+    model = urdf.load(path)
+    pmodel = pin.buildModelFromUrdf(str(path))
+    data = pmodel.createData()
+    q, qd, a = (ca.SX.sym(s, model.n) for s in ("q", "qd", "a"))
+    f_id = ca.Function("id", [q, qd, a], [model.inverse_dynamics(q, qd, a)])
+    f_ma = ca.Function("ma", [q, qd, a], [ca.mtimes(model.mass(q), a) + model.bias(q, qd)])
+    rng = np.random.default_rng(SEEDS[case] + 100)
+    worst = np.zeros(2)
+    for qv, qdv in _states(model, SEEDS[case] + 100):
+        av = rng.uniform(-20.0, 20.0, model.n)
+        tau_pin = pin.rnea(pmodel, data, pin.integrate(pmodel, pin.neutral(pmodel), qv), qdv,
+                           av)
+        tau = f_id(qv, qdv, av)
+        worst = np.maximum(worst, [_rel(tau, tau_pin), _rel(tau, f_ma(qv, qdv, av))])
+    print(f"{case}: ID vs pinocchio.rnea {worst[0]:.2e}, vs M a + h {worst[1]:.2e}")
+    assert np.all(worst <= TOL_ORACLE), worst
+
+
+def test_inverse_dynamics_is_cheaper_than_forming_the_mass_matrix():
+    """What the Newton-Euler pass is for (issue 11): the Panda's torque expression needs far
+    fewer operations than M(q) a + h(q, qd) with M formed."""
+    model = urdf.load(robots.path("panda"))
+    q, qd, a = (ca.SX.sym(s, model.n) for s in ("q", "qd", "a"))
+    ops_id = ca.Function("id", [q, qd, a], [ca.cse(model.inverse_dynamics(q, qd, a))])
+    ops_ma = ca.Function("ma", [q, qd, a],
+                         [ca.cse(ca.mtimes(model.mass(q), a) + model.bias(q, qd))])
+    print(f"panda: {ops_id.n_instructions()} instructions (Newton-Euler) vs "
+          f"{ops_ma.n_instructions()} (M a + h)")
+    assert ops_id.n_instructions() < 0.5 * ops_ma.n_instructions()
+
+
 @pytest.mark.parametrize("name", sorted(robots.BUILTIN))
 def test_builtin_robots(name):
     entry = robots.BUILTIN[name]
