@@ -187,10 +187,11 @@ int fop_bench_breakdown(fop_controller *c, fop_plant *p, const fop_loop_config *
     double *sign = scratch.data(), *tau = sign + Q, *sig = tau + Q, *khd = sig + Q;
     int fail_status = FOP_OK;
     out[FOP_BENCH_SWITCH] = median_of_passes(nothing, [&](long long k) {
-        int s = base ? c->ws.call(d->baseline_switch,
-                                  {at(k, Sq), at(k, Sqd), at(k, Sqdes), at(k, Sqddes), c->p},
-                                  {sign})
-                     : c->ws.call(d->foptsmc_switch, {at(k, Sq), at(k, Sqdes)}, {sign});
+        // The calls of fop_controller_step, on the recorded inputs.
+        int s = base ? c->ws.in(at(k, Sq), at(k, Sqd), at(k, Sqdes), at(k, Sqddes), c->p)
+                           .out(sign)
+                           .eval(d->baseline_switch)
+                     : c->ws.in(at(k, Sq), at(k, Sqdes), c->p).out(sign).eval(d->foptsmc_switch);
         if (s != FOP_OK) fail_status = s;
         sink += sign[0];
     });
@@ -200,14 +201,14 @@ int fop_bench_breakdown(fop_controller *c, fop_plant *p, const fop_loop_config *
         sink += sign[0];
     });
     out[FOP_BENCH_LAW] = median_of_passes(nothing, [&](long long k) {
-        int s = base ? c->ws.call(d->baseline_law,
-                                  {at(k, Sq), at(k, Sqd), at(k, Sqdes), at(k, Sqddes),
-                                   at(k, Sqdddes), at(k, Sda), c->khat, c->p},
-                                  {tau, sig, khd})
-                     : c->ws.call(d->foptsmc_law,
-                                  {at(k, Sq), at(k, Sqd), at(k, Sqdes), at(k, Sqddes),
-                                   at(k, Sqdddes), at(k, Sda), at(k, Sd1a), c->p},
-                                  {tau, sig});
+        int s = base ? c->ws.in(at(k, Sq), at(k, Sqd), at(k, Sqdes), at(k, Sqddes),
+                                at(k, Sqdddes), at(k, Sda), c->khat, c->p)
+                           .out(tau, sig, khd)
+                           .eval(d->baseline_law)
+                     : c->ws.in(at(k, Sq), at(k, Sqd), at(k, Sqdes), at(k, Sqddes),
+                                at(k, Sqdddes), at(k, Sda), at(k, Sd1a), c->p)
+                           .out(tau, sig)
+                           .eval(d->foptsmc_law);
         if (s != FOP_OK) fail_status = s;
         sink += tau[0];
     });

@@ -2,6 +2,7 @@
 // and the comparison controller (sign(s) -> engine -> generated law, adaptive gain), for
 // any robot: the generated functions come from its descriptor, buffers are sized at create.
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <initializer_list>
 #include <new>
@@ -50,30 +51,31 @@ int create(const fop_robot *robot, int kind, double alpha, double dt,
 int step_foptsmc(fop_controller *c, const double *q, const double *qd, const double *q_des,
                  const double *qd_des, const double *qdd_des) {
     const fop_robot_desc *d = c->robot->desc;
-    if (c->ws.call(d->foptsmc_switch, {q, q_des, c->p}, {c->sign}) != FOP_OK) {
+    if (c->ws.in(q, q_des, c->p).out(c->sign).eval(d->foptsmc_switch) != FOP_OK) {
         c->error = "fop_controller_step: generated foptsmc_switch failed";
         return FOP_ERR_GENERATED;
     }
     c->frac.evaluate(c->sign, c->d_alpha, c->d_1alpha);
-    if (c->ws.call(d->foptsmc_law, {q, qd, q_des, qd_des, qdd_des, c->d_alpha, c->d_1alpha, c->p},
-                   {c->tau_new, c->sigma_new}) != FOP_OK) {
+    if (c->ws.in(q, qd, q_des, qd_des, qdd_des, c->d_alpha, c->d_1alpha, c->p)
+            .out(c->tau_new, c->sigma_new)
+            .eval(d->foptsmc_law) != FOP_OK) {
         c->error = "fop_controller_step: generated foptsmc_law failed";
         return FOP_ERR_GENERATED;
     }
-    for (int i = 0; i < c->nq; ++i) c->khat_dot[i] = 0.0;
-    return FOP_OK;
+    return FOP_OK;  // FoPtSMC has no adaptive gain: khat and khat_dot stay 0
 }
 
 int step_baseline(fop_controller *c, const double *q, const double *qd, const double *q_des,
                   const double *qd_des, const double *qdd_des) {
     const fop_robot_desc *d = c->robot->desc;
-    if (c->ws.call(d->baseline_switch, {q, qd, q_des, qd_des, c->p}, {c->sign}) != FOP_OK) {
+    if (c->ws.in(q, qd, q_des, qd_des, c->p).out(c->sign).eval(d->baseline_switch) != FOP_OK) {
         c->error = "fop_controller_step: generated baseline_switch failed";
         return FOP_ERR_GENERATED;
     }
     c->frac.evaluate(c->sign, c->d_alpha, nullptr);
-    if (c->ws.call(d->baseline_law, {q, qd, q_des, qd_des, qdd_des, c->d_alpha, c->khat, c->p},
-                   {c->tau_new, c->sigma_new, c->khat_dot}) != FOP_OK) {
+    if (c->ws.in(q, qd, q_des, qd_des, qdd_des, c->d_alpha, c->khat, c->p)
+            .out(c->tau_new, c->sigma_new, c->khat_dot)
+            .eval(d->baseline_law) != FOP_OK) {
         c->error = "fop_controller_step: generated baseline_law failed";
         return FOP_ERR_GENERATED;
     }
@@ -157,16 +159,23 @@ int fop_controller_step(fop_controller *c, const double *q, const double *qd,
         {qdd_des, "fop_controller_step: qdd_des is NULL",
          "fop_controller_step: qdd_des contains NaN or Inf"},
     };
-    for (const auto &in : inputs) {
+    for (const auto &in : inputs)
         if (!in.v) {
             c->error = in.null_msg;
             return FOP_ERR_NULL;
         }
-        if (!fop::all_finite(in.v, c->nq)) {
-            c->error = in.nonfinite_msg;
-            return FOP_ERR_NONFINITE;
-        }
-    }
+    // All five inputs in one branch-free pass; which one is bad is looked up only then.
+    std::uint64_t bad = 0;
+    for (int i = 0; i < c->nq; ++i)
+        bad |= fop::nonfinite_bit(q[i]) | fop::nonfinite_bit(qd[i]) |
+               fop::nonfinite_bit(q_des[i]) | fop::nonfinite_bit(qd_des[i]) |
+               fop::nonfinite_bit(qdd_des[i]);
+    if (bad)
+        for (const auto &in : inputs)
+            if (!fop::all_finite(in.v, c->nq)) {
+                c->error = in.nonfinite_msg;
+                return FOP_ERR_NONFINITE;
+            }
     if (!tau) {
         c->error = "fop_controller_step: tau is NULL";
         return FOP_ERR_NULL;
@@ -180,19 +189,29 @@ int fop_controller_step(fop_controller *c, const double *q, const double *qd,
                      ? step_baseline(c, q, qd, q_des, qd_des, qdd_des)
                      : step_foptsmc(c, q, qd, q_des, qd_des, qdd_des);
     if (status != FOP_OK) return status;
-    if (!fop::all_finite(c->tau_new, n) || !fop::all_finite(c->sigma_new, n) ||
-        !fop::all_finite(c->khat_dot, n)) {
+    const bool baseline = c->kind == FOP_CONTROLLER_BASELINE;
+    std::uint64_t bad_out = 0;
+    for (int i = 0; i < n; ++i)
+        bad_out |= fop::nonfinite_bit(c->tau_new[i]) | fop::nonfinite_bit(c->sigma_new[i]);
+    if (baseline)
+        for (int i = 0; i < n; ++i) bad_out |= fop::nonfinite_bit(c->khat_dot[i]);
+    if (bad_out) {
         c->error = "fop_controller_step: the law produced a non-finite torque (state unchanged)";
         return FOP_ERR_NUMERIC;
     }
-    for (int i = 0; i < n; ++i)
-        if (!std::isfinite(c->khat[i] + c->dt * c->khat_dot[i])) {
+    if (baseline) {
+        std::uint64_t overflow = 0;
+        for (int i = 0; i < n; ++i)
+            overflow |= fop::nonfinite_bit(c->khat[i] + c->dt * c->khat_dot[i]);
+        if (overflow) {
             c->error = "fop_controller_step: the adaptive gain overflows (state unchanged)";
             return FOP_ERR_NUMERIC;
         }
+    }
     c->frac.commit();
-    // Adaptive gain of the baseline (forward Euler at the controller rate; 0 for FoPtSMC).
-    for (int i = 0; i < n; ++i) c->khat[i] += c->dt * c->khat_dot[i];
+    // Adaptive gain of the baseline (forward Euler at the controller rate; FoPtSMC has none).
+    if (baseline)
+        for (int i = 0; i < n; ++i) c->khat[i] += c->dt * c->khat_dot[i];
     for (int i = 0; i < n; ++i) tau[i] = c->tau_new[i];
     if (sigma)
         for (int i = 0; i < n; ++i) sigma[i] = c->sigma_new[i];

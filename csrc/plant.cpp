@@ -90,7 +90,7 @@ int acceleration(fop_plant *p, double t, const double *q, const double *qd, cons
                  double *qdd) {
     double m_stack[N > 0 ? N * N : 1], f_stack[N > 0 ? N : 1];
     double *m = N > 0 ? m_stack : p->m, *force = N > 0 ? f_stack : p->force;
-    if (p->ws.call(p->robot->desc->plant, {&t, q, qd, tau, p->pp}, {m, force}) != FOP_OK) {
+    if (p->ws.in(&t, q, qd, tau, p->pp).out(m, force).eval(p->robot->desc->plant) != FOP_OK) {
         p->error = "plant: generated plant function failed";
         return FOP_ERR_GENERATED;
     }
@@ -171,7 +171,7 @@ int plant_rk4(fop_plant *p, double t, double *q, double *qd, const double *tau, 
 
 int plant_terms(fop_plant *p, double t, const double *q, const double *qd, const double *tau,
                 double *m, double *force) {
-    return p->ws.call(p->robot->desc->plant, {&t, q, qd, tau, p->pp}, {m, force});
+    return p->ws.in(&t, q, qd, tau, p->pp).out(m, force).eval(p->robot->desc->plant);
 }
 
 bool plant_solve(fop_plant *p, const double *m, const double *force, double *qdd,

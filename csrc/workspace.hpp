@@ -29,9 +29,39 @@ class Workspace {
     int init(const WorkSizes &sizes);
     void release();
 
-    // Evaluate f(args...) -> (res...).  Returns FOP_OK or FOP_ERR_GENERATED (also when the
-    // argument counts exceed what init() saw).
-    // Inline: at each call site the list sizes are constants, so the copies unroll.
+    // The step's form: ws.in(a0, a1, ...).out(r0, ...).eval(f) evaluates f(a...) -> (r...).
+    // Each pointer is stored straight into the argument tables.  (Going through an
+    // initializer_list builds a temporary array on the stack with 8-byte stores, which the
+    // compiler then copies with 16-byte loads: a failed store-to-load forward, measured at
+    // 10-15 cycles per generated call.)  eval() returns FOP_OK or FOP_ERR_GENERATED (also
+    // when in() or out() got more pointers than init() saw).
+    template <typename... A>
+    Workspace &in(A... args) {
+        bad_ = static_cast<long long>(sizeof...(A)) > n_arg_;
+        if (!bad_) {
+            long long i = 0;
+            ((arg_[i++] = static_cast<const double *>(args)), ...);
+        }
+        return *this;
+    }
+    template <typename... R>
+    Workspace &out(R... res) {
+        if (static_cast<long long>(sizeof...(R)) > n_res_) {
+            bad_ = true;
+        } else {
+            long long i = 0;
+            ((res_[i++] = static_cast<double *>(res)), ...);
+        }
+        return *this;
+    }
+    int eval(const fop_function &f) {
+        if (bad_) return FOP_ERR_GENERATED;
+        return f.eval(arg_, res_, iw_, w_, 0) == 0 ? FOP_OK : FOP_ERR_GENERATED;
+    }
+
+    // Evaluate f(args...) -> (res...) from lists (analysis calls; steps use in/out/eval).
+    // Returns FOP_OK or FOP_ERR_GENERATED (also when the argument counts exceed what init()
+    // saw).
     int call(const fop_function &f, std::initializer_list<const double *> args,
              std::initializer_list<double *> res) {
         if (static_cast<long long>(args.size()) > n_arg_ ||
@@ -50,6 +80,7 @@ class Workspace {
     long long *iw_ = nullptr;
     double *w_ = nullptr;
     long long n_arg_ = 0, n_res_ = 0;
+    bool bad_ = false;
 };
 
 }  // namespace fop

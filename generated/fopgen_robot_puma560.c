@@ -14,7 +14,7 @@ static const double home[3] = {0.0, 0.0, 0.0};
 static const fop_robot_desc desc = {
     2, 3, "puma560", joint_names,
     torque_limit, 0, 0, 0, home,
-    "5715bf337b02e06c", "3.8.2",
+    "7dbce2422cdd01c7", "3.8.2",
     FOP_FUNCTION(fopgen_mass),
     FOP_FUNCTION(fopgen_bias),
     FOP_FUNCTION(fopgen_gravity),

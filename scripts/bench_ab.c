@@ -3,7 +3,8 @@
  * sides have.  Prints one line:
  *   ctl <median ns> plant <median ns> loop <median ns> scen_ms <ms> engine <ns/step/channel> K <terms>
  * ctl/plant/loop: fop_bench_loop, 10^5 cycles of the paper's PUMA loop after 2 10^4 warm-up;
- * scen_ms: one fop_loop_run of the 10 s scenario logging t, e, tau; engine: 3-channel
+ * scen_ms: fop_loop_run of the 10 s scenario logging t, e, tau, median of 3 runs after one
+ * that maps the log's pages (as foptsmc bench: median of repeats); engine: 3-channel
  * fop_frac_step on a random sign, median of 100 blocks of 2000 steps. */
 #include <stdio.h>
 #include <stdlib.h>
@@ -48,9 +49,14 @@ int main(void) {
     if (!buf) return 2;
     fop_log log = {ns, buf, NULL, NULL, NULL, NULL, buf + ns, buf + 4 * ns, NULL};
     long long written = 0;
-    const double t0 = now();
-    if (fop_loop_run(c, p, &cfg, &log, &written)) return 1;
-    const double scen = now() - t0;
+    double runs[4];
+    for (int r = 0; r < 4; ++r) {
+        const double t0 = now();
+        if (fop_loop_run(c, p, &cfg, &log, &written)) return 1;
+        runs[r] = now() - t0;
+    }
+    qsort(runs + 1, 3, sizeof *runs, cmp_d);
+    const double scen = runs[2];
 
     fop_frac *f = NULL;
     if (fop_frac_create(0.01, dt, 3, NULL, &f)) return 2;

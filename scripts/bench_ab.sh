@@ -19,8 +19,10 @@ build_side() {  # name rev
         src=$root
     else
         src=$out/src-$name
-        rm -rf "$src"
+        rm -rf "$src" "$out/build-$name"
         mkdir -p "$src"
+        # A fresh build folder: git archive gives the files the commit's time, older than
+        # objects of an earlier run, which make would then keep.
         git -C "$root" archive "$rev" | tar -x -C "$src"
     fi
     cmake -S "$src" -B "$out/build-$name" -DCMAKE_BUILD_TYPE=Release -DFOPTSMC_BUILD_TESTS=OFF \

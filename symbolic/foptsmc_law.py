@@ -79,18 +79,21 @@ def power(x: ca.SX, p) -> ca.SX:
 
 
 class Powers:
-    """|z|^p, |z|^(1+p) and |z|^(1-p) (0 < p < 1) of one base from a single :func:`power`:
-    |z|^(1+p) = |z| |z|^p and |z|^(1-p) = |z| / |z|^p (0 at z = 0), elementwise.  The law
-    needs exactly these of e (p = eta/2) and of sigma (p = mu/2): two powers per joint
-    instead of six; the results differ from separate pow calls by rounding only."""
+    """|z|^p, |z|^(-p), |z|^(1+p) and |z|^(1-p) (0 < p < 1) of one base from a single
+    :func:`power` and one division: |z|^(1+p) = |z| |z|^p, |z|^(1-p) = |z| |z|^(-p), and
+    |z|^(-p) = 1 / |z|^p, taken as 0 at z = 0 (so |z|^(1-p) is 0 there), elementwise.  The
+    law needs these of e (p = eta/2) and of sigma (p = mu/2): two powers per joint instead
+    of six; the results differ from separate pow calls by rounding only."""
 
     def __init__(self, z: ca.SX, p):
         self.abs = ca.fabs(z)
         self.sign = ca.sign(z)
         self.p = power(self.abs, p)
         self.up = self.abs * self.p
-        safe = ca.if_else(self.p > 0, self.p, 1)  # no 0/0 in the branch not taken
-        self.down = ca.if_else(self.p > 0, self.abs / safe, 0)
+        positive = self.p > 0
+        safe = ca.if_else(positive, self.p, 1)  # no 1/0 in the branch not taken
+        self.inv = ca.if_else(positive, 1 / safe, 0)
+        self.down = self.abs * self.inv
 
     def sig_up(self) -> ca.SX:
         """sig(z)^(1+p)."""
@@ -102,25 +105,28 @@ class Powers:
 
 
 def singular_factor(e_powers: Powers, eta, e_min) -> ca.SX:
-    """|e|^(-eta/2) with the behaviour at e = 0 made explicit (see module docstring), from
-    |e|^(eta/2): max(|e|, e_min)^(eta/2) = max(|e|^(eta/2), e_min^(eta/2)) (pow is
-    increasing), and the reciprocal of that."""
-    floored = ca.fmax(e_powers.p, power(e_min, eta / 2))
+    """|e|^(-eta/2) with the behaviour at e = 0 made explicit (see module docstring):
+    max(|e|, e_min)^(-eta/2) = 1 / max(|e|^(eta/2), e_min^(eta/2)) (pow is increasing),
+    0 where both are 0 -- that is |e|^(-eta/2) of :class:`Powers` where |e|^(eta/2) is the
+    larger, else 1 / e_min^(eta/2), one division per call shared by the joints."""
+    floor = power(e_min, eta / 2)
     # Guard the base so that no branch evaluates 1 / 0 = inf.
-    safe = ca.if_else(floored > 0, floored, 1)
-    return ca.if_else(floored > 0, 1 / safe, 0)
+    inv_floor = ca.if_else(floor > 0, 1 / ca.if_else(floor > 0, floor, 1), 0)
+    return ca.if_else(e_powers.p >= floor, e_powers.inv, inv_floor)
 
 
 def sat(y: ca.SX) -> ca.SX:
-    """sat(y) = min(1, max(-1, y)), elementwise."""
-    return ca.fmin(1, ca.fmax(-1, y))
+    """sat(y) = min(1, max(-1, y)), elementwise (NaN stays NaN), as comparisons and selects,
+    which the C compiler keeps inline (CasADi's fmin/fmax are calls into libm)."""
+    return ca.if_else(y > 1, 1, ca.if_else(y < -1, -1, y))
 
 
 def layered_sign(z: ca.SX, layer) -> ca.SX:
     """sign(z) for ``layer = 0`` (the paper's law, bit for bit: the other branch adds an
-    exact 0), sat(z / layer) for ``layer > 0`` (a boundary layer of half-width ``layer``)."""
+    exact 0), sat(z / layer) for ``layer > 0`` (a boundary layer of half-width ``layer``;
+    z times 1 / layer: one division per call)."""
     safe = ca.if_else(layer > 0, layer, 1)  # no 0/0 in the branch that is not taken
-    return ca.if_else(layer > 0, sat(z / safe), ca.sign(z))
+    return ca.if_else(layer > 0, sat(z * (1 / safe)), ca.sign(z))
 
 
 def switching_signal(q: ca.SX, q_des: ca.SX, k=None) -> ca.SX:
