@@ -47,10 +47,11 @@ double dot(const double *__restrict a, const double *__restrict b, int n) {
     return (s0 + s1) + (s2 + s3);
 }
 
-// One channel's tail update: next_j = r_j old_j + g_j leaving for the K nodes (K a
-// multiple of 8: the storage is padded), returning the sum of the next_j over eight
+// The tail update of every channel c: next_cj = r_j old_cj + g_j leaving_c for the K nodes
+// (K a multiple of 8: the storage is padded), and sum_c = the sum of the next_cj over eight
 // accumulators (j mod 8), added in a fixed order.  Eight, not four: the sum is a chain of
-// dependent additions, and two independent vector chains halve its latency.  The same
+// dependent additions, and two independent vector chains halve its latency; all channels
+// in one call, so that one channel's chain overlaps the next one's loads.  The same
 // operations in the same order on every build, so the same bits: the AVX2 clone (chosen at
 // load time on CPUs that have it, gcc's target_clones) holds the accumulators in two
 // 256-bit registers instead of four 128-bit ones.  No FMA in either: a fused multiply-add
@@ -59,18 +60,23 @@ double dot(const double *__restrict a, const double *__restrict b, int n) {
     !defined(FOPTSMC_NO_CLONES)
 __attribute__((target_clones("avx2", "default")))
 #endif
-double tail_update(const double *__restrict r, const double *__restrict g,
-                   const double *__restrict old, double *__restrict next, double leaving,
-                   int K) {
-    double acc[8] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
-    for (int j = 0; j + 8 <= K; j += 8) {
-        for (int l = 0; l < 8; ++l) {
-            const double nj = r[j + l] * old[j + l] + g[j + l] * leaving;
-            next[j + l] = nj;
-            acc[l] += nj;
+void tail_update(const double *__restrict r, const double *__restrict g,
+                 const double *__restrict old, double *__restrict next,
+                 const double *__restrict leaving, int K, int channels, double *__restrict sum) {
+    for (int c = 0; c < channels; ++c) {
+        const double *__restrict o = old + static_cast<long long>(K) * c;
+        double *__restrict nx = next + static_cast<long long>(K) * c;
+        const double in = leaving[c];
+        double acc[8] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+        for (int j = 0; j + 8 <= K; j += 8) {
+            for (int l = 0; l < 8; ++l) {
+                const double nj = r[j + l] * o[j + l] + g[j + l] * in;
+                nx[j + l] = nj;
+                acc[l] += nj;
+            }
         }
+        sum[c] = ((acc[0] + acc[4]) + (acc[1] + acc[5])) + ((acc[2] + acc[6]) + (acc[3] + acc[7]));
     }
-    return ((acc[0] + acc[4]) + (acc[1] + acc[5])) + ((acc[2] + acc[6]) + (acc[3] + acc[7]));
 }
 
 }  // namespace
@@ -355,17 +361,18 @@ void FracEngine::reset() {
 void FracEngine::evaluate(const double *x, double *d_alpha, double *d_1alpha) {
     const int W = window_, K = stride_;
     bool finite = true;
+    double leaving[kFracMaxChannels], tail[kFracMaxChannels];
+    if (K > 0) {
+        // The sample at lag W-1 now moves to lag W: it leaves the window for the tail.
+        // tail_j = c_j sum_(k >= W) r_j^(k-W) x_(n-k): the weights are folded in, so the
+        // tail's contribution is the plain sum of the updated terms.
+        for (int c = 0; c < channels_; ++c) leaving[c] = history_[2LL * W * c + head_ + W - 1];
+        tail_update(decay_, gain_, tail_, tail_next_, leaving, K, channels_, tail);
+    }
     for (int c = 0; c < channels_; ++c) {
         const double *hist = history_ + 2LL * W * c + head_;  // hist[k-1] = x_(n+1-k)
         double sum = weights_[0] * x[c] + dot(weights_ + 1, hist, W - 1);
-        if (K > 0) {
-            // The sample at lag W-1 now moves to lag W: it leaves the window for the tail.
-            // tail_j = c_j sum_(k >= W) r_j^(k-W) x_(n-k): the weights are folded in, so the
-            // tail's contribution is the plain sum of the updated terms.
-            const long long offset = static_cast<long long>(K) * c;
-            sum += tail_update(decay_, gain_, tail_ + offset, tail_next_ + offset, hist[W - 1],
-                               K);
-        }
+        if (K > 0) sum += tail[c];
         const double y = scale_ * sum, dy = (y - y_prev_[c]) * inv_dt_;
         x_next_[c] = x[c];
         y_next_[c] = y;

@@ -191,6 +191,39 @@ def _attach_payload(tree: ET.Element, link: str, payload, taken: set) -> None:
     ET.SubElement(joint, "origin", {"xyz": "0 0 0", "rpy": "0 0 0"})
 
 
+#: A constant rotation entry this close to 0 or +-1 is taken as exactly that.
+RIGHT_ANGLE_SNAP = 1e-15
+
+
+def _exact_right_angles(kin_dyn) -> None:
+    """Make the constant rotations of joint and inertial origins exact where they are right
+    angles.  URDF files write a right angle as the double nearest pi/2, whose cosine is
+    6.1e-17, not 0: carried through adam's spatial algebra, every such entry is a nonzero
+    coefficient the generated code multiplies by (the Panda's frames are all +-pi/2 about
+    x).  Entries within :data:`RIGHT_ANGLE_SNAP` of 0, 1 or -1 become exactly that: the
+    model moves by ~1e-16 relative (rounding level; checked against Pinocchio, which keeps
+    the 6.1e-17, in tests/test_urdf.py) and the Panda's M and h need 36 % fewer operations,
+    its inverse dynamics 20 % fewer.  Done on this instance's math object only (all of
+    adam's joints and links share it), before the tree's spatial inertias are computed
+    again with it."""
+    math = kin_dyn.rbdalgos.math
+    base = type(math)
+
+    class _RightAngleMath(base):
+        def R_from_RPY(self, rpy):
+            rot = super().R_from_RPY(rpy)
+            value = rot.array
+            if isinstance(value, ca.SX) and not value.is_constant():
+                return rot  # a rotation that depends on q: not a constant to snap
+            entries = np.array(ca.DM(value), dtype=float)
+            for exact in (0.0, 1.0, -1.0):
+                entries[np.abs(entries - exact) < RIGHT_ANGLE_SNAP] = exact
+            return self.factory.asarray(ca.SX(ca.DM(entries)))
+
+    math.__class__ = _RightAngleMath
+    kin_dyn.rbdalgos._prepare_tree_cache()
+
+
 def _sanitise(name: str) -> str:
     ident = re.sub(r"[^a-z0-9_]+", "_", name.lower()).strip("_")
     ident = re.sub(r"_+", "_", ident)
@@ -403,6 +436,7 @@ def load(urdf: Union[str, bytes, pathlib.Path], joints: Optional[Sequence[str]] 
         import adam.casadi
         kd = adam.casadi.KinDynComputations(clean, names,
                                             gravity=np.array([*GRAVITY, 0.0, 0.0, 0.0]))
+        _exact_right_angles(kd)
         q, qd = ca.SX.sym("q", n), ca.SX.sym("qd", n)
         H = ca.SX.eye(4)
         m_expr = kd.mass_matrix(H, q)[6:, 6:]

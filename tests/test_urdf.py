@@ -142,6 +142,29 @@ def test_inverse_dynamics_is_cheaper_than_forming_the_mass_matrix():
     assert ops_id.n_instructions() < 0.5 * ops_ma.n_instructions()
 
 
+def test_right_angles_are_exact(monkeypatch):
+    """URDF right angles (rpy = the double nearest pi/2, cosine 6.1e-17) become exact
+    rotations: fewer operations, the same dynamics to rounding level."""
+    path = robots.path("panda")
+
+    def built():
+        model = urdf.load(path)
+        q, qd = ca.SX.sym("q", model.n), ca.SX.sym("qd", model.n)
+        return ca.Function("mh", [q, qd], [ca.cse(ca.vertcat(ca.vec(model.mass(q)),
+                                                             model.bias(q, qd)))])
+
+    snapped = built()
+    monkeypatch.setattr(urdf, "RIGHT_ANGLE_SNAP", 0.0)  # nothing is within 0 of 0: no snap
+    raw = built()
+    print(f"panda M and h: {snapped.n_instructions()} operations, "
+          f"{raw.n_instructions()} without exact right angles")
+    assert snapped.n_instructions() < 0.8 * raw.n_instructions()
+    rng = np.random.default_rng(3)
+    for _ in range(20):
+        qv, qdv = rng.uniform(-2, 2, 7), rng.uniform(-2, 2, 7)
+        assert _rel(snapped(qv, qdv), raw(qv, qdv)) < 1e-14
+
+
 @pytest.mark.parametrize("name", sorted(robots.BUILTIN))
 def test_builtin_robots(name):
     entry = robots.BUILTIN[name]
