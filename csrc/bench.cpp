@@ -206,9 +206,14 @@ int fop_bench_breakdown(fop_controller *c, fop_plant *p, const fop_loop_config *
                            .out(tau, sig, khd)
                            .eval(d->baseline_law)
                      : c->ws.in(at(k, Sq), at(k, Sqd), at(k, Sqdes), at(k, Sqddes),
-                                at(k, Sqdddes), at(k, Sda), at(k, Sd1a), c->p)
-                           .out(tau, sig)
-                           .eval(d->foptsmc_law);
+                                at(k, Sda), c->p)
+                           .out(sig, c->powers)
+                           .eval(d->foptsmc_surface);
+        if (!base && s == FOP_OK)
+            s = c->ws.in(at(k, Sq), at(k, Sqd), at(k, Sqdes), at(k, Sqddes), at(k, Sqdddes),
+                         at(k, Sd1a), sig, c->powers, c->p)
+                    .out(tau)
+                    .eval(d->foptsmc_torque);
         if (s != FOP_OK) fail_status = s;
         sink += tau[0];
     });

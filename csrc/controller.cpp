@@ -27,7 +27,8 @@ int create(const fop_robot *robot, int kind, double alpha, double dt,
     c->nq = robot->nq;
     c->dt = dt;
     const int n = c->nq;
-    c->block = static_cast<double *>(std::calloc(7 * static_cast<size_t>(n), sizeof(double)));
+    c->block = static_cast<double *>(
+        std::calloc((7 + FOPGEN_FOPTSMC_POWERS) * static_cast<size_t>(n), sizeof(double)));
     if (!c->block) {
         fop_controller_destroy(c);
         return fop::fail(FOP_ERR_NOMEM, "cannot allocate the controller's buffers");
@@ -35,6 +36,7 @@ int create(const fop_robot *robot, int kind, double alpha, double dt,
     double **views[] = {&c->khat, &c->sign, &c->d_alpha, &c->d_1alpha,
                         &c->tau_new, &c->sigma_new, &c->khat_dot};
     for (int j = 0; j < 7; ++j) *views[j] = c->block + j * n;
+    c->powers = c->block + 7 * n;
     fop_frac_config fcfg;
     fop_frac_config_default(&fcfg);
     if (frac) fcfg = *frac;
@@ -56,9 +58,13 @@ int step_foptsmc(fop_controller *c, const double *q, const double *qd, const dou
         return FOP_ERR_GENERATED;
     }
     c->frac.evaluate(c->sign, c->d_alpha, c->d_1alpha);
-    if (c->ws.in(q, qd, q_des, qd_des, qdd_des, c->d_alpha, c->d_1alpha, c->p)
-            .out(c->tau_new, c->sigma_new)
-            .eval(d->foptsmc_law) != FOP_OK) {
+    // foptsmc_law in its two generated halves (sigma and the powers, then tau).
+    if (c->ws.in(q, qd, q_des, qd_des, c->d_alpha, c->p)
+                .out(c->sigma_new, c->powers)
+                .eval(d->foptsmc_surface) != FOP_OK ||
+        c->ws.in(q, qd, q_des, qd_des, qdd_des, c->d_1alpha, c->sigma_new, c->powers, c->p)
+                .out(c->tau_new)
+                .eval(d->foptsmc_torque) != FOP_OK) {
         c->error = "fop_controller_step: generated foptsmc_law failed";
         return FOP_ERR_GENERATED;
     }

@@ -17,10 +17,11 @@ struct fop_controller {
     int nq = 0;
     double dt = 0;
     double p[kMaxParams] = {};  // law parameter vector, layout from generated code
-    // One block of 7 nq doubles, allocated at create: khat (baseline state), then scratch.
+    // One block of (7 + FOPGEN_FOPTSMC_POWERS) nq doubles, allocated at create: khat
+    // (baseline state), then scratch (powers: foptsmc_surface's output).
     double *block = nullptr;
     double *khat = nullptr, *sign = nullptr, *d_alpha = nullptr, *d_1alpha = nullptr,
-           *tau_new = nullptr, *sigma_new = nullptr, *khat_dot = nullptr;
+           *tau_new = nullptr, *sigma_new = nullptr, *khat_dot = nullptr, *powers = nullptr;
     fop::FracEngine frac;       // FoPtSMC: D^a sign(e), D^(1+a) sign(e); baseline: D^a sign(s)
     fop::Workspace ws;
     const char *error = "";

@@ -14,7 +14,7 @@
 namespace {
 
 // Expected shape of one input or output.
-enum Shape { kEnd = 0, kVec, kMat, kScalar, kFoptsmcP, kBaselineP, kPlantP };
+enum Shape { kEnd = 0, kVec, kMat, kScalar, kFoptsmcP, kBaselineP, kPlantP, kPowers };
 
 struct Spec {
     const char *field;
@@ -37,6 +37,10 @@ const Spec kSpecs[] = {
      {kVec, kVec, kVec, kVec, kBaselineP}, {kVec}},
     {"baseline_law", &fop_robot_desc::baseline_law, false,
      {kVec, kVec, kVec, kVec, kVec, kVec, kVec, kBaselineP}, {kVec, kVec, kVec}},
+    {"foptsmc_surface", &fop_robot_desc::foptsmc_surface, false,
+     {kVec, kVec, kVec, kVec, kVec, kFoptsmcP}, {kVec, kPowers}},
+    {"foptsmc_torque", &fop_robot_desc::foptsmc_torque, false,
+     {kVec, kVec, kVec, kVec, kVec, kVec, kVec, kPowers, kFoptsmcP}, {kVec}},
 };
 
 void dims(Shape s, int n, long long *rows, long long *cols) {
@@ -48,6 +52,7 @@ void dims(Shape s, int n, long long *rows, long long *cols) {
         case kFoptsmcP: *rows = FOPGEN_FOPTSMC_NP; break;
         case kBaselineP: *rows = FOPGEN_BASELINE_NP; break;
         case kPlantP: *rows = FOPGEN_PLANT_NP; break;
+        case kPowers: *rows = static_cast<long long>(FOPGEN_FOPTSMC_POWERS) * n; break;
         default: *rows = 0; break;
     }
 }

@@ -33,6 +33,8 @@ extern "C" {
 #define casadi_f1 CASADI_PREFIX(f1)
 #define casadi_f10 CASADI_PREFIX(f10)
 #define casadi_f11 CASADI_PREFIX(f11)
+#define casadi_f12 CASADI_PREFIX(f12)
+#define casadi_f13 CASADI_PREFIX(f13)
 #define casadi_f2 CASADI_PREFIX(f2)
 #define casadi_f3 CASADI_PREFIX(f3)
 #define casadi_f4 CASADI_PREFIX(f4)
@@ -47,6 +49,7 @@ extern "C" {
 #define casadi_s2 CASADI_PREFIX(s2)
 #define casadi_s3 CASADI_PREFIX(s3)
 #define casadi_s4 CASADI_PREFIX(s4)
+#define casadi_s5 CASADI_PREFIX(s5)
 #define casadi_sign CASADI_PREFIX(sign)
 #define casadi_sq CASADI_PREFIX(sq)
 
@@ -92,6 +95,7 @@ static const casadi_int casadi_s1[3] = {3, 3, 1};
 static const casadi_int casadi_s2[3] = {1, 1, 1};
 static const casadi_int casadi_s3[3] = {13, 1, 1};
 static const casadi_int casadi_s4[3] = {7, 1, 1};
+static const casadi_int casadi_s5[3] = {12, 1, 1};
 
 /* fopgen_mass:(q[3])->(M[3x3]) */
 static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
@@ -2831,8 +2835,844 @@ CASADI_SYMBOL_EXPORT int fopgen_baseline_law_work_bytes(casadi_int *sz_arg, casa
   return 0;
 }
 
-/* fopgen_paper_trajectory:(t)->(q_des[3],qd_des[3],qdd_des[3]) */
+/* fopgen_foptsmc_surface:(q[3],qd[3],q_des[3],qd_des[3],d_alpha_sign_e[3],p[13])->(sigma[3],powers[12]) */
 static int casadi_f9(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
+  casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20;
+  a00=arg[0]? arg[0][0] : 0;
+  a01=arg[2]? arg[2][0] : 0;
+  a00=(a00-a01);
+  a01=casadi_fabs(a00);
+  a02=0.;
+  a03=(a01==a02);
+  a04=(!a03);
+  a05=arg[5]? arg[5][0] : 0;
+  a06=arg[5]? arg[5][5] : 0;
+  a07=2.;
+  a06=(a06/a07);
+  a08=1.;
+  a03=(a03?a08:0);
+  a09=(a04?a01:0);
+  a03=(a03+a09);
+  a03=log(a03);
+  a03=(a06*a03);
+  a03=exp(a03);
+  a09=(a01*a03);
+  a00=casadi_sign(a00);
+  a09=(a09*a00);
+  a09=(a05*a09);
+  a09=(a04?a09:0);
+  a04=(a04?a03:0);
+  a03=(a02<a04);
+  a10=arg[5]? arg[5][1] : 0;
+  a11=(a03?a04:0);
+  a12=(!a03);
+  a12=(a12?a08:0);
+  a11=(a11+a12);
+  a01=(a01/a11);
+  a01=(a01*a00);
+  a01=(a10*a01);
+  a01=(a03?a01:0);
+  a09=(a09+a01);
+  a01=arg[5]? arg[5][2] : 0;
+  a00=arg[4]? arg[4][0] : 0;
+  a00=(a01*a00);
+  a09=(a09+a00);
+  a00=arg[1]? arg[1][0] : 0;
+  a12=arg[3]? arg[3][0] : 0;
+  a00=(a00-a12);
+  a09=(a09+a00);
+  if (res[0]!=0) res[0][0]=a09;
+  a00=arg[0]? arg[0][1] : 0;
+  a12=arg[2]? arg[2][1] : 0;
+  a00=(a00-a12);
+  a12=casadi_fabs(a00);
+  a13=(a12==a02);
+  a14=(!a13);
+  a13=(a13?a08:0);
+  a15=(a14?a12:0);
+  a13=(a13+a15);
+  a13=log(a13);
+  a13=(a06*a13);
+  a13=exp(a13);
+  a15=(a12*a13);
+  a00=casadi_sign(a00);
+  a15=(a15*a00);
+  a15=(a05*a15);
+  a15=(a14?a15:0);
+  a14=(a14?a13:0);
+  a13=(a02<a14);
+  a16=(a13?a14:0);
+  a17=(!a13);
+  a17=(a17?a08:0);
+  a16=(a16+a17);
+  a12=(a12/a16);
+  a12=(a12*a00);
+  a12=(a10*a12);
+  a12=(a13?a12:0);
+  a15=(a15+a12);
+  a12=arg[4]? arg[4][1] : 0;
+  a12=(a01*a12);
+  a15=(a15+a12);
+  a12=arg[1]? arg[1][1] : 0;
+  a00=arg[3]? arg[3][1] : 0;
+  a12=(a12-a00);
+  a15=(a15+a12);
+  if (res[0]!=0) res[0][1]=a15;
+  a12=arg[0]? arg[0][2] : 0;
+  a00=arg[2]? arg[2][2] : 0;
+  a12=(a12-a00);
+  a00=casadi_fabs(a12);
+  a17=(a00==a02);
+  a18=(!a17);
+  a17=(a17?a08:0);
+  a19=(a18?a00:0);
+  a17=(a17+a19);
+  a17=log(a17);
+  a17=(a06*a17);
+  a17=exp(a17);
+  a19=(a00*a17);
+  a12=casadi_sign(a12);
+  a19=(a19*a12);
+  a05=(a05*a19);
+  a05=(a18?a05:0);
+  a18=(a18?a17:0);
+  a17=(a02<a18);
+  a19=(a17?a18:0);
+  a20=(!a17);
+  a20=(a20?a08:0);
+  a19=(a19+a20);
+  a00=(a00/a19);
+  a00=(a00*a12);
+  a10=(a10*a00);
+  a10=(a17?a10:0);
+  a05=(a05+a10);
+  a10=arg[4]? arg[4][2] : 0;
+  a01=(a01*a10);
+  a05=(a05+a01);
+  a01=arg[1]? arg[1][2] : 0;
+  a10=arg[3]? arg[3][2] : 0;
+  a01=(a01-a10);
+  a05=(a05+a01);
+  if (res[0]!=0) res[0][2]=a05;
+  if (res[1]!=0) res[1][0]=a04;
+  if (res[1]!=0) res[1][1]=a14;
+  if (res[1]!=0) res[1][2]=a18;
+  a01=arg[5]? arg[5][10] : 0;
+  a10=(a01==a02);
+  a00=(!a10);
+  a10=(a10?a08:0);
+  a01=(a00?a01:0);
+  a10=(a10+a01);
+  a10=log(a10);
+  a06=(a06*a10);
+  a06=exp(a06);
+  a00=(a00?a06:0);
+  a04=(a00<=a04);
+  a11=(1./a11);
+  a03=(a03?a11:0);
+  a03=(a04?a03:0);
+  a04=(!a04);
+  a11=(a02<a00);
+  a06=(a11?a00:0);
+  a10=(!a11);
+  a10=(a10?a08:0);
+  a06=(a06+a10);
+  a06=(1./a06);
+  a11=(a11?a06:0);
+  a04=(a04?a11:0);
+  a03=(a03+a04);
+  if (res[1]!=0) res[1][3]=a03;
+  a14=(a00<=a14);
+  a16=(1./a16);
+  a13=(a13?a16:0);
+  a13=(a14?a13:0);
+  a14=(!a14);
+  a14=(a14?a11:0);
+  a13=(a13+a14);
+  if (res[1]!=0) res[1][4]=a13;
+  a00=(a00<=a18);
+  a19=(1./a19);
+  a17=(a17?a19:0);
+  a17=(a00?a17:0);
+  a00=(!a00);
+  a00=(a00?a11:0);
+  a17=(a17+a00);
+  if (res[1]!=0) res[1][5]=a17;
+  a09=casadi_fabs(a09);
+  a17=(a09==a02);
+  a00=(!a17);
+  a11=arg[5]? arg[5][6] : 0;
+  a11=(a11/a07);
+  a17=(a17?a08:0);
+  a07=(a00?a09:0);
+  a17=(a17+a07);
+  a17=log(a17);
+  a17=(a11*a17);
+  a17=exp(a17);
+  a07=(a09*a17);
+  a07=(a00?a07:0);
+  if (res[1]!=0) res[1][6]=a07;
+  a15=casadi_fabs(a15);
+  a07=(a15==a02);
+  a19=(!a07);
+  a07=(a07?a08:0);
+  a18=(a19?a15:0);
+  a07=(a07+a18);
+  a07=log(a07);
+  a07=(a11*a07);
+  a07=exp(a07);
+  a18=(a15*a07);
+  a18=(a19?a18:0);
+  if (res[1]!=0) res[1][7]=a18;
+  a05=casadi_fabs(a05);
+  a18=(a05==a02);
+  a13=(!a18);
+  a18=(a18?a08:0);
+  a14=(a13?a05:0);
+  a18=(a18+a14);
+  a18=log(a18);
+  a11=(a11*a18);
+  a11=exp(a11);
+  a18=(a05*a11);
+  a18=(a13?a18:0);
+  if (res[1]!=0) res[1][8]=a18;
+  a00=(a00?a17:0);
+  a17=(a02<a00);
+  a00=(a17?a00:0);
+  a18=(!a17);
+  a18=(a18?a08:0);
+  a00=(a00+a18);
+  a09=(a09/a00);
+  a17=(a17?a09:0);
+  if (res[1]!=0) res[1][9]=a17;
+  a19=(a19?a07:0);
+  a07=(a02<a19);
+  a19=(a07?a19:0);
+  a17=(!a07);
+  a17=(a17?a08:0);
+  a19=(a19+a17);
+  a15=(a15/a19);
+  a07=(a07?a15:0);
+  if (res[1]!=0) res[1][10]=a07;
+  a13=(a13?a11:0);
+  a02=(a02<a13);
+  a13=(a02?a13:0);
+  a11=(!a02);
+  a11=(a11?a08:0);
+  a13=(a13+a11);
+  a05=(a05/a13);
+  a02=(a02?a05:0);
+  if (res[1]!=0) res[1][11]=a02;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int fopgen_foptsmc_surface(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f9(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int fopgen_foptsmc_surface_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void fopgen_foptsmc_surface_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void fopgen_foptsmc_surface_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void fopgen_foptsmc_surface_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int fopgen_foptsmc_surface_n_in(void) { return 6;}
+
+CASADI_SYMBOL_EXPORT casadi_int fopgen_foptsmc_surface_n_out(void) { return 2;}
+
+CASADI_SYMBOL_EXPORT casadi_real fopgen_foptsmc_surface_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* fopgen_foptsmc_surface_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "q";
+    case 1: return "qd";
+    case 2: return "q_des";
+    case 3: return "qd_des";
+    case 4: return "d_alpha_sign_e";
+    case 5: return "p";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* fopgen_foptsmc_surface_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "sigma";
+    case 1: return "powers";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* fopgen_foptsmc_surface_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s0;
+    case 2: return casadi_s0;
+    case 3: return casadi_s0;
+    case 4: return casadi_s0;
+    case 5: return casadi_s3;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* fopgen_foptsmc_surface_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s5;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int fopgen_foptsmc_surface_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 6;
+  if (sz_res) *sz_res = 2;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int fopgen_foptsmc_surface_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 6*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 2*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* fopgen_foptsmc_torque:(q[3],qd[3],q_des[3],qd_des[3],qdd_des[3],d_1alpha_sign_e[3],sigma[3],powers[12],p[13])->(tau[3]) */
+static int casadi_f10(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
+  casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
+  casadi_real a24, a25, a26, a27, a28, a29, a30, a31, a32, a33, a34, a35;
+  casadi_real a36, a37, a38, a39, a40, a41, a42;
+  a00=5.0000000000000000e-01;
+  a01=2.9799999999999999e-01;
+  a02=arg[0]? arg[0][1] : 0;
+  a03=sin(a02);
+  a04=arg[0]? arg[0][2] : 0;
+  a05=cos(a04);
+  a06=(a03*a05);
+  a07=cos(a02);
+  a08=sin(a04);
+  a09=(a07*a08);
+  a10=(a06+a09);
+  a11=(2.*a10);
+  a12=(a05*a07);
+  a13=(a08*a03);
+  a12=(a12-a13);
+  a13=(a11*a12);
+  a14=(a01*a13);
+  a15=1.3799999999999999e+00;
+  a16=(2.*a07);
+  a16=(a16*a03);
+  a16=(a15*a16);
+  a14=(a14-a16);
+  a16=(a07*a05);
+  a17=(a03*a08);
+  a16=(a16-a17);
+  a17=-2.1299999999999999e-02;
+  a18=(a17*a12);
+  a18=(a16*a18);
+  a19=(a17*a10);
+  a20=(a05*a03);
+  a21=(a08*a07);
+  a20=(a20+a21);
+  a21=(a19*a20);
+  a18=(a18-a21);
+  a14=(a14+a18);
+  a18=-1.4200000000000001e-02;
+  a21=(a18*a07);
+  a21=(a07*a21);
+  a18=(a18*a03);
+  a22=(a18*a03);
+  a21=(a21-a22);
+  a14=(a14+a21);
+  a21=-1.0000000000000000e-04;
+  a22=(a21*a13);
+  a14=(a14+a22);
+  a22=3.7200000000000000e-01;
+  a23=(a22*a07);
+  a24=(a23*a12);
+  a25=(a22*a03);
+  a25=(a10*a25);
+  a24=(a24-a25);
+  a25=-1.0999999999999999e-02;
+  a26=(a25*a03);
+  a26=(a16*a26);
+  a27=(a25*a07);
+  a28=(a27*a20);
+  a26=(a26+a28);
+  a24=(a24-a26);
+  a26=1.2500000000000000e-03;
+  a13=(a26*a13);
+  a24=(a24+a13);
+  a13=1.2400000000000000e-03;
+  a28=(a13*a07);
+  a29=(a28*a12);
+  a30=(a13*a03);
+  a30=(a10*a30);
+  a29=(a29-a30);
+  a24=(a24+a29);
+  a29=-5.8000000000000000e-05;
+  a30=(a29*a12);
+  a30=(a16*a30);
+  a31=(a29*a10);
+  a32=(a31*a20);
+  a30=(a30-a32);
+  a24=(a24+a30);
+  a24=(2.*a24);
+  a14=(a14+a24);
+  a14=(a00*a14);
+  a24=arg[1]? arg[1][1] : 0;
+  a30=(a14*a24);
+  a11=(a11*a16);
+  a32=(a01*a11);
+  a17=(a17*a16);
+  a17=(a16*a17);
+  a09=(a09+a06);
+  a06=(a19*a09);
+  a17=(a17-a06);
+  a32=(a32+a17);
+  a17=(a21*a11);
+  a32=(a32+a17);
+  a17=(a23*a16);
+  a06=(a27*a09);
+  a17=(a17-a06);
+  a11=(a26*a11);
+  a17=(a17+a11);
+  a11=(a28*a16);
+  a17=(a17+a11);
+  a29=(a29*a16);
+  a29=(a16*a29);
+  a11=(a31*a09);
+  a29=(a29-a11);
+  a17=(a17+a29);
+  a17=(2.*a17);
+  a32=(a32+a17);
+  a32=(a00*a32);
+  a17=arg[1]? arg[1][2] : 0;
+  a29=(a32*a17);
+  a30=(a30+a29);
+  a29=arg[1]? arg[1][0] : 0;
+  a30=(a30*a29);
+  a14=(a14*a29);
+  a11=6.8999999999999995e-01;
+  a06=(a11*a07);
+  a33=-1.3400000000000001e-01;
+  a34=(a33*a20);
+  a06=(a06-a34);
+  a35=2.3800000000000002e-02;
+  a36=(a35*a03);
+  a06=(a06-a36);
+  a36=-3.7900000000000000e-03;
+  a12=(a36*a12);
+  a06=(a06+a12);
+  a37=4.3100000000000001e-04;
+  a20=(a37*a20);
+  a06=(a06+a20);
+  a06=(a06*a24);
+  a06=(a14+a06);
+  a38=(a36*a16);
+  a39=(a33*a09);
+  a38=(a38-a39);
+  a09=(a37*a09);
+  a38=(a38+a09);
+  a12=(a12-a34);
+  a12=(a12+a20);
+  a20=(a38+a12);
+  a20=(a00*a20);
+  a20=(a20*a17);
+  a06=(a06+a20);
+  a06=(a06*a24);
+  a30=(a30+a06);
+  a32=(a32*a29);
+  a06=(a12+a38);
+  a06=(a00*a06);
+  a06=(a06*a24);
+  a06=(a32+a06);
+  a20=(a38*a17);
+  a06=(a06+a20);
+  a06=(a06*a17);
+  a30=(a30+a06);
+  a06=2.5699999999999998e+00;
+  a20=casadi_sq(a07);
+  a15=(a15*a20);
+  a06=(a06+a15);
+  a15=casadi_sq(a10);
+  a01=(a01*a15);
+  a06=(a06+a01);
+  a19=(a19*a16);
+  a06=(a06+a19);
+  a18=(a18*a07);
+  a06=(a06+a18);
+  a21=(a21*a15);
+  a06=(a06+a21);
+  a23=(a23*a10);
+  a27=(a27*a16);
+  a23=(a23+a27);
+  a15=(a26*a15);
+  a23=(a23+a15);
+  a28=(a28*a10);
+  a23=(a23+a28);
+  a31=(a31*a16);
+  a23=(a23+a31);
+  a23=(2.*a23);
+  a06=(a06+a23);
+  a23=arg[4]? arg[4][0] : 0;
+  a31=arg[8]? arg[8][0] : 0;
+  a28=1.;
+  a15=arg[8]? arg[8][5] : 0;
+  a27=2.;
+  a15=(a15/a27);
+  a27=(a28+a15);
+  a31=(a31*a27);
+  a27=arg[7]? arg[7][0] : 0;
+  a27=(a31*a27);
+  a21=arg[3]? arg[3][0] : 0;
+  a21=(a29-a21);
+  a27=(a27*a21);
+  a23=(a23-a27);
+  a27=arg[8]? arg[8][1] : 0;
+  a15=(a28-a15);
+  a27=(a27*a15);
+  a15=arg[7]? arg[7][3] : 0;
+  a15=(a27*a15);
+  a15=(a15*a21);
+  a23=(a23-a15);
+  a15=arg[8]? arg[8][2] : 0;
+  a21=arg[5]? arg[5][0] : 0;
+  a21=(a15*a21);
+  a23=(a23-a21);
+  a21=arg[8]? arg[8][7] : 0;
+  a18=arg[8]? arg[8][8] : 0;
+  a19=arg[0]? arg[0][0] : 0;
+  a19=casadi_sq(a19);
+  a02=casadi_sq(a02);
+  a19=(a19+a02);
+  a04=casadi_sq(a04);
+  a19=(a19+a04);
+  a19=sqrt(a19);
+  a18=(a18*a19);
+  a21=(a21+a18);
+  a18=arg[8]? arg[8][9] : 0;
+  a19=casadi_sq(a29);
+  a04=casadi_sq(a24);
+  a19=(a19+a04);
+  a04=casadi_sq(a17);
+  a19=(a19+a04);
+  a18=(a18*a19);
+  a21=(a21+a18);
+  a18=0.;
+  a19=arg[8]? arg[8][11] : 0;
+  a18=(a18<a19);
+  a04=arg[6]? arg[6][0] : 0;
+  a19=(a18?a19:0);
+  a02=(!a18);
+  a01=(a02?a28:0);
+  a19=(a19+a01);
+  a01=(a04/a19);
+  a20=(a28<a01);
+  a34=(a20?a28:0);
+  a20=(!a20);
+  a09=-1.;
+  a39=(a01<a09);
+  a40=(a39?a09:0);
+  a39=(!a39);
+  a39=(a39?a01:0);
+  a40=(a40+a39);
+  a20=(a20?a40:0);
+  a34=(a34+a20);
+  a34=(a18?a34:0);
+  a04=casadi_sign(a04);
+  a20=(a02?a04:0);
+  a34=(a34+a20);
+  a34=(a21*a34);
+  a23=(a23-a34);
+  a34=arg[8]? arg[8][3] : 0;
+  a20=arg[7]? arg[7][6] : 0;
+  a20=(a20*a04);
+  a20=(a34*a20);
+  a23=(a23-a20);
+  a20=arg[8]? arg[8][4] : 0;
+  a40=arg[7]? arg[7][9] : 0;
+  a40=(a40*a04);
+  a40=(a20*a40);
+  a23=(a23-a40);
+  a06=(a06*a23);
+  a11=(a11*a03);
+  a33=(a33*a16);
+  a11=(a11+a33);
+  a35=(a35*a07);
+  a11=(a11+a35);
+  a36=(a36*a10);
+  a11=(a11+a36);
+  a37=(a37*a16);
+  a11=(a11-a37);
+  a35=arg[4]? arg[4][1] : 0;
+  a40=arg[7]? arg[7][1] : 0;
+  a40=(a31*a40);
+  a04=arg[3]? arg[3][1] : 0;
+  a04=(a24-a04);
+  a40=(a40*a04);
+  a35=(a35-a40);
+  a40=arg[7]? arg[7][4] : 0;
+  a40=(a27*a40);
+  a40=(a40*a04);
+  a35=(a35-a40);
+  a40=arg[5]? arg[5][1] : 0;
+  a40=(a15*a40);
+  a35=(a35-a40);
+  a40=arg[6]? arg[6][1] : 0;
+  a04=(a40/a19);
+  a39=(a28<a04);
+  a01=(a39?a28:0);
+  a39=(!a39);
+  a41=(a04<a09);
+  a42=(a41?a09:0);
+  a41=(!a41);
+  a41=(a41?a04:0);
+  a42=(a42+a41);
+  a39=(a39?a42:0);
+  a01=(a01+a39);
+  a01=(a18?a01:0);
+  a40=casadi_sign(a40);
+  a39=(a02?a40:0);
+  a01=(a01+a39);
+  a01=(a21*a01);
+  a35=(a35-a01);
+  a01=arg[7]? arg[7][7] : 0;
+  a01=(a01*a40);
+  a01=(a34*a01);
+  a35=(a35-a01);
+  a01=arg[7]? arg[7][10] : 0;
+  a01=(a01*a40);
+  a01=(a20*a01);
+  a35=(a35-a01);
+  a01=(a11*a35);
+  a06=(a06+a01);
+  a33=(a33+a36);
+  a33=(a33-a37);
+  a37=arg[4]? arg[4][2] : 0;
+  a36=arg[7]? arg[7][2] : 0;
+  a31=(a31*a36);
+  a36=arg[3]? arg[3][2] : 0;
+  a36=(a17-a36);
+  a31=(a31*a36);
+  a37=(a37-a31);
+  a31=arg[7]? arg[7][5] : 0;
+  a27=(a27*a31);
+  a27=(a27*a36);
+  a37=(a37-a27);
+  a27=arg[5]? arg[5][2] : 0;
+  a15=(a15*a27);
+  a37=(a37-a15);
+  a15=arg[6]? arg[6][2] : 0;
+  a19=(a15/a19);
+  a27=(a28<a19);
+  a28=(a27?a28:0);
+  a27=(!a27);
+  a36=(a19<a09);
+  a09=(a36?a09:0);
+  a36=(!a36);
+  a36=(a36?a19:0);
+  a09=(a09+a36);
+  a27=(a27?a09:0);
+  a28=(a28+a27);
+  a18=(a18?a28:0);
+  a15=casadi_sign(a15);
+  a02=(a02?a15:0);
+  a18=(a18+a02);
+  a21=(a21*a18);
+  a37=(a37-a21);
+  a21=arg[7]? arg[7][8] : 0;
+  a21=(a21*a15);
+  a34=(a34*a21);
+  a37=(a37-a34);
+  a34=arg[7]? arg[7][11] : 0;
+  a34=(a34*a15);
+  a20=(a20*a34);
+  a37=(a37-a20);
+  a20=(a33*a37);
+  a06=(a06+a20);
+  a30=(a30+a06);
+  if (res[0]!=0) res[0][0]=a30;
+  a30=(a38-a12);
+  a30=(a00*a30);
+  a06=(a30*a17);
+  a06=(a06-a14);
+  a06=(a06*a29);
+  a14=(a22*a05);
+  a20=(a25*a08);
+  a14=(a14-a20);
+  a20=(a13*a05);
+  a14=(a14+a20);
+  a20=(a14*a17);
+  a34=(a20*a24);
+  a06=(a06+a34);
+  a30=(a30*a29);
+  a14=(a14*a24);
+  a30=(a30+a14);
+  a30=(a30+a20);
+  a30=(a30*a17);
+  a06=(a06+a30);
+  a30=-3.7200000000000003e+01;
+  a30=(a30*a07);
+  a07=1.0200000000000000e+00;
+  a07=(a07*a03);
+  a30=(a30+a07);
+  a07=-8.4399999999999995e+00;
+  a07=(a07*a10);
+  a03=2.4900000000000000e-01;
+  a03=(a03*a16);
+  a07=(a07+a03);
+  a03=-2.8199999999999999e-02;
+  a03=(a03*a10);
+  a07=(a07+a03);
+  a30=(a30+a07);
+  a06=(a06+a30);
+  a11=(a11*a23);
+  a30=6.7930000000000001e+00;
+  a22=(a22*a08);
+  a25=(a25*a05);
+  a05=(a22+a25);
+  a05=(a05+a26);
+  a13=(a13*a08);
+  a05=(a05+a13);
+  a05=(2.*a05);
+  a30=(a30+a05);
+  a30=(a30*a35);
+  a11=(a11+a30);
+  a30=3.3300000000000002e-01;
+  a22=(a22+a30);
+  a22=(a22+a25);
+  a22=(a22+a13);
+  a13=2.5000000000000001e-03;
+  a22=(a22+a13);
+  a13=(a22*a37);
+  a11=(a11+a13);
+  a06=(a06+a11);
+  if (res[0]!=0) res[0][1]=a06;
+  a12=(a12-a38);
+  a00=(a00*a12);
+  a12=(a00*a24);
+  a12=(a12-a32);
+  a12=(a12*a29);
+  a00=(a00*a29);
+  a00=(a00-a14);
+  a00=(a00*a24);
+  a12=(a12+a00);
+  a12=(a12+a07);
+  a33=(a33*a23);
+  a22=(a22*a35);
+  a33=(a33+a22);
+  a22=1.1624999999999999e+00;
+  a22=(a22*a37);
+  a33=(a33+a22);
+  a12=(a12+a33);
+  if (res[0]!=0) res[0][2]=a12;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int fopgen_foptsmc_torque(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f10(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int fopgen_foptsmc_torque_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void fopgen_foptsmc_torque_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void fopgen_foptsmc_torque_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void fopgen_foptsmc_torque_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int fopgen_foptsmc_torque_n_in(void) { return 9;}
+
+CASADI_SYMBOL_EXPORT casadi_int fopgen_foptsmc_torque_n_out(void) { return 1;}
+
+CASADI_SYMBOL_EXPORT casadi_real fopgen_foptsmc_torque_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* fopgen_foptsmc_torque_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "q";
+    case 1: return "qd";
+    case 2: return "q_des";
+    case 3: return "qd_des";
+    case 4: return "qdd_des";
+    case 5: return "d_1alpha_sign_e";
+    case 6: return "sigma";
+    case 7: return "powers";
+    case 8: return "p";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* fopgen_foptsmc_torque_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "tau";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* fopgen_foptsmc_torque_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s0;
+    case 2: return casadi_s0;
+    case 3: return casadi_s0;
+    case 4: return casadi_s0;
+    case 5: return casadi_s0;
+    case 6: return casadi_s0;
+    case 7: return casadi_s5;
+    case 8: return casadi_s3;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* fopgen_foptsmc_torque_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int fopgen_foptsmc_torque_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 9;
+  if (sz_res) *sz_res = 1;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int fopgen_foptsmc_torque_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 9*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 1*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* fopgen_paper_trajectory:(t)->(q_des[3],qd_des[3],qdd_des[3]) */
+static int casadi_f11(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a0, a1, a2, a3, a4, a5, a6;
   a0=3.1415926535897931e+00;
   a1=arg[0]? arg[0][0] : 0;
@@ -2880,7 +3720,7 @@ static int casadi_f9(const casadi_real** arg, casadi_real** res, casadi_int* iw,
 }
 
 CASADI_SYMBOL_EXPORT int fopgen_paper_trajectory(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f9(arg, res, iw, w, mem);
+  return casadi_f11(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int fopgen_paper_trajectory_checkout(void) {
@@ -2955,7 +3795,7 @@ CASADI_SYMBOL_EXPORT int fopgen_paper_trajectory_work_bytes(casadi_int *sz_arg, 
 }
 
 /* fopgen_sinusoid:(t,center,amplitude,omega,phase)->(q_des,qd_des,qdd_des) */
-static int casadi_f10(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f12(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a0, a1, a2, a3, a4;
   a0=arg[1]? arg[1][0] : 0;
   a1=arg[2]? arg[2][0] : 0;
@@ -2982,7 +3822,7 @@ static int casadi_f10(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int fopgen_sinusoid(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f10(arg, res, iw, w, mem);
+  return casadi_f12(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int fopgen_sinusoid_checkout(void) {
@@ -3065,7 +3905,7 @@ CASADI_SYMBOL_EXPORT int fopgen_sinusoid_work_bytes(casadi_int *sz_arg, casadi_i
 }
 
 /* fopgen_predefined_time_bound:(p[13],n)->(T1,T2) */
-static int casadi_f11(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f13(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a0, a1, a2, a3, a4, a5;
   a0=3.1415926535897931e+00;
   a1=arg[0]? arg[0][5] : 0;
@@ -3098,7 +3938,7 @@ static int casadi_f11(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int fopgen_predefined_time_bound(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f11(arg, res, iw, w, mem);
+  return casadi_f13(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int fopgen_predefined_time_bound_checkout(void) {

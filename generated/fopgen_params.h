@@ -18,6 +18,8 @@
 #define FOPGEN_FOPTSMC_P_BOUNDARY_LAYER 11
 #define FOPGEN_FOPTSMC_P_ERROR_LAYER 12
 #define FOPGEN_FOPTSMC_NP 13
+/* n-vectors stacked in the powers output of *_foptsmc_surface. */
+#define FOPGEN_FOPTSMC_POWERS 4
 
 #define FOPGEN_BASELINE_P_K1 0
 #define FOPGEN_BASELINE_P_K2 1

@@ -73,7 +73,9 @@ def _params_header() -> str:
     ]
     for i, name in enumerate(foptsmc_law.PARAM_NAMES):
         lines.append(f"#define FOPGEN_FOPTSMC_P_{name.upper()} {i}")
-    lines += [f"#define FOPGEN_FOPTSMC_NP {len(foptsmc_law.PARAM_NAMES)}", ""]
+    lines += [f"#define FOPGEN_FOPTSMC_NP {len(foptsmc_law.PARAM_NAMES)}",
+              "/* n-vectors stacked in the powers output of *_foptsmc_surface. */",
+              f"#define FOPGEN_FOPTSMC_POWERS {len(foptsmc_law.POWER_NAMES)}", ""]
     for i, name in enumerate(baseline_law.PARAM_NAMES):
         lines.append(f"#define FOPGEN_BASELINE_P_{name.upper()} {i}")
     lines += [f"#define FOPGEN_BASELINE_NP {len(baseline_law.PARAM_NAMES)}", ""]

@@ -16,7 +16,7 @@ from .functions import ROBOT_SIGNATURES
 from .robot import RobotModel
 
 #: Descriptor layout version (FOP_ROBOT_ABI_VERSION in foptsmc.h).
-ABI_VERSION = 2
+ABI_VERSION = 3
 
 
 def c_double(x: float) -> str:

@@ -152,27 +152,56 @@ def robust_gain(q, qd, k) -> ca.SX:
     return k["phi1"] + k["phi2"] * ca.norm_2(q) + k["phi3"] * ca.sumsqr(qd)
 
 
-def control_law(robot: RobotModel, q, qd, q_des, qd_des, qdd_des, d_alpha_sign_e,
-                d_1alpha_sign_e, k):
-    """(tau, sigma) of eq. (10) corrected, with sigma from eq. (6), for ``robot``'s M(q)
-    and h(q, qd) = C(q, qd) qd + G(q)."""
+#: Stacked in the ``powers`` vector of :func:`surface_and_powers` (n entries each).
+POWER_NAMES = ("e_pow", "e_singular", "sigma_up", "sigma_down")
+
+
+def surface_and_powers(q, qd, q_des, qd_des, d_alpha_sign_e, k) -> tuple[ca.SX, ca.SX]:
+    """The first half of eq. (10): sigma of eq. (6) and every fractional power the bracket
+    needs, stacked as :data:`POWER_NAMES`: |e|^(eta/2), the singular factor |e|^(-eta/2)
+    (:func:`singular_factor`), |sigma|^(1+mu/2) and |sigma|^(1-mu/2).  All of the law's
+    exp/log calls are here.  The C controller evaluates this and :func:`torque` as two
+    generated functions: with the calls apart from the model's terms, few values are live
+    across each libm call (the x86-64 ABI saves no floating-point register across a call),
+    and the two halves cost about 20 % less than the fused law (README, "Speed near the
+    floor"); :func:`control_law` composes them, the same operations on the same values."""
     e = q - q_des
     edot = qd - qd_des
     eta, mu = k["eta"], k["mu"]
     pe = Powers(e, eta / 2)  # |e|^(eta/2) and the powers of e derived from it
     sigma = sliding_surface(e, edot, d_alpha_sign_e, k, pe)
     ps = Powers(sigma, mu / 2)
+    return sigma, ca.vertcat(pe.p, singular_factor(pe, eta, k["e_min"]), ps.up, ps.down)
+
+
+def torque(robot: RobotModel, q, qd, q_des, qd_des, qdd_des, d_1alpha_sign_e, sigma,
+           powers, k) -> ca.SX:
+    """The second half of eq. (10): tau = h + M bracket (``robot.inverse_dynamics``) from
+    sigma and the ``powers`` of :func:`surface_and_powers`."""
+    n = robot.n
+    e_pow, e_singular, sigma_up, sigma_down = (powers[i * n:(i + 1) * n] for i in range(4))
+    edot = qd - qd_des
+    eta = k["eta"]
+    sign_sigma = ca.sign(sigma)
     rho = robust_gain(q, qd, k)
     bracket = (
         qdd_des
-        - k["a1"] * (1 + eta / 2) * pe.p * edot
-        - k["a2"] * (1 - eta / 2) * singular_factor(pe, eta, k["e_min"]) * edot
+        - k["a1"] * (1 + eta / 2) * e_pow * edot
+        - k["a2"] * (1 - eta / 2) * e_singular * edot
         - k["a3"] * d_1alpha_sign_e
         - rho * layered_sign(sigma, k["boundary_layer"])
-        - k["b1"] * ps.sig_up()
-        - k["b2"] * ps.sig_down()
+        - k["b1"] * (sigma_up * sign_sigma)
+        - k["b2"] * (sigma_down * sign_sigma)
     )
-    tau = robot.inverse_dynamics(q, qd, bracket)
+    return robot.inverse_dynamics(q, qd, bracket)
+
+
+def control_law(robot: RobotModel, q, qd, q_des, qd_des, qdd_des, d_alpha_sign_e,
+                d_1alpha_sign_e, k):
+    """(tau, sigma) of eq. (10) corrected, with sigma from eq. (6), for ``robot``'s M(q)
+    and h(q, qd) = C(q, qd) qd + G(q): :func:`surface_and_powers` then :func:`torque`."""
+    sigma, powers = surface_and_powers(q, qd, q_des, qd_des, d_alpha_sign_e, k)
+    tau = torque(robot, q, qd, q_des, qd_des, qdd_des, d_1alpha_sign_e, sigma, powers, k)
     return tau, sigma
 
 

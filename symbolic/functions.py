@@ -44,6 +44,12 @@ ROBOT_SIGNATURES = {
     "baseline_switch": (("q", "qd", "q_des", "qd_des", "p"), ("sign_s",)),
     "baseline_law": (("q", "qd", "q_des", "qd_des", "qdd_des", "d_alpha_sign_s", "khat", "p"),
                      ("tau", "s", "khat_dot")),
+    # foptsmc_law in two halves, what the C controller calls (see
+    # foptsmc_law.surface_and_powers); descriptor ABI 3.
+    "foptsmc_surface": (("q", "qd", "q_des", "qd_des", "d_alpha_sign_e", "p"),
+                        ("sigma", "powers")),
+    "foptsmc_torque": (("q", "qd", "q_des", "qd_des", "qdd_des", "d_1alpha_sign_e", "sigma",
+                        "powers", "p"), ("tau",)),
 }
 
 
@@ -74,6 +80,8 @@ def robot_functions(robot: RobotModel, prefix: str) -> dict[str, ca.Function]:
     q_des, qd_des, qdd_des = (ca.SX.sym(s, n) for s in ("q_des", "qd_des", "qdd_des"))
     da, d1a = ca.SX.sym("d_alpha_sign_e", n), ca.SX.sym("d_1alpha_sign_e", n)
     ds, khat = ca.SX.sym("d_alpha_sign_s", n), ca.SX.sym("khat", n)
+    sigma_in = ca.SX.sym("sigma", n)
+    powers_in = ca.SX.sym("powers", len(foptsmc_law.POWER_NAMES) * n)
     t = ca.SX.sym("t")
     pp = ca.SX.sym("p", len(PLANT_PARAM_NAMES))
     p, k = foptsmc_law.param_symbols()
@@ -98,6 +106,12 @@ def robot_functions(robot: RobotModel, prefix: str) -> dict[str, ca.Function]:
                          [ca.densify(v) for v in baseline_law.control_law(
                              robot, q, qd, q_des, qd_des, qdd_des, ds, khat, kb)]),
     }
+    surface = foptsmc_law.surface_and_powers(q, qd, q_des, qd_des, da, k)
+    expr["foptsmc_surface"] = ([q, qd, q_des, qd_des, da, p], [ca.densify(v) for v in surface])
+    expr["foptsmc_torque"] = ([q, qd, q_des, qd_des, qdd_des, d1a, sigma_in, powers_in, p],
+                              [ca.densify(foptsmc_law.torque(robot, q, qd, q_des, qd_des,
+                                                             qdd_des, d1a, sigma_in,
+                                                             powers_in, k))])
     if robot.coriolis is not None:
         expr["coriolis"] = ([q, qd], [ca.densify(robot.coriolis(q, qd))])
     out = {}

@@ -33,6 +33,33 @@ def test_first_step_matches_casadi_law(trial):
     np.testing.assert_allclose(ctl.sigma, np.asarray(sigma).ravel(), rtol=1e-12, atol=1e-12)
 
 
+@pytest.mark.parametrize("layers", [(0.0, 0.0), (1e-2, 1e-4)])
+def test_the_two_halves_are_the_law_bit_for_bit(layers):
+    """foptsmc_surface then foptsmc_torque (what the C step calls) give the fused
+    foptsmc_law's sigma and tau exactly: the same operations on the same values, including
+    e = 0, sigma = 0 and the e_min floor."""
+    law, surface, torque = (functions.get(name) for name in
+                            ("foptsmc_law", "foptsmc_surface", "foptsmc_torque"))
+    rng = np.random.default_rng(11)
+    for trial in range(200):
+        params = foptsmc.FoPtSMCParams(e_min=[0.0, 1e-6, 1e-2][trial % 3],
+                                       boundary_layer=layers[0], error_layer=layers[1])
+        p = params.law_vector()
+        q, qd, qdd_des = (rng.uniform(-2, 2, 3) for _ in range(3))
+        q_des = q - rng.choice([0.0, 1e-9, 1e-3, 0.5], 3) * rng.choice([-1.0, 1.0], 3)
+        qd_des = qd - rng.uniform(-1, 1, 3)
+        da, d1a = rng.uniform(-50, 50, 3), rng.uniform(-1e4, 1e4, 3)
+        if trial % 7 == 0:  # sigma = 0 exactly on joint 0: e = edot = D^alpha = 0
+            q_des[0], qd_des[0], da[0] = q[0], qd[0], 0.0
+        tau, sigma = (np.asarray(v).ravel() for v in law(q, qd, q_des, qd_des, qdd_des, da,
+                                                         d1a, p))
+        sigma2, powers = surface(q, qd, q_des, qd_des, da, p)
+        tau2 = np.asarray(torque(q, qd, q_des, qd_des, qdd_des, d1a, sigma2, powers, p)).ravel()
+        assert np.array_equal(np.asarray(sigma2).ravel(), sigma), trial
+        assert np.array_equal(tau2, tau), trial
+        assert np.all(np.isfinite(tau))
+
+
 def test_singular_term_rule_at_zero_error():
     """e = 0 exactly: the paper's rule (e_min = 0) drops |e|^(-eta/2) edot; a floor keeps it
     finite at e_min^(-eta/2) edot."""

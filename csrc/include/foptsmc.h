@@ -58,7 +58,7 @@ enum { FOP_MAX_JOINTS = 32 };
 enum { FOP_MAX_SUBSTEPS = 10000 };
 /* Version of the fop_robot_desc layout; a generated descriptor records the one it was made
  * for, and fop_robot_create refuses any other. */
-enum { FOP_ROBOT_ABI_VERSION = 2 };
+enum { FOP_ROBOT_ABI_VERSION = 3 };
 
 /* Library version, e.g. "0.1.0". */
 const char *fop_version(void);
@@ -92,6 +92,10 @@ typedef struct fop_function {
  *   foptsmc_law     q, qd, q_des, qd_des, qdd_des, D^a sign e, D^(1+a) sign e, p -> tau, sigma
  *   baseline_switch q, qd, q_des, qd_des, p -> sign(s)
  *   baseline_law    q, qd, q_des, qd_des, qdd_des, D^a sign s, khat, p -> tau, s, khat_dot
+ *   foptsmc_surface q, qd, q_des, qd_des, D^a sign e, p -> sigma, powers (4 n)
+ *   foptsmc_torque  q, qd, q_des, qd_des, qdd_des, D^(1+a) sign e, sigma, powers, p -> tau
+ * (foptsmc_surface then foptsmc_torque is foptsmc_law in two halves, the same operations:
+ * what fop_controller_step calls; see symbolic/foptsmc_law.py, surface_and_powers.)
  * Limits and home may be NULL (not given by the source). */
 typedef struct fop_robot_desc {
     int abi_version;                 /* FOP_ROBOT_ABI_VERSION */
@@ -107,6 +111,7 @@ typedef struct fop_robot_desc {
     const char *casadi_version;      /* CasADi that generated it */
     fop_function mass, bias, gravity, coriolis, plant;
     fop_function foptsmc_switch, foptsmc_law, baseline_switch, baseline_law;
+    fop_function foptsmc_surface, foptsmc_torque;  /* ABI 3 */
 } fop_robot_desc;
 
 typedef struct fop_robot fop_robot;

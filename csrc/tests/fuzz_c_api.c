@@ -751,7 +751,7 @@ static void model_calls(const fop_robot *r, int n);
 static fop_function *function_field(fop_robot_desc *d, int i) {
     fop_function *fs[] = {&d->mass, &d->bias, &d->gravity, &d->coriolis, &d->plant,
                           &d->foptsmc_switch, &d->foptsmc_law, &d->baseline_switch,
-                          &d->baseline_law};
+                          &d->baseline_law, &d->foptsmc_surface, &d->foptsmc_torque};
     return fs[i];
 }
 
@@ -781,8 +781,8 @@ static void case_robot(void) {
     fop_robot_desc d = *puma_desc;
     /* fn_bad: a corruption of a function entry, certainly refused only if the (optional)
      * coriolis function was left alone or it was the only corruption. */
-    int fn_bad = 0, touched_coriolis = 0, perm[9];
-    for (int i = 0; i < 9; ++i) perm[i] = i;
+    int fn_bad = 0, touched_coriolis = 0, perm[11];
+    for (int i = 0; i < 11; ++i) perm[i] = i;
     const int corruptions = 1 + below(3);
     char what[96] = "corrupted descriptor:";
     for (int k = 0; k < corruptions; ++k) {
@@ -808,7 +808,7 @@ static void case_robot(void) {
                 if (below(2)) d.content_hash = NULL; else d.casadi_version = NULL;
                 break;
             case 9: { /* a function without an entry point */
-                const int fi = below(9);
+                const int fi = below(11);
                 fop_function *f = function_field(&d, fi);
                 touched_coriolis |= fi == 3;
                 switch (below(6)) {
@@ -822,7 +822,7 @@ static void case_robot(void) {
                 break;
             }
             case 10: { /* another function in its place */
-                const int a = below(9), b = below(9);
+                const int a = below(11), b = below(11);
                 const fop_function tmp = *function_field(&d, a);
                 *function_field(&d, a) = *function_field(&d, b);
                 *function_field(&d, b) = tmp;
@@ -833,7 +833,7 @@ static void case_robot(void) {
                 break;
             }
             case 11: { /* lying counts, shapes or a failing work() */
-                const int fi = below(9);
+                const int fi = below(11);
                 fop_function *f = function_field(&d, fi);
                 touched_coriolis |= fi == 3;
                 switch (below(4)) {
@@ -854,7 +854,7 @@ static void case_robot(void) {
     }
     /* Swapped functions: shapes differ, except bias <-> foptsmc_switch (both (q, qd) -> n),
      * which gives a well-formed (if meaningless) robot. */
-    for (int i = 0; i < 9; ++i)
+    for (int i = 0; i < 11; ++i)
         if (perm[i] != i && !((i == 1 && perm[i] == 5) || (i == 5 && perm[i] == 1))) fn_bad = 1;
     const int expect_bad = desc_data_bad(&d) || (fn_bad && (corruptions == 1 || !touched_coriolis));
     fop_robot *r = NULL;
@@ -1204,12 +1204,12 @@ int main(int argc, char **argv) {
     const long long cases = argc > 2 ? strtoll(argv[2], NULL, 0) : 10000;
     rng_state = seed;
     puma_desc = fop_robot_desc_puma560();
-    real_law_eval = puma_desc->foptsmc_law.eval;
+    real_law_eval = puma_desc->foptsmc_torque.eval; /* the half the step calls last */
     real_plant_eval = puma_desc->plant.eval;
     real_switch_eval = puma_desc->baseline_switch.eval;
     failing_desc = *puma_desc;
     failing_desc.name = "puma560_failing";
-    failing_desc.foptsmc_law.eval = failing_law;
+    failing_desc.foptsmc_torque.eval = failing_law;
     failing_desc.plant.eval = failing_plant;
     failing_desc.baseline_switch.eval = failing_switch;
     if (fop_robot_create(&failing_desc, &failing_robot) != FOP_OK) {

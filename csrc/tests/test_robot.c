@@ -212,6 +212,8 @@ int main(void) {
             {offsetof(fop_robot_desc, foptsmc_law), "foptsmc_law"},
             {offsetof(fop_robot_desc, baseline_switch), "baseline_switch"},
             {offsetof(fop_robot_desc, baseline_law), "baseline_law"},
+            {offsetof(fop_robot_desc, foptsmc_surface), "foptsmc_surface"},
+            {offsetof(fop_robot_desc, foptsmc_torque), "foptsmc_torque"},
         };
         for (size_t k = 0; k < sizeof required / sizeof required[0]; ++k) {
             d = *pd;
