@@ -101,11 +101,13 @@ target_compile_options(foptsmc_objects PRIVATE
 # generated file) through the PLT, about 200 calls, instead of inlining them.  Nothing is
 # interposed (the version script exports only fop_*): -fno-semantic-interposition says so
 # (measured: the PUMA's generated law 201 -> 183 ns, its switching signal 18 -> 6 ns).
+# -fno-math-errno: nothing reads errno after a generated call, so sqrt is one instruction
+# instead of a libm call (around which every live value would be spilled).
 include(CheckCCompilerFlag)
 check_c_compiler_flag(-fno-semantic-interposition FOPTSMC_HAVE_NO_SEMANTIC_INTERPOSITION)
 if(FOPTSMC_HAVE_NO_SEMANTIC_INTERPOSITION)
   set_source_files_properties(generated/fopgen.c PROPERTIES COMPILE_OPTIONS
-                              "-w;-fno-semantic-interposition")
+                              "-w;-fno-semantic-interposition;-fno-math-errno")
 else()
   set_source_files_properties(generated/fopgen.c PROPERTIES COMPILE_OPTIONS "-w")
 endif()
