@@ -225,6 +225,12 @@ def test_bench_quick_with_robot(tmp_path, capsys):
     md = (tmp_path / "bench.md").read_text()
     assert re.search(r"^\| ur5 \| 6 \| [0-9,]+ \|", md, re.M)
     assert "| puma560 | 3 |" in md
+    # each robot's replayed parts (fop_bench_breakdown on its own closed loop)
+    for name in ("puma560", "ur5"):
+        parts = r["robots"][name]["breakdown"]["mean_ns_per_cycle"]
+        assert all(0 < parts[k] < 1e7 for k in bench.BREAKDOWN_PARTS), name
+    assert "| replayed parts (ns) |" in md
+    assert re.search(r"^\| ur5 \| [0-9,]+ \| [0-9,]+ \| [0-9,]+ \|", md, re.M)
 
 
 # --- --version ------------------------------------------------------------------------------

@@ -84,10 +84,11 @@ def bench_c_steps(n: int, dt: float = 1e-4) -> dict:
 
 
 def bench_robot_steps(robot, n: int, dt: float = 1e-4, controller: str = "foptsmc",
-                      warm: int | None = None) -> dict:
+                      warm: int | None = None, breakdown: bool = False) -> dict:
     """Controller, plant and closed-loop step latencies (ns) of ``fop_bench_loop`` for
     ``robot`` (a :class:`Robot` or a built-in name) on its default trajectory, from the
-    default initial state (the trajectory's start - 0.2 rad; the paper's for the PUMA 560)."""
+    default initial state (the trajectory's start - 0.2 rad; the paper's for the PUMA 560);
+    with ``breakdown``, also :func:`bench_breakdown`'s parts for this robot."""
     from .controller import create_c_controller
     from .errors import check_create
     from .robot import resolve
@@ -116,10 +117,13 @@ def bench_robot_steps(robot, n: int, dt: float = 1e-4, controller: str = "foptsm
                                 ffi.cast("long long *", p_ns.ctypes.data))
     if status:
         raise RuntimeError(ffi.string(lib.fop_last_error()).decode())
-    return {"robot": robot.name, "n": robot.n, "joint_names": list(robot.joint_names),
-            "trajectory": traj.kind, "controller": controller, "cycles": int(n),
-            "controller_step_ns": stats(c_ns), "plant_rk4_step_ns": stats(p_ns),
-            "closed_loop_step_ns": stats(c_ns + p_ns)}
+    out = {"robot": robot.name, "n": robot.n, "joint_names": list(robot.joint_names),
+           "trajectory": traj.kind, "controller": controller, "cycles": int(n),
+           "controller_step_ns": stats(c_ns), "plant_rk4_step_ns": stats(p_ns),
+           "closed_loop_step_ns": stats(c_ns + p_ns)}
+    if breakdown:
+        out["breakdown"] = _breakdown(lib, ctl, plant, cfg, 50_000, 7)
+    return out
 
 
 def bench_robots(names, n: int, puma_c: dict | None = None, progress: bool = True) -> dict:
@@ -134,10 +138,11 @@ def bench_robots(names, n: int, puma_c: dict | None = None, progress: bool = Tru
             out[name] = {"robot": "puma560", "n": 3, "trajectory": "paper",
                          "controller": "foptsmc", "cycles": puma_c["controller_step_ns"]["n"],
                          **{k: puma_c[k] for k in ("controller_step_ns", "plant_rk4_step_ns",
-                                                   "closed_loop_step_ns")}}
+                                                   "closed_loop_step_ns")},
+                         "breakdown": bench_breakdown()}
             continue
         say(f"  {name}: C controller and plant steps over {n:,} closed-loop cycles ...")
-        out[name] = bench_robot_steps(name, n)
+        out[name] = bench_robot_steps(name, n, breakdown=True)
     ref = out["puma560"]["controller_step_ns"]["median"]
     for entry in out.values():
         entry["controller_step_ratio"] = entry["controller_step_ns"]["median"] / ref
@@ -169,6 +174,11 @@ def bench_breakdown(clib=lib, n: int = 50_000, passes: int = 7) -> dict:
     ctl, plant = _lib_puma_objects(clib)
     cfg = ffi.new("fop_loop_config *")
     clib.fop_loop_config_default(cfg)
+    return _breakdown(clib, ctl, plant, cfg, n, passes)
+
+
+def _breakdown(clib, ctl, plant, cfg, n: int, passes: int) -> dict:
+    """fop_bench_breakdown of these objects (see :func:`bench_breakdown`)."""
     out = ffi.new("double[]", len(BREAKDOWN_PARTS))
     if clib.fop_bench_breakdown(ctl, plant, cfg, n, passes, out):
         raise RuntimeError(ffi.string(clib.fop_last_error()).decode())
@@ -408,6 +418,22 @@ def to_markdown(r: dict) -> str:
         lines += ["", "Per robot: fop_bench_loop on the robot's default trajectory (the "
                   "paper's for the PUMA 560, sinusoids around home otherwise), "
                   f"{next(iter(r['robots'].values()))['cycles']:,} cycles each."]
+        parts = [("switch", "switching signal"), ("engine", "engine"), ("law", "law"),
+                 ("controller_rest", "rest (checks, copies)"), ("controller", "controller"),
+                 ("plant_terms", "plant terms x 4"), ("plant_solve", "solves x 4"),
+                 ("plant_rest", "rest (RK4)"), ("plant_step", "plant step")]
+        if all("breakdown" in e for e in r["robots"].values()):
+            lines += ["", "| replayed parts (ns) | " + " | ".join(t for _, t in parts) + " |",
+                      "|---|" + "---|" * len(parts)]
+            for name, e in r["robots"].items():
+                b = e["breakdown"]["mean_ns_per_cycle"]
+                lines.append(f"| {name} | " + " | ".join(f"{b[k]:,.0f}" for k, _ in parts)
+                             + " |")
+            lines += ["", "Replayed parts: fop_bench_breakdown on each robot's recorded "
+                      "closed loop (each part alone, caches warm; the steps above interleave "
+                      "controller and plant, whose code then competes for the caches). The "
+                      "rest columns are the whole step minus its parts (timed apart, so they "
+                      "can be negative)."]
     if "builds" in r:
         lines += ["", *builds_markdown(r["builds"])]
     lines += ["", bench_fractional.to_markdown(r["fractional"])]
