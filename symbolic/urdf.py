@@ -423,6 +423,9 @@ def load(urdf: Union[str, bytes, pathlib.Path], joints: Optional[Sequence[str]] 
                 raise URDFError(f"joint {j.name!r} has an invalid axis "
                                 f"{j.element.find('axis').get('xyz')!r}: need three numbers, "
                                 "not all zero")
+            length = math.sqrt(sum(v * v for v in axis))
+            if length != 1.0:  # a unit axis, as Pinocchio reads it (adam takes it as given)
+                j.element.find("axis").set("xyz", " ".join(repr(v / length) for v in axis))
     for el in list(tree):
         if el.tag not in ("link", "joint"):
             tree.remove(el)

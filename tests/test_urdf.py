@@ -129,6 +129,56 @@ def test_inverse_dynamics_against_pinocchio_rnea(case):
     assert np.all(worst <= TOL_ORACLE), worst
 
 
+AWKWARD = """<robot name="awkward">
+  <link name="base"/>
+  <link name="a"><inertial><origin xyz="0.05 -0.02 0.1" rpy="0.3 -0.2 0.7"/><mass value="2.5"/>
+    <inertia ixx="0.03" ixy="0.002" ixz="-0.001" iyy="0.02" iyz="0.003" izz="0.04"/></inertial></link>
+  <link name="b"><inertial><origin xyz="0.2 0.01 0" rpy="1.5707963267948966 0 0"/><mass value="1.5"/>
+    <inertia ixx="0.01" ixy="0" ixz="0" iyy="0.02" iyz="0" izz="0.015"/></inertial></link>
+  <link name="tool"><inertial><origin xyz="0 0 0.05"/><mass value="0.4"/>
+    <inertia ixx="0.001" ixy="0" ixz="0" iyy="0.001" iyz="0" izz="0.001"/></inertial></link>
+  <link name="side"><inertial><mass value="0.7"/>
+    <inertia ixx="0.002" ixy="0" ixz="0" iyy="0.002" iyz="0" izz="0.002"/></inertial></link>
+  <link name="c"><inertial><origin xyz="0.1 0 0.02"/><mass value="0.9"/>
+    <inertia ixx="0.004" ixy="0.0005" ixz="0" iyy="0.005" iyz="0" izz="0.003"/></inertial></link>
+  <joint name="j1" type="continuous"><parent link="base"/><child link="a"/>
+    <origin xyz="0 0 0.3" rpy="0 0 0.4"/><axis xyz="0 0 2"/></joint>
+  <joint name="j2" type="revolute"><parent link="a"/><child link="b"/>
+    <origin xyz="0.1 0.05 0.2" rpy="-1.5707963267948966 0.1 0"/><axis xyz="1 1 0"/>
+    <limit lower="-2" upper="2" effort="50" velocity="2"/></joint>
+  <joint name="side_mount" type="fixed"><parent link="b"/><child link="side"/>
+    <origin xyz="0.1 -0.1 0" rpy="0 0.5 0"/></joint>
+  <joint name="j3" type="revolute"><parent link="b"/><child link="c"/>
+    <origin xyz="0.4 0 0" rpy="0 0 -1.5707963267948966"/><axis xyz="0 -1 0"/>
+    <limit lower="-2" upper="2" effort="20" velocity="2"/></joint>
+  <joint name="tool_mount" type="fixed"><parent link="c"/><child link="tool"/>
+    <origin xyz="0.2 0 0" rpy="0.2 0.3 0.1"/></joint>
+</robot>"""
+
+
+def test_inverse_dynamics_of_awkward_geometry_against_pinocchio():
+    """A non-unit axis (0 0 2), an oblique one (1 1 0), a negative coordinate axis, rotated
+    joint and inertial origins (right angles among them), a fixed side branch and a fixed
+    tool: the Newton-Euler pass, M and h against Pinocchio (which reads axes as unit)."""
+    model = urdf.load(AWKWARD)
+    pmodel = pin.buildModelFromXML(AWKWARD)
+    assert pmodel.nv == model.n == 3
+    data = pmodel.createData()
+    q, qd, a = (ca.SX.sym(s, 3) for s in ("q", "qd", "a"))
+    f_id = ca.Function("id", [q, qd, a], [model.inverse_dynamics(q, qd, a)])
+    fM, fh, _ = _functions(model)
+    rng = np.random.default_rng(21)
+    worst = np.zeros(3)
+    for _ in range(30):
+        qv, qdv, av = rng.uniform(-2, 2, 3), rng.uniform(-3, 3, 3), rng.uniform(-20, 20, 3)
+        qp = pin.integrate(pmodel, pin.neutral(pmodel), qv)
+        M, h, _ = _pin_terms(pmodel, qv, qdv)
+        worst = np.maximum(worst, [_rel(f_id(qv, qdv, av), pin.rnea(pmodel, data, qp, qdv, av)),
+                                   _rel(fM(qv), M), _rel(fh(qv, qdv), h)])
+    print(f"awkward: ID {worst[0]:.2e}, M {worst[1]:.2e}, h {worst[2]:.2e}")
+    assert np.all(worst <= TOL_ORACLE), worst
+
+
 def test_inverse_dynamics_is_cheaper_than_forming_the_mass_matrix():
     """What the Newton-Euler pass is for (issue 11): the Panda's torque expression needs far
     fewer operations than M(q) a + h(q, qd) with M formed."""
