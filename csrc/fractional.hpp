@@ -69,7 +69,7 @@ class FracEngine {
 
     double alpha_ = 0, dt_ = 0, scale_ = 0, inv_dt_ = 0;  // scale_ = dt^-alpha, inv_dt_ = 1/dt
     double horizon_ = 0;                     // SOE design horizon (s); 0 for GL
-    int channels_ = 0, window_ = 0, terms_ = 0, stride_ = 0, head_ = 0;  // stride_: terms_ padded to 4
+    int channels_ = 0, window_ = 0, terms_ = 0, stride_ = 0, head_ = 0;  // stride_: terms_ padded to 8
     long long samples_ = 0;
     bool pending_finite_ = false;  // set by evaluate()
     double *weights_ = nullptr;    // [window_]            w_0 .. w_(W-1)

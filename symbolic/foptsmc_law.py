@@ -70,8 +70,9 @@ def power(x: ca.SX, p) -> ca.SX:
     """x^p for x >= 0 and p > 0 as exp(p log x) (0 at x = 0; NaN and inf propagate), the
     form the law's fractional powers are generated in: glibc's exp and log together cost
     about 20 % less than its pow (measured in the README, "Speed near the floor") and give
-    the same value to a relative error of about |p log x| 1e-16 (< 1e-14 for any double
-    x and p < 1).  x = 0 takes a branch of its own, so that no branch evaluates log(0)
+    the same value to a relative error of about |p log x| 1.1e-16: ~2e-15 for the law's
+    bases (1e-12 ... 1e2), < 1e-14 for 1e-39 < x < 1e39, at most ~1e-13 for any double
+    (5.5e-14 measured at x = 2e-277, p = 0.49).  x = 0 takes a branch of its own, so that no branch evaluates log(0)
     (no divide-by-zero flag for a loop that traps floating-point exceptions)."""
     zero = x == 0
     safe = ca.if_else(zero, 1, x)
@@ -123,10 +124,9 @@ def sat(y: ca.SX) -> ca.SX:
 
 def layered_sign(z: ca.SX, layer) -> ca.SX:
     """sign(z) for ``layer = 0`` (the paper's law, bit for bit: the other branch adds an
-    exact 0), sat(z / layer) for ``layer > 0`` (a boundary layer of half-width ``layer``;
-    z times 1 / layer: one division per call)."""
+    exact 0), sat(z / layer) for ``layer > 0`` (a boundary layer of half-width ``layer``)."""
     safe = ca.if_else(layer > 0, layer, 1)  # no 0/0 in the branch that is not taken
-    return ca.if_else(layer > 0, sat(z * (1 / safe)), ca.sign(z))
+    return ca.if_else(layer > 0, sat(z / safe), ca.sign(z))
 
 
 def switching_signal(q: ca.SX, q_des: ca.SX, k=None) -> ca.SX:

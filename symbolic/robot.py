@@ -66,7 +66,10 @@ class RobotModel:
         ``(q, qd, a) -> M(q) a + h(q, qd)`` by a recursive algorithm (URDF models: the
         Newton-Euler pass of :mod:`symbolic.rnea`, O(n)), or None: then
         :meth:`inverse_dynamics` forms M(q) a + h from :attr:`mass` and :attr:`bias_terms`
-        (the PUMA's closed forms, where that is the cheap way).
+        (the PUMA's closed forms, where that is the cheap way).  It must describe the same
+        arm as :attr:`mass` and :attr:`bias_terms`: a copy that changes those (e.g.
+        ``dataclasses.replace``) must change or clear this too, as
+        :func:`symbolic.variants.plant_variant` does.
     """
 
     name: str

@@ -220,13 +220,21 @@ static int fill(double *v, int n, double scale, double p_bad) {
 
 static const fop_robot_desc *puma_desc;
 static int (*real_law_eval)(const double **, double **, long long *, double *, int);
+static int (*real_surface_eval)(const double **, double **, long long *, double *, int);
 static int (*real_plant_eval)(const double **, double **, long long *, double *, int);
 static int (*real_switch_eval)(const double **, double **, long long *, double *, int);
 
-/* Generated functions that fail on some inputs (exercise FOP_ERR_GENERATED in steps). */
+/* Generated functions that fail on some inputs (exercise FOP_ERR_GENERATED in steps).  The
+ * FoPtSMC step calls its law's two halves: the first fails for q[0] > 2.5, the second for
+ * 1.5 < q[0] <= 2.5. */
 static int failing_law(const double **arg, double **res, long long *iw, double *w, int mem) {
     if (arg[0] && arg[0][0] > 1.5) return 1;
     return real_law_eval(arg, res, iw, w, mem);
+}
+static int failing_surface(const double **arg, double **res, long long *iw, double *w,
+                           int mem) {
+    if (arg[0] && arg[0][0] > 2.5) return 1;
+    return real_surface_eval(arg, res, iw, w, mem);
 }
 static int failing_plant(const double **arg, double **res, long long *iw, double *w, int mem) {
     if (arg[1] && arg[1][0] > 1.5) return 1; /* q[0], also at RK4 stages */
@@ -1205,11 +1213,13 @@ int main(int argc, char **argv) {
     rng_state = seed;
     puma_desc = fop_robot_desc_puma560();
     real_law_eval = puma_desc->foptsmc_torque.eval; /* the half the step calls last */
+    real_surface_eval = puma_desc->foptsmc_surface.eval;
     real_plant_eval = puma_desc->plant.eval;
     real_switch_eval = puma_desc->baseline_switch.eval;
     failing_desc = *puma_desc;
     failing_desc.name = "puma560_failing";
     failing_desc.foptsmc_torque.eval = failing_law;
+    failing_desc.foptsmc_surface.eval = failing_surface;
     failing_desc.plant.eval = failing_plant;
     failing_desc.baseline_switch.eval = failing_switch;
     if (fop_robot_create(&failing_desc, &failing_robot) != FOP_OK) {
