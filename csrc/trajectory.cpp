@@ -99,6 +99,25 @@ int samples(const fop_trajectory *tr, double t, double *q, double *qd, double *q
     return FOP_OK;
 }
 
+// The task trajectory, then the generated blend from the arm's start (q0, qd0) into it.
+int smooth_start(const fop_trajectory *tr, double t, double *q, double *qd, double *qdd) {
+    const int n = tr->nq;
+    int s = trajectory_eval(tr->task, t, q, qd, qdd);
+    if (s != FOP_OK) return s;
+    const double *q0 = tr->data, *qd0 = q0 + n;
+    const double duration = tr->h;
+    casadi_int iw[fopgen_smooth_start_SZ_IW + 1];
+    casadi_real w[fopgen_smooth_start_SZ_W + 1];
+    for (int i = 0; i < n; ++i) {
+        const double task[3] = {q[i], qd[i], qdd[i]};  // the outputs overwrite the inputs
+        const casadi_real *arg[fopgen_smooth_start_SZ_ARG + 1] = {
+            &t, &duration, q0 + i, qd0 + i, task, task + 1, task + 2};
+        casadi_real *res[fopgen_smooth_start_SZ_RES + 1] = {q + i, qd + i, qdd + i};
+        if (fopgen_smooth_start(arg, res, iw, w, 0) != 0) return FOP_ERR_GENERATED;
+    }
+    return FOP_OK;
+}
+
 }  // namespace
 
 int trajectory_eval(const fop_trajectory *tr, double t, double *q, double *qd, double *qdd) {
@@ -106,6 +125,7 @@ int trajectory_eval(const fop_trajectory *tr, double t, double *q, double *qd, d
         case fop_trajectory::kPaper: return paper(t, q, qd, qdd);
         case fop_trajectory::kSinusoid: return sinusoid(tr, t, q, qd, qdd);
         case fop_trajectory::kSamples: return samples(tr, t, q, qd, qdd);
+        case fop_trajectory::kSmoothStart: return smooth_start(tr, t, q, qd, qdd);
     }
     return FOP_ERR_CONFIG;
 }
@@ -202,6 +222,36 @@ int fop_trajectory_create_samples(int nq, long long n, double t0, double h, cons
     tr->n = n;
     tr->t0 = t0;
     tr->h = h;
+    return FOP_OK;
+}
+
+int fop_trajectory_create_smooth_start(const fop_trajectory *task, const double *q0,
+                                       const double *qd0, double duration,
+                                       fop_trajectory **out) {
+    fop::clear_last_error();
+    const char *fn = "fop_trajectory_create_smooth_start";
+    if (!out) return fop::fail(FOP_ERR_NULL, "%s: out is NULL", fn);
+    *out = nullptr;
+    if (!task || !q0) return fop::fail(FOP_ERR_NULL, "%s: task or q0 is NULL", fn);
+    const int nq = task->nq;
+    int s = check_nq(fn, nq);
+    if (s != FOP_OK) return s;
+    if (!std::isfinite(duration) || !(duration > 0))
+        return fop::fail(FOP_ERR_PARAM, "%s: duration = %g s must be positive and finite", fn,
+                         duration);
+    if (!fop::all_finite(q0, nq))
+        return fop::fail(FOP_ERR_NONFINITE, "%s: q0 contains NaN or Inf", fn);
+    if (qd0 && !fop::all_finite(qd0, nq))
+        return fop::fail(FOP_ERR_NONFINITE, "%s: qd0 contains NaN or Inf", fn);
+    s = create(fop_trajectory::kSmoothStart, nq, 2LL * nq, out);
+    if (s != FOP_OK) return s;
+    fop_trajectory *tr = *out;
+    for (int i = 0; i < nq; ++i) {
+        tr->data[i] = q0[i];
+        tr->data[nq + i] = qd0 ? qd0[i] : 0.0;
+    }
+    tr->h = duration;
+    tr->task = task;
     return FOP_OK;
 }
 

@@ -35,6 +35,7 @@ extern "C" {
 #define casadi_f11 CASADI_PREFIX(f11)
 #define casadi_f12 CASADI_PREFIX(f12)
 #define casadi_f13 CASADI_PREFIX(f13)
+#define casadi_f14 CASADI_PREFIX(f14)
 #define casadi_f2 CASADI_PREFIX(f2)
 #define casadi_f3 CASADI_PREFIX(f3)
 #define casadi_f4 CASADI_PREFIX(f4)
@@ -44,6 +45,8 @@ extern "C" {
 #define casadi_f8 CASADI_PREFIX(f8)
 #define casadi_f9 CASADI_PREFIX(f9)
 #define casadi_fabs CASADI_PREFIX(fabs)
+#define casadi_fmax CASADI_PREFIX(fmax)
+#define casadi_fmin CASADI_PREFIX(fmin)
 #define casadi_s0 CASADI_PREFIX(s0)
 #define casadi_s1 CASADI_PREFIX(s1)
 #define casadi_s2 CASADI_PREFIX(s2)
@@ -78,6 +81,24 @@ casadi_real casadi_fabs(casadi_real x) {
   return x>0 ? x : -x;
 #else
   return fabs(x);
+#endif
+}
+
+casadi_real casadi_fmax(casadi_real x, casadi_real y) {
+/* Pre-c99 compatibility */
+#if __STDC_VERSION__ < 199901L
+  return x>y ? x : y;
+#else
+  return fmax(x, y);
+#endif
+}
+
+casadi_real casadi_fmin(casadi_real x, casadi_real y) {
+/* Pre-c99 compatibility */
+#if __STDC_VERSION__ < 199901L
+  return x<y ? x : y;
+#else
+  return fmin(x, y);
 #endif
 }
 
@@ -3904,8 +3925,261 @@ CASADI_SYMBOL_EXPORT int fopgen_sinusoid_work_bytes(casadi_int *sz_arg, casadi_i
   return 0;
 }
 
-/* fopgen_predefined_time_bound:(p[13],n)->(T1,T2) */
+/* fopgen_smooth_start:(t,duration,q0,qd0,task_q,task_qd,task_qdd)->(q_des,qd_des,qdd_des) */
 static int casadi_f13(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
+  casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
+  a00=1.;
+  a01=arg[0]? arg[0][0] : 0;
+  a02=arg[1]? arg[1][0] : 0;
+  a03=(a01/a02);
+  a04=0.;
+  a03=casadi_fmax(a03,a04);
+  a03=casadi_fmin(a03,a00);
+  a05=casadi_sq(a03);
+  a05=(a05*a03);
+  a06=10.;
+  a07=-15.;
+  a08=6.;
+  a09=(a08*a03);
+  a09=(a07+a09);
+  a03=(a03*a09);
+  a03=(a06+a03);
+  a05=(a05*a03);
+  a03=(a00-a05);
+  a09=arg[2]? arg[2][0] : 0;
+  a10=arg[3]? arg[3][0] : 0;
+  a11=(a10*a01);
+  a11=(a09+a11);
+  a03=(a03*a11);
+  a11=arg[4]? arg[4][0] : 0;
+  a05=(a05*a11);
+  a03=(a03+a05);
+  if (res[0]!=0) res[0][0]=a03;
+  a03=(a01/a02);
+  a05=casadi_fmax(a03,a04);
+  a12=casadi_fmin(a05,a00);
+  a13=casadi_sq(a12);
+  a14=(a13*a12);
+  a15=(a08*a12);
+  a15=(a07+a15);
+  a16=(a12*a15);
+  a16=(a06+a16);
+  a17=(a14*a16);
+  a18=(a00-a17);
+  a18=(a18*a10);
+  a19=(a10*a01);
+  a19=(a09+a19);
+  a20=(2.*a12);
+  a21=(a05<=a00);
+  a05=(a00<=a05);
+  a05=(a21+a05);
+  a21=(a21/a05);
+  a05=(a04<=a03);
+  a03=(a03<=a04);
+  a03=(a05+a03);
+  a05=(a05/a03);
+  a05=(a05/a02);
+  a21=(a21*a05);
+  a20=(a20*a21);
+  a20=(a12*a20);
+  a13=(a13*a21);
+  a20=(a20+a13);
+  a16=(a16*a20);
+  a15=(a15*a21);
+  a21=(a08*a21);
+  a12=(a12*a21);
+  a15=(a15+a12);
+  a14=(a14*a15);
+  a16=(a16+a14);
+  a19=(a19*a16);
+  a18=(a18-a19);
+  a16=(a11*a16);
+  a19=arg[5]? arg[5][0] : 0;
+  a17=(a17*a19);
+  a16=(a16+a17);
+  a18=(a18+a16);
+  if (res[1]!=0) res[1][0]=a18;
+  a18=(a01/a02);
+  a16=casadi_fmax(a18,a04);
+  a17=casadi_fmin(a16,a00);
+  a14=(a08*a17);
+  a07=(a07+a14);
+  a14=(a17*a07);
+  a06=(a06+a14);
+  a14=(2.*a17);
+  a15=(a16<=a00);
+  a12=(a00<=a16);
+  a12=(a15+a12);
+  a15=(a15/a12);
+  a12=(a04<=a18);
+  a21=(a18<=a04);
+  a21=(a12+a21);
+  a12=(a12/a21);
+  a12=(a12/a02);
+  a15=(a15*a12);
+  a14=(a14*a15);
+  a12=(a17*a14);
+  a21=casadi_sq(a17);
+  a20=(a21*a15);
+  a12=(a12+a20);
+  a20=(a06*a12);
+  a13=(a21*a17);
+  a05=(a07*a15);
+  a03=(a08*a15);
+  a22=(a17*a03);
+  a05=(a05+a22);
+  a22=(a13*a05);
+  a20=(a20+a22);
+  a22=(a20*a19);
+  a23=(a16<=a00);
+  a00=(a00<=a16);
+  a00=(a23+a00);
+  a23=(a23/a00);
+  a00=(a04<=a18);
+  a18=(a18<=a04);
+  a18=(a00+a18);
+  a00=(a00/a18);
+  a00=(a00/a02);
+  a23=(a23*a00);
+  a07=(a07*a23);
+  a08=(a08*a23);
+  a00=(a17*a08);
+  a07=(a07+a00);
+  a12=(a12*a07);
+  a14=(a14*a23);
+  a00=(2.*a23);
+  a00=(a15*a00);
+  a00=(a17*a00);
+  a14=(a14+a00);
+  a00=(2.*a17);
+  a00=(a00*a23);
+  a02=(a15*a00);
+  a14=(a14+a02);
+  a14=(a06*a14);
+  a12=(a12+a14);
+  a17=(a17*a00);
+  a21=(a21*a23);
+  a17=(a17+a21);
+  a05=(a05*a17);
+  a15=(a15*a08);
+  a03=(a03*a23);
+  a15=(a15+a03);
+  a15=(a13*a15);
+  a05=(a05+a15);
+  a12=(a12+a05);
+  a11=(a11*a12);
+  a22=(a22+a11);
+  a17=(a06*a17);
+  a07=(a13*a07);
+  a17=(a17+a07);
+  a19=(a19*a17);
+  a13=(a13*a06);
+  a06=arg[6]? arg[6][0] : 0;
+  a13=(a13*a06);
+  a19=(a19+a13);
+  a22=(a22+a19);
+  a17=(a10*a17);
+  a20=(a20*a10);
+  a10=(a10*a01);
+  a09=(a09+a10);
+  a09=(a09*a12);
+  a20=(a20+a09);
+  a17=(a17+a20);
+  a22=(a22-a17);
+  if (res[2]!=0) res[2][0]=a22;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int fopgen_smooth_start(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f13(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int fopgen_smooth_start_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void fopgen_smooth_start_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void fopgen_smooth_start_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void fopgen_smooth_start_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int fopgen_smooth_start_n_in(void) { return 7;}
+
+CASADI_SYMBOL_EXPORT casadi_int fopgen_smooth_start_n_out(void) { return 3;}
+
+CASADI_SYMBOL_EXPORT casadi_real fopgen_smooth_start_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* fopgen_smooth_start_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "t";
+    case 1: return "duration";
+    case 2: return "q0";
+    case 3: return "qd0";
+    case 4: return "task_q";
+    case 5: return "task_qd";
+    case 6: return "task_qdd";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* fopgen_smooth_start_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "q_des";
+    case 1: return "qd_des";
+    case 2: return "qdd_des";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* fopgen_smooth_start_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s2;
+    case 1: return casadi_s2;
+    case 2: return casadi_s2;
+    case 3: return casadi_s2;
+    case 4: return casadi_s2;
+    case 5: return casadi_s2;
+    case 6: return casadi_s2;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* fopgen_smooth_start_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s2;
+    case 1: return casadi_s2;
+    case 2: return casadi_s2;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int fopgen_smooth_start_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 7;
+  if (sz_res) *sz_res = 3;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int fopgen_smooth_start_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 7*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 3*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* fopgen_predefined_time_bound:(p[13],n)->(T1,T2) */
+static int casadi_f14(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a0, a1, a2, a3, a4, a5;
   a0=3.1415926535897931e+00;
   a1=arg[0]? arg[0][5] : 0;
@@ -3938,7 +4212,7 @@ static int casadi_f13(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int fopgen_predefined_time_bound(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f13(arg, res, iw, w, mem);
+  return casadi_f14(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int fopgen_predefined_time_bound_checkout(void) {

@@ -251,6 +251,24 @@ int fopgen_sinusoid_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_in
 #define fopgen_sinusoid_SZ_RES 3
 #define fopgen_sinusoid_SZ_IW 0
 #define fopgen_sinusoid_SZ_W 0
+int fopgen_smooth_start(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int fopgen_smooth_start_checkout(void);
+void fopgen_smooth_start_release(int mem);
+void fopgen_smooth_start_incref(void);
+void fopgen_smooth_start_decref(void);
+casadi_int fopgen_smooth_start_n_in(void);
+casadi_int fopgen_smooth_start_n_out(void);
+casadi_real fopgen_smooth_start_default_in(casadi_int i);
+const char* fopgen_smooth_start_name_in(casadi_int i);
+const char* fopgen_smooth_start_name_out(casadi_int i);
+const casadi_int* fopgen_smooth_start_sparsity_in(casadi_int i);
+const casadi_int* fopgen_smooth_start_sparsity_out(casadi_int i);
+int fopgen_smooth_start_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int fopgen_smooth_start_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define fopgen_smooth_start_SZ_ARG 7
+#define fopgen_smooth_start_SZ_RES 3
+#define fopgen_smooth_start_SZ_IW 0
+#define fopgen_smooth_start_SZ_W 0
 int fopgen_predefined_time_bound(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
 int fopgen_predefined_time_bound_checkout(void);
 void fopgen_predefined_time_bound_release(int mem);

@@ -14,7 +14,7 @@ static const double home[3] = {0.0, 0.0, 0.0};
 static const fop_robot_desc desc = {
     3, 3, "puma560", joint_names,
     torque_limit, 0, 0, 0, home,
-    "a415e7c8114b1280", "3.8.2",
+    "51e07f163b4055b0", "3.8.2",
     FOP_FUNCTION(fopgen_mass),
     FOP_FUNCTION(fopgen_bias),
     FOP_FUNCTION(fopgen_gravity),

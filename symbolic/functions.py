@@ -135,11 +135,17 @@ def shared_functions() -> list[ca.Function]:
     xd, xd_dot, xd_ddot = (ca.densify(v) for v in scenario.desired_trajectory(t))
     c, a, w, ph = (ca.SX.sym(s) for s in ("center", "amplitude", "omega", "phase"))
     sq, sqd, sqdd = trajectories.sinusoid(t, c, a, w, ph)
+    dur, q0, qd0, tq, tqd, tqdd = (ca.SX.sym(s) for s in
+                                   ("duration", "q0", "qd0", "task_q", "task_qd", "task_qdd"))
+    bq, bqd, bqdd = trajectories.smooth_start(t, dur, q0, qd0, tq, tqd, tqdd)
     return [
         ca.Function("fopgen_paper_trajectory", [t], [xd, xd_dot, xd_ddot],
                     ["t"], ["q_des", "qd_des", "qdd_des"]),
         ca.Function("fopgen_sinusoid", [t, c, a, w, ph], [sq, sqd, sqdd],
                     ["t", "center", "amplitude", "omega", "phase"],
+                    ["q_des", "qd_des", "qdd_des"]),
+        ca.Function("fopgen_smooth_start", [t, dur, q0, qd0, tq, tqd, tqdd], [bq, bqd, bqdd],
+                    ["t", "duration", "q0", "qd0", "task_q", "task_qd", "task_qdd"],
                     ["q_des", "qd_des", "qdd_des"]),
         ca.Function("fopgen_predefined_time_bound", [p, n_joints],
                     list(foptsmc_law.predefined_time_bound(k["a1"], k["a2"], k["b1"], k["b2"],

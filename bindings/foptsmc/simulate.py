@@ -83,9 +83,13 @@ def log_bytes(samples: int, nq: int) -> int:
 
 
 def initial_state(robot, trajectory, q0, qd0):
-    """(q0, qd0): the given values, or the paper's x(0) = x_d(0) - 0.2 rad per joint and
-    xd(0) = 0 (for the paper's scenario: (-0.2, -0.2, -0.2), 0)."""
+    """(q0, qd0): the given values; for a smooth start, the state it starts from; else the
+    paper's x(0) = x_d(0) - 0.2 rad per joint and xd(0) = 0 (for the paper's scenario:
+    (-0.2, -0.2, -0.2), 0)."""
     n = robot.n
+    if trajectory.kind == "smooth_start":
+        q0 = trajectory._data["q0"] if q0 is None else q0
+        qd0 = trajectory._data["qd0"] if qd0 is None else qd0
     if q0 is None and trajectory.kind == "paper":
         q0 = _layout.PAPER_Q0  # Table 1, exactly (symbolic/scenario.py)
     elif q0 is None:

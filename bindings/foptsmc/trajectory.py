@@ -5,7 +5,10 @@
   derivatives (generated from ``symbolic/trajectories.py``); :meth:`Trajectory.around` picks
   one around a robot's home pose;
 * :meth:`Trajectory.from_samples` -- a user's sampled trajectory (see its docstring for how
-  missing derivatives are computed).
+  missing derivatives are computed);
+* :meth:`Trajectory.smooth_start` -- any of them, entered from the arm's own start over a
+  chosen time (a quintic blend, generated from ``symbolic/trajectories.py``), so that a run
+  does not begin with the paper's 0.2 rad step in the error.
 
 The Python reference simulation evaluates each kind independently of ``csrc/``
 (:meth:`Trajectory.reference_evaluator`).
@@ -185,6 +188,30 @@ class Trajectory:
                    {"t0": float(grid[0]), "h": h, "q": arrays[0], "qd": arrays[1],
                     "qdd": arrays[2]})
 
+    def smooth_start(self, q0, duration: float, qd0=None) -> "Trajectory":
+        """This trajectory entered from the arm's start (``q0``, ``qd0``; default at rest)
+        over ``duration`` seconds:
+
+            q_ref(t) = (1 - s) (q0 + qd0 t) + s q_task(t),  s = 10 x^3 - 15 x^4 + 6 x^5,
+            x = t / duration clipped to [0, 1],
+
+        continuous to the acceleration, so a loop started at (q0, qd0) has e(0) = 0 and
+        edot(0) = 0 (and the paper's sigma of eq. 6 starts at 0); from ``duration`` on the
+        reference is this trajectory exactly.  The paper's scenario does not use it (its
+        start, 0.2 rad off at rest, stays the default)."""
+        duration = real_scalar(duration, "duration")
+        if not (math.isfinite(duration) and duration > 0):
+            raise InvalidInputError(f"duration must be a positive, finite number of seconds, "
+                                    f"got {duration!r}")
+        q0 = _row(q0, "q0", self.n)
+        qd0 = np.zeros(self.n) if qd0 is None else _row(qd0, "qd0", self.n)
+        out = ffi.new("fop_trajectory **")
+        check_create(lib.fop_trajectory_create_smooth_start(
+            self._ptr, as_ptr(q0), as_ptr(qd0), duration, out))
+        # The task is kept alive by the new trajectory (C keeps a pointer to it).
+        return Trajectory("smooth_start", self.n, ffi.gc(out[0], lib.fop_trajectory_destroy),
+                          {"task": self, "q0": q0, "qd0": qd0, "duration": duration})
+
     def evaluate(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(q_d, qd_d, qdd_d) at time t, from C."""
         t = real_scalar(t, "t")
@@ -208,6 +235,16 @@ class Trajectory:
                 return tuple(np.array([float(r[j]) for r in rows]) for j in range(3))
             return sinusoid
         d = self._data
+        if self.kind == "smooth_start":
+            fn = _functions().get("smooth_start")
+            task = d["task"].reference_evaluator()
+
+            def smooth_start(t):
+                tq, tqd, tqdd = task(t)
+                rows = [fn(t, d["duration"], d["q0"][i], d["qd0"][i], tq[i], tqd[i], tqdd[i])
+                        for i in range(self.n)]
+                return tuple(np.array([float(r[j]) for r in rows]) for j in range(3))
+            return smooth_start
 
         def samples(t):
             x = (t - d["t0"]) / d["h"]

@@ -156,6 +156,16 @@ int fop_trajectory_create_sinusoid(int nq, const double *center, const double *a
  * held at rest (qd = qdd = 0). */
 int fop_trajectory_create_samples(int nq, long long n, double t0, double h, const double *q,
                                   const double *qd, const double *qdd, fop_trajectory **out);
+/* A start that does not slam: the reference leaves the arm's state (q0, qd0; qd0 NULL: at
+ * rest) and blends into `task` over `duration` s (> 0):
+ *   q_ref(t) = (1 - s) (q0 + qd0 t) + s q_task(t),  s = 10 x^3 - 15 x^4 + 6 x^5,
+ *   x = t / duration clipped to [0, 1]  (generated: symbolic/trajectories.py),
+ * continuous to the acceleration, so e(0) = 0 and edot(0) = 0 for a loop that starts at
+ * (q0, qd0); from `duration` on it is `task` exactly.  Copies q0, qd0; keeps `task`, which
+ * must outlive it.  nq is task's. */
+int fop_trajectory_create_smooth_start(const fop_trajectory *task, const double *q0,
+                                       const double *qd0, double duration,
+                                       fop_trajectory **out);
 void fop_trajectory_destroy(fop_trajectory *tr);
 int fop_trajectory_nq(const fop_trajectory *tr);
 /* Never allocates; FOP_ERR_NONFINITE for a non-finite t or result. */

@@ -1,5 +1,6 @@
 /* Proof of the real-time contract: no heap allocation in fop_frac_step,
- * fop_controller_step, fop_plant_step, fop_trajectory_eval, fop_loop_run or
+ * fop_controller_step, fop_plant_step, fop_trajectory_eval (every kind, smooth starts
+ * included), fop_loop_run or
  * fop_loop_advance (for the built-in robot, a robot created from a descriptor, every kind of
  * trajectory, and with torque limits, noise, quantisation and decimation switched on).
  *
@@ -77,6 +78,11 @@ static void robot_agnostic_paths(void) {
     free(sq);
     free(sqd);
     free(sqdd);
+    /* A smooth start into the sampled trajectory (its eval calls the task's, then the
+     * generated blend). */
+    fop_trajectory *smooth = NULL;
+    const double start[NQ] = {-0.2, 0.1, -0.4};
+    CHECK_STATUS(fop_trajectory_create_smooth_start(samp, start, NULL, 0.3, &smooth), FOP_OK);
 
     fop_robot *made = NULL;
     CHECK_STATUS(fop_robot_create(fop_robot_desc_puma560(), &made), FOP_OK);
@@ -107,9 +113,9 @@ static void robot_agnostic_paths(void) {
     double qs[12], qds[12], qdds[12], u[NQ], sg[NQ];
     int eval_bad = 0, step_bad = 0;
     counting = 1;
-    const fop_trajectory *all[4] = {fop_trajectory_paper(), sin3, samp, sin12};
+    const fop_trajectory *all[5] = {fop_trajectory_paper(), sin3, samp, sin12, smooth};
     for (int k = 0; k < 1000; ++k)
-        for (int j = 0; j < 4; ++j)
+        for (int j = 0; j < 5; ++j)
             eval_bad += fop_trajectory_eval(all[j], k * 1.1e-3 - 0.05, qs, qds, qdds) != FOP_OK;
     for (int k = 0; k < 1000; ++k) {
         for (int r = 0; r < 2; ++r) {
@@ -159,6 +165,7 @@ static void robot_agnostic_paths(void) {
     fop_robot_destroy(made);
     fop_trajectory_destroy(sin3);
     fop_trajectory_destroy(sin12);
+    fop_trajectory_destroy(smooth);
     fop_trajectory_destroy(samp);
 }
 
