@@ -16,7 +16,8 @@ def test_puma_has_an_admissible_range_that_holds_on_fresh_positions(puma_report)
     assert rep.spectral_interval is not None
     lo, hi = rep.spectral_interval
     k, factor, which = rep.recommended
-    assert which == "spectral" and lo < k < hi and factor < 1
+    assert which == "weighted+spectral" and lo < k < hi and factor < 1
+    assert k == rep.weighted_best[0]
     assert rep.admits(k) == {"spectral": True, "weighted": True}
     assert not rep.admits(1.01 * rep.weighted_max)["weighted"]
     # The condition at positions the search did not see (same box), with the recommended k.

@@ -23,8 +23,15 @@ default diag(M(q_home)) of the controller's model) over a box of positions and r
   (0, 2 / lam_max) and k = 2 / (lam_min + lam_max) minimises the worst case, at
   (lam_max - lam_min) / (lam_max + lam_min) < 1.  The 2-norm condition implies it (the
   spectral radius bounds the norm from below), so its upper end bounds both;
-* ``recommended``: the spectral optimum when the spectral interval is not empty, else the
-  weighted optimum -- the M_bar to use, with the worst-case contraction factor it gives.
+* ``recommended``: the weighted optimum -- the M_bar to use, with the worst-case
+  contraction factor it gives, and whether the 2-norm condition holds there too.  Why the
+  weighted one: for a frozen M the estimation error obeys e(k) = (I - M^-1 M_bar) e(k-1) +
+  ..., which contracts when the spectral radius of I - M^-1 M_bar is below 1, and that
+  radius is the weighted norm; the 2-norm is a stricter, uniform bound (often empty for
+  7-joint arms whose D spans orders of magnitude).  Measured on MuJoCo's Menagerie Panda
+  with 1 N m dry friction and an unknown 1 kg payload (docs/unknown-dynamics.md): the
+  weighted optimum over home +- 0.5 rad settled to 2e-6 rad, diag(M(home)) (k = 1)
+  saturated and missed by 0.18 rad.
 
 The check samples positions only (M does not depend on qd); armature is part of M when the
 model holds it.  It uses the robot's generated M(q) (C), so it costs milliseconds.
@@ -219,9 +226,8 @@ def admissible_mbar(robot, *, box=None, d=None, samples: int = 2000,
         # f(0) = 1 exactly: every k in (0, k_s] is admissible (convexity), so the interval
         # starts at 0.
         interval = (0.0, _edge(f, k_s, weighted_max))
-        recommended = (k_s, f_s, "spectral")
-    else:
-        recommended = (k_w, weighted_best[1], "weighted")
+    both = interval is not None and interval[0] < k_w < interval[1]
+    recommended = (k_w, weighted_best[1], "weighted+spectral" if both else "weighted")
     return MbarReport(robot=robot.name, d=d, samples=len(qs), lam_min=lam_min,
                       lam_max=lam_max, spectral_interval=interval, spectral_best=spectral_best,
                       weighted_max=weighted_max, weighted_best=weighted_best,
