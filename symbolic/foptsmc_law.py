@@ -174,26 +174,41 @@ def surface_and_powers(q, qd, q_des, qd_des, d_alpha_sign_e, k) -> tuple[ca.SX, 
     return sigma, ca.vertcat(pe.p, singular_factor(pe, eta, k["e_min"]), ps.up, ps.down)
 
 
-def torque(robot: RobotModel, q, qd, q_des, qd_des, qdd_des, d_1alpha_sign_e, sigma,
-           powers, k) -> ca.SX:
-    """The second half of eq. (10): tau = h + M bracket (``robot.inverse_dynamics``) from
-    sigma and the ``powers`` of :func:`surface_and_powers`."""
-    n = robot.n
+def bracket(n: int, q, qd, q_des, qd_des, qdd_des, d_1alpha_sign_e, sigma, powers,
+            k) -> tuple[ca.SX, ca.SX]:
+    """The M bracket of eq. (10) from sigma and the ``powers`` of
+    :func:`surface_and_powers`, as (nominal, full): ``nominal`` is the sliding-phase part
+    (xdd_d and the terms of e, edot and D^(1+alpha) sign e that keep sigma at 0), ``full``
+    adds the reaching and robust terms (rho sign(sigma), b1, b2).  ``full`` is summed in
+    the order eq. (10) is written, so it is bit for bit the bracket of :func:`torque`; laws
+    that bound their reaching phase (``symbolic/actuator_limits.py``) scale the difference."""
     e_pow, e_singular, sigma_up, sigma_down = (powers[i * n:(i + 1) * n] for i in range(4))
     edot = qd - qd_des
     eta = k["eta"]
     sign_sigma = ca.sign(sigma)
     rho = robust_gain(q, qd, k)
-    bracket = (
+    nominal = (
         qdd_des
         - k["a1"] * (1 + eta / 2) * e_pow * edot
         - k["a2"] * (1 - eta / 2) * e_singular * edot
         - k["a3"] * d_1alpha_sign_e
+    )
+    full = (
+        nominal
         - rho * layered_sign(sigma, k["boundary_layer"])
         - k["b1"] * (sigma_up * sign_sigma)
         - k["b2"] * (sigma_down * sign_sigma)
     )
-    return robot.inverse_dynamics(q, qd, bracket)
+    return nominal, full
+
+
+def torque(robot: RobotModel, q, qd, q_des, qd_des, qdd_des, d_1alpha_sign_e, sigma,
+           powers, k) -> ca.SX:
+    """The second half of eq. (10): tau = h + M bracket (``robot.inverse_dynamics``) from
+    sigma and the ``powers`` of :func:`surface_and_powers` (the bracket: :func:`bracket`)."""
+    _, full = bracket(robot.n, q, qd, q_des, qd_des, qdd_des, d_1alpha_sign_e, sigma,
+                      powers, k)
+    return robot.inverse_dynamics(q, qd, full)
 
 
 def control_law(robot: RobotModel, q, qd, q_des, qd_des, qdd_des, d_alpha_sign_e,
