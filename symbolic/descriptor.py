@@ -12,6 +12,7 @@ import math
 
 import casadi as ca
 
+from . import textsafe
 from .functions import ROBOT_SIGNATURES
 from .robot import RobotModel
 
@@ -30,8 +31,8 @@ def c_double(x: float) -> str:
 
 
 def c_string(text: str) -> str:
-    escaped = text.replace("\\", "\\\\").replace('"', '\\"')
-    return '"' + "".join(ch if 32 <= ord(ch) < 127 else f"\\x{ord(ch):02x}" for ch in escaped) + '"'
+    """A C string literal of ``text`` (UTF-8, octal escapes): :func:`.textsafe.c_string`."""
+    return textsafe.c_string(text)
 
 
 def content_hash(*parts: str | bytes) -> str:
@@ -47,8 +48,10 @@ def source(robot: RobotModel, prefix: str, getter: str, gen_header: str, digest:
            export: bool, banner: str) -> str:
     """The descriptor's C file: static tables and ``const fop_robot_desc *getter(void)``."""
     n = robot.n
-    lines = [f"/* {banner} Do not edit. */",
-             f"/* Robot descriptor of {robot.name!s} ({n} joints); source: {robot.source}. */",
+    # No user text in comments: the robot's name is a checked identifier, its joint names
+    # and source are written only as escaped string literals (or not at all).
+    lines = [f"/* {textsafe.c_comment(banner)} Do not edit. */",
+             f"/* Robot descriptor of {textsafe.c_comment(robot.name)} ({n} joints). */",
              "#include <math.h>", "", '#include "foptsmc.h"', f'#include "{gen_header}"', ""]
     if export:
         lines += ['#define FOPGEN_EXPORT __attribute__((visibility("default")))', ""]

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import json
+import os
 import re
 import shutil
 import subprocess
@@ -78,9 +79,13 @@ def test_codegen_force_and_argument_errors(tmp_path, capsys):
 @pytest.mark.skipif(shutil.which("cmake") is None, reason="needs cmake")
 def test_codegen_project_builds_and_example_converges(ur5_project):
     build = ur5_project / "build"
+    # The project names no machine folder: the runtime is found through FOPTSMC_ROOT, as
+    # `foptsmc codegen` prints (issue 21).
+    from foptsmc import robot_build
+    env = dict(os.environ, FOPTSMC_ROOT=str(robot_build.runtime_dir()))
     for cmd in (["cmake", "-S", str(ur5_project), "-B", str(build)],
                 ["cmake", "--build", str(build), "-j2"]):
-        proc = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
+        proc = subprocess.run(cmd, capture_output=True, text=True, timeout=120, env=env)
         assert proc.returncode == 0, proc.stdout + proc.stderr
     exe = build / "ur5_loop"
     assert exe.is_file(), "the example was not built (foptsmc runtime not found?)"

@@ -17,6 +17,7 @@ import json
 import math
 import os
 import pathlib
+import shlex
 import sys
 import sysconfig
 import time
@@ -468,14 +469,18 @@ def _cmd_codegen(args) -> int:
             key = robot_build.cache_key(pathlib.Path(src_path).read_bytes(), options)
     except _urdf.URDFError as exc:
         raise CLIError(f"URDF: {exc}") from None
-    paths = _package.write(model, out, header=robot_build.header_path(),
-                           version=foptsmc.__version__, key=key,
-                           runtime_hint=str(robot_build.runtime_dir()))
+    try:
+        paths = _package.write(model, out, header=robot_build.header_path(),
+                               version=foptsmc.__version__, key=key)
+    except ValueError as exc:  # a name the generated code cannot hold (e.g. a NUL)
+        raise CLIError(f"URDF: {exc}") from None
     print(f"robot {model.name} ({model.n} joints: {', '.join(model.joint_names)}): "
           f"{len(paths)} files written to {out}")
     for path in paths:
         print(f"  {path}")
-    print("build and run the example closed loop:")
+    print("build and run the example closed loop (the project names no folder of this "
+          "machine: FOPTSMC_ROOT says where the runtime is):")
+    print(f"  export FOPTSMC_ROOT={shlex.quote(str(robot_build.runtime_dir()))}")
     print(f"  cmake -S {out} -B {out / 'build'} && cmake --build {out / 'build'}")
     print(f"  {out / 'build' / (model.name + '_loop')}")
     return 0

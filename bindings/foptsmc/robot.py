@@ -7,9 +7,9 @@ the Python reference).  Model terms are evaluated by the generated C code.
 from __future__ import annotations
 
 import functools
+import os
 import pathlib
 
-import cffi
 import numpy as np
 
 from . import robot_build, robots as _robots
@@ -85,6 +85,8 @@ class Robot:
     @classmethod
     def builtin(cls, name: str) -> "Robot":
         """``"puma560"``, or a shipped URDF robot (``"ur5"``, ``"panda"``)."""
+        if not isinstance(name, str):
+            raise InvalidInputError(f"robot name must be a str, got {type(name).__name__}")
         if name == "puma560":
             return cls.puma560()
         if name not in _robots.BUILTIN:
@@ -102,18 +104,20 @@ class Robot:
         ``root`` and ``tip``, or -- if the file has one chain -- all of them; other movable
         joints are locked at 0.  The first call generates and compiles the robot's C code
         (a few seconds); the library is cached (see :mod:`foptsmc.robot_build`)."""
+        _check_urdf_args(path, joints, root, tip, name, home)
         source = cls._source_bytes(path)
+        if isinstance(joints, str):
+            joints = [joints]
         options = {"joints": tuple(joints) if joints is not None else None, "root": root,
                    "tip": tip, "name": name, "home": tuple(home) if home is not None else None}
+        key = robot_build.cache_key(source, options)
+        if key in _LOADED:  # loaded in this process: no parsing (issue 21)
+            return _LOADED[key]
         urdf = _symbolic("urdf")
         try:
-            model = urdf.load(path if not isinstance(path, pathlib.Path) else path,
-                              joints=joints, root=root, tip=tip, name=name, home=home)
+            model = urdf.load(path, joints=joints, root=root, tip=tip, name=name, home=home)
         except urdf.URDFError as exc:
             raise InvalidInputError(f"URDF: {exc}") from None
-        key = robot_build.cache_key(source, options)
-        if key in _LOADED:
-            return _LOADED[key]
         robot = cls._load(model, key)
         robot._origin = (source, options)
         return robot
@@ -121,14 +125,9 @@ class Robot:
     @classmethod
     def _load(cls, model, key: str) -> "Robot":
         """Generate, compile (or find in the cache) and load the library of ``model``."""
-        so = robot_build.library_for(model, key)
-        robot_ffi = cffi.FFI()
-        robot_ffi.include(ffi)
-        getter = f"fop_robot_desc_{model.name}"
-        robot_ffi.cdef(f"const fop_robot_desc *{getter}(void);")
-        handle = robot_ffi.dlopen(str(so))
+        robot_ffi, handle, desc = robot_build.load(model, key)
         out = ffi.new("fop_robot **")
-        check_create(lib.fop_robot_create(getattr(handle, getter)(), out))
+        check_create(lib.fop_robot_create(desc, out))
         ptr = ffi.gc(out[0], lib.fop_robot_destroy)
         robot = cls(model, ptr, keepalive=(robot_ffi, handle), key=key)
         _LOADED[key] = robot
@@ -209,15 +208,23 @@ class Robot:
         return robot
 
     @staticmethod
-    def _source_bytes(path) -> bytes:
+    def _is_xml(path) -> bool:
+        return isinstance(path, str) and path.lstrip().startswith("<")
+
+    @classmethod
+    def _source_bytes(cls, path) -> bytes:
         if isinstance(path, bytes):
             return path
-        if isinstance(path, str) and path.lstrip().startswith("<"):
-            return path.encode()
+        if cls._is_xml(path):
+            return path.encode("utf-8", "surrogatepass")
         p = pathlib.Path(path)
-        if not p.is_file():
-            raise InvalidInputError(f"URDF file {str(p)!r} does not exist")
-        return p.read_bytes()
+        try:
+            if not p.is_file():
+                raise InvalidInputError(f"URDF file {str(p)!r} does not exist")
+            return p.read_bytes()
+        except (OSError, ValueError) as exc:  # unreadable, or a NUL in the path
+            raise InvalidInputError(f"cannot read URDF file {str(p)!r}: "
+                                    f"{getattr(exc, 'strerror', None) or exc}") from None
 
     # --- model terms (generated C) -------------------------------------------------------
     def _vec(self, value, name):
@@ -285,6 +292,27 @@ def _real_number(value, name: str) -> float:
             value, (int, float, np.integer, np.floating)):
         raise InvalidInputError(f"{name} = {value!r} must be a number")
     return float(value)
+
+
+def _check_urdf_args(path, joints, root, tip, name, home) -> None:
+    """Types of :meth:`Robot.from_urdf`'s arguments (InvalidInputError naming the one)."""
+    if not isinstance(path, (str, bytes, os.PathLike)):
+        raise InvalidInputError(f"urdf must be a path or the URDF XML text (str or bytes), "
+                                f"got {type(path).__name__}")
+    if joints is not None and not isinstance(joints, str):
+        if not isinstance(joints, (list, tuple)) or \
+                not all(isinstance(j, str) for j in joints):
+            raise InvalidInputError(f"joints must be a list of joint names (str), got "
+                                    f"{joints!r}"[:300])
+    for label, value in (("root", root), ("tip", tip), ("name", name)):
+        if value is not None and not isinstance(value, str):
+            raise InvalidInputError(f"{label} must be a str, got {type(value).__name__}")
+    if home is not None:
+        if not isinstance(home, (list, tuple, np.ndarray)):
+            raise InvalidInputError(f"home must be a sequence of numbers, got "
+                                    f"{type(home).__name__}")
+        for v in home:
+            _real_number(v, "home")
 
 
 def resolve(robot) -> Robot:
