@@ -42,7 +42,9 @@ bool log_any(const fop_log &lg) {
 // Samples due for logging among k0 .. k0 + m - 1 (k % every == 0).
 long long due(long long k0, long long m, long long every) {
     if (m <= 0) return 0;
-    const long long first = (k0 + every - 1) / every;    // first multiple >= k0, index
+    // First multiple >= k0, as an index; not (k0 + every - 1) / every, which overflows
+    // (undefined behaviour) for every near LLONG_MAX (found by UBSan, issue 21).
+    const long long first = k0 / every + (k0 % every != 0);
     const long long last = (k0 + m - 1) / every;         // last multiple <= k0 + m - 1
     return last >= first ? last - first + 1 : 0;
 }

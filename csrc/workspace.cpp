@@ -6,10 +6,24 @@
 
 namespace fop {
 
+namespace {
+// Largest work size accepted from a generated function: 2^32 entries (32 GiB of doubles),
+// far above any model, far below overflow of (size + 1) * sizeof(double).
+constexpr long long kMaxWork = 1LL << 32;
+}  // namespace
+
 int WorkSizes::add(const fop_function &f) {
     long long a = 0, r = 0, iw_n = 0, w_n = 0;
     if (!f.work || f.work(&a, &r, &iw_n, &w_n) != 0)
         return fail(FOP_ERR_ROBOT, "%s_work() failed", f.name ? f.name : "(unnamed)");
+    // A descriptor is data (a robot library): its sizes must be ones init() can add 1 to
+    // and multiply by an element size without overflow (issue 21: LLONG_MAX made
+    // calloc(s + 1, ...) undefined behaviour).
+    if (a < 0 || r < 0 || iw_n < 0 || w_n < 0 || a > kMaxWork || r > kMaxWork ||
+        iw_n > kMaxWork || w_n > kMaxWork)
+        return fail(FOP_ERR_ROBOT,
+                    "%s_work() gave sizes (%lld, %lld, %lld, %lld) outside [0, %lld]",
+                    f.name ? f.name : "(unnamed)", a, r, iw_n, w_n, kMaxWork);
     if (a > arg) arg = a;
     if (r > res) res = r;
     if (iw_n > iw) iw = iw_n;

@@ -32,7 +32,7 @@ from typing import Optional, Sequence, Union
 import casadi as ca
 import numpy as np
 
-from . import rnea
+from . import rnea, urdf_checks
 from .robot import RobotModel
 
 #: Gravity in the root frame of the URDF, as Pinocchio's default.
@@ -153,6 +153,7 @@ def _read(urdf: Union[str, bytes, pathlib.Path]) -> tuple[ET.Element, str]:
         source = str(p)
     else:
         raise URDFError(f"urdf must be a path or URDF XML text, got {type(urdf).__name__}")
+    urdf_checks.check_size(text, source, URDFError)
     try:
         root = ET.fromstring(text)
     except ET.ParseError as exc:
@@ -268,6 +269,8 @@ def load(urdf: Union[str, bytes, pathlib.Path], joints: Optional[Sequence[str]] 
     which must form one serial chain.  Raises :class:`URDFError` on any problem.
     """
     tree, source = _read(urdf)
+    urdf_checks.check_counts(tree, URDFError)
+    urdf_checks.check_numbers(tree, URDFError)
 
     # -- links and joints --------------------------------------------------------------
     links: dict[str, ET.Element] = {}

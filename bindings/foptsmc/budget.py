@@ -34,6 +34,7 @@ from __future__ import annotations
 import dataclasses
 import itertools
 import math
+import sys
 
 import numpy as np
 
@@ -42,6 +43,13 @@ from .errors import FoptsmcError, InvalidInputError
 from .loop import Loop
 from .params import FoPtSMCParams, gains_for_settling_time, predefined_time_bound
 from .robot import resolve as resolve_robot
+
+#: Smallest ``rtol`` the bisections accept: a few float spacings (below it, 1 + rtol cannot
+#: separate adjacent doubles and the bisection would never stop).
+MIN_RTOL = 4 * sys.float_info.epsilon
+#: Upper bound on bisection steps (each halves log(good / bad); 2100 covers the whole
+#: double range, so it is a guard, never the reason a search stops).
+_MAX_BISECTIONS = 2100
 
 #: Fields of FoPtSMCParams set by the (T1, T2) design; the others are kept from ``params``.
 _DESIGNED = ("a1", "a2", "b1", "b2")
@@ -184,6 +192,35 @@ def _positive_scalar(value, name: str, *, allow_zero: bool = False) -> float:
         raise InvalidInputError(f"{name} = {show(value)} must be a "
                                 f"{'non-negative' if allow_zero else 'positive'} finite number")
     return v
+
+
+def _rtol(value) -> float:
+    """The bisection tolerance: a number >= :data:`MIN_RTOL`."""
+    v = _positive_scalar(value, "rtol")
+    if v < MIN_RTOL:
+        raise InvalidInputError(f"rtol = {show(value)} is below {MIN_RTOL:.3g} (4 float "
+                                "spacings): the bisection cannot resolve it")
+    return v
+
+
+def _bisect(good, bad, rtol, step):
+    """Bisect in log between the passing ``(x, ev)`` and the failing one until their ratio
+    is within 1 + rtol or no double lies strictly between them (the float spacing: the
+    bisection always stops); ``step(mid) -> (ok, ev)`` says which end moves.  Returns the
+    final (good, bad) pairs."""
+    for _ in range(_MAX_BISECTIONS):
+        a, b = sorted((good[0], bad[0]))
+        if b / a <= 1 + rtol:
+            break
+        mid = math.sqrt(a * b)
+        if not a < mid < b:  # adjacent doubles: nothing left to bisect
+            break
+        ok, ev = step(mid)
+        if ok:
+            good = (mid, ev)
+        else:
+            bad = (mid, ev)
+    return good, bad
 
 
 def _box_side(value, name: str, n: int) -> np.ndarray:
@@ -360,6 +397,10 @@ class _Search:
         self.speed_about = speed_about
         self.robot = resolve_robot(robot if robot is not None else "puma560")
         n = self.robot.n
+        from .trajectory import Trajectory
+        if trajectory is not None and not isinstance(trajectory, Trajectory):
+            raise InvalidInputError(f"trajectory must be a foptsmc.Trajectory or None, got "
+                                    f"{type(trajectory).__name__}")
         self.trajectory = trajectory if trajectory is not None else \
             self.robot.default_trajectory()
         self.limit = _limits(self.robot, torque_limit)
@@ -453,7 +494,7 @@ def shortest_time_for_budget(robot=None, torque_limit=None, error=0.5, speed=0.0
     eta, mu = base.pop("eta", FoPtSMCParams().eta), base.pop("mu", FoPtSMCParams().mu)
     t_min = _positive_scalar(t_min, "t_min")
     t_max = _positive_scalar(t_max, "t_max")
-    rtol = _positive_scalar(rtol, "rtol")
+    rtol = _rtol(rtol)
     if t_min >= t_max:
         raise InvalidInputError(f"t_min = {t_min:g} must be below t_max = {t_max:g}")
     t = sum(predefined_time_bound(FoPtSMCParams(), n=n)) if start is None else \
@@ -490,13 +531,7 @@ def shortest_time_for_budget(robot=None, torque_limit=None, error=0.5, speed=0.0
         _, full = s.evaluate(ev["params"], ev["T1"], ev["T2"], 1.0, stop_early=False)
         return s.result("shortest_time", full, None, False)
     if bad is not None:
-        while good[0] / bad[0] > 1 + rtol:
-            mid = math.sqrt(good[0] * bad[0])
-            ok, ev = design(mid)
-            if ok:
-                good = (mid, ev)
-            else:
-                bad = (mid, ev)
+        good, bad = _bisect(good, bad, rtol, design)
     return s.result("shortest_time", good[1], None if bad is None else bad[1], True)
 
 
@@ -527,7 +562,7 @@ def largest_box_for_budget(T1: float, T2: float, robot=None, torque_limit=None, 
     t1, t2 = float(T1), float(T2)
     s_min = _positive_scalar(s_min, "s_min")
     s_max = _positive_scalar(s_max, "s_max")
-    rtol = _positive_scalar(rtol, "rtol")
+    rtol = _rtol(rtol)
     if s_min >= s_max:
         raise InvalidInputError(f"s_min = {s_min:g} must be below s_max = {s_max:g}")
     x = min(max(1.0, s_min), s_max)
@@ -555,11 +590,5 @@ def largest_box_for_budget(T1: float, T2: float, robot=None, torque_limit=None, 
         _, full = s.evaluate(p, t1, t2, s_min, stop_early=False)
         return s.result("largest_box", full, None, False)
     if bad is not None:
-        while bad[0] / good[0] > 1 + rtol:
-            mid = math.sqrt(good[0] * bad[0])
-            ok, ev = s.evaluate(p, t1, t2, mid)
-            if ok:
-                good = (mid, ev)
-            else:
-                bad = (mid, ev)
+        good, bad = _bisect(good, bad, rtol, lambda mid: s.evaluate(p, t1, t2, mid))
     return s.result("largest_box", good[1], None if bad is None else bad[1], True)

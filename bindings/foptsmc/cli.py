@@ -551,6 +551,9 @@ def main(argv: list[str] | None = None) -> int:
     ap = _Parser(prog="foptsmc", description=__doc__,
                  formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--version", action=_VersionAction)
+    given = sys.argv[1:] if argv is None else list(argv)
+    if given[:1] == ["--version"] and len(given) > 1:  # argparse exits at --version
+        ap.error(f"--version takes no other arguments, got {' '.join(given[1:])!r}")
     sub = ap.add_subparsers(dest="command", required=True)
     r = sub.add_parser("run", help="run one scenario (default: the paper's) and print a "
                                    "summary")

@@ -14,7 +14,7 @@ import numpy as np
 from . import _layout
 from ._ffi import ffi, lib
 from .arrays import integer, real_scalar, show
-from .errors import InvalidInputError, check_create
+from .errors import FoptsmcError, InvalidInputError, check_create
 
 try:  # installed package; symbolic.bounds is the casadi-free part of foptsmc_law
     from .symbolic import bounds as _bounds
@@ -133,9 +133,11 @@ def predefined_time_bound(params: FoPtSMCParams | None = None, n: int = 3
                           ) -> tuple[float, float]:
     """(T1, T2) of eq. (20) and (28) for n joints: sliding-phase and reaching-phase time
     bounds (the generated C function, ``fop_foptsmc_predefined_time_bound``)."""
-    p = params or FoPtSMCParams()
+    # None is "the defaults"; any other falsy value (0, "", []) is a wrong argument.
+    p = FoPtSMCParams() if params is None else params
     if not isinstance(p, FoPtSMCParams):
-        raise InvalidInputError("predefined_time_bound needs FoPtSMCParams")
+        raise InvalidInputError(f"predefined_time_bound needs FoPtSMCParams or None, got "
+                                f"{type(p).__name__}")
     if isinstance(n, (bool, np.bool_)) or not isinstance(n, (int, np.integer)) or n < 1:
         raise InvalidInputError(f"n = {show(n)} must be a positive integer "
                                 "(number of joints)")
@@ -182,4 +184,18 @@ def gains_for_settling_time(T1: float, T2: float, eta: float = _D.eta, mu: float
         raise InvalidInputError(
             f"T1 = {show(T1)}, T2 = {show(T2)}: the gains for these settling times are not "
             f"finite positive numbers (a = {a!r}, b = {b!r}); choose times nearer to 1 s")
-    return FoPtSMCParams(a1=a, a2=a, b1=b, b2=b, eta=eta, mu=mu, **others)
+    p = FoPtSMCParams(a1=a, a2=a, b1=b, b2=b, eta=eta, mu=mu, **others)
+    # Extreme times give gains the bound's own check refuses (found by fuzzing, issue 21):
+    # the design is only returned if its bound can be evaluated, finite and positive.
+    try:
+        bounds = predefined_time_bound(p, n)
+    except FoptsmcError as exc:  # InvalidInputError, or a bound not representable
+        bounds, why = None, str(exc)
+    else:
+        why = f"bounds {bounds!r}"
+    if bounds is None or not all(math.isfinite(v) and v > 0 for v in bounds):
+        raise InvalidInputError(
+            f"T1 = {show(T1)}, T2 = {show(T2)}: the gains for these settling times "
+            f"(a = {a!r}, b = {b!r}) give no usable predefined-time bound ({why}); choose "
+            "times nearer to 1 s")
+    return p

@@ -57,7 +57,11 @@ class SimulationResult:
     options: dict = dataclasses.field(default_factory=dict)
 
     def max_abs_error_after(self, t0: float) -> float:
-        """max |e_i(t)| over joints and t >= t0 (rad)."""
+        """max |e_i(t)| over joints and t >= t0 (rad); NaN if no sample has t >= t0.
+        ``t0``: a real number (not NaN)."""
+        t0 = real_scalar(t0, "t0", finite=False)
+        if math.isnan(t0):
+            raise InvalidInputError("t0 is NaN")
         mask = self.t >= t0
         return float(np.max(np.abs(self.e[mask]))) if mask.any() else float("nan")
 

@@ -80,8 +80,14 @@ class Trajectory:
         """Sinusoids around ``robot.home``: amplitude ``amplitude`` rad (less where a
         position limit is nearer than 2.5 amplitudes), omega = pi/3 and pi/5 rad/s on
         alternate joints (the paper's two frequencies)."""
+        from .robot import Robot
+        if not isinstance(robot, Robot):
+            raise InvalidInputError(f"robot must be a foptsmc.Robot, got {type(robot).__name__}")
+        amplitude = real_scalar(amplitude, "amplitude")  # bool, str refused (issue 21)
+        if amplitude < 0:
+            raise InvalidInputError(f"amplitude = {amplitude!r} must be >= 0 (rad)")
         home = np.array(robot.home if robot.home is not None else np.zeros(robot.n))
-        amp = np.full(robot.n, float(amplitude))
+        amp = np.full(robot.n, amplitude)
         if robot.position_lower is not None and robot.position_upper is not None:
             room = np.minimum(home - np.array(robot.position_lower),
                               np.array(robot.position_upper) - home)

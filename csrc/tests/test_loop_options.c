@@ -2,6 +2,7 @@
  * defaults are today's loop bit for bit, a chunked run equals one fop_loop_run bit for bit,
  * torque limits clip what the plant receives and are counted, noise is seeded and
  * reproducible, and bad options are refused with a message. */
+#include <limits.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -149,6 +150,22 @@ int main(void) {
     CHECK(fop_loop_position(l2) == 0);
     CHECK_STATUS(fop_loop_advance(l2, -1, NULL, NULL, NULL), FOP_ERR_CONFIG);
     fop_loop_destroy(l2);
+    /* log_every near LLONG_MAX (issue 21: (k0 + every - 1) overflowed, undefined behaviour,
+     * and a later chunk was refused for capacity): only sample 0 is due, once. */
+    fop_loop_config sparse = dec;
+    sparse.log_every = LLONG_MAX;
+    CHECK(fop_loop_samples(&sparse, 1e-4) == 1);
+    fop_loop *l3 = NULL;
+    CHECK_STATUS(fop_loop_create(c, p, &sparse, &l3), FOP_OK);
+    fop_log one = rc.log;
+    one.capacity = 1;
+    long long done3 = 0, written3 = 0;
+    CHECK_STATUS(fop_loop_advance(l3, 10, &one, &done3, &written3), FOP_OK);
+    CHECK(done3 == 10 && written3 == 1);
+    one.capacity = 0;
+    CHECK_STATUS(fop_loop_advance(l3, LLONG_MAX, &one, &done3, &written3), FOP_OK);
+    CHECK(written3 == 0 && fop_loop_position(l3) == r1.n);
+    fop_loop_destroy(l3);
     fop_loop_destroy(l);
     run_free(&rc);
 

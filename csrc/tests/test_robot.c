@@ -1,11 +1,29 @@
 /* Robots: the built-in PUMA 560, its descriptor through fop_robot_create, model terms
  * against fop_model_*, error codes, and descriptor validation (one corruption at a time). */
+#include <limits.h>
 #include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "check.h"
 #include "foptsmc.h"
+
+/* Work sizes a corrupted descriptor might report (issue 21: LLONG_MAX overflowed the
+ * workspace's size + 1, undefined behaviour found by UBSan). */
+static int huge_work(long long *a, long long *r, long long *iw, long long *w) {
+    *a = LLONG_MAX;
+    *r = 1;
+    *iw = 1;
+    *w = LLONG_MAX;
+    return 0;
+}
+static int negative_work(long long *a, long long *r, long long *iw, long long *w) {
+    *a = 1;
+    *r = 1;
+    *iw = -1;
+    *w = 4;
+    return 0;
+}
 
 /* fop_robot_create of a corrupted descriptor: the expected status, out reset to NULL and a
  * message naming the problem. */
@@ -229,6 +247,13 @@ int main(void) {
         d = *pd;
         d.foptsmc_law.sparsity_in = NULL;
         EXPECT_REFUSED(&d, FOP_ERR_ROBOT, "foptsmc_law");
+        /* Work sizes out of range: refused with the sizes named, nothing allocated. */
+        d = *pd;
+        d.mass.work = huge_work;
+        EXPECT_REFUSED(&d, FOP_ERR_ROBOT, "outside [0,");
+        d = *pd;
+        d.plant.work = negative_work;
+        EXPECT_REFUSED(&d, FOP_ERR_ROBOT, "-1");
 
         /* Swapped functions: wrong input / output counts, or wrong sizes. */
         d = *pd;

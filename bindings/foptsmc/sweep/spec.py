@@ -107,6 +107,15 @@ NEEDS = {"torque_limit": "simulate(torque_limit=...) (the options of issue 9)",
          "log_every": "simulate(log_every=...) (the options of issue 9)"}
 
 
+#: Caps, checked before anything is allocated (issue 21: one TOML line with a 10^9-point
+#: axis made ``load`` allocate 7.45 GiB).  A sweep of more runs is several sweeps.
+MAX_AXIS_POINTS = 100_000   # values of one grid axis (values, linspace, geomspace, choice)
+MAX_SAMPLES = 1_000_000     # random draws ([sweep] samples)
+MAX_RUNS = 10_000_000       # runs of the whole sweep (controllers x grid x samples)
+MAX_BATCH = 1_000_000       # [sweep] batch_size
+MAX_SEED = 2**63 - 1
+
+
 class SpecError(ValueError):
     """An invalid sweep spec; the message starts with the offending key."""
 
@@ -116,10 +125,19 @@ def _fail(key: str, message: str):
 
 
 # --- small checkers ---------------------------------------------------------------------
+def _show(value) -> str:
+    """A value for a message, at most 80 characters."""
+    text = repr(value)
+    return text if len(text) <= 80 else text[:77] + "..."
+
+
 def _real(value, key, positive=False, nonneg=False) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float)):
-        _fail(key, f"must be a number, got {value!r}")
-    value = float(value)
+        _fail(key, f"must be a number, got {_show(value)}")
+    try:
+        value = float(value)
+    except OverflowError:  # an int beyond the doubles
+        _fail(key, f"must be finite, got {_show(value)}")
     if not math.isfinite(value):
         _fail(key, f"must be finite, got {value!r}")
     if positive and value <= 0:
@@ -129,9 +147,11 @@ def _real(value, key, positive=False, nonneg=False) -> float:
     return value
 
 
-def _int(value, key, low=0) -> int:
+def _int(value, key, low=0, high=None) -> int:
     if isinstance(value, bool) or not isinstance(value, int) or value < low:
-        _fail(key, f"must be an integer >= {low}, got {value!r}")
+        _fail(key, f"must be an integer >= {low}, got {_show(value)}")
+    if high is not None and value > high:
+        _fail(key, f"must be an integer <= {high}, got {_show(value)}")
     return int(value)
 
 
@@ -257,7 +277,7 @@ def _axis(name: str, table, key: str, n: int, controllers: list[dict], mode: str
         if not (isinstance(spec, list) and len(spec) == 3):
             _fail(tag, f"needs [start, stop, count], got {spec!r}")
         a, b = _real(spec[0], f"{tag}[0]"), _real(spec[1], f"{tag}[1]")
-        count = _int(spec[2], f"{tag}[2]", low=1)
+        count = _int(spec[2], f"{tag}[2]", low=1, high=MAX_AXIS_POINTS)
         if how == "geomspace" and (a <= 0 or b <= 0):
             _fail(tag, "geomspace needs start and stop > 0")
         grid = (np.linspace if how == "linspace" else np.geomspace)(a, b, count)
@@ -266,7 +286,9 @@ def _axis(name: str, table, key: str, n: int, controllers: list[dict], mode: str
                 "written": {how: [a, b, count]}}
     if how in ("values", "choice"):
         if not (isinstance(spec, list) and spec):
-            _fail(tag, f"needs a non-empty list, got {spec!r}")
+            _fail(tag, f"needs a non-empty list, got {_show(spec)}")
+        if len(spec) > MAX_AXIS_POINTS:
+            _fail(tag, f"has {len(spec)} values; at most {MAX_AXIS_POINTS} per axis")
         values = [value(v, f"{tag}[{i}]") for i, v in enumerate(spec)]
         return {"name": name, "kind": kind, "how": "values" if how == "values" else "choice",
                 "values": values}
@@ -341,16 +363,20 @@ def load(source, base: pathlib.Path | None = None) -> Spec:
     given = _table(raw.get("sweep", {}), "sweep")
     _unknown(given, SWEEP_KEYS, "sweep")
     sweep.update(given)
-    sweep["name"] = str(sweep["name"])
+    if not isinstance(sweep["name"], str):
+        _fail("sweep.name", f"must be a string, got {_show(sweep['name'])}")
+    if not isinstance(sweep["mode"], str):
+        _fail("sweep.mode", f"must be \"product\" or \"random\", got {_show(sweep['mode'])}")
     if sweep["mode"] not in ("product", "random"):
         _fail("sweep.mode", f"must be \"product\" or \"random\", got {sweep['mode']!r}")
-    sweep["seed"] = _int(sweep["seed"], "sweep.seed")
-    sweep["samples"] = _int(sweep["samples"], "sweep.samples")
+    sweep["seed"] = _int(sweep["seed"], "sweep.seed", high=MAX_SEED)
+    sweep["samples"] = _int(sweep["samples"], "sweep.samples", high=MAX_SAMPLES)
     if sweep["mode"] == "random" and sweep["samples"] < 1:
         _fail("sweep.samples", "random mode needs samples >= 1")
     if sweep["mode"] == "product" and sweep["samples"]:
         _fail("sweep.samples", "only with mode = \"random\"")
-    sweep["batch_size"] = _int(sweep["batch_size"], "sweep.batch_size", low=1)
+    sweep["batch_size"] = _int(sweep["batch_size"], "sweep.batch_size", low=1,
+                               high=MAX_BATCH)
     sweep["band"] = _real(sweep["band"], "sweep.band", positive=True)
 
     robot = _table(raw.get("robot", {"name": "puma560"}), "robot")
@@ -361,7 +387,7 @@ def load(source, base: pathlib.Path | None = None) -> Spec:
     if "name" in robot:
         from .. import robots as _robots
         names = ("puma560",) + tuple(_robots.names())
-        if robot["name"] not in names:
+        if not isinstance(robot["name"], str) or robot["name"] not in names:
             _fail("robot.name", f"unknown robot {robot['name']!r}; built in: {', '.join(names)}")
         extra = sorted(set(robot) - {"name"})
         if extra:
@@ -384,7 +410,7 @@ def load(source, base: pathlib.Path | None = None) -> Spec:
     kind = traj["kind"]
     allowed = {"default": set(), "paper": set(), "around": {"amplitude"},
                "sinusoid": {"center", "amplitude", "omega", "phase"}}
-    if kind not in allowed:
+    if not isinstance(kind, str) or kind not in allowed:
         _fail("trajectory.kind", f"must be one of {', '.join(allowed)}, got {kind!r}")
     extra = sorted(set(traj) - {"kind"} - allowed[kind])
     if extra:
@@ -436,7 +462,7 @@ def load(source, base: pathlib.Path | None = None) -> Spec:
         c = dict(_table(c, key))
         _unknown(c, CONTROLLER_KEYS, key)
         kind = c.get("kind", "foptsmc")
-        if kind not in PARAMS_FOR:
+        if not isinstance(kind, str) or kind not in PARAMS_FOR:
             _fail(f"{key}.kind", f"must be \"foptsmc\" or \"baseline\", got {kind!r}")
         label = _str(c.get("label", kind), f"{key}.label")
         if label in labels:
@@ -507,7 +533,7 @@ def load(source, base: pathlib.Path | None = None) -> Spec:
         m = dict(_table(m, key))
         _unknown(m, MAP_KEYS, key)
         for k in ("x", "y"):
-            if m.get(k) not in names:
+            if not isinstance(m.get(k), str) or m.get(k) not in names:
                 _fail(f"{key}.{k}", f"must name a scalar axis of this spec "
                                     f"({', '.join(sorted(names)) or 'none'}), "
                                     f"got {m.get(k)!r}")
@@ -517,17 +543,35 @@ def load(source, base: pathlib.Path | None = None) -> Spec:
         if m["x"] == m["y"]:
             _fail(f"{key}.y", "must differ from x")
         m.setdefault("value", "settling_time")
-        if m["value"] not in MAP_VALUES:
+        if not isinstance(m["value"], str) or m["value"] not in MAP_VALUES:
             _fail(f"{key}.value", f"must be one of {', '.join(MAP_VALUES)}")
         m.setdefault("name", f"map_{m['value']}_{m['x']}_{m['y']}")
+        _str(m["name"], f"{key}.name")
         checked_maps.append({k: m[k] for k in ("name", "x", "y", "value")})
 
+    runs = count_runs(controllers, checked, sweep)
+    if runs > MAX_RUNS:
+        _fail("axes", f"the sweep has {runs} runs (controllers x grid x samples); at most "
+                      f"{MAX_RUNS}: split it into several sweeps")
     data = {"format": FORMAT, "sweep": sweep, "robot": robot, "n": n, "trajectory": traj,
             "initial": initial, "run": run, "controllers": controllers, "axes": checked,
             "maps": checked_maps}
     _check_params(data)
     text = json.dumps(data, sort_keys=True, separators=(",", ":"))
     return Spec(data=json.loads(text), digest=hashlib.sha256(text.encode()).hexdigest())
+
+
+def count_runs(controllers: list[dict], axes: list[dict], sweep: dict) -> int:
+    """Runs of a sweep, from its sizes alone (exact integers, nothing allocated)."""
+    reps = max(sweep["samples"], 1) if sweep["mode"] == "random" else 1
+    total = 0
+    for c in controllers:
+        combos = 1
+        for ax in axes:
+            if ax["how"] == "values" and _applies(ax, c):
+                combos *= len(ax["values"])
+        total += combos * reps
+    return total
 
 
 def controller_params(controller: dict, n: int, overrides: dict | None = None,
@@ -632,6 +676,9 @@ def expand(spec: Spec) -> Plan:
     exp of that in log space; choice: ``rng.integers``) from ``default_rng(seed)``."""
     d = spec.data
     n = d["n"]
+    runs = count_runs(d["controllers"], d["axes"], d["sweep"])
+    if runs > MAX_RUNS:  # a Spec made by hand, not by load()
+        _fail("axes", f"the sweep has {runs} runs; at most {MAX_RUNS}")
     rng = np.random.default_rng(d["sweep"]["seed"])
     samples = d["sweep"]["samples"] if d["sweep"]["mode"] == "random" else 0
     drawn = {}

@@ -89,13 +89,20 @@ class Store:
         return self.batch_dir / f"batch-{b:06d}.parquet"
 
     def done(self) -> set[int]:
-        """Indices of the batches already written."""
+        """Indices of the batches already written; SweepError naming the file if one is
+        not a readable Parquet file (batches are written atomically: only damage from
+        outside makes one, and deleting it makes the next run recompute it)."""
         out = set()
         for p in self.batch_dir.glob("batch-*.parquet"):
             try:
-                out.add(int(p.stem.split("-")[1]))
+                b = int(p.stem.split("-")[1])
             except ValueError:
                 continue
+            try:
+                pq.read_metadata(p)
+            except (OSError, pa.ArrowException) as exc:
+                raise _corrupt(p, exc) from None
+            out.add(b)
         return out
 
     def write(self, b: int, rows: dict) -> None:
@@ -110,8 +117,13 @@ class Store:
         if missing:
             raise SweepError(f"{len(missing)} batch(es) missing in {self.batch_dir} "
                              f"(first: {missing[0]})")
-        table = pa.concat_tables(pq.read_table(self.path(b)) for b in range(batches))
-        return table.sort_by("run")
+        tables = []
+        for b in range(batches):
+            try:
+                tables.append(pq.read_table(self.path(b)))
+            except (OSError, pa.ArrowException) as exc:
+                raise _corrupt(self.path(b), exc) from None
+        return pa.concat_tables(tables).sort_by("run")
 
     def write_results(self, table: pa.Table) -> pathlib.Path:
         path = self.out / "results.parquet"
@@ -119,3 +131,9 @@ class Store:
         pq.write_table(table, tmp)
         os.replace(tmp, path)
         return path
+
+
+def _corrupt(path: pathlib.Path, exc: Exception) -> "SweepError":
+    return SweepError(f"batch file {path} is damaged ({type(exc).__name__}: "
+                      f"{str(exc)[:200]}); delete it and run the sweep again: the batch is "
+                      "recomputed (runs are deterministic)")
