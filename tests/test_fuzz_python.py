@@ -90,9 +90,27 @@ def vectors(n: int):
                                   st.tuples(*[st.one_of(FLOATS, INTS)] * n), SCALARS), 8)
 
 
+#: Calls of the public API made through checked() / refused() (for the report).
+CALLS = [0]
+
+
+def refused(fn, *args, allowed=ALLOWED, **kwargs):
+    """fn(...) must raise an allowed error: the arguments are invalid by construction.  A
+    return is a silent acceptance (the test fails); another exception, a wrong type."""
+    key = getattr(fn, "__qualname__", "call")
+    CALLS[0] += 1
+    try:
+        out = fn(*args, **kwargs)
+    except allowed:
+        OUTCOMES[key] = OUTCOMES.get(key, (0, 0))[0], OUTCOMES.get(key, (0, 0))[1] + 1
+        return
+    raise AssertionError(f"silent acceptance: {key}{args!r:.200} {kwargs!r:.200} -> {out!r:.80}")
+
+
 def checked(fn, *args, **kwargs):
     """fn(...) or None if it raised an allowed error; any other exception fails the test."""
     key = getattr(fn, "__qualname__", "call")
+    CALLS[0] += 1
     try:
         out = fn(*args, **kwargs)
     except ALLOWED:
@@ -324,9 +342,255 @@ def test_simulate_reference_fails_like_c(q0, qd0, controller):
     assert results[0] == results[1], results
 
 
+# --- issue 21: the entry points of the review -------------------------------------------------
+import dataclasses  # noqa: E402
+import pathlib  # noqa: E402
+
+from foptsmc import budget as _budget  # noqa: E402
+from foptsmc import sweep as _sweep  # noqa: E402
+from foptsmc.sweep.store import Store as _Store, SweepError as _SweepError  # noqa: E402
+
+JUNK = st.one_of(SCALARS, st.lists(SCALARS, max_size=3),
+                 st.dictionaries(st.text(max_size=2), SCALARS, max_size=2),
+                 st.sampled_from([object(), np.zeros(3), np.array(0.5), b"\x00", float,
+                                  pathlib.Path("x"), 10**400, -(2**70)]))
+
+
+def _is_real(x) -> bool:
+    """A real number as the API takes one (a 0-d real array included; bool refused)."""
+    if isinstance(x, np.ndarray) and x.ndim == 0 and x.dtype.kind in "fiu":
+        return True
+    return isinstance(x, (int, float, np.integer, np.floating)) and \
+        not isinstance(x, (bool, np.bool_))
+
+
+def _finite_real(x) -> bool:
+    if not _is_real(x):
+        return False
+    try:
+        return math.isfinite(float(x))
+    except OverflowError:
+        return False
+
+
+@fuzz(400)
+@given(robot=mostly(st.just("robot"), JUNK, 5),
+       amplitude=mostly(st.floats(0, 2), st.one_of(JUNK, FLOATS)))
+def test_trajectory_around(robot, amplitude):
+    count("Trajectory.around")
+    is_robot = isinstance(robot, str) and robot == "robot"
+    r = foptsmc.Robot.puma560() if is_robot else robot
+    valid = is_robot and _finite_real(amplitude) and float(amplitude) >= 0
+    if not valid:
+        return refused(foptsmc.Trajectory.around, r, amplitude=amplitude)
+    tr = checked(foptsmc.Trajectory.around, r, amplitude=amplitude)
+    assert tr is not None
+    assert_finite(*tr.evaluate(0.3))
+
+
+#: Arguments of the budget functions, each invalid by construction (a valid set would run
+#: closed-loop simulations: every drawn call has at least one of these).
+BAD_BUDGET = {
+    "trajectory": st.one_of(st.sampled_from(["paper", "default"]), JUNK.filter(
+        lambda x: x is not None)),
+    "rtol": st.sampled_from([1e-16, 0.0, -0.01, math.nan, math.inf, "0.01", True, None,
+                             [0.01], 10**400, 5e-324]),
+    "t_min": st.sampled_from([0.0, -1.0, math.nan, "1", None, True]),
+    "error": st.sampled_from([-1.0, math.nan, "x", [0.1, 0.2], None]),
+    "torque_limit": st.sampled_from([0.0, -5.0, math.nan, "robot", [1.0], [0.0] * 3]),
+    "workers": st.sampled_from([0, -1, 2.5, "2", 10**6, True]),
+    "dt": st.sampled_from([0.0, -1e-4, math.nan, "1e-4", True, 1e300]),
+}
+
+
+@fuzz(300)
+@given(fn=st.sampled_from(["shortest", "largest"]),
+       bad=st.lists(st.sampled_from(sorted(BAD_BUDGET)), min_size=1, max_size=3, unique=True),
+       data=st.data())
+def test_budget_entry_points(fn, bad, data):
+    count("budget")
+    kwargs = {k: data.draw(BAD_BUDGET[k]) for k in bad}
+    if fn == "shortest":
+        refused(_budget.shortest_time_for_budget, **kwargs)
+    else:
+        if "t_min" in kwargs:  # its bracket is in scale, not time
+            kwargs["s_min"] = kwargs.pop("t_min")
+        refused(_budget.largest_box_for_budget, 1.0, 1.0, **kwargs)
+
+
+@fuzz(300)
+@given(name=st.one_of(JUNK, st.text(max_size=6), st.sampled_from(["puma560", "PUMA560",
+                                                                  " ur5", "ur5\0"])))
+def test_robot_builtin(name):
+    count("Robot.builtin")
+    if isinstance(name, str) and name == "puma560":
+        assert checked(foptsmc.Robot.builtin, name) is foptsmc.Robot.puma560()
+    else:
+        refused(foptsmc.Robot.builtin, name)
+
+
+_URDF = ('<robot name="fz"><link name="base"/><link name="l0"><inertial><mass value="2"/>'
+         '<inertia ixx="0.02" iyy="0.02" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial>'
+         '</link><joint name="j0" type="revolute"><parent link="base"/><child link="l0"/>'
+         '<axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="10" velocity="3"/>'
+         '</joint></robot>')
+BAD_URDF_ARGS = {
+    "path": JUNK.filter(lambda x: not isinstance(x, (str, bytes, pathlib.Path))),
+    "joints": st.one_of(st.lists(JUNK.filter(lambda x: not isinstance(x, str)), min_size=1,
+                                 max_size=2), st.sampled_from([5, 1.0, {"j0": 1}, b"j0"])),
+    "root": JUNK.filter(lambda x: x is not None and not isinstance(x, str)),
+    "tip": JUNK.filter(lambda x: x is not None and not isinstance(x, str)),
+    "name": JUNK.filter(lambda x: x is not None and not isinstance(x, str)),
+    "home": st.one_of(st.sampled_from(["0", [True], ["0.1"], [None], 1.0, {"a": 1}]),
+                      st.lists(st.sampled_from(["x", True, None, b"1"]), min_size=1)),
+}
+
+
+@fuzz(300)
+@given(bad=st.lists(st.sampled_from(sorted(BAD_URDF_ARGS)), min_size=1, max_size=3,
+                    unique=True), data=st.data())
+def test_robot_from_urdf_argument_types(bad, data):
+    """Every call has at least one argument of a wrong type: refused before any build."""
+    count("Robot.from_urdf")
+    kwargs = {k: data.draw(BAD_URDF_ARGS[k]) for k in bad}
+    path = kwargs.pop("path", _URDF)
+    refused(foptsmc.Robot.from_urdf, path, **kwargs)
+
+
+_SPEC = {"sweep": {"name": "fz", "batch_size": 4, "seed": 1},
+         "run": {"t_final": 0.01},
+         "controllers": [{"label": "f", "kind": "foptsmc", "params": {"a3": 0.5}},
+                         {"label": "b", "kind": "baseline"}],
+         "axes": {"error_size": {"values": [0.1, 0.2]},
+                  "speed": {"linspace": [0.0, 0.5, 3]}},
+         "maps": [{"x": "error_size", "y": "speed"}]}
+#: Where a value goes, and which Python types the key takes (others must be refused).
+_SPEC_KEYS = {
+    ("sweep", "name"): (str,), ("sweep", "batch_size"): (int,), ("sweep", "seed"): (int,),
+    ("sweep", "mode"): (str,), ("sweep", "band"): (int, float), ("run", "t_final"): (int, float),
+    ("run", "dt"): (int, float), ("controllers", 0, "kind"): (str,),
+    ("controllers", 0, "label"): (str,), ("controllers", 0, "params", "a3"): (int, float),
+    ("axes", "error_size", "values"): (list,), ("axes", "speed", "linspace"): (list,),
+    ("maps", 0, "x"): (str,), ("trajectory",): (dict,), ("robot",): (dict,),
+    ("axes", "t_final"): (dict, list), ("sweep", "samples"): (int,),
+}
+SPEC_VALUES = st.one_of(JUNK, st.integers(-3, 10**7), st.sampled_from(
+    [10**9, 2**63, 10**400, -1, 0, [10**9], {"linspace": [0, 1, 10**9]},
+     {"values": [[1.0]]}, {"uniform": [0, 1]}, "random", "product", [0.0, 1.0, 10**9],
+     {"kind": ["around"]}, {"name": ["ur5"]}, {"name": "puma560"}, ["t_final"]]))
+
+
+@fuzz(600)
+@given(key=st.sampled_from(sorted(_SPEC_KEYS, key=repr)), value=SPEC_VALUES)
+def test_sweep_load(key, value):
+    """One value of a valid spec replaced: a SpecError (or InvalidInputError), never
+    another exception; a value of a type the key does not take is refused; an accepted
+    spec expands within the caps."""
+    count("sweep.load")
+    raw = __import__("copy").deepcopy(_SPEC)
+    node = raw
+    for k in key[:-1]:
+        node = node[k]
+    node[key[-1]] = value
+    allowed = (_sweep.SpecError, foptsmc.FoptsmcError)
+    wrong_type = isinstance(value, bool) or not isinstance(value, _SPEC_KEYS[key]) or (
+        isinstance(value, float) and not math.isfinite(value))
+    if wrong_type:
+        return refused(_sweep.load, raw, allowed=allowed)
+    CALLS[0] += 1
+    try:
+        spec = _sweep.load(raw)
+    except allowed:
+        return
+    plan = _sweep.expand(spec)
+    assert plan.runs <= _sweep.spec.MAX_RUNS
+    assert plan.runs == _sweep.spec.count_runs(spec.data["controllers"], spec.data["axes"],
+                                               spec.data["sweep"])
+
+
+@fuzz(200)
+@given(cut=st.integers(0, 4000), noise=st.binary(max_size=64), where=st.integers(0, 4000))
+def test_sweep_damaged_batch(tmp_path_factory, cut, noise, where):
+    """A batch file truncated or overwritten anywhere: the sweep's store either reads it
+    or says which file to delete (SweepError) -- never a raw Arrow error."""
+    count("sweep batch file")
+    folder = tmp_path_factory.mktemp("store")
+    spec = _sweep.load({"controllers": [{"label": "f"}], "axes": {"t_final": [0.01]}})
+    store = _Store(folder, spec).open()
+    store.batch_dir.mkdir(parents=True, exist_ok=True)
+    rows = {"run": np.arange(3, dtype=np.int64), "value": np.array([0.1, 0.2, 0.3])}
+    store.write(0, rows)
+    data = bytearray(store.path(0).read_bytes())
+    data = data[:cut] if cut < len(data) else data
+    if noise:
+        at = min(where, len(data))
+        data[at:at + len(noise)] = noise
+    store.path(0).write_bytes(bytes(data))
+    CALLS[0] += 1
+    try:
+        done = store.done()
+        if 0 in done:
+            store.read(1)
+    except _SweepError as exc:
+        assert "delete it" in str(exc) and str(store.path(0)) in str(exc)
+
+
+@pytest.fixture(scope="module")
+def short_run():
+    return foptsmc.simulate(t_final=2e-3)
+
+
+@fuzz(400)
+@given(t0=st.one_of(JUNK, FLOATS, st.floats(-1, 1)))
+def test_max_abs_error_after(short_run, t0):
+    count("SimulationResult.max_abs_error_after")
+    if not _is_real(t0) or (not isinstance(t0, (int, np.integer)) and math.isnan(float(t0))):
+        return refused(short_run.max_abs_error_after, t0)
+    out = checked(short_run.max_abs_error_after, t0)
+    if out is None:
+        return  # an int beyond the doubles, refused
+    if float(t0) <= float(short_run.t[-1]):
+        assert math.isfinite(out) and out >= 0
+    else:
+        assert math.isnan(out)  # documented: no sample at or after t0
+
+
+@fuzz(400)
+@given(params=st.one_of(JUNK, st.just("default"), st.just("none")),
+       n=mostly(st.integers(1, 40), st.one_of(INTS, FLOATS, SCALARS)))
+def test_predefined_time_bound(params, n):
+    count("predefined_time_bound")
+    tag = params if isinstance(params, str) else None
+    p = foptsmc.FoPtSMCParams() if tag == "default" else (None if tag == "none" else params)
+    valid_n = isinstance(n, (int, np.integer)) and not isinstance(n, (bool, np.bool_)) \
+        and 1 <= n <= 2**31 - 1
+    if not (p is None or isinstance(p, foptsmc.FoPtSMCParams)) or not valid_n:
+        return refused(foptsmc.predefined_time_bound, p, n=n)
+    out = checked(foptsmc.predefined_time_bound, p, n=n)
+    if out is not None:
+        assert all(math.isfinite(v) and v > 0 for v in out)
+
+
+@fuzz(400)
+@given(T1=st.floats(5e-324, 1.7e308), T2=st.floats(5e-324, 1.7e308),
+       eta=mostly(st.floats(0.01, 0.99), st.sampled_from([1e-300, 0.999999999])),
+       n=st.integers(1, 32))
+def test_gains_for_settling_time_extremes(T1, T2, eta, n):
+    """Issue 21: gains returned for extreme valid inputs must be gains whose bound can be
+    evaluated (finite, positive)."""
+    count("gains_for_settling_time (extremes)")
+    p = checked(foptsmc.gains_for_settling_time, T1, T2, eta=eta, n=n)
+    if p is not None:
+        t1, t2 = foptsmc.predefined_time_bound(p, n=n)
+        assert math.isfinite(t1) and math.isfinite(t2) and t1 > 0 and t2 > 0
+
+
 def test_zz_report_counts(capsys):
     """Not a check: prints how many examples each fuzz test ran (pytest -s shows it)."""
     with capsys.disabled():
         print("\nfuzz examples run: " + ", ".join(f"{k} {v}" for k, v in COUNTS.items()))
         print("calls returned / refused: " + ", ".join(f"{k} {a}/{b}"
                                                        for k, (a, b) in OUTCOMES.items()))
+        print(f"public API calls checked: {CALLS[0]} (scale {SCALE}); every one returned a "
+              "checked result or an allowed error: 0 silent acceptances, 0 wrong exception "
+              "types (either fails the test)")

@@ -50,6 +50,8 @@ MIN_RTOL = 4 * sys.float_info.epsilon
 #: Upper bound on bisection steps (each halves log(good / bad); 2100 covers the whole
 #: double range, so it is a guard, never the reason a search stops).
 _MAX_BISECTIONS = 2100
+#: Fewest samples a checked run may have (the shortest run is t_final, or 0.25 s).
+_MIN_RUN_SAMPLES = 10
 
 #: Fields of FoPtSMCParams set by the (T1, T2) design; the others are kept from ``params``.
 _DESIGNED = ("a1", "a2", "b1", "b2")
@@ -412,6 +414,13 @@ class _Search:
         self.max_corners = integer(max_corners, "max_corners", 1, 10**6)
         self.seed = integer(seed, "seed", 0, 2**63 - 1)
         self.t_final_arg = None if t_final is None else _positive_scalar(t_final, "t_final")
+        shortest = self.t_final_arg if self.t_final_arg is not None else 0.25
+        if self.dt > shortest / _MIN_RUN_SAMPLES:
+            # found by fuzzing (issue 21): dt = 1e300 made every run one sample, and every
+            # design "passed" without its peak torque being measured
+            raise InvalidInputError(
+                f"dt = {self.dt!r} s leaves fewer than {_MIN_RUN_SAMPLES} samples in a run "
+                f"of {shortest:g} s: the peak torque would not be measured")
         self.evaluations = []
         self.order = None
         self.unit = initial_conditions(n, self.error, self.speed, samples=self.samples,
