@@ -11,10 +11,38 @@ and, for the plant's uncertainty, terms that depend on the scenario.  A
 
 Everything downstream (the law of :mod:`.foptsmc_law`, the comparison law, the plant of
 :mod:`.functions`, the code generator) is written once over this interface.
+
+Joint terms
+-----------
+A real arm's joints add three terms to the rigid bodies of eq. (3), per joint i
+(:func:`with_joint_terms`; sources: URDF ``<dynamics damping friction>``, MJCF ``armature
+damping frictionloss``, explicit overrides):
+
+* armature a_i (kg m^2, the rotor inertia reflected through the gearbox, I_rotor N^2):
+  added to M's diagonal, ``M(q) = M_rigid(q) + diag(a)``;
+* viscous damping d_i (N m s/rad): the torque ``d_i qd_i`` added to h;
+* Coulomb friction of magnitude f_i (N m): added to h as the smooth
+  ``f_i tanh(qd_i / v_s)`` with ``v_s`` = :attr:`RobotModel.friction_velocity`
+  (default :data:`FRICTION_VELOCITY` rad/s).
+
+So ``M(q) qdd + h(q, qd) = tau`` with ``h = C qd + G + d qd + f tanh(qd / v_s)``.  The law
+(eq. 10) and the plant (eq. 3) both read M and h from the model, so both see the terms
+(one source of truth).  The friction is the same regularised model in both, chosen for the
+plant: the loop integrates with RK4 over a zero-order-held torque, which is fourth-order
+only for a smooth right-hand side; a stick-slip (switching) friction makes it
+discontinuous at qd = 0, where RK4 drops to first order and its stages chatter across the
+switch.  tanh is smooth, and RK4 resolves it when the step is short against the friction's
+time constant ``m_ii v_s / f_i`` (stable for ``dt f_i / (m_ii v_s) < 2.78``; with the
+Panda's wrist, m = 0.1 kg m^2 with armature, f = 1 N m, v_s = 0.01 rad/s and dt = 1e-4 s
+that is 0.1).  Near rest the model applies less than the full f (0.76 f at qd = v_s), where
+a real joint sticks: a controller that compensates it with this model leaves that part to
+its robust term.  MuJoCo's ``frictionloss`` is a stick-slip-aware constraint, which is
+why an MJCF arm's friction on the MuJoCo plant differs from this model at low speed.
 """
 from __future__ import annotations
 
 import dataclasses
+import math
 import re
 from typing import Callable, Optional, Sequence
 
@@ -24,6 +52,12 @@ import casadi as ca
 MAX_JOINTS = 32
 
 _C_IDENT = re.compile(r"^[a-z][a-z0-9_]{0,39}$")
+
+#: Default v_s (rad/s) of the smooth Coulomb friction f tanh(qd / v_s) (module docstring).
+FRICTION_VELOCITY = 0.01
+
+#: The joint terms, in the order of :func:`with_joint_terms`'s arguments.
+JOINT_TERMS = ("armature", "damping", "friction")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -62,6 +96,15 @@ class RobotModel:
         ``(t, q, qd) -> d`` (n-vector), a plant-only generalised force that replaces
         :attr:`uncertainty_terms` in the plant (a user's disturbance or model error), or
         None.  See :func:`symbolic.variants.plant_variant`.
+    armature, damping, friction:
+        Per-joint joint terms (kg m^2, N m s/rad, N m; >= 0) or None (none): see the module
+        docstring.  :attr:`mass`, :attr:`bias_terms` and :attr:`recursive_inverse_dynamics`
+        already include them (made so by :func:`with_joint_terms`, the one way to set them).
+    friction_velocity:
+        v_s (rad/s) of the smooth friction f tanh(qd / v_s).
+    rigid:
+        The same model without joint terms (its rigid bodies only), or None when the model
+        has no joint terms.  Variants that change the joint terms start from it.
     recursive_inverse_dynamics:
         ``(q, qd, a) -> M(q) a + h(q, qd)`` by a recursive algorithm (URDF models: the
         Newton-Euler pass of :mod:`symbolic.rnea`, O(n)), or None: then
@@ -88,6 +131,11 @@ class RobotModel:
     source: str = ""
     disturbance: Optional[Callable[[ca.SX, ca.SX, ca.SX], ca.SX]] = None
     recursive_inverse_dynamics: Optional[Callable[[ca.SX, ca.SX, ca.SX], ca.SX]] = None
+    armature: Optional[tuple[float, ...]] = None
+    damping: Optional[tuple[float, ...]] = None
+    friction: Optional[tuple[float, ...]] = None
+    friction_velocity: float = FRICTION_VELOCITY
+    rigid: Optional["RobotModel"] = dataclasses.field(default=None, repr=False, compare=False)
 
     def __post_init__(self):
         if not _C_IDENT.match(self.name):
@@ -104,6 +152,22 @@ class RobotModel:
                 raise ValueError(f"{field} has {len(value)} values for {self.n} joints")
         if self.torque_limit is not None and not all(v > 0 for v in self.torque_limit):
             raise ValueError(f"torque limits must be positive, got {self.torque_limit}")
+        for field in JOINT_TERMS:
+            value = getattr(self, field)
+            if value is not None:
+                joint_term_values(value, self.n, field)  # raises ValueError if invalid
+        v_s = self.friction_velocity
+        if not (isinstance(v_s, (int, float)) and math.isfinite(v_s) and v_s > 0):
+            raise ValueError(f"friction_velocity = {v_s!r} must be a positive number (rad/s)")
+
+    def has_joint_terms(self) -> bool:
+        """Whether any joint has a nonzero armature, damping or friction."""
+        return any(v is not None and any(x != 0.0 for x in v)
+                   for v in (self.armature, self.damping, self.friction))
+
+    def joint_torque(self, qd: ca.SX) -> ca.SX:
+        """d qd + f tanh(qd / v_s): the joint terms' part of h (zero where there are none)."""
+        return _joint_torque(self.n, self.damping, self.friction, self.friction_velocity, qd)
 
     def plant_uncertainty(self, t: ca.SX, q: ca.SX, qd: ca.SX) -> Sequence[ca.SX]:
         """The plant-only terms at (t, q, qd): [disturbance] if given, else
@@ -135,3 +199,95 @@ class RobotModel:
         if lo is None or hi is None:
             return (0.0,) * self.n
         return tuple(0.5 * (a + b) if abs(b - a) < 1e3 else 0.0 for a, b in zip(lo, hi))
+
+
+def joint_term_values(value, n: int, name: str) -> tuple[float, ...]:
+    """``value`` (a number for every joint, or n numbers) as n floats >= 0; ValueError
+    naming ``name`` otherwise."""
+    if isinstance(value, (bool, str, bytes)):
+        raise ValueError(f"{name} = {value!r} must be a number or {n} numbers")
+    try:
+        values = [float(value)] * n
+    except TypeError:
+        try:
+            values = [float(v) if not isinstance(v, (bool, str, bytes)) else None
+                      for v in value]
+        except (TypeError, ValueError):
+            raise ValueError(f"{name} = {value!r} must be a number or {n} numbers") from None
+        if None in values:
+            raise ValueError(f"{name} = {value!r} must be a number or {n} numbers")
+    except ValueError:
+        raise ValueError(f"{name} = {value!r} must be a number or {n} numbers") from None
+    if len(values) != n:
+        raise ValueError(f"{name} has {len(values)} values for {n} joints")
+    bad = [i for i, v in enumerate(values) if not (math.isfinite(v) and v >= 0.0)]
+    if bad:
+        raise ValueError(f"{name} of joint {bad[0]} is {values[bad[0]]!r}: joint terms must "
+                         "be finite and >= 0")
+    return tuple(values)
+
+
+def _joint_torque(n, damping, friction, v_s, qd) -> ca.SX:
+    out = []
+    for i in range(n):
+        term = ca.SX(0.0)
+        if damping is not None and damping[i] != 0.0:
+            term = damping[i] * qd[i]
+        if friction is not None and friction[i] != 0.0:
+            fr = friction[i] * ca.tanh(qd[i] / v_s)
+            term = fr if term.is_zero() else term + fr
+        out.append(term)
+    return ca.vertcat(*out)
+
+
+def with_joint_terms(model: RobotModel, armature=None, damping=None, friction=None,
+                     friction_velocity: Optional[float] = None) -> RobotModel:
+    """``model``'s rigid bodies with these joint terms (module docstring): armature on M's
+    diagonal, ``d qd + f tanh(qd / v_s)`` added to h and to the recursive inverse dynamics
+    (``+ a * qdd + d qd + f tanh(qd / v_s)``: the joint terms act on each joint alone, so
+    adding them to the Newton-Euler torque is exact).
+
+    Each of ``armature``, ``damping``, ``friction`` is a number for every joint, n numbers,
+    or None: none.  The terms replace any the model had (they are applied to
+    :attr:`RobotModel.rigid`).  A model with no nonzero term is returned as its rigid
+    model, unchanged (the PUMA 560's generated code stays as it was)."""
+    base = model.rigid if model.rigid is not None else model
+    n = base.n
+    terms = {name: (None if value is None else joint_term_values(value, n, name))
+             for name, value in zip(JOINT_TERMS, (armature, damping, friction))}
+    v_s = base.friction_velocity if friction_velocity is None else friction_velocity
+    if not (isinstance(v_s, (int, float)) and not isinstance(v_s, bool)
+            and math.isfinite(v_s) and v_s > 0):
+        raise ValueError(f"friction_velocity = {v_s!r} must be a positive number (rad/s)")
+    v_s = float(v_s)
+    if not any(v is not None and any(x != 0.0 for x in v) for v in terms.values()):
+        return dataclasses.replace(base, friction_velocity=v_s, **terms)
+    arm, damp, fric = terms["armature"], terms["damping"], terms["friction"]
+
+    def mass(q):
+        m = base.mass(q)
+        if arm is None:
+            return m
+        m = ca.SX(m)
+        for i in range(n):
+            if arm[i] != 0.0:
+                m[i, i] = m[i, i] + arm[i]
+        return m
+
+    def joint_torque(qd):
+        return _joint_torque(n, damp, fric, v_s, qd)
+
+    def bias_terms(q, qd):
+        return (*base.bias_terms(q, qd), joint_torque(qd))
+
+    rid = None
+    if base.recursive_inverse_dynamics is not None:
+        def rid(q, qd, a):
+            tau = base.recursive_inverse_dynamics(q, qd, a) + joint_torque(qd)
+            if arm is not None:
+                tau = tau + ca.vertcat(*[arm[i] * a[i] for i in range(n)])
+            return tau
+
+    return dataclasses.replace(base, mass=mass, bias_terms=bias_terms,
+                               recursive_inverse_dynamics=rid, friction_velocity=v_s,
+                               rigid=base, **terms)

@@ -14,6 +14,10 @@ over adam's tree (:mod:`symbolic.rnea`).  Conventions:
   the file (a gripper's prismatic fingers, a second arm, ...) is made ``fixed``, locked at
   q = 0, so the masses it carries stay in the model.  This also sidesteps adam 0.5.0's
   prismatic-joint bug, which breaks any file containing a prismatic joint, used or not.
+* Joint terms (:mod:`symbolic.robot`): each chain joint's ``<dynamics damping friction>``
+  (URDF's viscous damping, N m s/rad, and Coulomb friction, N m; default 0) enter the
+  model, as does an ``armature`` (URDF has none), and ``load``'s ``armature``,
+  ``damping``, ``friction`` arguments replace the file's (a number or one per joint).
 * A link without ``<inertial>`` has zero mass (as in adam and Pinocchio), which is fine
   for frames such as ``world`` or ``tool0``; if the joints' loads leave M(q) singular,
   :func:`load` says which joint moves no inertia.
@@ -33,7 +37,7 @@ import casadi as ca
 import numpy as np
 
 from . import rnea
-from .robot import RobotModel
+from .robot import RobotModel, with_joint_terms
 
 #: Gravity in the root frame of the URDF, as Pinocchio's default.
 GRAVITY = (0.0, 0.0, -9.81)
@@ -49,7 +53,7 @@ class URDFError(ValueError):
 
 class _Joint:
     __slots__ = ("name", "type", "parent", "child", "lower", "upper", "effort", "velocity",
-                 "element")
+                 "element", "damping", "friction")
 
     def __init__(self, element: ET.Element):
         self.element = element
@@ -66,6 +70,14 @@ class _Joint:
             if limit is not None else (lambda key: None)
         self.lower, self.upper = get("lower"), get("upper")
         self.effort, self.velocity = get("effort"), get("velocity")
+        dynamics = element.find("dynamics")
+        where = f"joint {self.name!r} <dynamics>"
+        self.damping = _float(dynamics, "damping", where) or 0.0
+        self.friction = _float(dynamics, "friction", where) or 0.0
+        for key in ("damping", "friction"):
+            value = getattr(self, key)
+            if not (math.isfinite(value) and value >= 0.0):
+                raise URDFError(f"{where}: {key}={value!r} must be finite and >= 0")
         if self.type == "continuous":
             self.lower, self.upper = -math.inf, math.inf
         elif self.type == "revolute":
@@ -238,7 +250,8 @@ def load(urdf: Union[str, bytes, pathlib.Path], joints: Optional[Sequence[str]] 
          root: Optional[str] = None, tip: Optional[str] = None,
          name: Optional[str] = None,
          home: Optional[Sequence[float]] = None,
-         payload: Optional[tuple[float, Sequence[float]]] = None) -> RobotModel:
+         payload: Optional[tuple[float, Sequence[float]]] = None,
+         armature=None, damping=None, friction=None) -> RobotModel:
     """The fixed-base dynamics of a serial chain of a URDF, as a :class:`RobotModel`.
 
     Parameters
@@ -263,6 +276,10 @@ def load(urdf: Union[str, bytes, pathlib.Path], joints: Optional[Sequence[str]] 
         chain's last joint moves, at (x, y, z) in that link's frame (m) -- a fixed link
         added to the tree before adam computes the dynamics, so M, h and G include it
         exactly.  For a plant that differs from the controller's model.
+    armature, damping, friction:
+        Joint terms (kg m^2, N m s/rad, N m): a number for every joint or one per joint,
+        replacing the file's (``<dynamics damping friction>``; armature: 0).  None: the
+        file's.
 
     Without ``joints``, ``root`` or ``tip``, the chain is all movable joints of the file,
     which must form one serial chain.  Raises :class:`URDFError` on any problem.
@@ -484,7 +501,7 @@ def load(urdf: Union[str, bytes, pathlib.Path], joints: Optional[Sequence[str]] 
             if not lo <= v <= hi:
                 raise URDFError(f"home {v} of joint {jn!r} is outside [{lo}, {hi}]")
     try:
-        return RobotModel(
+        rigid = RobotModel(
             name=name, n=n, joint_names=tuple(names),
             mass=lambda q: f_mass(q),
             bias_terms=lambda q, qd: (f_bias(q, qd),),
@@ -498,6 +515,12 @@ def load(urdf: Union[str, bytes, pathlib.Path], joints: Optional[Sequence[str]] 
             home=home,
             source=source,
         )
+        file_terms = {"damping": tuple(j.damping for j in chain),
+                      "friction": tuple(j.friction for j in chain)}
+        return with_joint_terms(
+            rigid, armature=armature,
+            damping=file_terms["damping"] if damping is None else damping,
+            friction=file_terms["friction"] if friction is None else friction)
     except ValueError as exc:
         raise URDFError(str(exc)) from None
 

@@ -10,7 +10,11 @@ that plant from a model, written once here and generated like any robot:
 * ``mass_scale = s`` -- every link's mass and inertia scaled by s: the dynamics are linear
   in the inertial parameters, so M, C qd + G and G become s M, s (C qd + G), s G exactly;
 * a payload on a URDF arm is added to the URDF itself (:func:`symbolic.urdf.load`'s
-  ``payload``), so adam computes its dynamics exactly.
+  ``payload``), so adam computes its dynamics exactly;
+* ``armature``, ``damping``, ``friction`` -- the plant's joint terms (a number for every
+  joint or one per joint; see :mod:`symbolic.robot`), replacing the model's own: a plant
+  whose joints differ from what the controller assumes.  ``mass_scale`` scales the rigid
+  bodies only (the links), not the joint terms (rotors and gearboxes).
 """
 from __future__ import annotations
 
@@ -20,7 +24,7 @@ from typing import Callable, Optional
 
 import casadi as ca
 
-from .robot import RobotModel
+from .robot import RobotModel, with_joint_terms
 
 
 def check_disturbance(disturbance: Callable, n: int) -> ca.Function:
@@ -56,24 +60,33 @@ def disturbance_text(disturbance: Callable, n: int) -> str:
 
 
 def plant_variant(model: RobotModel, name: str, disturbance: Optional[Callable] = None,
-                  mass_scale: float = 1.0, source: str = "") -> RobotModel:
-    """``model`` as a plant with a user disturbance and/or scaled inertial parameters."""
+                  mass_scale: float = 1.0, source: str = "", armature=None, damping=None,
+                  friction=None) -> RobotModel:
+    """``model`` as a plant with a user disturbance, scaled inertial parameters and/or other
+    joint terms (each None: the model's own)."""
     s = float(mass_scale)
     if not (math.isfinite(s) and s > 0):
         raise ValueError(f"mass_scale = {mass_scale!r} must be a positive number")
     if disturbance is not None:
         fn = check_disturbance(disturbance, model.n)  # normalised to an (n, 1) column
         disturbance = lambda t, q, qd: fn(t, q, qd)  # noqa: E731
-    base = model
+    base = model.rigid if model.rigid is not None else model
     changes = {"name": name, "source": source or f"{model.source} (plant variant)"}
     if s != 1.0:
-        changes.update(
-            mass=lambda q: s * base.mass(q),
-            bias_terms=lambda q, qd: tuple(s * term for term in base.bias_terms(q, qd)),
-            gravity=lambda q: s * base.gravity(q),
-            coriolis=None if base.coriolis is None else (lambda q, qd: s * base.coriolis(q, qd)),
-            recursive_inverse_dynamics=None if base.recursive_inverse_dynamics is None else (
-                lambda q, qd, a: s * base.recursive_inverse_dynamics(q, qd, a)))
+        rigid = base
+        base = dataclasses.replace(
+            rigid,
+            mass=lambda q: s * rigid.mass(q),
+            bias_terms=lambda q, qd: tuple(s * term for term in rigid.bias_terms(q, qd)),
+            gravity=lambda q: s * rigid.gravity(q),
+            coriolis=None if rigid.coriolis is None else (
+                lambda q, qd: s * rigid.coriolis(q, qd)),
+            recursive_inverse_dynamics=None if rigid.recursive_inverse_dynamics is None else (
+                lambda q, qd, a: s * rigid.recursive_inverse_dynamics(q, qd, a)))
+    terms = {"armature": armature, "damping": damping, "friction": friction}
+    if s != 1.0 or any(v is not None for v in terms.values()):
+        terms = {k: (getattr(model, k) if v is None else v) for k, v in terms.items()}
+        model = with_joint_terms(base, **terms)
     if disturbance is not None:
         changes["disturbance"] = disturbance
     return dataclasses.replace(model, **changes)

@@ -49,7 +49,11 @@ def test_generated_c_matches_pinocchio(arm):
         m_pin = pin.crba(model, data, qp)
         m_pin = np.triu(m_pin) + np.triu(m_pin, 1).T
         worst["M"] = max(worst["M"], _rel(robot.mass_matrix(q), m_pin))
-        worst["h"] = max(worst["h"], _rel(robot.bias(q, qd), pin.nonLinearEffects(model, data, qp, qd)))
+        # h includes the URDF's <dynamics damping> (Panda: 0.003), which Pinocchio reads
+        # into model.damping but leaves out of nonLinearEffects; no file here has friction.
+        assert not np.any(model.friction)
+        h_pin = pin.nonLinearEffects(model, data, qp, qd) + model.damping * qd
+        worst["h"] = max(worst["h"], _rel(robot.bias(q, qd), h_pin))
         worst["G"] = max(worst["G"], _rel(robot.gravity(q), pin.computeGeneralizedGravity(model, data, qp)))
     assert max(worst.values()) <= 1e-10, (name, worst)
 

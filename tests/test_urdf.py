@@ -63,13 +63,23 @@ def _rel(a, b):
         / np.linalg.norm(np.asarray(b, float).ravel())
 
 
+def _pin_joint_torque(pmodel, qd):
+    """The joint terms Pinocchio reads from the URDF's <dynamics damping friction> (which
+    its rnea/nonLinearEffects leave out), in the model's form d qd + f tanh(qd / v_s)."""
+    from symbolic.robot import FRICTION_VELOCITY
+    qd = np.asarray(qd, float)
+    return pmodel.damping * qd + pmodel.friction * np.tanh(qd / FRICTION_VELOCITY)
+
+
 def _pin_terms(pmodel, q, qd):
+    """M (with Pinocchio's armature), h (with the file's joint terms) and G."""
     data = pmodel.createData()
     # continuous joints are (cos, sin) pairs in Pinocchio's q: map the angles onto it
     q = pin.integrate(pmodel, pin.neutral(pmodel), np.asarray(q, float))
     M = pin.crba(pmodel, data, q)
     M = np.triu(M) + np.triu(M, 1).T  # crba fills the upper triangle only
-    h = pin.nonLinearEffects(pmodel, data, q, qd)
+    M = M + np.diag(pmodel.armature)
+    h = pin.nonLinearEffects(pmodel, data, q, qd) + _pin_joint_torque(pmodel, qd)
     G = pin.computeGeneralizedGravity(pmodel, data, q)
     return M, h, G
 
@@ -122,7 +132,7 @@ def test_inverse_dynamics_against_pinocchio_rnea(case):
     for qv, qdv in _states(model, SEEDS[case] + 100):
         av = rng.uniform(-20.0, 20.0, model.n)
         tau_pin = pin.rnea(pmodel, data, pin.integrate(pmodel, pin.neutral(pmodel), qv), qdv,
-                           av)
+                           av) + pmodel.armature * av + _pin_joint_torque(pmodel, qdv)
         tau = f_id(qv, qdv, av)
         worst = np.maximum(worst, [_rel(tau, tau_pin), _rel(tau, f_ma(qv, qdv, av))])
     print(f"{case}: ID vs pinocchio.rnea {worst[0]:.2e}, vs M a + h {worst[1]:.2e}")

@@ -95,20 +95,29 @@ class Robot:
 
     @classmethod
     def from_urdf(cls, path, joints=None, root=None, tip=None, name=None,
-                  home=None) -> "Robot":
+                  home=None, armature=None, damping=None, friction=None) -> "Robot":
         """The serial chain of revolute joints of a URDF (file path, or the XML text).
 
         The chain: ``joints`` (names, root to tip), or the movable joints between links
         ``root`` and ``tip``, or -- if the file has one chain -- all of them; other movable
         joints are locked at 0.  The first call generates and compiles the robot's C code
-        (a few seconds); the library is cached (see :mod:`foptsmc.robot_build`)."""
+        (a few seconds); the library is cached (see :mod:`foptsmc.robot_build`).
+
+        Joint terms (in M and h of the law and of the plant; see ``symbolic.robot``): the
+        file's ``<dynamics damping friction>``, replaced by ``armature`` (kg m^2),
+        ``damping`` (N m s/rad), ``friction`` (N m) where given -- each a number for every
+        joint or one number per joint, >= 0."""
         source = cls._source_bytes(path)
         options = {"joints": tuple(joints) if joints is not None else None, "root": root,
                    "tip": tip, "name": name, "home": tuple(home) if home is not None else None}
+        terms = _joint_term_options(armature=armature, damping=damping, friction=friction)
+        if terms:
+            options["joint_terms"] = repr(sorted(terms.items()))
         urdf = _symbolic("urdf")
         try:
             model = urdf.load(path if not isinstance(path, pathlib.Path) else path,
-                              joints=joints, root=root, tip=tip, name=name, home=home)
+                              joints=joints, root=root, tip=tip, name=name, home=home,
+                              **terms)
         except urdf.URDFError as exc:
             raise InvalidInputError(f"URDF: {exc}") from None
         key = robot_build.cache_key(source, options)
@@ -135,7 +144,8 @@ class Robot:
         return robot
 
     def variant(self, *, disturbance=None, mass_scale: float = 1.0, payload=None,
-                name: str | None = None) -> "Robot":
+                name: str | None = None, armature=None, damping=None,
+                friction=None) -> "Robot":
         """The same arm with a different plant, for ``simulate(robot=self, plant=...)``:
         the controller keeps this robot's model, the loop simulates the variant.
 
@@ -145,8 +155,11 @@ class Robot:
         ``simulate(disturbance_scale=...)``; ``mass_scale``: every link's mass and inertia
         times this factor (M, C qd + G, G scale exactly); ``payload``: ``(mass, (x, y, z))``,
         a point mass (kg) on the last link at that offset (m) -- URDF robots only (the
-        PUMA's closed-form model has no link frames).  Generated and compiled like
-        :meth:`from_urdf` (cached)."""
+        PUMA's closed-form model has no link frames); ``armature``, ``damping``,
+        ``friction``: the plant's joint terms (a number for every joint or one per joint),
+        in place of this robot's own (:attr:`armature`, ...) -- a plant whose joints the
+        controller does not know.  Generated and compiled like :meth:`from_urdf`
+        (cached)."""
         variants = _symbolic("variants")
         if name is not None:
             if not isinstance(name, str):
@@ -160,6 +173,10 @@ class Robot:
                                     "model (use mass_scale or a disturbance)")
         scale = _real_number(mass_scale, "mass_scale")
         spec = {"mass_scale": scale, "payload": None}
+        terms = _joint_term_options(self.n, armature=armature, damping=damping,
+                                    friction=friction)
+        if terms:
+            spec["joint_terms"] = tuple(sorted(terms.items()))
         if payload is not None:
             try:
                 mass, offset = payload
@@ -199,7 +216,8 @@ class Robot:
             base = self.model
         try:
             model = variants.plant_variant(base, name, disturbance, scale,
-                                           source=f"{base.source} (plant variant {spec})")
+                                           source=f"{base.source} (plant variant {spec})",
+                                           **terms)
         except ValueError as exc:
             raise InvalidInputError(str(exc)) from None
         robot = self._load(model, key)
@@ -218,6 +236,22 @@ class Robot:
         if not p.is_file():
             raise InvalidInputError(f"URDF file {str(p)!r} does not exist")
         return p.read_bytes()
+
+    # --- joint terms (of the model the C code was generated from) -------------------------
+    @property
+    def armature(self) -> tuple:
+        """Per-joint armature (kg m^2) on M's diagonal (zeros: none)."""
+        return self.model.armature or (0.0,) * self.n
+
+    @property
+    def damping(self) -> tuple:
+        """Per-joint viscous damping (N m s/rad) in h (zeros: none)."""
+        return self.model.damping or (0.0,) * self.n
+
+    @property
+    def friction(self) -> tuple:
+        """Per-joint Coulomb friction magnitude f (N m), in h as f tanh(qd / v_s)."""
+        return self.model.friction or (0.0,) * self.n
 
     # --- model terms (generated C) -------------------------------------------------------
     def _vec(self, value, name):
@@ -285,6 +319,27 @@ def _real_number(value, name: str) -> float:
             value, (int, float, np.integer, np.floating)):
         raise InvalidInputError(f"{name} = {value!r} must be a number")
     return float(value)
+
+
+def _joint_term_options(n=None, **terms) -> dict:
+    """The given joint terms, checked (a number, or n numbers when ``n`` is known, each
+    finite and >= 0) and made hashable; InvalidInputError naming the bad one."""
+    robot_module = _symbolic("robot")
+    out = {}
+    for key, value in terms.items():
+        if value is None:
+            continue
+        if isinstance(value, np.ndarray):
+            value = value.tolist()
+        count = n
+        if count is None:
+            count = 1 if np.ndim(value) == 0 else len(value)
+        try:
+            values = robot_module.joint_term_values(value, count, key)
+        except (ValueError, TypeError) as exc:
+            raise InvalidInputError(str(exc)) from None
+        out[key] = values[0] if np.ndim(value) == 0 else values
+    return out
 
 
 def resolve(robot) -> Robot:
