@@ -49,6 +49,7 @@ class Robot:
         self._keepalive = keepalive   # the dlopen'd library and its FFI, if any
         self.key = key
         self._origin = None           # how to rebuild it: (urdf source, options) or None
+        self.mjcf_options = None      # from_mjcf: the file's timestep and integrator
         # Whether the plant has uncertainty terms for disturbance_scale to scale: the PUMA's
         # v_u + v_d (Section 4), or a variant's disturbance; URDF arms have none.
         self.has_uncertainty = key == "builtin"
@@ -125,6 +126,38 @@ class Robot:
             return _LOADED[key]
         robot = cls._load(model, key)
         robot._origin = (source, options)
+        return robot
+
+    @classmethod
+    def from_mjcf(cls, path, joints=None, name=None, home=None, armature=None,
+                  damping=None, friction=None) -> "Robot":
+        """The arm of an MJCF (MuJoCo's XML; path or text) as MuJoCo compiles it: body
+        frames, inertias, joint axes and ranges, and the joint terms ``armature``,
+        ``damping``, ``frictionloss`` (see ``symbolic.mjcf``).  Needs the ``mujoco``
+        package (``pip install 'foptsmc[mujoco]'``).
+
+        ``joints``: the chain's hinge joints, root to tip (default: every hinge joint);
+        ``home``: default the file's keyframe named ``home``; ``armature``, ``damping``,
+        ``friction``: replace the file's joint terms (a number or one per joint).
+        Generated and compiled like :meth:`from_urdf` (cached); the MJCF's timestep and
+        integrator are in :attr:`mjcf_options`."""
+        mjcf = _symbolic("mjcf")
+        if not isinstance(path, (bytes, str, pathlib.Path)):
+            raise InvalidInputError(f"MJCF must be a path or MJCF XML text, got "
+                                    f"{type(path).__name__}")
+        try:
+            spec = mjcf.to_urdf(path, joints)
+        except mjcf.MJCFError as exc:
+            raise InvalidInputError(f"MJCF: {exc}") from None
+        terms = _joint_term_options(len(spec["joints"]), armature=armature, damping=damping,
+                                    friction=friction)
+        for key in ("armature", "damping", "friction"):
+            terms.setdefault(key, spec[key])
+        urdf = _symbolic("urdf")
+        robot = cls.from_urdf(spec["urdf"].encode(), joints=spec["joints"],
+                              name=name or urdf._sanitise(spec["name"] or "mjcf"),
+                              home=spec["home"] if home is None else home, **terms)
+        robot.mjcf_options = {"timestep": spec["timestep"], "integrator": spec["integrator"]}
         return robot
 
     @classmethod
