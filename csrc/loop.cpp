@@ -16,7 +16,7 @@ namespace fop {
 int check_loop_objects(const char *fn, const fop_controller *c, const fop_plant *p,
                        const fop_trajectory *requested, const double *q0, const double *qd0,
                        const fop_trajectory **tr) {
-    if (p->robot->nq != c->nq)
+    if (p && p->robot->nq != c->nq)
         return fail(FOP_ERR_ROBOT, "%s: the controller is for %s (%d joints), the plant for %s "
                     "(%d joints)", fn, c->robot->desc->name, c->nq, p->robot->desc->name,
                     p->robot->nq);
@@ -95,6 +95,26 @@ int check_config(const char *fn, const fop_loop_config *cfg, double dt, long lon
     return FOP_OK;
 }
 
+int run_loop(const char *fn, fop_controller *c, fop_plant *p, const fop_plant_ops *ops,
+             const fop_loop_config *cfg, fop_log *log, long long *n_written) {
+    long long n = 0;
+    int s = check_config(fn, cfg, c->dt, &n);
+    if (s != FOP_OK) return s;
+    const long long logged = due(0, n, cfg->log_every);
+    if (log && log_any(*log) && log->capacity < logged)
+        return fop::fail(FOP_ERR_SIZE, "%s: log capacity %lld < %lld samples", fn,
+                         log->capacity, logged);
+    fop::LoopCore L;
+    s = fop::loop_core_init(L, fn, c, p, cfg->trajectory, cfg->q0, cfg->qd0, cfg->substeps,
+                            cfg->io, n, ops);
+    if (s != FOP_OK) return s;
+    long long done = 0, written = 0;
+    s = run_samples(L, cfg->log_every, n, log, &done, &written);
+    if (n_written) *n_written = written;
+    if (s != FOP_OK) return fop::fail(s, "%s: at t = %g: %s", fn, L.t, L.stage);
+    return FOP_OK;
+}
+
 }  // namespace
 
 struct fop_loop {
@@ -140,37 +160,29 @@ int fop_loop_run(fop_controller *c, fop_plant *p, const fop_loop_config *cfg, fo
     fop::clear_last_error();
     if (n_written) *n_written = 0;
     if (!c || !p || !cfg) return fop::fail(FOP_ERR_NULL, "fop_loop_run: c, p or cfg is NULL");
-    long long n = 0;
-    int s = check_config("fop_loop_run", cfg, c->dt, &n);
-    if (s != FOP_OK) return s;
-    const long long logged = due(0, n, cfg->log_every);
-    if (log && log_any(*log) && log->capacity < logged)
-        return fop::fail(FOP_ERR_SIZE, "fop_loop_run: log capacity %lld < %lld samples",
-                         log->capacity, logged);
-    fop::LoopCore L;
-    s = fop::loop_core_init(L, "fop_loop_run", c, p, cfg->trajectory, cfg->q0, cfg->qd0,
-                            cfg->substeps, cfg->io, n);
-    if (s != FOP_OK) return s;
-    long long done = 0, written = 0;
-    s = run_samples(L, cfg->log_every, n, log, &done, &written);
-    if (n_written) *n_written = written;
-    if (s != FOP_OK) return fop::fail(s, "fop_loop_run: at t = %g: %s", L.t, L.stage);
-    return FOP_OK;
+    return run_loop("fop_loop_run", c, p, nullptr, cfg, log, n_written);
 }
 
-int fop_loop_create(fop_controller *c, fop_plant *p, const fop_loop_config *cfg,
-                    fop_loop **out) {
+int fop_loop_run_ops(fop_controller *c, const fop_plant_ops *plant, const fop_loop_config *cfg,
+                     fop_log *log, long long *n_written) {
     fop::clear_last_error();
-    if (!out) return fop::fail(FOP_ERR_NULL, "fop_loop_create: out is NULL");
-    *out = nullptr;
-    if (!c || !p || !cfg) return fop::fail(FOP_ERR_NULL, "fop_loop_create: c, p or cfg is NULL");
+    if (n_written) *n_written = 0;
+    if (!c || !plant || !cfg)
+        return fop::fail(FOP_ERR_NULL, "fop_loop_run_ops: c, plant or cfg is NULL");
+    return run_loop("fop_loop_run_ops", c, nullptr, plant, cfg, log, n_written);
+}
+
+namespace {
+
+int create_loop(const char *fn, fop_controller *c, fop_plant *p, const fop_plant_ops *ops,
+                const fop_loop_config *cfg, fop_loop **out) {
     long long n = 0;
-    int s = check_config("fop_loop_create", cfg, c->dt, &n);
+    int s = check_config(fn, cfg, c->dt, &n);
     if (s != FOP_OK) return s;
     fop_loop *l = new (std::nothrow) fop_loop();
-    if (!l) return fop::fail(FOP_ERR_NOMEM, "fop_loop_create: cannot allocate the loop");
-    s = fop::loop_core_init(l->core, "fop_loop_create", c, p, cfg->trajectory, cfg->q0,
-                            cfg->qd0, cfg->substeps, cfg->io, n);
+    if (!l) return fop::fail(FOP_ERR_NOMEM, "%s: cannot allocate the loop", fn);
+    s = fop::loop_core_init(l->core, fn, c, p, cfg->trajectory, cfg->q0, cfg->qd0,
+                            cfg->substeps, cfg->io, n, ops);
     if (s != FOP_OK) {
         delete l;
         return s;
@@ -178,6 +190,27 @@ int fop_loop_create(fop_controller *c, fop_plant *p, const fop_loop_config *cfg,
     l->log_every = cfg->log_every;
     *out = l;
     return FOP_OK;
+}
+
+}  // namespace
+
+int fop_loop_create(fop_controller *c, fop_plant *p, const fop_loop_config *cfg,
+                    fop_loop **out) {
+    fop::clear_last_error();
+    if (!out) return fop::fail(FOP_ERR_NULL, "fop_loop_create: out is NULL");
+    *out = nullptr;
+    if (!c || !p || !cfg) return fop::fail(FOP_ERR_NULL, "fop_loop_create: c, p or cfg is NULL");
+    return create_loop("fop_loop_create", c, p, nullptr, cfg, out);
+}
+
+int fop_loop_create_ops(fop_controller *c, const fop_plant_ops *plant,
+                        const fop_loop_config *cfg, fop_loop **out) {
+    fop::clear_last_error();
+    if (!out) return fop::fail(FOP_ERR_NULL, "fop_loop_create_ops: out is NULL");
+    *out = nullptr;
+    if (!c || !plant || !cfg)
+        return fop::fail(FOP_ERR_NULL, "fop_loop_create_ops: c, plant or cfg is NULL");
+    return create_loop("fop_loop_create_ops", c, nullptr, plant, cfg, out);
 }
 
 int fop_loop_advance(fop_loop *l, long long max_samples, fop_log *log, long long *n_done,

@@ -61,11 +61,26 @@ int check_io(const char *fn, int nq, const fop_loop_io &io) {
 
 int loop_core_init(LoopCore &L, const char *fn, fop_controller *c, fop_plant *p,
                    const fop_trajectory *trajectory, const double *q0, const double *qd0,
-                   int substeps, const fop_loop_io &io, long long n_samples) {
+                   int substeps, const fop_loop_io &io, long long n_samples,
+                   const fop_plant_ops *ops) {
     if (substeps < 1 || substeps > FOP_MAX_SUBSTEPS)
         return fail(FOP_ERR_CONFIG, "%s: substeps = %d must lie in [1, %d]", fn, substeps,
                     FOP_MAX_SUBSTEPS);
-    int s = check_loop_objects(fn, c, p, trajectory, q0, qd0, &L.tr);
+    int s = FOP_OK;
+    if (ops) {
+        if (!ops->advance || !ops->reset || !ops->error)
+            return fail(FOP_ERR_NULL, "%s: the external plant has no reset, advance or error "
+                        "function", fn);
+        if (ops->nq != c->nq)
+            return fail(FOP_ERR_ROBOT, "%s: the controller is for %s (%d joints), the "
+                        "external plant has %d", fn, c->robot->desc->name, c->nq, ops->nq);
+        if (substeps != 1)
+            return fail(FOP_ERR_CONFIG, "%s: substeps = %d: an external plant steps itself "
+                        "(use 1)", fn, substeps);
+        s = check_loop_objects(fn, c, nullptr, trajectory, q0, qd0, &L.tr);
+    } else {
+        s = check_loop_objects(fn, c, p, trajectory, q0, qd0, &L.tr);
+    }
     if (s != FOP_OK) return s;
     const int nq = c->nq;
     s = check_io(fn, nq, io);
@@ -92,7 +107,16 @@ int loop_core_init(LoopCore &L, const char *fn, fop_controller *c, fop_plant *p,
     }
     L.rng = io.seed;
     fop_controller_reset(c);
-    p->t = 0.0;
+    if (ops) {
+        L.ops = *ops;
+        s = L.ops.reset(L.ops.ctx, L.q, L.qd);
+        if (s != FOP_OK)
+            return fail(s, "%s: the external plant refused the start: %s", fn,
+                        L.ops.error(L.ops.ctx));
+    } else {
+        L.ops = fop_plant_ops{};
+        p->t = 0.0;
+    }
     return FOP_OK;
 }
 
@@ -136,6 +160,17 @@ int loop_core_control(LoopCore &L) {
 }
 
 int loop_core_integrate(LoopCore &L) {
+    if (L.ops.advance) {
+        if (L.k + 1 < L.n) {
+            const int s = L.ops.advance(L.ops.ctx, L.t, L.dt, L.tau, L.q, L.qd);
+            if (s != FOP_OK) {
+                L.stage = L.ops.error(L.ops.ctx);
+                return s;
+            }
+        }
+        ++L.k;
+        return FOP_OK;
+    }
     if (L.k + 1 < L.n) {
         for (int j = 0; j < L.substeps; ++j) {
             const int s = plant_rk4(L.p, L.t + j * L.h, L.q, L.qd, L.tau, L.h);

@@ -14,6 +14,8 @@ namespace fop {
 struct LoopCore {
     fop_controller *c = nullptr;
     fop_plant *p = nullptr;
+    // An external plant (fop_plant_ops), used instead of p when ops.advance is set.
+    fop_plant_ops ops = {};
     const fop_trajectory *tr = nullptr;
     int nq = 0, substeps = 1;
     double dt = 0, h = 0;
@@ -35,12 +37,16 @@ struct LoopCore {
 
 // Check c, p, the trajectory (NULL: the paper's), the start and io (message via fail(),
 // prefixed with fn), then reset the controller and the plant's clock and set the state.
+// With ops (an external plant, p unused and may be NULL): checks ops instead of p and calls
+// ops->reset with the start.
 int loop_core_init(LoopCore &L, const char *fn, fop_controller *c, fop_plant *p,
                    const fop_trajectory *trajectory, const double *q0, const double *qd0,
-                   int substeps, const fop_loop_io &io, long long n_samples);
+                   int substeps, const fop_loop_io &io, long long n_samples,
+                   const fop_plant_ops *ops = nullptr);
 // Sample k: desired values at t_k, measurement, controller step, torque limits.
 int loop_core_control(LoopCore &L);
-// Plant over [t_k, t_k + dt) with the applied torque (skipped after the last sample), k + 1.
+// Plant over [t_k, t_k + dt) with the applied torque (skipped after the last sample), k + 1:
+// RK4 on p, or the external plant's advance.
 int loop_core_integrate(LoopCore &L);
 
 }  // namespace fop

@@ -27,6 +27,7 @@ from .controller import Controller
 from .errors import FoptsmcError, InvalidInputError
 from .fractional import FractionalDerivative
 from .loop import Loop
+from .mujoco_plant import MujocoPlant
 from .params import BaselineParams, FoPtSMCParams, gains_for_settling_time, predefined_time_bound
 from .robot import Robot
 from .simulate import SimulationResult, simulate
@@ -49,6 +50,7 @@ def __getattr__(name: str):
 
 
 __all__ = [
+    "MujocoPlant",
     "BaselineParams", "Controller", "FoPtSMCParams", "gains_for_settling_time", "FoptsmcError", "FractionalDerivative",
     "InvalidInputError", "Loop", "Robot", "SimulationResult", "Trajectory", "model",
     "predefined_time_bound", "simulate",

@@ -113,6 +113,9 @@ def max_run_steps() -> int:
 def _plant_robot(plant, robot):
     if plant is None:
         return robot
+    from .mujoco_plant import MujocoPlant
+    if isinstance(plant, MujocoPlant):  # joint names are checked when it is created
+        return plant
     plant = resolve_robot(plant)
     if plant.n != robot.n:
         raise InvalidInputError(f"the plant {plant.name} has {plant.n} joints, the "
@@ -278,14 +281,21 @@ def simulate(controller: str = "foptsmc", backend: str = "c", t_final: float = 1
         log.t = as_ptr(t)
         for name in LOGGED:
             setattr(log, name, as_ptr(out[name]))
-        plant_ptr = create_c_plant(plant_robot, scale)
         written = ffi.new("long long *")
-        check_create(lib.fop_loop_run(ptr, plant_ptr, cfg, log, written))
+        if _is_mujoco(plant_robot):  # MuJoCo's mj_step as the plant, still one C call
+            plant_ptr, options["mujoco"] = plant_robot.create(robot, dt)
+            check_create(lib.fop_loop_run_ops(ptr, plant_robot.ops(plant_ptr), cfg, log,
+                                              written))
+        else:
+            plant_ptr = create_c_plant(plant_robot, scale)
+            check_create(lib.fop_loop_run(ptr, plant_ptr, cfg, log, written))
         saturated = np.array([log.saturated[i] for i in range(nq)], dtype=float)
     elif backend == "python":
         from . import reference  # the oracle: loads CasADi
 
         params = checked_params(controller, params)
+        if _is_mujoco(plant_robot):
+            raise InvalidInputError("a MujocoPlant runs in C only (backend='c')")
         if fractional:
             raise InvalidInputError("the Python reference always uses the full-memory sum; "
                                     "'fractional' applies to backend='c' only")
@@ -310,6 +320,11 @@ def simulate(controller: str = "foptsmc", backend: str = "c", t_final: float = 1
                             saturation=saturated / steps, seed=io.seed, log_every=log_every,
                             plant=plant_robot.name, options=options,
                             **{k: out[k] for k in LOGGED})
+
+
+def _is_mujoco(plant) -> bool:
+    from .mujoco_plant import MujocoPlant
+    return isinstance(plant, MujocoPlant)
 
 
 def create_c_plant(robot, disturbance_scale: float = 1.0):

@@ -408,6 +408,29 @@ void fop_loop_destroy(fop_loop *l);
 const char *fop_loop_error(const fop_loop *l);
 
 /* ---------------------------------------------------------------------------------------
+ * External plants: the same loops (fop_loop_run, fop_loop_create/advance: torque limits,
+ * noise, quantisation, decimated logs, chunks) against a plant this library did not write,
+ * e.g. MuJoCo (libfoptsmc_mujoco, which the Python package builds on first use).  The loop
+ * calls reset(ctx, q0, qd0) once at the start of a run, then, for each sample k but the
+ * last, advance(ctx, t_k, dt, tau, q, qd): tau (nq values) applied over [t_k, t_k + dt),
+ * q and qd (nq values each) receive the state at t_k + dt.  A nonzero status stops the run
+ * with error(ctx) as the message.  advance runs inside the loop: it must not allocate,
+ * lock, print or do I/O.  cfg->substeps must be 1 (the plant has its own stepping).
+ * The struct is copied; ctx must outlive the run or loop.
+ */
+typedef struct fop_plant_ops {
+    void *ctx;
+    int nq;
+    int (*reset)(void *ctx, const double *q0, const double *qd0);
+    int (*advance)(void *ctx, double t, double dt, const double *tau, double *q, double *qd);
+    const char *(*error)(void *ctx);
+} fop_plant_ops;
+int fop_loop_run_ops(fop_controller *c, const fop_plant_ops *plant, const fop_loop_config *cfg,
+                     fop_log *log, long long *n_written);
+int fop_loop_create_ops(fop_controller *c, const fop_plant_ops *plant,
+                        const fop_loop_config *cfg, fop_loop **out);
+
+/* ---------------------------------------------------------------------------------------
  * Model (generated code) of the built-in PUMA 560: M(q), C(q, qd), G(q) (3 joints).
  */
 int fop_model_mass(const double *q, double *m);
