@@ -8,7 +8,8 @@ from ._ffi import as_ptr, ffi, lib
 from .arrays import check_memory, integer
 from .controller import create_c_controller
 from .errors import FoptsmcError, check_create, raise_for_status
-from .simulate import LOGGED, SimulationResult, create_c_plant, log_bytes, prepare
+from .simulate import (LOGGED, SimulationResult, _is_mujoco, create_c_plant, log_bytes,
+                       prepare)
 
 
 class Loop:
@@ -36,10 +37,16 @@ class Loop:
         self.controller = controller
         self._ctl, self.params = create_c_controller(controller, params, sc.dt, fractional,
                                                      sc.robot)
-        self._plant = create_c_plant(sc.plant, sc.disturbance_scale)
         cfg, self._keep = sc.c_config()
         out = ffi.new("fop_loop **")
-        check_create(lib.fop_loop_create(self._ctl, self._plant, cfg, out))
+        self._mujoco = None
+        if _is_mujoco(sc.plant):  # MuJoCo's mj_step as the plant (foptsmc.MujocoPlant)
+            self._plant, self._mujoco = sc.plant.create(sc.robot, sc.dt)
+            check_create(lib.fop_loop_create_ops(self._ctl, sc.plant.ops(self._plant), cfg,
+                                                 out))
+        else:
+            self._plant = create_c_plant(sc.plant, sc.disturbance_scale)
+            check_create(lib.fop_loop_create(self._ctl, self._plant, cfg, out))
         self._ptr = ffi.gc(out[0], lib.fop_loop_destroy)
         self.seed = sc.io.seed
 
@@ -101,7 +108,9 @@ class Loop:
                                 params=self.params, robot=sc.robot.name,
                                 trajectory=sc.trajectory.kind,
                                 saturation=sat / max(int(done[0]), 1), seed=sc.io.seed,
-                                log_every=every, plant=sc.plant.name, options=sc.options(),
+                                log_every=every, plant=sc.plant.name,
+                                options=dict(sc.options(), **({"mujoco": self._mujoco}
+                                                              if self._mujoco else {})),
                                 **{k: out[k] for k in LOGGED})
 
     def __repr__(self) -> str:
