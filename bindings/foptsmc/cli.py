@@ -219,14 +219,48 @@ def _urdf_file(path: str) -> pathlib.Path:
     return p
 
 
+def _run_robot_and_plant(args):
+    """(robot, plant) of ``foptsmc run``: --mjcf FILE is the controller's model from an
+    MJCF; --mujoco FILE makes MuJoCo the plant, with the controller's model from
+    --urdf/--mjcf/--robot, by default the file's own (Robot.from_mjcf)."""
+    import foptsmc
+
+    given = [k for k in ("urdf", "robot", "mjcf") if getattr(args, k, None) is not None]
+    if len(given) > 1:
+        raise CLIError(f"give one of --urdf, --robot, --mjcf, not {' and '.join(given)}")
+    plant = None
+    if args.mujoco is not None:
+        path = pathlib.Path(args.mujoco)
+        if not path.is_file():
+            raise CLIError(f"MuJoCo model file {args.mujoco!r} does not exist")
+        plant = foptsmc.MujocoPlant(path, timestep=args.mujoco_timestep)
+    elif args.mujoco_timestep is not None:
+        raise CLIError("--mujoco-timestep: only with --mujoco")
+    mjcf = args.mjcf if args.mjcf is not None else (
+        args.mujoco if plant is not None and not given else None)
+    if mjcf is not None:
+        if not pathlib.Path(mjcf).is_file():
+            raise CLIError(f"MJCF file {mjcf!r} does not exist")
+        extra = [f"--{k}" for k in ("root", "tip") if getattr(args, k)]
+        if extra:
+            raise CLIError(f"{', '.join(extra)}: not with an MJCF (use --joints)")
+        robot = foptsmc.Robot.from_mjcf(pathlib.Path(mjcf), joints=args.joints,
+                                        name=args.name)
+    else:
+        robot = _robot(args)
+    return robot, plant
+
+
 def _cmd_run(args) -> int:
     import foptsmc
     from foptsmc import bench, metrics
 
-    robot = _robot(args)
+    robot, mujoco_plant = _run_robot_and_plant(args)
     paper = robot.key == "builtin"  # the PUMA 560 on the paper's trajectory
     params = foptsmc.FoPtSMCParams()
     scenario = _scenario_options(args, robot)
+    if mujoco_plant is not None:
+        scenario["plant"] = mujoco_plant
     if args.controller == "foptsmc" and (args.boundary_layer or args.error_layer):
         params = params.replace(boundary_layer=args.boundary_layer,
                                 error_layer=args.error_layer)
@@ -263,6 +297,10 @@ def _cmd_run(args) -> int:
         print(f"{law}, robot {robot.name} ({robot.n} joints), trajectory: "
               f"{trajectory.kind} around home; backend: {args.backend}")
     print(f"  robot {robot.name}, n = {robot.n}: {', '.join(robot.joint_names)}")
+    if "mujoco" in res.options:
+        mj = res.options["mujoco"]
+        print(f"  plant: MuJoCo {mj['version']} ({mj['file']}), integrator {mj['integrator']}, "
+              f"timestep {mj['timestep']:g} s ({mj['steps_per_sample']} mj_step per sample)")
     print(f"  {n_run} samples" + (f" ({n_samples} logged)" if n_run != n_samples else "")
           + f", dt = {args.dt:g} s, t_final = {t_final:g} s, wall time {wall:.3f} s")
     print(f"  predefined-time bound T1 + T2 = {t1:.4f} + {t2:.4f} = {bound:.4f} s"
@@ -281,7 +319,7 @@ def _cmd_run(args) -> int:
     else:
         print(f"  max |e| for t >= T1 + T2: n/a (t_final < T1 + T2)")
     print("  peak |tau| (N m): " + "  ".join(f"{v:.1f}" for v in peak))
-    _print_scenario(res, scenario, params)
+    _print_scenario(res, {k: v for k, v in scenario.items() if k != "plant"}, params)
     user_limit = res.options.get("torque_limit")
     limits = user_limit if user_limit is not None else robot.torque_limit
     for i, (jn, v) in enumerate(zip(robot.joint_names, peak)):
@@ -556,6 +594,15 @@ def main(argv: list[str] | None = None) -> int:
     r.add_argument("--backend", choices=("c", "python"), default="c")
     r.add_argument("--controller", choices=("foptsmc", "baseline"), default="foptsmc")
     _add_robot_args(r, "puma560")
+    r.add_argument("--mjcf", metavar="FILE",
+                   help="the controller's model from an MJCF (Robot.from_mjcf; needs the "
+                        "mujoco extra)")
+    r.add_argument("--mujoco", metavar="FILE",
+                   help="MuJoCo as the plant (MJCF or URDF file; its integrator and "
+                        "timestep); the controller's model: --urdf/--mjcf/--robot, default "
+                        "the file's own")
+    r.add_argument("--mujoco-timestep", type=positive_float, default=None, metavar="S",
+                   help="with --mujoco: replace the file's timestep (dt must be a multiple)")
     r.add_argument("--bench-cycles", type=nonnegative_int, default=20000, metavar="N",
                    help="also time N C controller steps (fop_bench_loop), default 20000; "
                         "0: skip")
