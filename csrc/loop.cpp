@@ -76,6 +76,7 @@ int run_samples(fop::LoopCore &L, long long every, long long m, fop_log *log, lo
         int s = fop::loop_core_control(L);
         if (s != FOP_OK) return s;
         for (int i = 0; i < L.nq; ++i) lg.saturated[i] += L.saturated[i];
+        if (lg.monitor) fop::loop_core_monitor(L, *lg.monitor);
         if (L.k % every == 0) write_sample(L, lg, (*written)++);
         ++*done;
         s = fop::loop_core_integrate(L);
@@ -125,6 +126,20 @@ struct fop_loop {
 };
 
 extern "C" {
+
+void fop_monitor_init(fop_monitor *m, double t_band, double t_sigma, double sigma_layer,
+                      double band) {
+    if (!m) return;
+    *m = fop_monitor{};
+    m->t_band = t_band;
+    m->t_sigma = t_sigma;
+    m->sigma_layer = sigma_layer;
+    m->band = band;
+    for (int i = 0; i < FOP_MAX_JOINTS; ++i) {
+        m->sigma_reached_at[i] = -1.0;
+        m->max_abs_e_after[i] = -1.0;
+    }
+}
 
 void fop_loop_config_default(fop_loop_config *cfg) {
     if (!cfg) return;

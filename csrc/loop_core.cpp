@@ -159,6 +159,27 @@ int loop_core_control(LoopCore &L) {
     return FOP_OK;
 }
 
+void loop_core_monitor(const LoopCore &L, fop_monitor &m) {
+    const int nq = L.nq;
+    const bool first = m.samples == 0, late = L.t >= m.t_band;
+    for (int i = 0; i < nq; ++i) {
+        const double e = std::fabs(L.q[i] - L.q_des[i]);
+        const double v = std::fabs(L.qd[i]);
+        if (first) {
+            m.abs_e0[i] = e;
+            m.q_min[i] = m.q_max[i] = L.q[i];
+        }
+        if (m.sigma_reached_at[i] < 0.0 && std::fabs(L.sigma[i]) <= m.sigma_layer)
+            m.sigma_reached_at[i] = L.t;
+        if (late && e > m.max_abs_e_after[i]) m.max_abs_e_after[i] = e;
+        if (e > m.max_abs_e[i]) m.max_abs_e[i] = e;
+        if (v > m.peak_speed[i]) m.peak_speed[i] = v;
+        if (L.q[i] < m.q_min[i]) m.q_min[i] = L.q[i];
+        if (L.q[i] > m.q_max[i]) m.q_max[i] = L.q[i];
+    }
+    ++m.samples;
+}
+
 int loop_core_integrate(LoopCore &L) {
     if (L.ops.advance) {
         if (L.k + 1 < L.n) {

@@ -48,6 +48,8 @@ int loop_core_control(LoopCore &L);
 // Plant over [t_k, t_k + dt) with the applied torque (skipped after the last sample), k + 1:
 // RK4 on p, or the external plant's advance.
 int loop_core_integrate(LoopCore &L);
+// The guarantee monitor at the sample of the last control() (see fop_monitor).
+void loop_core_monitor(const LoopCore &L, fop_monitor &m);
 
 }  // namespace fop
 

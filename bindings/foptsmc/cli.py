@@ -354,6 +354,12 @@ def _cmd_run(args) -> int:
                  scenario=json.dumps({"seed": res.seed, "log_every": res.log_every,
                                       "dt": res.dt, "plant": res.plant, **res.options}))
         print(f"  data written to {path}")
+    if res.guarantee is not None:
+        for line in res.guarantee.lines():
+            print("  " + line)
+        if res.t[-1] >= res.guarantee.t_band and not res.guarantee.held:
+            print("  the predefined-time guarantee did not hold (exit status 1)")
+            return 1
     return 0
 
 

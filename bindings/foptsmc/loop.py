@@ -49,6 +49,11 @@ class Loop:
             check_create(lib.fop_loop_create(self._ctl, self._plant, cfg, out))
         self._ptr = ffi.gc(out[0], lib.fop_loop_destroy)
         self.seed = sc.io.seed
+        # The guarantee monitor accumulates over the chunks (FoPtSMC runs).
+        self._monitor = None
+        if controller == "foptsmc":
+            from . import guarantee
+            self._monitor = guarantee.new_monitor(self.params, sc.robot, sc.dt)
 
     @property
     def position(self) -> int:
@@ -100,6 +105,8 @@ class Loop:
         log.t = as_ptr(t)
         for name in LOGGED:
             setattr(log, name, as_ptr(out[name]))
+        if self._monitor is not None:
+            log.monitor = self._monitor
         done, written = ffi.new("long long *"), ffi.new("long long *")
         status = lib.fop_loop_advance(self._ptr, samples, log, done, written)
         raise_for_status(status, lib.fop_loop_error(self._ptr))
@@ -111,7 +118,18 @@ class Loop:
                                 log_every=every, plant=sc.plant.name,
                                 options=dict(sc.options(), **({"mujoco": self._mujoco}
                                                               if self._mujoco else {})),
+                                guarantee=self.guarantee,
                                 **{k: out[k] for k in LOGGED})
+
+    @property
+    def guarantee(self):
+        """The monitor's verdict over the samples processed so far (FoPtSMC; else None):
+        ``held`` needs the run to have reached T1 + T2."""
+        if self._monitor is None or self.position == 0:
+            return None
+        from . import guarantee
+        return guarantee.from_monitor(self._monitor, self._sc.robot,
+                                      (self.position - 1) * self._sc.dt)
 
     def __repr__(self) -> str:
         return (f"Loop({self.controller!r}, robot={self._sc.robot.name!r}, "

@@ -55,6 +55,9 @@ class SimulationResult:
     log_every: int = 1
     plant: str | None = None
     options: dict = dataclasses.field(default_factory=dict)
+    #: FoPtSMC runs: did the predefined-time guarantee hold (foptsmc.guarantee.Guarantee:
+    #: ``held`` and per-joint fields); None for the comparison controller.
+    guarantee: object = None
 
     def max_abs_error_after(self, t0: float) -> float:
         """max |e_i(t)| over joints and t >= t0 (rad)."""
@@ -281,6 +284,11 @@ def simulate(controller: str = "foptsmc", backend: str = "c", t_final: float = 1
         log.t = as_ptr(t)
         for name in LOGGED:
             setattr(log, name, as_ptr(out[name]))
+        monitor = None
+        if controller == "foptsmc":  # the guarantee monitor, updated inside the C loop
+            from . import guarantee as _guarantee
+            monitor = _guarantee.new_monitor(params, robot, dt)
+            log.monitor = monitor
         written = ffi.new("long long *")
         if _is_mujoco(plant_robot):  # MuJoCo's mj_step as the plant, still one C call
             plant_ptr, options["mujoco"] = plant_robot.create(robot, dt)
@@ -290,6 +298,8 @@ def simulate(controller: str = "foptsmc", backend: str = "c", t_final: float = 1
             plant_ptr = create_c_plant(plant_robot, scale)
             check_create(lib.fop_loop_run(ptr, plant_ptr, cfg, log, written))
         saturated = np.array([log.saturated[i] for i in range(nq)], dtype=float)
+        verdict = None if monitor is None else _guarantee.from_monitor(
+            monitor, robot, (steps - 1) * dt)
     elif backend == "python":
         from . import reference  # the oracle: loads CasADi
 
@@ -313,13 +323,28 @@ def simulate(controller: str = "foptsmc", backend: str = "c", t_final: float = 1
                 bar.close()
         t = out.pop("t")
         saturated = out.pop("saturated")
+        verdict = None
+        if controller == "foptsmc":
+            from . import guarantee as _guarantee
+            verdict = _guarantee.from_log(_LogView(t, dt, out), robot, params)
     else:
         raise InvalidInputError(f"backend = {show(backend)} must be 'c' or 'python'")
     return SimulationResult(t=t, controller=controller, backend=backend, dt=dt,
                             params=params, robot=robot.name, trajectory=trajectory.kind,
                             saturation=saturated / steps, seed=io.seed, log_every=log_every,
-                            plant=plant_robot.name, options=options,
+                            plant=plant_robot.name, options=options, guarantee=verdict,
                             **{k: out[k] for k in LOGGED})
+
+
+@dataclasses.dataclass
+class _LogView:
+    """What guarantee.from_log reads of a run, before the result exists."""
+    t: np.ndarray
+    dt: float
+    out: dict
+
+    def __getattr__(self, name):
+        return self.out[name]
 
 
 def _is_mujoco(plant) -> bool:

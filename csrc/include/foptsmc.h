@@ -351,6 +351,28 @@ typedef struct fop_loop_config {
     fop_loop_io io;                     /* default: all off */
 } fop_loop_config;
 
+/* The guarantee monitor (optional, fop_log.monitor): per joint, over every processed
+ * sample (logged or not), what the predefined-time argument needs and what a real arm must
+ * respect.  Initialise with fop_monitor_init; the loop only accumulates into it (a run
+ * advanced in chunks keeps accumulating when the same monitor is passed each time).
+ * "Held" (decided by the caller): every joint's sigma reached its layer by t_sigma and its
+ * error stayed inside band for t >= t_band.  Costs a few comparisons per joint and sample. */
+typedef struct fop_monitor {
+    double t_band;       /* in: the band is checked for t >= t_band (T1 + T2), s */
+    double t_sigma;      /* in: sigma should reach its layer by this time, s */
+    double sigma_layer;  /* in: |sigma_i| <= sigma_layer counts as reached */
+    double band;         /* in: |e_i| < band required for t >= t_band, rad */
+    long long samples;   /* out: samples seen */
+    double sigma_reached_at[FOP_MAX_JOINTS]; /* first t with |sigma_i| <= layer; -1: never */
+    double max_abs_e_after[FOP_MAX_JOINTS];  /* max |e_i| over t >= t_band; -1: none seen */
+    double max_abs_e[FOP_MAX_JOINTS];        /* max |e_i| over the run */
+    double abs_e0[FOP_MAX_JOINTS];           /* |e_i| at the first sample */
+    double peak_speed[FOP_MAX_JOINTS];       /* max |qd_i| */
+    double q_min[FOP_MAX_JOINTS], q_max[FOP_MAX_JOINTS];
+} fop_monitor;
+void fop_monitor_init(fop_monitor *m, double t_band, double t_sigma, double sigma_layer,
+                      double band);
+
 typedef struct fop_log {
     long long capacity;
     double *t, *q, *qd, *q_des, *qd_des, *e, *tau, *sigma;
@@ -358,6 +380,8 @@ typedef struct fop_log {
     /* Out: for each joint, the samples (all processed ones, logged or not) at which its
      * command exceeded its torque limit. */
     long long saturated[FOP_MAX_JOINTS];
+    /* Optional (NULL: none): the guarantee monitor, updated at every processed sample. */
+    fop_monitor *monitor;
 } fop_log;
 
 /* The paper's: 10 s, 1 substep, x(0) = (-0.2, -0.2, -0.2) rad, xd(0) = 0, its trajectory,
