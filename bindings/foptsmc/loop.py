@@ -8,7 +8,8 @@ from ._ffi import as_ptr, ffi, lib
 from .arrays import check_memory, integer
 from .controller import create_c_controller
 from .errors import FoptsmcError, check_create, raise_for_status
-from .simulate import LOGGED, SimulationResult, create_c_plant, log_bytes, prepare
+from .simulate import (LOGGED, SimulationResult, _is_mujoco, create_c_plant, log_bytes,
+                       prepare)
 
 
 class Loop:
@@ -36,12 +37,23 @@ class Loop:
         self.controller = controller
         self._ctl, self.params = create_c_controller(controller, params, sc.dt, fractional,
                                                      sc.robot)
-        self._plant = create_c_plant(sc.plant, sc.disturbance_scale)
         cfg, self._keep = sc.c_config()
         out = ffi.new("fop_loop **")
-        check_create(lib.fop_loop_create(self._ctl, self._plant, cfg, out))
+        self._mujoco = None
+        if _is_mujoco(sc.plant):  # MuJoCo's mj_step as the plant (foptsmc.MujocoPlant)
+            self._plant, self._mujoco = sc.plant.create(sc.robot, sc.dt)
+            check_create(lib.fop_loop_create_ops(self._ctl, sc.plant.ops(self._plant), cfg,
+                                                 out))
+        else:
+            self._plant = create_c_plant(sc.plant, sc.disturbance_scale)
+            check_create(lib.fop_loop_create(self._ctl, self._plant, cfg, out))
         self._ptr = ffi.gc(out[0], lib.fop_loop_destroy)
         self.seed = sc.io.seed
+        # The guarantee monitor accumulates over the chunks (FoPtSMC runs).
+        self._monitor = None
+        if controller == "foptsmc":
+            from . import guarantee
+            self._monitor = guarantee.new_monitor(self.params, sc.robot, sc.dt)
 
     @property
     def position(self) -> int:
@@ -93,6 +105,8 @@ class Loop:
         log.t = as_ptr(t)
         for name in LOGGED:
             setattr(log, name, as_ptr(out[name]))
+        if self._monitor is not None:
+            log.monitor = self._monitor
         done, written = ffi.new("long long *"), ffi.new("long long *")
         status = lib.fop_loop_advance(self._ptr, samples, log, done, written)
         raise_for_status(status, lib.fop_loop_error(self._ptr))
@@ -101,8 +115,21 @@ class Loop:
                                 params=self.params, robot=sc.robot.name,
                                 trajectory=sc.trajectory.kind,
                                 saturation=sat / max(int(done[0]), 1), seed=sc.io.seed,
-                                log_every=every, plant=sc.plant.name, options=sc.options(),
+                                log_every=every, plant=sc.plant.name,
+                                options=dict(sc.options(), **({"mujoco": self._mujoco}
+                                                              if self._mujoco else {})),
+                                guarantee=self.guarantee,
                                 **{k: out[k] for k in LOGGED})
+
+    @property
+    def guarantee(self):
+        """The monitor's verdict over the samples processed so far (FoPtSMC; else None):
+        ``held`` needs the run to have reached T1 + T2."""
+        if self._monitor is None or self.position == 0:
+            return None
+        from . import guarantee
+        return guarantee.from_monitor(self._monitor, self._sc.robot,
+                                      (self.position - 1) * self._sc.dt)
 
     def __repr__(self) -> str:
         return (f"Loop({self.controller!r}, robot={self._sc.robot.name!r}, "

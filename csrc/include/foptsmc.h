@@ -361,6 +361,28 @@ typedef struct fop_loop_config {
     fop_loop_io io;                     /* default: all off */
 } fop_loop_config;
 
+/* The guarantee monitor (optional, fop_log.monitor): per joint, over every processed
+ * sample (logged or not), what the predefined-time argument needs and what a real arm must
+ * respect.  Initialise with fop_monitor_init; the loop only accumulates into it (a run
+ * advanced in chunks keeps accumulating when the same monitor is passed each time).
+ * "Held" (decided by the caller): every joint's sigma reached its layer by t_sigma and its
+ * error stayed inside band for t >= t_band.  Costs a few comparisons per joint and sample. */
+typedef struct fop_monitor {
+    double t_band;       /* in: the band is checked for t >= t_band (T1 + T2), s */
+    double t_sigma;      /* in: sigma should reach its layer by this time, s */
+    double sigma_layer;  /* in: |sigma_i| <= sigma_layer counts as reached */
+    double band;         /* in: |e_i| < band required for t >= t_band, rad */
+    long long samples;   /* out: samples seen */
+    double sigma_reached_at[FOP_MAX_JOINTS]; /* first t with |sigma_i| <= layer; -1: never */
+    double max_abs_e_after[FOP_MAX_JOINTS];  /* max |e_i| over t >= t_band; -1: none seen */
+    double max_abs_e[FOP_MAX_JOINTS];        /* max |e_i| over the run */
+    double abs_e0[FOP_MAX_JOINTS];           /* |e_i| at the first sample */
+    double peak_speed[FOP_MAX_JOINTS];       /* max |qd_i| */
+    double q_min[FOP_MAX_JOINTS], q_max[FOP_MAX_JOINTS];
+} fop_monitor;
+void fop_monitor_init(fop_monitor *m, double t_band, double t_sigma, double sigma_layer,
+                      double band);
+
 typedef struct fop_log {
     long long capacity;
     double *t, *q, *qd, *q_des, *qd_des, *e, *tau, *sigma;
@@ -368,6 +390,8 @@ typedef struct fop_log {
     /* Out: for each joint, the samples (all processed ones, logged or not) at which its
      * command exceeded its torque limit. */
     long long saturated[FOP_MAX_JOINTS];
+    /* Optional (NULL: none): the guarantee monitor, updated at every processed sample. */
+    fop_monitor *monitor;
 } fop_log;
 
 /* The paper's: 10 s, 1 substep, x(0) = (-0.2, -0.2, -0.2) rad, xd(0) = 0, its trajectory,
@@ -416,6 +440,29 @@ int fop_loop_state(const fop_loop *l, double *t, double *q, double *qd);
 int fop_loop_failed(const fop_loop *l);
 void fop_loop_destroy(fop_loop *l);
 const char *fop_loop_error(const fop_loop *l);
+
+/* ---------------------------------------------------------------------------------------
+ * External plants: the same loops (fop_loop_run, fop_loop_create/advance: torque limits,
+ * noise, quantisation, decimated logs, chunks) against a plant this library did not write,
+ * e.g. MuJoCo (libfoptsmc_mujoco, which the Python package builds on first use).  The loop
+ * calls reset(ctx, q0, qd0) once at the start of a run, then, for each sample k but the
+ * last, advance(ctx, t_k, dt, tau, q, qd): tau (nq values) applied over [t_k, t_k + dt),
+ * q and qd (nq values each) receive the state at t_k + dt.  A nonzero status stops the run
+ * with error(ctx) as the message.  advance runs inside the loop: it must not allocate,
+ * lock, print or do I/O.  cfg->substeps must be 1 (the plant has its own stepping).
+ * The struct is copied; ctx must outlive the run or loop.
+ */
+typedef struct fop_plant_ops {
+    void *ctx;
+    int nq;
+    int (*reset)(void *ctx, const double *q0, const double *qd0);
+    int (*advance)(void *ctx, double t, double dt, const double *tau, double *q, double *qd);
+    const char *(*error)(void *ctx);
+} fop_plant_ops;
+int fop_loop_run_ops(fop_controller *c, const fop_plant_ops *plant, const fop_loop_config *cfg,
+                     fop_log *log, long long *n_written);
+int fop_loop_create_ops(fop_controller *c, const fop_plant_ops *plant,
+                        const fop_loop_config *cfg, fop_loop **out);
 
 /* ---------------------------------------------------------------------------------------
  * Model (generated code) of the built-in PUMA 560: M(q), C(q, qd), G(q) (3 joints).
