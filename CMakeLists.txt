@@ -67,8 +67,12 @@ set(FOPTSMC_SOURCES
   csrc/model.cpp
   csrc/bench.cpp
   csrc/realtime.cpp
-  generated/fopgen.c
-  generated/fopgen_robot_puma560.c)
+  csrc/law.cpp)
+# generated/: the PUMA 560's robot functions and descriptor, and each built-in law's
+# functions and descriptor (symbolic/codegen.py; a new law adds files here, no CMake edit).
+file(GLOB FOPTSMC_GENERATED_SOURCES CONFIGURE_DEPENDS
+     ${CMAKE_CURRENT_SOURCE_DIR}/generated/fopgen*.c)
+list(APPEND FOPTSMC_SOURCES ${FOPTSMC_GENERATED_SOURCES})
 
 add_library(foptsmc_objects OBJECT ${FOPTSMC_SOURCES})
 target_include_directories(foptsmc_objects PRIVATE
@@ -106,10 +110,10 @@ target_compile_options(foptsmc_objects PRIVATE
 include(CheckCCompilerFlag)
 check_c_compiler_flag(-fno-semantic-interposition FOPTSMC_HAVE_NO_SEMANTIC_INTERPOSITION)
 if(FOPTSMC_HAVE_NO_SEMANTIC_INTERPOSITION)
-  set_source_files_properties(generated/fopgen.c PROPERTIES COMPILE_OPTIONS
+  set_source_files_properties(${FOPTSMC_GENERATED_SOURCES} PROPERTIES COMPILE_OPTIONS
                               "-w;-fno-semantic-interposition;-fno-math-errno")
 else()
-  set_source_files_properties(generated/fopgen.c PROPERTIES COMPILE_OPTIONS "-w")
+  set_source_files_properties(${FOPTSMC_GENERATED_SOURCES} PROPERTIES COMPILE_OPTIONS "-w")
 endif()
 
 add_library(foptsmc SHARED $<TARGET_OBJECTS:foptsmc_objects>)

@@ -10,6 +10,7 @@
 #include "controller.hpp"
 #include "foptsmc_build_info.h"
 #include "loop.hpp"
+#include "loop_core.hpp"
 #include "plant.hpp"
 #include "status.hpp"
 #include "trajectory.hpp"
@@ -61,34 +62,23 @@ int fop_bench_loop(fop_controller *c, fop_plant *p, const fop_loop_config *cfg, 
     if (!c || !p || !cfg) return fop::fail(FOP_ERR_NULL, "fop_bench_loop: NULL argument");
     if (n < 0 || cfg->substeps < 1 || cfg->substeps > FOP_MAX_SUBSTEPS)
         return fop::fail(FOP_ERR_CONFIG, "fop_bench_loop: n >= 0 and substeps >= 1 needed");
-    const fop_trajectory *tr = nullptr;
-    int check = fop::check_loop_objects("fop_bench_loop", c, p, cfg->trajectory, cfg->q0,
-                                        cfg->qd0, &tr);
-    if (check != FOP_OK) return check;
-    fop_controller_reset(c);
-    p->t = 0.0;
-    const int nq = c->nq;
-    double q[FOP_MAX_JOINTS], qd[FOP_MAX_JOINTS], q_des[FOP_MAX_JOINTS],
-        qd_des[FOP_MAX_JOINTS], qdd_des[FOP_MAX_JOINTS], tau[FOP_MAX_JOINTS];
-    for (int i = 0; i < nq; ++i) {
-        q[i] = cfg->q0[i];
-        qd[i] = cfg->qd0[i];
-    }
-    const double dt = c->dt, h = dt / cfg->substeps;
+    // The loop core of fop_loop_run (torque limits, noise, quantisation of cfg->io), with
+    // the controller step timed inside it; n + 1 samples so that each of the n cycles has
+    // its plant step.
+    fop::LoopCore L;
+    int s = fop::loop_core_init(L, "fop_bench_loop", c, p, cfg->trajectory, cfg->q0, cfg->qd0,
+                                cfg->substeps, cfg->io, n + 1);
+    if (s != FOP_OK) return s;
+    L.time_step = true;
     for (long long k = 0; k < n; ++k) {
-        const double t = static_cast<double>(k) * dt;
-        if (fop::trajectory_eval(tr, t, q_des, qd_des, qdd_des) != FOP_OK)
-            return fop::fail(FOP_ERR_NUMERIC, "fop_bench_loop: trajectory failed at t = %g", t);
-        const long long t0 = now_ns();
-        int s = fop_controller_step(c, q, qd, q_des, qd_des, qdd_des, tau, nullptr);
+        s = fop::loop_core_control(L);
+        if (s != FOP_OK)
+            return fop::fail(s, "fop_bench_loop: at t = %g: %s", L.t, L.stage);
         const long long t1 = now_ns();
-        if (s != FOP_OK) return fop::fail(s, "fop_bench_loop: %s", fop_controller_error(c));
-        for (int j = 0; j < cfg->substeps && s == FOP_OK; ++j)
-            s = fop::plant_rk4(p, t + j * h, q, qd, tau, h);
+        s = fop::loop_core_integrate(L);
         const long long t2 = now_ns();
-        p->t = t + dt;
-        if (s != FOP_OK) return fop::fail(s, "fop_bench_loop: %s", p->error);
-        if (ctl_ns) ctl_ns[k] = t1 - t0;
+        if (s != FOP_OK) return fop::fail(s, "fop_bench_loop: at t = %g: %s", L.t, L.stage);
+        if (ctl_ns) ctl_ns[k] = L.step_ns;
         if (plant_ns) plant_ns[k] = t2 - t1;
     }
     return FOP_OK;
@@ -107,17 +97,24 @@ int fop_bench_breakdown(fop_controller *c, fop_plant *p, const fop_loop_config *
     if (check != FOP_OK) return check;
     const int nq = c->nq;
     const size_t N = static_cast<size_t>(n), Q = static_cast<size_t>(nq);
-    // Recorded per cycle: q, qd, q_des, qd_des, qdd_des, sign, d_alpha, d_1alpha, tau, force
-    // (10 nq) and M (nq^2).
-    std::vector<double> rec, mrec, scratch(Q * Q + 4 * Q);
+    const int ch = c->channels, ns = c->n_state;
+    // Recorded per cycle: q, qd, q_des, qd_des, qdd_des, tau, force (7 nq), the law's signal
+    // u, D^a u, D^(1+a) u (3 channels), its state x before the step (n_state), and M (nq^2).
+    const size_t stride = 7 * Q + 3 * static_cast<size_t>(ch) + static_cast<size_t>(ns);
+    std::vector<double> rec, mrec, scratch(Q * Q + 4 * Q + 2 * static_cast<size_t>(ch) +
+                                           static_cast<size_t>(ns + c->n_aux) + 1);
     try {
-        rec.resize(N * 10 * Q);
+        rec.resize(N * stride);
         mrec.resize(N * Q * Q);
     } catch (...) {
         return fop::fail(FOP_ERR_NOMEM, "fop_bench_breakdown: cannot allocate the recording");
     }
-    auto at = [&](long long k, int slot) { return rec.data() + (static_cast<size_t>(k) * 10 + slot) * Q; };
-    enum { Sq, Sqd, Sqdes, Sqddes, Sqdddes, Ssign, Sda, Sd1a, Stau, Sforce };
+    enum { Sq, Sqd, Sqdes, Sqddes, Sqdddes, Stau, Sforce };
+    auto at = [&](long long k, int slot) { return rec.data() + static_cast<size_t>(k) * stride + slot * Q; };
+    auto u_at = [&](long long k) { return at(k, 0) + 7 * Q; };
+    auto da_at = [&](long long k) { return u_at(k) + ch; };
+    auto d1_at = [&](long long k) { return u_at(k) + 2 * ch; };
+    auto x_at = [&](long long k) { return u_at(k) + 3 * ch; };
     // Record the closed loop.
     fop_controller_reset(c);
     p->t = 0.0;
@@ -127,7 +124,6 @@ int fop_bench_breakdown(fop_controller *c, fop_plant *p, const fop_loop_config *
         qd[i] = cfg->qd0[i];
     }
     const double dt = c->dt;
-    const bool base = c->kind == FOP_CONTROLLER_BASELINE;
     for (long long k = 0; k < n; ++k) {
         const double t = static_cast<double>(k) * dt;
         double *r = at(k, 0);
@@ -135,15 +131,16 @@ int fop_bench_breakdown(fop_controller *c, fop_plant *p, const fop_loop_config *
             r[Sq * nq + i] = q[i];
             r[Sqd * nq + i] = qd[i];
         }
+        for (int i = 0; i < ns; ++i) x_at(k)[i] = c->x[i];
         if (fop::trajectory_eval(tr, t, at(k, Sqdes), at(k, Sqddes), at(k, Sqdddes)) != FOP_OK)
             return fop::fail(FOP_ERR_NUMERIC, "fop_bench_breakdown: trajectory failed at t = %g", t);
         int s = fop_controller_step(c, q, qd, at(k, Sqdes), at(k, Sqddes), at(k, Sqdddes),
                                     at(k, Stau), nullptr);
         if (s != FOP_OK) return fop::fail(s, "fop_bench_breakdown: %s", fop_controller_error(c));
-        for (int i = 0; i < nq; ++i) {
-            r[Ssign * nq + i] = c->sign[i];
-            r[Sda * nq + i] = c->d_alpha[i];
-            r[Sd1a * nq + i] = c->d_1alpha[i];
+        for (int i = 0; i < ch; ++i) {
+            u_at(k)[i] = c->u[i];
+            da_at(k)[i] = c->d_alpha[i];
+            d1_at(k)[i] = c->d_1alpha[i];
         }
         if (fop::plant_terms(p, t, q, qd, at(k, Stau), mrec.data() + static_cast<size_t>(k) * Q * Q,
                              at(k, Sforce)) != FOP_OK)
@@ -152,7 +149,7 @@ int fop_bench_breakdown(fop_controller *c, fop_plant *p, const fop_loop_config *
         p->t = t + dt;
         if (s != FOP_OK) return fop::fail(s, "fop_bench_breakdown: %s", p->error);
     }
-    const fop_robot_desc *d = c->robot->desc;
+    const fop_law_desc *d = c->law;
     double sink = 0.0;  // keeps results observable
     // Each pass replays a block of B consecutive recorded cycles (a different block per
     // pass, spread over the run) `reps` times: a working set that stays in cache, as the
@@ -184,36 +181,43 @@ int fop_bench_breakdown(fop_controller *c, fop_plant *p, const fop_loop_config *
         return groups[groups.size() / 2];
     };
     auto nothing = [] {};
-    double *sign = scratch.data(), *tau = sign + Q, *sig = tau + Q, *khd = sig + Q;
+    double *tau = scratch.data(), *sig = tau + Q, *ua = sig + Q, *ub = ua + ch,
+           *xn = ub + ch, *aux = xn + ns;
     int fail_status = FOP_OK;
-    out[FOP_BENCH_SWITCH] = median_of_passes(nothing, [&](long long k) {
-        // The calls of fop_controller_step, on the recorded inputs.
-        int s = base ? c->ws.in(at(k, Sq), at(k, Sqd), at(k, Sqdes), at(k, Sqddes), c->p)
-                           .out(sign)
-                           .eval(d->baseline_switch)
-                     : c->ws.in(at(k, Sq), at(k, Sqdes), c->p).out(sign).eval(d->foptsmc_switch);
+    const double *dtp = &c->dt;
+    // The calls of fop_controller_step, on the recorded inputs (0 for a part the law lacks).
+    out[FOP_BENCH_SWITCH] = ch == 0 ? 0.0 : median_of_passes(nothing, [&](long long k) {
+        int s = c->ws.in(at(k, Sq), at(k, Sqd), at(k, Sqdes), at(k, Sqddes), at(k, Sqdddes),
+                         x_at(k), c->p)
+                    .out(ua)
+                    .eval(d->signal);
         if (s != FOP_OK) fail_status = s;
-        sink += sign[0];
+        sink += ua[0];
     });
-    out[FOP_BENCH_ENGINE] = median_of_passes([&] { c->frac.reset(); }, [&](long long k) {
-        c->frac.evaluate(at(k, Ssign), sign, base ? nullptr : tau);
+    out[FOP_BENCH_ENGINE] = ch == 0 ? 0.0 : median_of_passes([&] { c->frac.reset(); }, [&](long long k) {
+        c->frac.evaluate(u_at(k), ua, c->uses_d1alpha ? ub : nullptr);
         c->frac.commit();
-        sink += sign[0];
+        sink += ua[0];
     });
     out[FOP_BENCH_LAW] = median_of_passes(nothing, [&](long long k) {
-        int s = base ? c->ws.in(at(k, Sq), at(k, Sqd), at(k, Sqdes), at(k, Sqddes),
-                                at(k, Sqdddes), at(k, Sda), c->khat, c->p)
-                           .out(tau, sig, khd)
-                           .eval(d->baseline_law)
-                     : c->ws.in(at(k, Sq), at(k, Sqd), at(k, Sqdes), at(k, Sqddes),
-                                at(k, Sda), c->p)
-                           .out(sig, c->powers)
-                           .eval(d->foptsmc_surface);
-        if (!base && s == FOP_OK)
+        int s = FOP_OK;
+        if (d->surface.eval) {
             s = c->ws.in(at(k, Sq), at(k, Sqd), at(k, Sqdes), at(k, Sqddes), at(k, Sqdddes),
-                         at(k, Sd1a), sig, c->powers, c->p)
-                    .out(tau)
-                    .eval(d->foptsmc_torque);
+                         da_at(k), d1_at(k), x_at(k), c->p, dtp)
+                    .out(sig, aux)
+                    .eval(d->surface);
+            if (s == FOP_OK)
+                s = c->ws.in(at(k, Sq), at(k, Sqd), at(k, Sqdes), at(k, Sqddes), at(k, Sqdddes),
+                             da_at(k), d1_at(k), x_at(k), c->p, dtp, sig, aux)
+                        .out(tau, static_cast<double *>(nullptr), xn)
+                        .eval(d->torque);
+        } else {
+            s = c->ws.in(at(k, Sq), at(k, Sqd), at(k, Sqdes), at(k, Sqddes), at(k, Sqdddes),
+                         da_at(k), d1_at(k), x_at(k), c->p, dtp,
+                         static_cast<const double *>(nullptr), static_cast<const double *>(nullptr))
+                    .out(tau, sig, xn)
+                    .eval(d->torque);
+        }
         if (s != FOP_OK) fail_status = s;
         sink += tau[0];
     });
@@ -223,7 +227,8 @@ int fop_bench_breakdown(fop_controller *c, fop_plant *p, const fop_loop_config *
         if (s != FOP_OK) fail_status = s;
         sink += tau[0];
     });
-    double *m = scratch.data() + 4 * Q;  // nq^2 (after the four vectors)
+    std::vector<double> mscratch(Q * Q);
+    double *m = mscratch.data();
     std::vector<double> mbuf(Q * Q), fbuf(Q), qdd(Q);
     out[FOP_BENCH_PLANT_TERMS] = median_of_passes(nothing, [&](long long k) {
         for (int j = 0; j < 4; ++j) {

@@ -1,146 +1,218 @@
-// Controllers: FoPtSMC (sign(e) -> fractional engine -> generated law, paper eq. 6 and 10)
-// and the comparison controller (sign(s) -> engine -> generated law, adaptive gain), for
-// any robot: the generated functions come from its descriptor, buffers are sized at create.
+// The generic controller: any law (fop_law_desc, generated from symbolic/laws/) on any robot.
+// Per step: signal -> fractional engine (laws with channels) -> [surface] -> torque, then
+// the outputs are checked and only then the engine's sample and the law state committed
+// (a failed step changes nothing).  The typed API of the two original laws (FoPtSMC, the
+// comparison controller) is a thin layer over it (params.cpp holds their structs).
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <new>
 
 #include "controller.hpp"
-#include "params.hpp"
 #include "status.hpp"
 
 namespace {
 
-// Common part of the two create functions: robot, allocation, engine, workspace.
-int create(const fop_robot *robot, int kind, double alpha, double dt,
-           const fop_frac_config *frac, fop_controller **out) {
-    if (!std::isfinite(dt) || !(dt > 0.0))
-        return fop::fail(FOP_ERR_DT, "time step dt = %g must be positive and finite", dt);
-    robot = fop::robot_or_default(robot);
-    void *mem = std::calloc(1, sizeof(fop_controller));
-    if (!mem) return fop::fail(FOP_ERR_NOMEM, "cannot allocate the controller");
-    fop_controller *c = new (mem) fop_controller();
-    c->kind = kind;
-    c->robot = robot;
-    c->nq = robot->nq;
-    c->dt = dt;
-    const int n = c->nq;
-    c->block = static_cast<double *>(
-        std::calloc((7 + FOPGEN_FOPTSMC_POWERS) * static_cast<size_t>(n), sizeof(double)));
-    if (!c->block) {
-        fop_controller_destroy(c);
-        return fop::fail(FOP_ERR_NOMEM, "cannot allocate the controller's buffers");
-    }
-    double **views[] = {&c->khat, &c->sign, &c->d_alpha, &c->d_1alpha,
-                        &c->tau_new, &c->sigma_new, &c->khat_dot};
-    for (int j = 0; j < 7; ++j) *views[j] = c->block + j * n;
-    c->powers = c->block + 7 * n;
-    fop_frac_config fcfg;
-    fop_frac_config_default(&fcfg);
-    if (frac) fcfg = *frac;
-    int status = c->frac.init(alpha, dt, n, fcfg);
-    if (status == FOP_OK) status = c->ws.init(robot->sizes);
-    if (status != FOP_OK) {
-        fop_controller_destroy(c);
-        return status;
-    }
-    *out = c;
+int check_robot_match(const fop_robot *robot, const fop_law_desc *law) {
+    if (law->nq != robot->nq || std::strcmp(law->robot_hash, robot->desc->content_hash) != 0)
+        return fop::fail(FOP_ERR_ROBOT,
+                         "law %s was generated for another robot (%d joints, content hash %s), "
+                         "not for %s (%d joints, content hash %s): generate the law for this "
+                         "robot", law->name, law->nq, law->robot_hash, robot->desc->name,
+                         robot->nq, robot->desc->content_hash);
     return FOP_OK;
 }
 
-int step_foptsmc(fop_controller *c, const double *q, const double *qd, const double *q_des,
-                 const double *qd_des, const double *qdd_des) {
-    const fop_robot_desc *d = c->robot->desc;
-    if (c->ws.in(q, q_des, c->p).out(c->sign).eval(d->foptsmc_switch) != FOP_OK) {
-        c->error = "fop_controller_step: generated foptsmc_switch failed";
-        return FOP_ERR_GENERATED;
-    }
-    c->frac.evaluate(c->sign, c->d_alpha, c->d_1alpha);
-    // foptsmc_law in its two generated halves (sigma and the powers, then tau).
-    if (c->ws.in(q, qd, q_des, qd_des, c->d_alpha, c->p)
-                .out(c->sigma_new, c->powers)
-                .eval(d->foptsmc_surface) != FOP_OK ||
-        c->ws.in(q, qd, q_des, qd_des, qdd_des, c->d_1alpha, c->sigma_new, c->powers, c->p)
-                .out(c->tau_new)
-                .eval(d->foptsmc_torque) != FOP_OK) {
-        c->error = "fop_controller_step: generated foptsmc_law failed";
-        return FOP_ERR_GENERATED;
-    }
-    return FOP_OK;  // FoPtSMC has no adaptive gain: khat and khat_dot stay 0
-}
-
-int step_baseline(fop_controller *c, const double *q, const double *qd, const double *q_des,
-                  const double *qd_des, const double *qdd_des) {
-    const fop_robot_desc *d = c->robot->desc;
-    if (c->ws.in(q, qd, q_des, qd_des, c->p).out(c->sign).eval(d->baseline_switch) != FOP_OK) {
-        c->error = "fop_controller_step: generated baseline_switch failed";
-        return FOP_ERR_GENERATED;
-    }
-    c->frac.evaluate(c->sign, c->d_alpha, nullptr);
-    if (c->ws.in(q, qd, q_des, qd_des, qdd_des, c->d_alpha, c->khat, c->p)
-            .out(c->tau_new, c->sigma_new, c->khat_dot)
-            .eval(d->baseline_law) != FOP_OK) {
-        c->error = "fop_controller_step: generated baseline_law failed";
-        return FOP_ERR_GENERATED;
-    }
+// The order (alpha) of the law's engine must not change after create.
+int check_order(const fop_controller *c, const double *p) {
+    const fop_law_desc *d = c->law;
+    if (d->channels == 0) return FOP_OK;
+    const fop_law_param &r = d->rows[d->order_row];
+    if (p[r.offset] != c->p[r.offset])
+        return fop::fail(FOP_ERR_PARAM,
+                         "parameter %s = %g: the fractional order is fixed at create (%g; the "
+                         "engine is designed for it): create a new controller", r.name,
+                         p[r.offset], c->p[r.offset]);
     return FOP_OK;
-}
-
-int create_foptsmc(const fop_robot *robot, const fop_foptsmc_params *params, double dt,
-                   const fop_frac_config *frac, fop_controller **out) {
-    fop::clear_last_error();
-    if (!out) return fop::fail(FOP_ERR_NULL, "fop_controller_create_foptsmc: out is NULL");
-    *out = nullptr;
-    fop_foptsmc_params defaults;
-    fop_foptsmc_params_default(&defaults);
-    const fop_foptsmc_params &p = params ? *params : defaults;
-    int status = fop_foptsmc_params_check(&p);
-    if (status != FOP_OK) return status;
-    status = create(robot, FOP_CONTROLLER_FOPTSMC, p.alpha, dt, frac, out);
-    if (status == FOP_OK) fop::pack_params(p, (*out)->p);
-    return status;
-}
-
-int create_baseline(const fop_robot *robot, const fop_baseline_params *params, double dt,
-                    const fop_frac_config *frac, fop_controller **out) {
-    fop::clear_last_error();
-    if (!out) return fop::fail(FOP_ERR_NULL, "fop_controller_create_baseline: out is NULL");
-    *out = nullptr;
-    fop_baseline_params defaults;
-    fop_baseline_params_default(&defaults);
-    const fop_baseline_params &p = params ? *params : defaults;
-    int status = fop_baseline_params_check(&p);
-    if (status != FOP_OK) return status;
-    status = create(robot, FOP_CONTROLLER_BASELINE, p.alpha, dt, frac, out);
-    if (status == FOP_OK) fop::pack_params(p, (*out)->p);
-    return status;
 }
 
 }  // namespace
 
 extern "C" {
 
-int fop_controller_create_foptsmc(const fop_foptsmc_params *p, double dt,
-                                  const fop_frac_config *frac, fop_controller **out) {
-    return create_foptsmc(nullptr, p, dt, frac, out);
+int fop_controller_create(const fop_robot *robot, const fop_law_desc *law, const double *p,
+                          int n_params, double dt, const fop_frac_config *frac,
+                          fop_controller **out) {
+    fop::clear_last_error();
+    if (!out) return fop::fail(FOP_ERR_NULL, "fop_controller_create: out is NULL");
+    *out = nullptr;
+    robot = fop::robot_or_default(robot);
+    int status = fop::law_check(law);
+    if (status != FOP_OK) return status;
+    status = check_robot_match(robot, law);
+    if (status != FOP_OK) return status;
+    if (p) {
+        status = fop::law_params_check(law, p, n_params);
+        if (status != FOP_OK) return status;
+    }
+    if (!std::isfinite(dt) || !(dt > 0.0))
+        return fop::fail(FOP_ERR_DT, "time step dt = %g must be positive and finite", dt);
+    fop::WorkSizes sizes = robot->sizes;
+    for (const fop_function *f : {&law->signal, &law->surface, &law->torque})
+        if (f->eval && (status = sizes.add(*f)) != FOP_OK) return status;
+    void *mem = std::calloc(1, sizeof(fop_controller));
+    if (!mem) return fop::fail(FOP_ERR_NOMEM, "cannot allocate the controller");
+    fop_controller *c = new (mem) fop_controller();
+    c->robot = robot;
+    c->law = law;
+    c->kind = std::strcmp(law->name, "foptsmc") == 0    ? FOP_CONTROLLER_FOPTSMC
+              : std::strcmp(law->name, "baseline") == 0 ? FOP_CONTROLLER_BASELINE
+                                                        : FOP_CONTROLLER_OTHER;
+    const int n = c->nq = robot->nq;
+    c->dt = dt;
+    c->np = law->n_values;
+    c->n_state = law->n_state;
+    c->n_aux = law->n_aux;
+    c->channels = law->channels;
+    c->uses_d1alpha = law->flags & FOP_LAW_USES_D1ALPHA;
+    const size_t total = 2 * static_cast<size_t>(c->np) + 2 * c->n_state + 3 * c->channels +
+                         2 * n + c->n_aux;
+    c->block = static_cast<double *>(std::calloc(total + 1, sizeof(double)));
+    if (!c->block) {
+        fop_controller_destroy(c);
+        return fop::fail(FOP_ERR_NOMEM, "cannot allocate the controller's buffers");
+    }
+    double *at = c->block;
+    auto take = [&at](int k) {
+        double *v = at;
+        at += k;
+        return v;
+    };
+    c->p = take(c->np);
+    c->p_next = take(c->np);
+    c->x = take(c->n_state);
+    c->x_next = take(c->n_state);
+    c->u = take(c->channels);
+    c->d_alpha = take(c->channels);
+    c->d_1alpha = take(c->channels);
+    c->tau_new = take(n);
+    c->sigma_new = take(n);
+    c->aux = take(c->n_aux);
+    if (p)
+        std::memcpy(c->p, p, sizeof(double) * c->np);
+    else
+        fop_law_defaults(law, c->p, c->np);
+    for (int i = 0; i < c->n_state; ++i) c->x[i] = law->state_init;
+    std::snprintf(c->msg_signal, sizeof c->msg_signal,
+                  "fop_controller_step: generated %s signal failed", law->name);
+    std::snprintf(c->msg_surface, sizeof c->msg_surface,
+                  "fop_controller_step: generated %s surface failed", law->name);
+    std::snprintf(c->msg_torque, sizeof c->msg_torque,
+                  "fop_controller_step: generated %s law failed", law->name);
+    std::snprintf(c->msg_state, sizeof c->msg_state,
+                  "fop_controller_step: %s of law %s is not finite (state unchanged)",
+                  law->state_doc, law->name);
+    if (c->channels > 0) {
+        fop_frac_config fcfg;
+        fop_frac_config_default(&fcfg);
+        if (frac) fcfg = *frac;
+        status = c->frac.init(c->p[law->rows[law->order_row].offset], dt, c->channels, fcfg);
+    }
+    if (status == FOP_OK) status = c->ws.init(sizes);
+    if (status == FOP_OK) {
+        c->n_arg = sizes.arg + 1;
+        c->n_res = sizes.res + 1;
+        c->args = static_cast<const double **>(std::calloc(3 * c->n_arg, sizeof(double *)));
+        c->ress = static_cast<double **>(std::calloc(3 * c->n_res, sizeof(double *)));
+        if (!c->args || !c->ress || c->n_arg < 13 || c->n_res < 4)
+            status = fop::fail(FOP_ERR_NOMEM, "cannot allocate the controller's call tables");
+    }
+    if (status != FOP_OK) {
+        fop_controller_destroy(c);
+        return status;
+    }
+    // The tables: inputs 5.. and every output are the controller's buffers (fixed).
+    const double **as = c->args, **af = c->args + c->n_arg, **at2 = c->args + 2 * c->n_arg;
+    as[5] = c->x;
+    as[6] = c->p;
+    const double *stage[5] = {c->d_alpha, c->d_1alpha, c->x, c->p, &c->dt};
+    for (int i = 0; i < 5; ++i) af[5 + i] = at2[5 + i] = stage[i];
+    const bool two = law->surface.eval != nullptr;
+    at2[10] = two ? c->sigma_new : nullptr;  // one-stage laws: zeros (NULL inputs)
+    at2[11] = two ? c->aux : nullptr;
+    c->ress[0] = c->u;
+    c->ress[c->n_res] = c->sigma_new;
+    c->ress[c->n_res + 1] = c->aux;
+    double **rt = c->ress + 2 * c->n_res;
+    rt[0] = c->tau_new;
+    rt[1] = two ? nullptr : c->sigma_new;  // two stages: sigma comes from the surface
+    rt[2] = c->x_next;
+    *out = c;
+    return FOP_OK;
 }
 
-int fop_controller_create_baseline(const fop_baseline_params *p, double dt,
-                                   const fop_frac_config *frac, fop_controller **out) {
-    return create_baseline(nullptr, p, dt, frac, out);
+int fop_controller_set_params(fop_controller *c, const double *p, int n_params) {
+    fop::clear_last_error();
+    if (!c) return fop::fail(FOP_ERR_NULL, "fop_controller_set_params: controller is NULL");
+    int s = fop::law_params_check(c->law, p, n_params);
+    if (s == FOP_OK) s = check_order(c, p);
+    if (s != FOP_OK) return s;
+    std::memcpy(c->p, p, sizeof(double) * c->np);
+    return FOP_OK;
 }
 
-int fop_controller_create_foptsmc_for(const fop_robot *robot, const fop_foptsmc_params *p,
-                                      double dt, const fop_frac_config *frac,
-                                      fop_controller **out) {
-    return create_foptsmc(robot, p, dt, frac, out);
+int fop_controller_set_param(fop_controller *c, const char *name, const double *values,
+                             int count) {
+    fop::clear_last_error();
+    if (!c || !name || !values)
+        return fop::fail(FOP_ERR_NULL, "fop_controller_set_param: NULL argument");
+    const fop_law_desc *d = c->law;
+    const int j = fop_law_param_index(d, name);
+    if (j < 0) {
+        char names[512] = "";
+        for (int k = 0; k < d->n_rows; ++k) {
+            std::strncat(names, d->rows[k].name, sizeof names - std::strlen(names) - 1);
+            if (k + 1 < d->n_rows) std::strncat(names, ", ", sizeof names - std::strlen(names) - 1);
+        }
+        return fop::fail(FOP_ERR_PARAM, "law %s has no parameter '%s'; it has %s", d->name,
+                         name, names);
+    }
+    const fop_law_param &r = d->rows[j];
+    if (count != 1 && count != r.size)
+        return fop::fail(FOP_ERR_SIZE, "parameter %s takes 1 or %d values, %d given", r.name,
+                         r.size, count);
+    std::memcpy(c->p_next, c->p, sizeof(double) * c->np);
+    for (int i = 0; i < r.size; ++i) c->p_next[r.offset + i] = values[count == 1 ? 0 : i];
+    int s = fop::law_params_check(d, c->p_next, c->np);
+    if (s == FOP_OK) s = check_order(c, c->p_next);
+    if (s != FOP_OK) return s;
+    std::memcpy(c->p, c->p_next, sizeof(double) * c->np);
+    return FOP_OK;
 }
 
-int fop_controller_create_baseline_for(const fop_robot *robot, const fop_baseline_params *p,
-                                       double dt, const fop_frac_config *frac,
-                                       fop_controller **out) {
-    return create_baseline(robot, p, dt, frac, out);
+int fop_controller_get_params(const fop_controller *c, double *p, int n) {
+    fop::clear_last_error();
+    if (!c || !p) return fop::fail(FOP_ERR_NULL, "fop_controller_get_params: NULL argument");
+    if (n < c->np)
+        return fop::fail(FOP_ERR_SIZE, "fop_controller_get_params: %d values needed, %d given",
+                         c->np, n);
+    std::memcpy(p, c->p, sizeof(double) * c->np);
+    return FOP_OK;
+}
+
+const fop_law_desc *fop_controller_law(const fop_controller *c) { return c ? c->law : nullptr; }
+
+int fop_controller_state(const fop_controller *c, double *x, int n) {
+    fop::clear_last_error();
+    if (!c || (!x && c->n_state > 0))
+        return fop::fail(FOP_ERR_NULL, "fop_controller_state: NULL argument");
+    if (n < c->n_state)
+        return fop::fail(FOP_ERR_SIZE, "fop_controller_state: %d values needed, %d given",
+                         c->n_state, n);
+    for (int i = 0; i < c->n_state; ++i) x[i] = c->x[i];
+    return FOP_OK;
 }
 
 int fop_controller_kind_of(const fop_controller *c) { return c ? c->kind : -1; }
@@ -190,33 +262,47 @@ int fop_controller_step(fop_controller *c, const double *q, const double *qd,
         return FOP_ERR_CONFIG;
     }
     const int n = c->nq;
-    int status = c->kind == FOP_CONTROLLER_BASELINE
-                     ? step_baseline(c, q, qd, q_des, qd_des, qdd_des)
-                     : step_foptsmc(c, q, qd, q_des, qd_des, qdd_des);
-    if (status != FOP_OK) return status;
-    const bool baseline = c->kind == FOP_CONTROLLER_BASELINE;
+    const fop_law_desc *d = c->law;
+    long long *iw = c->ws.iw();
+    double *w = c->ws.w();
+    for (int stage = 0; stage < 3; ++stage) {
+        const double **a = c->args + stage * c->n_arg;
+        a[0] = q;
+        a[1] = qd;
+        a[2] = q_des;
+        a[3] = qd_des;
+        a[4] = qdd_des;
+    }
+    if (c->channels > 0) {
+        if (d->signal.eval(c->args, c->ress, iw, w, 0) != 0) {
+            c->error = c->msg_signal;
+            return FOP_ERR_GENERATED;
+        }
+        c->frac.evaluate(c->u, c->d_alpha, c->uses_d1alpha ? c->d_1alpha : nullptr);
+    }
+    // Two generated stages for FoPtSMC (sigma and the powers, then tau), one for others.
+    if (d->surface.eval &&
+        d->surface.eval(c->args + c->n_arg, c->ress + c->n_res, iw, w, 0) != 0) {
+        c->error = c->msg_surface;
+        return FOP_ERR_GENERATED;
+    }
+    if (d->torque.eval(c->args + 2 * c->n_arg, c->ress + 2 * c->n_res, iw, w, 0) != 0) {
+        c->error = c->msg_torque;
+        return FOP_ERR_GENERATED;
+    }
     std::uint64_t bad_out = 0;
     for (int i = 0; i < n; ++i)
         bad_out |= fop::nonfinite_bit(c->tau_new[i]) | fop::nonfinite_bit(c->sigma_new[i]);
-    if (baseline)
-        for (int i = 0; i < n; ++i) bad_out |= fop::nonfinite_bit(c->khat_dot[i]);
     if (bad_out) {
         c->error = "fop_controller_step: the law produced a non-finite torque (state unchanged)";
         return FOP_ERR_NUMERIC;
     }
-    if (baseline) {
-        std::uint64_t overflow = 0;
-        for (int i = 0; i < n; ++i)
-            overflow |= fop::nonfinite_bit(c->khat[i] + c->dt * c->khat_dot[i]);
-        if (overflow) {
-            c->error = "fop_controller_step: the adaptive gain overflows (state unchanged)";
-            return FOP_ERR_NUMERIC;
-        }
+    if (!fop::all_finite(c->x_next, c->n_state)) {
+        c->error = c->msg_state;
+        return FOP_ERR_NUMERIC;
     }
-    c->frac.commit();
-    // Adaptive gain of the baseline (forward Euler at the controller rate; FoPtSMC has none).
-    if (baseline)
-        for (int i = 0; i < n; ++i) c->khat[i] += c->dt * c->khat_dot[i];
+    if (c->channels > 0) c->frac.commit();
+    for (int i = 0; i < c->n_state; ++i) c->x[i] = c->x_next[i];
     for (int i = 0; i < n; ++i) tau[i] = c->tau_new[i];
     if (sigma)
         for (int i = 0; i < n; ++i) sigma[i] = c->sigma_new[i];
@@ -226,14 +312,16 @@ int fop_controller_step(fop_controller *c, const double *q, const double *qd,
 
 void fop_controller_reset(fop_controller *c) {
     if (!c) return;
-    c->frac.reset();
-    for (int i = 0; i < c->nq; ++i) c->khat[i] = 0.0;
+    if (c->channels > 0) c->frac.reset();
+    for (int i = 0; i < c->n_state; ++i) c->x[i] = c->law->state_init;
     c->error = "";
 }
 
 void fop_controller_destroy(fop_controller *c) {
     if (!c) return;
     std::free(c->block);
+    std::free(c->args);
+    std::free(c->ress);
     c->~fop_controller();
     std::free(c);
 }

@@ -1,30 +1,47 @@
-// Controller object shared by controller.cpp, loop.cpp, realtime.cpp and bench.cpp.
+// Controller object shared by controller.cpp, loop.cpp, realtime.cpp and bench.cpp: one
+// generic controller for any law (fop_law_desc) on any robot.
 #ifndef FOP_CONTROLLER_HPP
 #define FOP_CONTROLLER_HPP
 
 #include "foptsmc.h"
-#include "fopgen_params.h"
 #include "fractional.hpp"
 #include "robot.hpp"
 #include "workspace.hpp"
 
-constexpr int kMaxParams =
-    FOPGEN_FOPTSMC_NP > FOPGEN_BASELINE_NP ? FOPGEN_FOPTSMC_NP : FOPGEN_BASELINE_NP;
-
 struct fop_controller {
-    int kind = FOP_CONTROLLER_FOPTSMC;
+    int kind = FOP_CONTROLLER_OTHER;
     const fop_robot *robot = nullptr;
+    const fop_law_desc *law = nullptr;
     int nq = 0;
     double dt = 0;
-    double p[kMaxParams] = {};  // law parameter vector, layout from generated code
-    // One block of (7 + FOPGEN_FOPTSMC_POWERS) nq doubles, allocated at create: khat
-    // (baseline state), then scratch (powers: foptsmc_surface's output).
+    int np = 0, n_state = 0, n_aux = 0, channels = 0;
+    bool uses_d1alpha = false;
+    // One block allocated at create: p (np), p_next (np, set_param's scratch), x, x_next
+    // (n_state), u, d_alpha, d_1alpha (channels), tau_new, sigma_new (nq), aux (n_aux).
     double *block = nullptr;
-    double *khat = nullptr, *sign = nullptr, *d_alpha = nullptr, *d_1alpha = nullptr,
-           *tau_new = nullptr, *sigma_new = nullptr, *khat_dot = nullptr, *powers = nullptr;
-    fop::FracEngine frac;       // FoPtSMC: D^a sign(e), D^(1+a) sign(e); baseline: D^a sign(s)
+    double *p = nullptr, *p_next = nullptr, *x = nullptr, *x_next = nullptr, *u = nullptr,
+           *d_alpha = nullptr, *d_1alpha = nullptr, *tau_new = nullptr, *sigma_new = nullptr,
+           *aux = nullptr;
+    // Argument and result tables of the three stages (sized from the work sizes at create):
+    // everything but the five measured/desired inputs is the controller's own memory and is
+    // written once at create; a step stores only q, qd, q_des, qd_des, qdd_des.
+    const double **args = nullptr;  // [3][n_arg]: signal, surface, torque
+    double **ress = nullptr;        // [3][n_res]
+    long long n_arg = 0, n_res = 0;
+    fop::FracEngine frac;  // D^alpha u, D^(1+alpha) u (laws with channels)
     fop::Workspace ws;
     const char *error = "";
+    // Step messages naming the law, formatted at create (a step never formats).
+    char msg_signal[96] = {}, msg_surface[96] = {}, msg_torque[96] = {}, msg_state[160] = {};
 };
+
+namespace fop {
+// Validate a law descriptor (message via fail()); FOP_OK or FOP_ERR_ROBOT / FOP_ERR_NULL.
+int law_check(const fop_law_desc *law);
+// Validate p[n] against the law's table (message via fail(), without clearing it first).
+int law_params_check(const fop_law_desc *law, const double *p, int n);
+// The built-in law called `name` generated for `robot`'s content hash, or NULL.
+const fop_law_desc *builtin_law_for(const fop_robot *robot, const char *name);
+}  // namespace fop
 
 #endif

@@ -3,6 +3,7 @@
 #include "loop_core.hpp"
 
 #include <cmath>
+#include <ctime>
 
 #include "controller.hpp"
 #include "loop.hpp"
@@ -122,7 +123,13 @@ int loop_core_control(LoopCore &L) {
         q = qm;
         qd = qdm;
     }
+    timespec t0{}, t1{};
+    if (L.time_step) clock_gettime(CLOCK_MONOTONIC, &t0);
     int s = fop_controller_step(L.c, q, qd, L.q_des, L.qd_des, L.qdd_des, L.tau_cmd, L.sigma);
+    if (L.time_step) {
+        clock_gettime(CLOCK_MONOTONIC, &t1);
+        L.step_ns = (t1.tv_sec - t0.tv_sec) * 1000000000LL + (t1.tv_nsec - t0.tv_nsec);
+    }
     if (s != FOP_OK) {
         L.stage = fop_controller_error(L.c);
         return s;

@@ -30,6 +30,9 @@ struct LoopCore {
            qdd_des[FOP_MAX_JOINTS] = {}, tau_cmd[FOP_MAX_JOINTS] = {}, tau[FOP_MAX_JOINTS] = {},
            sigma[FOP_MAX_JOINTS] = {};
     bool saturated[FOP_MAX_JOINTS] = {};
+    // fop_bench_loop: time the controller step (CLOCK_MONOTONIC) into step_ns.
+    bool time_step = false;
+    long long step_ns = 0;
     const char *stage = "";  // what failed (static text or the object's error message)
 };
 

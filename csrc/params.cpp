@@ -1,145 +1,132 @@
-// FoPtSMC parameters: Table 1 defaults, the phi bound, range validation (Section 5), the
-// generated predefined-time bounds (eq. 20, 28); the comparison controller's parameters.
+// The compatible typed API of the two original laws: the structs fop_foptsmc_params and
+// fop_baseline_params are their tables' rows in order (checked at compile time against the
+// generated layout), defaults and checks come from the built-in laws' tables
+// (symbolic/laws/foptsmc.py, baseline.py), the typed create functions call the generic
+// fop_controller_create; and the generated predefined-time bounds (eq. 20, 28).
 #include <cmath>
+#include <cstddef>
+#include <cstdlib>
+#include <cstring>
 
+#include "controller.hpp"
 #include "fopgen.h"
 #include "fopgen_params.h"
 #include "foptsmc.h"
 #include "params.hpp"
 #include "status.hpp"
 
-extern "C" {
+#define FOP_ROW(S, field, MACRO) \
+    static_assert(offsetof(S, field) == (MACRO) * sizeof(double), #S "." #field " is not row " #MACRO)
+FOP_ROW(fop_foptsmc_params, a1, FOPGEN_FOPTSMC_P_A1);
+FOP_ROW(fop_foptsmc_params, a2, FOPGEN_FOPTSMC_P_A2);
+FOP_ROW(fop_foptsmc_params, a3, FOPGEN_FOPTSMC_P_A3);
+FOP_ROW(fop_foptsmc_params, b1, FOPGEN_FOPTSMC_P_B1);
+FOP_ROW(fop_foptsmc_params, b2, FOPGEN_FOPTSMC_P_B2);
+FOP_ROW(fop_foptsmc_params, eta, FOPGEN_FOPTSMC_P_ETA);
+FOP_ROW(fop_foptsmc_params, mu, FOPGEN_FOPTSMC_P_MU);
+FOP_ROW(fop_foptsmc_params, alpha, FOPGEN_FOPTSMC_P_ALPHA);
+FOP_ROW(fop_foptsmc_params, phi1, FOPGEN_FOPTSMC_P_PHI1);
+FOP_ROW(fop_foptsmc_params, phi2, FOPGEN_FOPTSMC_P_PHI2);
+FOP_ROW(fop_foptsmc_params, phi3, FOPGEN_FOPTSMC_P_PHI3);
+FOP_ROW(fop_foptsmc_params, e_min, FOPGEN_FOPTSMC_P_E_MIN);
+FOP_ROW(fop_foptsmc_params, boundary_layer, FOPGEN_FOPTSMC_P_BOUNDARY_LAYER);
+FOP_ROW(fop_foptsmc_params, error_layer, FOPGEN_FOPTSMC_P_ERROR_LAYER);
+static_assert(sizeof(fop_foptsmc_params) == FOPGEN_FOPTSMC_NP * sizeof(double),
+              "fop_foptsmc_params has other fields than the law's table");
+FOP_ROW(fop_baseline_params, k1, FOPGEN_BASELINE_P_K1);
+FOP_ROW(fop_baseline_params, k2, FOPGEN_BASELINE_P_K2);
+FOP_ROW(fop_baseline_params, g1, FOPGEN_BASELINE_P_G1);
+FOP_ROW(fop_baseline_params, g2, FOPGEN_BASELINE_P_G2);
+FOP_ROW(fop_baseline_params, kappa0, FOPGEN_BASELINE_P_KAPPA0);
+FOP_ROW(fop_baseline_params, kappa1, FOPGEN_BASELINE_P_KAPPA1);
+FOP_ROW(fop_baseline_params, rho_a, FOPGEN_BASELINE_P_RHO_A);
+FOP_ROW(fop_baseline_params, alpha, FOPGEN_BASELINE_P_ALPHA);
+static_assert(sizeof(fop_baseline_params) == FOPGEN_BASELINE_NP * sizeof(double),
+              "fop_baseline_params has other fields than the law's table");
+#undef FOP_ROW
 
-void fop_foptsmc_params_default(fop_foptsmc_params *p) {
-    if (!p) return;
-    // Table 1.
-    p->a1 = 6.0;
-    p->a2 = 6.0;
-    p->a3 = 0.0002;
-    p->b1 = 30.0;
-    p->b2 = 30.0;
-    p->eta = 0.3;
-    p->mu = 0.1;
-    p->alpha = 0.01;
-    // Bound on |M^-1 (v_u + v_d)|, not in the paper; derivation in README ("phi bound").
-    p->phi1 = 3.7;
-    p->phi2 = 0.0;
-    p->phi3 = 0.61;
-    // The paper's rule for |e|^(-eta/2) at e = 0.
-    p->e_min = 0.0;
-    // sign(), as the paper (boundary layers are options beyond it).
-    p->boundary_layer = 0.0;
-    p->error_layer = 0.0;
-}
+namespace fop {
 
-}  // extern "C"
+void pack_params(const fop_foptsmc_params &in, double *p) { std::memcpy(p, &in, sizeof in); }
+void pack_params(const fop_baseline_params &in, double *p) { std::memcpy(p, &in, sizeof in); }
+
+}  // namespace fop
 
 namespace {
 
-struct Field {
-    const char *name;
-    double value;
-    double lo, hi;  // open interval (lo, hi), or [lo, hi) if closed_lo
-    bool closed_lo;
-};
+const fop_law_desc *builtin(const char *name) {
+    const fop_law_desc *d = fop_law_builtin(name);
+    if (!d) std::abort();  // generated/fopgen_laws.c always has both
+    return d;
+}
 
-template <size_t N>
-int check_fields(const Field (&fields)[N]) {
-    for (const Field &f : fields) {
-        if (!std::isfinite(f.value))
-            return fop::fail(FOP_ERR_NONFINITE, "parameter %s = %g is not finite", f.name,
-                             f.value);
-        const bool above = f.closed_lo ? f.value >= f.lo : f.value > f.lo;
-        if (!above || !(f.value < f.hi)) {
-            if (f.hi == INFINITY)
-                return fop::fail(FOP_ERR_PARAM, "parameter %s = %g must be %s %g", f.name,
-                                 f.value, f.closed_lo ? ">=" : ">", f.lo);
-            return fop::fail(FOP_ERR_PARAM, "parameter %s = %g must lie in (%g, %g)", f.name,
-                             f.value, f.lo, f.hi);
-        }
-    }
-    return FOP_OK;
+template <typename P>
+void fill_defaults(const char *law, P *p) {
+    if (!p) return;
+    double v[sizeof(P) / sizeof(double)];
+    fop_law_defaults(builtin(law), v, static_cast<int>(sizeof(P) / sizeof(double)));
+    std::memcpy(p, v, sizeof v);
+}
+
+template <typename P>
+int check_typed(const char *law, const P *p) {
+    fop::clear_last_error();
+    if (!p) return fop::fail(FOP_ERR_NULL, "parameters pointer is NULL");
+    double v[sizeof(P) / sizeof(double)];
+    fop::pack_params(*p, v);
+    return fop::law_params_check(builtin(law), v, static_cast<int>(sizeof(P) / sizeof(double)));
+}
+
+template <typename P>
+int create_typed(const char *fn, const char *law, const fop_robot *robot, const P *params,
+                 double dt, const fop_frac_config *frac, fop_controller **out) {
+    fop::clear_last_error();
+    if (!out) return fop::fail(FOP_ERR_NULL, "%s: out is NULL", fn);
+    *out = nullptr;
+    robot = fop::robot_or_default(robot);
+    const fop_law_desc *d = fop::builtin_law_for(robot, law);
+    if (!d)
+        return fop::fail(FOP_ERR_ROBOT,
+                         "%s: no built-in law %s for robot %s (the library's laws are generated "
+                         "for the PUMA 560): generate the law for this robot and create the "
+                         "controller with fop_controller_create (foptsmc.Controller does)", fn,
+                         law, robot->desc->name);
+    double v[sizeof(P) / sizeof(double)];
+    if (params) fop::pack_params(*params, v);
+    return fop_controller_create(robot, d, params ? v : nullptr,
+                                 static_cast<int>(sizeof(P) / sizeof(double)), dt, frac, out);
 }
 
 }  // namespace
 
 extern "C" {
 
-int fop_foptsmc_params_check(const fop_foptsmc_params *p) {
-    fop::clear_last_error();
-    if (!p) return fop::fail(FOP_ERR_NULL, "parameters pointer is NULL");
-    const Field fields[] = {
-        {"a1", p->a1, 0.0, INFINITY, false},   {"a2", p->a2, 0.0, INFINITY, false},
-        {"a3", p->a3, 0.0, INFINITY, false},   {"b1", p->b1, 0.0, INFINITY, false},
-        {"b2", p->b2, 0.0, INFINITY, false},   {"eta", p->eta, 0.0, 1.0, false},
-        {"mu", p->mu, 0.0, 1.0, false},        {"alpha", p->alpha, 0.0, 1.0, false},
-        {"phi1", p->phi1, 0.0, INFINITY, true}, {"phi2", p->phi2, 0.0, INFINITY, true},
-        {"phi3", p->phi3, 0.0, INFINITY, true}, {"e_min", p->e_min, 0.0, INFINITY, true},
-        {"boundary_layer", p->boundary_layer, 0.0, INFINITY, true},
-        {"error_layer", p->error_layer, 0.0, INFINITY, true},
-    };
-    return check_fields(fields);
+void fop_foptsmc_params_default(fop_foptsmc_params *p) { fill_defaults("foptsmc", p); }
+int fop_foptsmc_params_check(const fop_foptsmc_params *p) { return check_typed("foptsmc", p); }
+void fop_baseline_params_default(fop_baseline_params *p) { fill_defaults("baseline", p); }
+int fop_baseline_params_check(const fop_baseline_params *p) { return check_typed("baseline", p); }
+
+int fop_controller_create_foptsmc(const fop_foptsmc_params *p, double dt,
+                                  const fop_frac_config *frac, fop_controller **out) {
+    return create_typed("fop_controller_create_foptsmc", "foptsmc", nullptr, p, dt, frac, out);
 }
 
-void fop_baseline_params_default(fop_baseline_params *p) {
-    if (!p) return;
-    // shared/reference/baseline-controller.md starting values; README "comparison".
-    p->k1 = 1.0;
-    p->k2 = 0.2;
-    p->g1 = 1.8;
-    p->g2 = 1.5;
-    p->kappa0 = 0.5;
-    p->kappa1 = 5.0;
-    p->rho_a = 5.0;
-    p->alpha = 0.01;
+int fop_controller_create_baseline(const fop_baseline_params *p, double dt,
+                                   const fop_frac_config *frac, fop_controller **out) {
+    return create_typed("fop_controller_create_baseline", "baseline", nullptr, p, dt, frac, out);
 }
 
-int fop_baseline_params_check(const fop_baseline_params *p) {
-    fop::clear_last_error();
-    if (!p) return fop::fail(FOP_ERR_NULL, "parameters pointer is NULL");
-    const double g2 = std::isfinite(p->g2) ? p->g2 : 0.0;
-    const Field fields[] = {
-        {"k1", p->k1, 0.0, INFINITY, false},       {"k2", p->k2, 0.0, INFINITY, false},
-        {"g2", p->g2, 1.0, 2.0, false},            {"g1", p->g1, g2, INFINITY, false},
-        {"kappa0", p->kappa0, 0.0, INFINITY, true}, {"kappa1", p->kappa1, 0.0, INFINITY, false},
-        {"rho_a", p->rho_a, 0.0, INFINITY, true},  {"alpha", p->alpha, 0.0, 1.0, false},
-    };
-    return check_fields(fields);
+int fop_controller_create_foptsmc_for(const fop_robot *robot, const fop_foptsmc_params *p,
+                                      double dt, const fop_frac_config *frac,
+                                      fop_controller **out) {
+    return create_typed("fop_controller_create_foptsmc", "foptsmc", robot, p, dt, frac, out);
 }
 
-}  // extern "C"
-
-namespace fop {
-
-void pack_params(const fop_foptsmc_params &in, double *p) {
-    p[FOPGEN_FOPTSMC_P_A1] = in.a1;
-    p[FOPGEN_FOPTSMC_P_A2] = in.a2;
-    p[FOPGEN_FOPTSMC_P_A3] = in.a3;
-    p[FOPGEN_FOPTSMC_P_B1] = in.b1;
-    p[FOPGEN_FOPTSMC_P_B2] = in.b2;
-    p[FOPGEN_FOPTSMC_P_ETA] = in.eta;
-    p[FOPGEN_FOPTSMC_P_MU] = in.mu;
-    p[FOPGEN_FOPTSMC_P_PHI1] = in.phi1;
-    p[FOPGEN_FOPTSMC_P_PHI2] = in.phi2;
-    p[FOPGEN_FOPTSMC_P_PHI3] = in.phi3;
-    p[FOPGEN_FOPTSMC_P_E_MIN] = in.e_min;
-    p[FOPGEN_FOPTSMC_P_BOUNDARY_LAYER] = in.boundary_layer;
-    p[FOPGEN_FOPTSMC_P_ERROR_LAYER] = in.error_layer;
+int fop_controller_create_baseline_for(const fop_robot *robot, const fop_baseline_params *p,
+                                       double dt, const fop_frac_config *frac,
+                                       fop_controller **out) {
+    return create_typed("fop_controller_create_baseline", "baseline", robot, p, dt, frac, out);
 }
-
-void pack_params(const fop_baseline_params &in, double *p) {
-    p[FOPGEN_BASELINE_P_K1] = in.k1;
-    p[FOPGEN_BASELINE_P_K2] = in.k2;
-    p[FOPGEN_BASELINE_P_G1] = in.g1;
-    p[FOPGEN_BASELINE_P_G2] = in.g2;
-    p[FOPGEN_BASELINE_P_KAPPA0] = in.kappa0;
-    p[FOPGEN_BASELINE_P_KAPPA1] = in.kappa1;
-    p[FOPGEN_BASELINE_P_RHO_A] = in.rho_a;
-}
-
-}  // namespace fop
-
-extern "C" {
 
 int fop_foptsmc_predefined_time_bound(const fop_foptsmc_params *params, int n, double *t1,
                                       double *t2) {

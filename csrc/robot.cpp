@@ -8,13 +8,18 @@
 #include <new>
 #include <vector>
 
+#include "fopgen_abi.h"
 #include "fopgen_params.h"
 #include "status.hpp"
+
+static_assert(FOP_ROBOT_ABI_VERSION == FOPGEN_ROBOT_ABI_VERSION,
+              "foptsmc.h's FOP_ROBOT_ABI_VERSION differs from the generated code's "
+              "(symbolic/descriptor.py): regenerate generated/");
 
 namespace {
 
 // Expected shape of one input or output.
-enum Shape { kEnd = 0, kVec, kMat, kScalar, kFoptsmcP, kBaselineP, kPlantP, kPowers };
+enum Shape { kEnd = 0, kVec, kMat, kScalar, kPlantP };
 
 struct Spec {
     const char *field;
@@ -30,17 +35,7 @@ const Spec kSpecs[] = {
     {"gravity", &fop_robot_desc::gravity, false, {kVec}, {kVec}},
     {"coriolis", &fop_robot_desc::coriolis, true, {kVec, kVec}, {kMat}},
     {"plant", &fop_robot_desc::plant, false, {kScalar, kVec, kVec, kVec, kPlantP}, {kMat, kVec}},
-    {"foptsmc_switch", &fop_robot_desc::foptsmc_switch, false, {kVec, kVec, kFoptsmcP}, {kVec}},
-    {"foptsmc_law", &fop_robot_desc::foptsmc_law, false,
-     {kVec, kVec, kVec, kVec, kVec, kVec, kVec, kFoptsmcP}, {kVec, kVec}},
-    {"baseline_switch", &fop_robot_desc::baseline_switch, false,
-     {kVec, kVec, kVec, kVec, kBaselineP}, {kVec}},
-    {"baseline_law", &fop_robot_desc::baseline_law, false,
-     {kVec, kVec, kVec, kVec, kVec, kVec, kVec, kBaselineP}, {kVec, kVec, kVec}},
-    {"foptsmc_surface", &fop_robot_desc::foptsmc_surface, false,
-     {kVec, kVec, kVec, kVec, kVec, kFoptsmcP}, {kVec, kPowers}},
-    {"foptsmc_torque", &fop_robot_desc::foptsmc_torque, false,
-     {kVec, kVec, kVec, kVec, kVec, kVec, kVec, kPowers, kFoptsmcP}, {kVec}},
+    {"inverse_dynamics", &fop_robot_desc::inverse_dynamics, false, {kVec, kVec, kVec}, {kVec}},
 };
 
 void dims(Shape s, int n, long long *rows, long long *cols) {
@@ -49,10 +44,7 @@ void dims(Shape s, int n, long long *rows, long long *cols) {
         case kVec: *rows = n; break;
         case kMat: *rows = n; *cols = n; break;
         case kScalar: *rows = 1; break;
-        case kFoptsmcP: *rows = FOPGEN_FOPTSMC_NP; break;
-        case kBaselineP: *rows = FOPGEN_BASELINE_NP; break;
         case kPlantP: *rows = FOPGEN_PLANT_NP; break;
-        case kPowers: *rows = static_cast<long long>(FOPGEN_FOPTSMC_POWERS) * n; break;
         default: *rows = 0; break;
     }
 }

@@ -74,6 +74,11 @@ class Workspace {
         return f.eval(arg_, res_, iw_, w_, 0) == 0 ? FOP_OK : FOP_ERR_GENERATED;
     }
 
+    // Scratch of the generated calls, for callers that keep argument tables of their own
+    // (the controller's per-stage tables, filled once at create).
+    long long *iw() { return iw_; }
+    double *w() { return w_; }
+
   private:
     const double **arg_ = nullptr;
     double **res_ = nullptr;

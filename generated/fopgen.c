@@ -31,10 +31,6 @@ extern "C" {
 /* Add prefix to internal symbols */
 #define casadi_f0 CASADI_PREFIX(f0)
 #define casadi_f1 CASADI_PREFIX(f1)
-#define casadi_f10 CASADI_PREFIX(f10)
-#define casadi_f11 CASADI_PREFIX(f11)
-#define casadi_f12 CASADI_PREFIX(f12)
-#define casadi_f13 CASADI_PREFIX(f13)
 #define casadi_f2 CASADI_PREFIX(f2)
 #define casadi_f3 CASADI_PREFIX(f3)
 #define casadi_f4 CASADI_PREFIX(f4)
@@ -42,15 +38,10 @@ extern "C" {
 #define casadi_f6 CASADI_PREFIX(f6)
 #define casadi_f7 CASADI_PREFIX(f7)
 #define casadi_f8 CASADI_PREFIX(f8)
-#define casadi_f9 CASADI_PREFIX(f9)
-#define casadi_fabs CASADI_PREFIX(fabs)
 #define casadi_s0 CASADI_PREFIX(s0)
 #define casadi_s1 CASADI_PREFIX(s1)
 #define casadi_s2 CASADI_PREFIX(s2)
 #define casadi_s3 CASADI_PREFIX(s3)
-#define casadi_s4 CASADI_PREFIX(s4)
-#define casadi_s5 CASADI_PREFIX(s5)
-#define casadi_sign CASADI_PREFIX(sign)
 #define casadi_sq CASADI_PREFIX(sq)
 
 /* Symbol visibility in DLLs */
@@ -70,17 +61,6 @@ extern "C" {
 
 casadi_real casadi_sq(casadi_real x) { return x*x;}
 
-casadi_real casadi_sign(casadi_real x) { return x<0 ? -1 : x>0 ? 1 : x;}
-
-casadi_real casadi_fabs(casadi_real x) {
-/* Pre-c99 compatibility */
-#if __STDC_VERSION__ < 199901L
-  return x>0 ? x : -x;
-#else
-  return fabs(x);
-#endif
-}
-
 /* Configuration this file was compiled with */
 CASADI_SYMBOL_EXPORT void fopgen_casadi_version(int* major, int* minor, int* patch) {
   *major = 3;
@@ -93,9 +73,7 @@ CASADI_SYMBOL_EXPORT int fopgen_casadi_real_size(void) { return (int) sizeof(cas
 static const casadi_int casadi_s0[3] = {3, 1, 1};
 static const casadi_int casadi_s1[3] = {3, 3, 1};
 static const casadi_int casadi_s2[3] = {1, 1, 1};
-static const casadi_int casadi_s3[3] = {13, 1, 1};
-static const casadi_int casadi_s4[3] = {7, 1, 1};
-static const casadi_int casadi_s5[3] = {12, 1, 1};
+static const casadi_int casadi_s3[3] = {14, 1, 1};
 
 /* fopgen_mass:(q[3])->(M[3x3]) */
 static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
@@ -1297,138 +1275,343 @@ CASADI_SYMBOL_EXPORT int fopgen_plant_work_bytes(casadi_int *sz_arg, casadi_int*
   return 0;
 }
 
-/* fopgen_foptsmc_switch:(q[3],q_des[3],p[13])->(sign_e[3]) */
+/* fopgen_inverse_dynamics:(q[3],qd[3],a[3])->(tau[3]) */
 static int casadi_f5(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
-  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10;
-  a00=0.;
-  a01=arg[2]? arg[2][12] : 0;
-  a00=(a00<a01);
-  a02=1.;
-  a03=arg[0]? arg[0][0] : 0;
-  a04=arg[1]? arg[1][0] : 0;
-  a03=(a03-a04);
-  a01=(a00?a01:0);
-  a04=(!a00);
-  a05=(a04?a02:0);
-  a01=(a01+a05);
-  a05=(a03/a01);
-  a06=(a02<a05);
-  a07=(a06?a02:0);
-  a06=(!a06);
-  a08=-1.;
-  a09=(a05<a08);
-  a10=(a09?a08:0);
-  a09=(!a09);
-  a09=(a09?a05:0);
-  a10=(a10+a09);
-  a06=(a06?a10:0);
+  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
+  casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
+  casadi_real a24, a25, a26, a27, a28, a29, a30, a31, a32, a33, a34, a35;
+  casadi_real a36, a37;
+  a00=5.0000000000000000e-01;
+  a01=2.9799999999999999e-01;
+  a02=arg[0]? arg[0][1] : 0;
+  a03=sin(a02);
+  a04=arg[0]? arg[0][2] : 0;
+  a05=cos(a04);
+  a06=(a03*a05);
+  a02=cos(a02);
+  a04=sin(a04);
+  a07=(a02*a04);
+  a08=(a06+a07);
+  a09=(2.*a08);
+  a10=(a05*a02);
+  a11=(a04*a03);
+  a10=(a10-a11);
+  a11=(a09*a10);
+  a12=(a01*a11);
+  a13=1.3799999999999999e+00;
+  a14=(2.*a02);
+  a14=(a14*a03);
+  a14=(a13*a14);
+  a12=(a12-a14);
+  a14=(a02*a05);
+  a15=(a03*a04);
+  a14=(a14-a15);
+  a15=-2.1299999999999999e-02;
+  a16=(a15*a10);
+  a16=(a14*a16);
+  a17=(a15*a08);
+  a18=(a05*a03);
+  a19=(a04*a02);
+  a18=(a18+a19);
+  a19=(a17*a18);
+  a16=(a16-a19);
+  a12=(a12+a16);
+  a16=-1.4200000000000001e-02;
+  a19=(a16*a02);
+  a19=(a02*a19);
+  a16=(a16*a03);
+  a20=(a16*a03);
+  a19=(a19-a20);
+  a12=(a12+a19);
+  a19=-1.0000000000000000e-04;
+  a20=(a19*a11);
+  a12=(a12+a20);
+  a20=3.7200000000000000e-01;
+  a21=(a20*a02);
+  a22=(a21*a10);
+  a23=(a20*a03);
+  a23=(a08*a23);
+  a22=(a22-a23);
+  a23=-1.0999999999999999e-02;
+  a24=(a23*a03);
+  a24=(a14*a24);
+  a25=(a23*a02);
+  a26=(a25*a18);
+  a24=(a24+a26);
+  a22=(a22-a24);
+  a24=1.2500000000000000e-03;
+  a11=(a24*a11);
+  a22=(a22+a11);
+  a11=1.2400000000000000e-03;
+  a26=(a11*a02);
+  a27=(a26*a10);
+  a28=(a11*a03);
+  a28=(a08*a28);
+  a27=(a27-a28);
+  a22=(a22+a27);
+  a27=-5.8000000000000000e-05;
+  a28=(a27*a10);
+  a28=(a14*a28);
+  a29=(a27*a08);
+  a30=(a29*a18);
+  a28=(a28-a30);
+  a22=(a22+a28);
+  a22=(2.*a22);
+  a12=(a12+a22);
+  a12=(a00*a12);
+  a22=arg[1]? arg[1][1] : 0;
+  a28=(a12*a22);
+  a09=(a09*a14);
+  a30=(a01*a09);
+  a15=(a15*a14);
+  a15=(a14*a15);
   a07=(a07+a06);
-  a07=(a00?a07:0);
-  a03=casadi_sign(a03);
-  a03=(a04?a03:0);
-  a07=(a07+a03);
-  if (res[0]!=0) res[0][0]=a07;
-  a07=arg[0]? arg[0][1] : 0;
-  a03=arg[1]? arg[1][1] : 0;
-  a07=(a07-a03);
-  a03=(a07/a01);
-  a06=(a02<a03);
-  a10=(a06?a02:0);
-  a06=(!a06);
-  a09=(a03<a08);
-  a05=(a09?a08:0);
-  a09=(!a09);
-  a09=(a09?a03:0);
-  a05=(a05+a09);
-  a06=(a06?a05:0);
-  a10=(a10+a06);
-  a10=(a00?a10:0);
-  a07=casadi_sign(a07);
-  a07=(a04?a07:0);
-  a10=(a10+a07);
-  if (res[0]!=0) res[0][1]=a10;
-  a10=arg[0]? arg[0][2] : 0;
-  a07=arg[1]? arg[1][2] : 0;
-  a10=(a10-a07);
-  a01=(a10/a01);
-  a07=(a02<a01);
-  a02=(a07?a02:0);
-  a07=(!a07);
-  a06=(a01<a08);
-  a08=(a06?a08:0);
-  a06=(!a06);
-  a06=(a06?a01:0);
-  a08=(a08+a06);
-  a07=(a07?a08:0);
-  a02=(a02+a07);
-  a00=(a00?a02:0);
-  a10=casadi_sign(a10);
-  a04=(a04?a10:0);
-  a00=(a00+a04);
-  if (res[0]!=0) res[0][2]=a00;
+  a06=(a17*a07);
+  a15=(a15-a06);
+  a30=(a30+a15);
+  a15=(a19*a09);
+  a30=(a30+a15);
+  a15=(a21*a14);
+  a06=(a25*a07);
+  a15=(a15-a06);
+  a09=(a24*a09);
+  a15=(a15+a09);
+  a09=(a26*a14);
+  a15=(a15+a09);
+  a27=(a27*a14);
+  a27=(a14*a27);
+  a09=(a29*a07);
+  a27=(a27-a09);
+  a15=(a15+a27);
+  a15=(2.*a15);
+  a30=(a30+a15);
+  a30=(a00*a30);
+  a15=arg[1]? arg[1][2] : 0;
+  a27=(a30*a15);
+  a28=(a28+a27);
+  a27=arg[1]? arg[1][0] : 0;
+  a28=(a28*a27);
+  a12=(a12*a27);
+  a09=6.8999999999999995e-01;
+  a06=(a09*a02);
+  a31=-1.3400000000000001e-01;
+  a32=(a31*a18);
+  a06=(a06-a32);
+  a33=2.3800000000000002e-02;
+  a34=(a33*a03);
+  a06=(a06-a34);
+  a34=-3.7900000000000000e-03;
+  a10=(a34*a10);
+  a06=(a06+a10);
+  a35=4.3100000000000001e-04;
+  a18=(a35*a18);
+  a06=(a06+a18);
+  a06=(a06*a22);
+  a06=(a12+a06);
+  a36=(a34*a14);
+  a37=(a31*a07);
+  a36=(a36-a37);
+  a07=(a35*a07);
+  a36=(a36+a07);
+  a10=(a10-a32);
+  a10=(a10+a18);
+  a18=(a36+a10);
+  a18=(a00*a18);
+  a18=(a18*a15);
+  a06=(a06+a18);
+  a06=(a06*a22);
+  a28=(a28+a06);
+  a30=(a30*a27);
+  a06=(a10+a36);
+  a06=(a00*a06);
+  a06=(a06*a22);
+  a06=(a30+a06);
+  a18=(a36*a15);
+  a06=(a06+a18);
+  a06=(a06*a15);
+  a28=(a28+a06);
+  a06=2.5699999999999998e+00;
+  a18=casadi_sq(a02);
+  a13=(a13*a18);
+  a06=(a06+a13);
+  a13=casadi_sq(a08);
+  a01=(a01*a13);
+  a06=(a06+a01);
+  a17=(a17*a14);
+  a06=(a06+a17);
+  a16=(a16*a02);
+  a06=(a06+a16);
+  a19=(a19*a13);
+  a06=(a06+a19);
+  a21=(a21*a08);
+  a25=(a25*a14);
+  a21=(a21+a25);
+  a13=(a24*a13);
+  a21=(a21+a13);
+  a26=(a26*a08);
+  a21=(a21+a26);
+  a29=(a29*a14);
+  a21=(a21+a29);
+  a21=(2.*a21);
+  a06=(a06+a21);
+  a21=arg[2]? arg[2][0] : 0;
+  a06=(a06*a21);
+  a09=(a09*a03);
+  a31=(a31*a14);
+  a09=(a09+a31);
+  a33=(a33*a02);
+  a09=(a09+a33);
+  a34=(a34*a08);
+  a09=(a09+a34);
+  a35=(a35*a14);
+  a09=(a09-a35);
+  a33=arg[2]? arg[2][1] : 0;
+  a29=(a09*a33);
+  a06=(a06+a29);
+  a31=(a31+a34);
+  a31=(a31-a35);
+  a35=arg[2]? arg[2][2] : 0;
+  a34=(a31*a35);
+  a06=(a06+a34);
+  a28=(a28+a06);
+  if (res[0]!=0) res[0][0]=a28;
+  a28=(a36-a10);
+  a28=(a00*a28);
+  a06=(a28*a15);
+  a06=(a06-a12);
+  a06=(a06*a27);
+  a12=(a20*a05);
+  a34=(a23*a04);
+  a12=(a12-a34);
+  a34=(a11*a05);
+  a12=(a12+a34);
+  a34=(a12*a15);
+  a29=(a34*a22);
+  a06=(a06+a29);
+  a28=(a28*a27);
+  a12=(a12*a22);
+  a28=(a28+a12);
+  a28=(a28+a34);
+  a28=(a28*a15);
+  a06=(a06+a28);
+  a28=-3.7200000000000003e+01;
+  a28=(a28*a02);
+  a02=1.0200000000000000e+00;
+  a02=(a02*a03);
+  a28=(a28+a02);
+  a02=-8.4399999999999995e+00;
+  a02=(a02*a08);
+  a03=2.4900000000000000e-01;
+  a03=(a03*a14);
+  a02=(a02+a03);
+  a03=-2.8199999999999999e-02;
+  a03=(a03*a08);
+  a02=(a02+a03);
+  a28=(a28+a02);
+  a06=(a06+a28);
+  a09=(a09*a21);
+  a28=6.7930000000000001e+00;
+  a20=(a20*a04);
+  a23=(a23*a05);
+  a05=(a20+a23);
+  a05=(a05+a24);
+  a11=(a11*a04);
+  a05=(a05+a11);
+  a05=(2.*a05);
+  a28=(a28+a05);
+  a28=(a28*a33);
+  a09=(a09+a28);
+  a28=3.3300000000000002e-01;
+  a20=(a20+a28);
+  a20=(a20+a23);
+  a20=(a20+a11);
+  a11=2.5000000000000001e-03;
+  a20=(a20+a11);
+  a11=(a20*a35);
+  a09=(a09+a11);
+  a06=(a06+a09);
+  if (res[0]!=0) res[0][1]=a06;
+  a10=(a10-a36);
+  a00=(a00*a10);
+  a10=(a00*a22);
+  a10=(a10-a30);
+  a10=(a10*a27);
+  a00=(a00*a27);
+  a00=(a00-a12);
+  a00=(a00*a22);
+  a10=(a10+a00);
+  a10=(a10+a02);
+  a31=(a31*a21);
+  a20=(a20*a33);
+  a31=(a31+a20);
+  a20=1.1624999999999999e+00;
+  a20=(a20*a35);
+  a31=(a31+a20);
+  a10=(a10+a31);
+  if (res[0]!=0) res[0][2]=a10;
   return 0;
 }
 
-CASADI_SYMBOL_EXPORT int fopgen_foptsmc_switch(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+CASADI_SYMBOL_EXPORT int fopgen_inverse_dynamics(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
   return casadi_f5(arg, res, iw, w, mem);
 }
 
-CASADI_SYMBOL_EXPORT int fopgen_foptsmc_switch_checkout(void) {
+CASADI_SYMBOL_EXPORT int fopgen_inverse_dynamics_checkout(void) {
   return 0;
 }
 
-CASADI_SYMBOL_EXPORT void fopgen_foptsmc_switch_release(int mem) {
+CASADI_SYMBOL_EXPORT void fopgen_inverse_dynamics_release(int mem) {
 }
 
-CASADI_SYMBOL_EXPORT void fopgen_foptsmc_switch_incref(void) {
+CASADI_SYMBOL_EXPORT void fopgen_inverse_dynamics_incref(void) {
 }
 
-CASADI_SYMBOL_EXPORT void fopgen_foptsmc_switch_decref(void) {
+CASADI_SYMBOL_EXPORT void fopgen_inverse_dynamics_decref(void) {
 }
 
-CASADI_SYMBOL_EXPORT casadi_int fopgen_foptsmc_switch_n_in(void) { return 3;}
+CASADI_SYMBOL_EXPORT casadi_int fopgen_inverse_dynamics_n_in(void) { return 3;}
 
-CASADI_SYMBOL_EXPORT casadi_int fopgen_foptsmc_switch_n_out(void) { return 1;}
+CASADI_SYMBOL_EXPORT casadi_int fopgen_inverse_dynamics_n_out(void) { return 1;}
 
-CASADI_SYMBOL_EXPORT casadi_real fopgen_foptsmc_switch_default_in(casadi_int i) {
+CASADI_SYMBOL_EXPORT casadi_real fopgen_inverse_dynamics_default_in(casadi_int i) {
   switch (i) {
     default: return 0;
   }
 }
 
-CASADI_SYMBOL_EXPORT const char* fopgen_foptsmc_switch_name_in(casadi_int i) {
+CASADI_SYMBOL_EXPORT const char* fopgen_inverse_dynamics_name_in(casadi_int i) {
   switch (i) {
     case 0: return "q";
-    case 1: return "q_des";
-    case 2: return "p";
+    case 1: return "qd";
+    case 2: return "a";
     default: return 0;
   }
 }
 
-CASADI_SYMBOL_EXPORT const char* fopgen_foptsmc_switch_name_out(casadi_int i) {
+CASADI_SYMBOL_EXPORT const char* fopgen_inverse_dynamics_name_out(casadi_int i) {
   switch (i) {
-    case 0: return "sign_e";
+    case 0: return "tau";
     default: return 0;
   }
 }
 
-CASADI_SYMBOL_EXPORT const casadi_int* fopgen_foptsmc_switch_sparsity_in(casadi_int i) {
+CASADI_SYMBOL_EXPORT const casadi_int* fopgen_inverse_dynamics_sparsity_in(casadi_int i) {
   switch (i) {
     case 0: return casadi_s0;
     case 1: return casadi_s0;
-    case 2: return casadi_s3;
+    case 2: return casadi_s0;
     default: return 0;
   }
 }
 
-CASADI_SYMBOL_EXPORT const casadi_int* fopgen_foptsmc_switch_sparsity_out(casadi_int i) {
+CASADI_SYMBOL_EXPORT const casadi_int* fopgen_inverse_dynamics_sparsity_out(casadi_int i) {
   switch (i) {
     case 0: return casadi_s0;
     default: return 0;
   }
 }
 
-CASADI_SYMBOL_EXPORT int fopgen_foptsmc_switch_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+CASADI_SYMBOL_EXPORT int fopgen_inverse_dynamics_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
   if (sz_arg) *sz_arg = 3;
   if (sz_res) *sz_res = 1;
   if (sz_iw) *sz_iw = 0;
@@ -1436,7 +1619,7 @@ CASADI_SYMBOL_EXPORT int fopgen_foptsmc_switch_work(casadi_int *sz_arg, casadi_i
   return 0;
 }
 
-CASADI_SYMBOL_EXPORT int fopgen_foptsmc_switch_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+CASADI_SYMBOL_EXPORT int fopgen_inverse_dynamics_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
   if (sz_arg) *sz_arg = 3*sizeof(const casadi_real*);
   if (sz_res) *sz_res = 1*sizeof(casadi_real*);
   if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
@@ -1444,2235 +1627,8 @@ CASADI_SYMBOL_EXPORT int fopgen_foptsmc_switch_work_bytes(casadi_int *sz_arg, ca
   return 0;
 }
 
-/* fopgen_foptsmc_law:(q[3],qd[3],q_des[3],qd_des[3],qdd_des[3],d_alpha_sign_e[3],d_1alpha_sign_e[3],p[13])->(tau[3],sigma[3]) */
-static int casadi_f6(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
-  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
-  casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
-  casadi_real a24, a25, a26, a27, a28, a29, a30, a31, a32, a33, a34, a35;
-  casadi_real a36, a37, a38, a39, a40, a41, a42, a43, a44, a45, a46, a47;
-  casadi_real a48, a49, a50, a51, a52, a53, a54;
-  a00=5.0000000000000000e-01;
-  a01=2.9799999999999999e-01;
-  a02=arg[0]? arg[0][1] : 0;
-  a03=sin(a02);
-  a04=arg[0]? arg[0][2] : 0;
-  a05=cos(a04);
-  a06=(a03*a05);
-  a07=cos(a02);
-  a08=sin(a04);
-  a09=(a07*a08);
-  a10=(a06+a09);
-  a11=(2.*a10);
-  a12=(a05*a07);
-  a13=(a08*a03);
-  a12=(a12-a13);
-  a13=(a11*a12);
-  a14=(a01*a13);
-  a15=1.3799999999999999e+00;
-  a16=(2.*a07);
-  a16=(a16*a03);
-  a16=(a15*a16);
-  a14=(a14-a16);
-  a16=(a07*a05);
-  a17=(a03*a08);
-  a16=(a16-a17);
-  a17=-2.1299999999999999e-02;
-  a18=(a17*a12);
-  a18=(a16*a18);
-  a19=(a17*a10);
-  a20=(a05*a03);
-  a21=(a08*a07);
-  a20=(a20+a21);
-  a21=(a19*a20);
-  a18=(a18-a21);
-  a14=(a14+a18);
-  a18=-1.4200000000000001e-02;
-  a21=(a18*a07);
-  a21=(a07*a21);
-  a18=(a18*a03);
-  a22=(a18*a03);
-  a21=(a21-a22);
-  a14=(a14+a21);
-  a21=-1.0000000000000000e-04;
-  a22=(a21*a13);
-  a14=(a14+a22);
-  a22=3.7200000000000000e-01;
-  a23=(a22*a07);
-  a24=(a23*a12);
-  a25=(a22*a03);
-  a25=(a10*a25);
-  a24=(a24-a25);
-  a25=-1.0999999999999999e-02;
-  a26=(a25*a03);
-  a26=(a16*a26);
-  a27=(a25*a07);
-  a28=(a27*a20);
-  a26=(a26+a28);
-  a24=(a24-a26);
-  a26=1.2500000000000000e-03;
-  a13=(a26*a13);
-  a24=(a24+a13);
-  a13=1.2400000000000000e-03;
-  a28=(a13*a07);
-  a29=(a28*a12);
-  a30=(a13*a03);
-  a30=(a10*a30);
-  a29=(a29-a30);
-  a24=(a24+a29);
-  a29=-5.8000000000000000e-05;
-  a30=(a29*a12);
-  a30=(a16*a30);
-  a31=(a29*a10);
-  a32=(a31*a20);
-  a30=(a30-a32);
-  a24=(a24+a30);
-  a24=(2.*a24);
-  a14=(a14+a24);
-  a14=(a00*a14);
-  a24=arg[1]? arg[1][1] : 0;
-  a30=(a14*a24);
-  a11=(a11*a16);
-  a32=(a01*a11);
-  a17=(a17*a16);
-  a17=(a16*a17);
-  a09=(a09+a06);
-  a06=(a19*a09);
-  a17=(a17-a06);
-  a32=(a32+a17);
-  a17=(a21*a11);
-  a32=(a32+a17);
-  a17=(a23*a16);
-  a06=(a27*a09);
-  a17=(a17-a06);
-  a11=(a26*a11);
-  a17=(a17+a11);
-  a11=(a28*a16);
-  a17=(a17+a11);
-  a29=(a29*a16);
-  a29=(a16*a29);
-  a11=(a31*a09);
-  a29=(a29-a11);
-  a17=(a17+a29);
-  a17=(2.*a17);
-  a32=(a32+a17);
-  a32=(a00*a32);
-  a17=arg[1]? arg[1][2] : 0;
-  a29=(a32*a17);
-  a30=(a30+a29);
-  a29=arg[1]? arg[1][0] : 0;
-  a30=(a30*a29);
-  a14=(a14*a29);
-  a11=6.8999999999999995e-01;
-  a06=(a11*a07);
-  a33=-1.3400000000000001e-01;
-  a34=(a33*a20);
-  a06=(a06-a34);
-  a35=2.3800000000000002e-02;
-  a36=(a35*a03);
-  a06=(a06-a36);
-  a36=-3.7900000000000000e-03;
-  a12=(a36*a12);
-  a06=(a06+a12);
-  a37=4.3100000000000001e-04;
-  a20=(a37*a20);
-  a06=(a06+a20);
-  a06=(a06*a24);
-  a06=(a14+a06);
-  a38=(a36*a16);
-  a39=(a33*a09);
-  a38=(a38-a39);
-  a09=(a37*a09);
-  a38=(a38+a09);
-  a12=(a12-a34);
-  a12=(a12+a20);
-  a20=(a38+a12);
-  a20=(a00*a20);
-  a20=(a20*a17);
-  a06=(a06+a20);
-  a06=(a06*a24);
-  a30=(a30+a06);
-  a32=(a32*a29);
-  a06=(a12+a38);
-  a06=(a00*a06);
-  a06=(a06*a24);
-  a06=(a32+a06);
-  a20=(a38*a17);
-  a06=(a06+a20);
-  a06=(a06*a17);
-  a30=(a30+a06);
-  a06=2.5699999999999998e+00;
-  a20=casadi_sq(a07);
-  a15=(a15*a20);
-  a06=(a06+a15);
-  a15=casadi_sq(a10);
-  a01=(a01*a15);
-  a06=(a06+a01);
-  a19=(a19*a16);
-  a06=(a06+a19);
-  a18=(a18*a07);
-  a06=(a06+a18);
-  a21=(a21*a15);
-  a06=(a06+a21);
-  a23=(a23*a10);
-  a27=(a27*a16);
-  a23=(a23+a27);
-  a15=(a26*a15);
-  a23=(a23+a15);
-  a28=(a28*a10);
-  a23=(a23+a28);
-  a31=(a31*a16);
-  a23=(a23+a31);
-  a23=(2.*a23);
-  a06=(a06+a23);
-  a23=arg[4]? arg[4][0] : 0;
-  a31=arg[0]? arg[0][0] : 0;
-  a28=arg[2]? arg[2][0] : 0;
-  a28=(a31-a28);
-  a15=casadi_fabs(a28);
-  a27=0.;
-  a21=(a15==a27);
-  a18=(!a21);
-  a19=arg[7]? arg[7][0] : 0;
-  a01=1.;
-  a20=arg[7]? arg[7][5] : 0;
-  a34=2.;
-  a20=(a20/a34);
-  a09=(a01+a20);
-  a09=(a19*a09);
-  a21=(a21?a01:0);
-  a39=(a18?a15:0);
-  a21=(a21+a39);
-  a21=log(a21);
-  a21=(a20*a21);
-  a21=exp(a21);
-  a39=(a09*a21);
-  a40=arg[3]? arg[3][0] : 0;
-  a40=(a29-a40);
-  a39=(a39*a40);
-  a39=(a18?a39:0);
-  a23=(a23-a39);
-  a39=arg[7]? arg[7][1] : 0;
-  a41=(a01-a20);
-  a41=(a39*a41);
-  a42=arg[7]? arg[7][10] : 0;
-  a43=(a42==a27);
-  a44=(!a43);
-  a43=(a43?a01:0);
-  a42=(a44?a42:0);
-  a43=(a43+a42);
-  a43=log(a43);
-  a43=(a20*a43);
-  a43=exp(a43);
-  a44=(a44?a43:0);
-  a43=(a18?a21:0);
-  a42=(a44<=a43);
-  a45=(a27<a43);
-  a43=(a45?a43:0);
-  a46=(!a45);
-  a46=(a46?a01:0);
-  a43=(a43+a46);
-  a46=(1./a43);
-  a46=(a45?a46:0);
-  a46=(a42?a46:0);
-  a42=(!a42);
-  a47=(a27<a44);
-  a48=(a47?a44:0);
-  a49=(!a47);
-  a49=(a49?a01:0);
-  a48=(a48+a49);
-  a48=(1./a48);
-  a47=(a47?a48:0);
-  a42=(a42?a47:0);
-  a46=(a46+a42);
-  a46=(a41*a46);
-  a46=(a46*a40);
-  a23=(a23-a46);
-  a46=arg[7]? arg[7][2] : 0;
-  a42=arg[6]? arg[6][0] : 0;
-  a42=(a46*a42);
-  a23=(a23-a42);
-  a42=arg[7]? arg[7][7] : 0;
-  a48=arg[7]? arg[7][8] : 0;
-  a31=casadi_sq(a31);
-  a49=casadi_sq(a02);
-  a31=(a31+a49);
-  a49=casadi_sq(a04);
-  a31=(a31+a49);
-  a31=sqrt(a31);
-  a48=(a48*a31);
-  a42=(a42+a48);
-  a48=arg[7]? arg[7][9] : 0;
-  a31=casadi_sq(a29);
-  a49=casadi_sq(a24);
-  a31=(a31+a49);
-  a49=casadi_sq(a17);
-  a31=(a31+a49);
-  a48=(a48*a31);
-  a42=(a42+a48);
-  a48=arg[7]? arg[7][11] : 0;
-  a31=(a27<a48);
-  a21=(a15*a21);
-  a28=casadi_sign(a28);
-  a21=(a21*a28);
-  a21=(a19*a21);
-  a18=(a18?a21:0);
-  a15=(a15/a43);
-  a15=(a15*a28);
-  a15=(a39*a15);
-  a45=(a45?a15:0);
-  a18=(a18+a45);
-  a45=arg[5]? arg[5][0] : 0;
-  a45=(a46*a45);
-  a18=(a18+a45);
-  a18=(a18+a40);
-  a48=(a31?a48:0);
-  a40=(!a31);
-  a45=(a40?a01:0);
-  a48=(a48+a45);
-  a45=(a18/a48);
-  a15=(a01<a45);
-  a28=(a15?a01:0);
-  a15=(!a15);
-  a43=-1.;
-  a21=(a45<a43);
-  a49=(a21?a43:0);
-  a21=(!a21);
-  a21=(a21?a45:0);
-  a49=(a49+a21);
-  a15=(a15?a49:0);
-  a28=(a28+a15);
-  a28=(a31?a28:0);
-  a15=casadi_sign(a18);
-  a49=(a40?a15:0);
-  a28=(a28+a49);
-  a28=(a42*a28);
-  a23=(a23-a28);
-  a28=casadi_fabs(a18);
-  a49=(a28==a27);
-  a21=(!a49);
-  a45=arg[7]? arg[7][3] : 0;
-  a50=arg[7]? arg[7][6] : 0;
-  a50=(a50/a34);
-  a49=(a49?a01:0);
-  a34=(a21?a28:0);
-  a49=(a49+a34);
-  a49=log(a49);
-  a49=(a50*a49);
-  a49=exp(a49);
-  a34=(a28*a49);
-  a34=(a34*a15);
-  a34=(a45*a34);
-  a34=(a21?a34:0);
-  a23=(a23-a34);
-  a21=(a21?a49:0);
-  a49=(a27<a21);
-  a34=arg[7]? arg[7][4] : 0;
-  a21=(a49?a21:0);
-  a51=(!a49);
-  a51=(a51?a01:0);
-  a21=(a21+a51);
-  a28=(a28/a21);
-  a28=(a28*a15);
-  a28=(a34*a28);
-  a49=(a49?a28:0);
-  a23=(a23-a49);
-  a06=(a06*a23);
-  a11=(a11*a03);
-  a33=(a33*a16);
-  a11=(a11+a33);
-  a35=(a35*a07);
-  a11=(a11+a35);
-  a36=(a36*a10);
-  a11=(a11+a36);
-  a37=(a37*a16);
-  a11=(a11-a37);
-  a35=arg[4]? arg[4][1] : 0;
-  a49=arg[2]? arg[2][1] : 0;
-  a02=(a02-a49);
-  a49=casadi_fabs(a02);
-  a28=(a49==a27);
-  a15=(!a28);
-  a28=(a28?a01:0);
-  a21=(a15?a49:0);
-  a28=(a28+a21);
-  a28=log(a28);
-  a28=(a20*a28);
-  a28=exp(a28);
-  a21=(a09*a28);
-  a51=arg[3]? arg[3][1] : 0;
-  a51=(a24-a51);
-  a21=(a21*a51);
-  a21=(a15?a21:0);
-  a35=(a35-a21);
-  a21=(a15?a28:0);
-  a52=(a44<=a21);
-  a53=(a27<a21);
-  a21=(a53?a21:0);
-  a54=(!a53);
-  a54=(a54?a01:0);
-  a21=(a21+a54);
-  a54=(1./a21);
-  a54=(a53?a54:0);
-  a54=(a52?a54:0);
-  a52=(!a52);
-  a52=(a52?a47:0);
-  a54=(a54+a52);
-  a54=(a41*a54);
-  a54=(a54*a51);
-  a35=(a35-a54);
-  a54=arg[6]? arg[6][1] : 0;
-  a54=(a46*a54);
-  a35=(a35-a54);
-  a28=(a49*a28);
-  a02=casadi_sign(a02);
-  a28=(a28*a02);
-  a28=(a19*a28);
-  a15=(a15?a28:0);
-  a49=(a49/a21);
-  a49=(a49*a02);
-  a49=(a39*a49);
-  a53=(a53?a49:0);
-  a15=(a15+a53);
-  a53=arg[5]? arg[5][1] : 0;
-  a53=(a46*a53);
-  a15=(a15+a53);
-  a15=(a15+a51);
-  a51=(a15/a48);
-  a53=(a01<a51);
-  a49=(a53?a01:0);
-  a53=(!a53);
-  a02=(a51<a43);
-  a21=(a02?a43:0);
-  a02=(!a02);
-  a02=(a02?a51:0);
-  a21=(a21+a02);
-  a53=(a53?a21:0);
-  a49=(a49+a53);
-  a49=(a31?a49:0);
-  a53=casadi_sign(a15);
-  a21=(a40?a53:0);
-  a49=(a49+a21);
-  a49=(a42*a49);
-  a35=(a35-a49);
-  a49=casadi_fabs(a15);
-  a21=(a49==a27);
-  a02=(!a21);
-  a21=(a21?a01:0);
-  a51=(a02?a49:0);
-  a21=(a21+a51);
-  a21=log(a21);
-  a21=(a50*a21);
-  a21=exp(a21);
-  a51=(a49*a21);
-  a51=(a51*a53);
-  a51=(a45*a51);
-  a51=(a02?a51:0);
-  a35=(a35-a51);
-  a02=(a02?a21:0);
-  a21=(a27<a02);
-  a02=(a21?a02:0);
-  a51=(!a21);
-  a51=(a51?a01:0);
-  a02=(a02+a51);
-  a49=(a49/a02);
-  a49=(a49*a53);
-  a49=(a34*a49);
-  a21=(a21?a49:0);
-  a35=(a35-a21);
-  a21=(a11*a35);
-  a06=(a06+a21);
-  a33=(a33+a36);
-  a33=(a33-a37);
-  a37=arg[4]? arg[4][2] : 0;
-  a36=arg[2]? arg[2][2] : 0;
-  a04=(a04-a36);
-  a36=casadi_fabs(a04);
-  a21=(a36==a27);
-  a49=(!a21);
-  a21=(a21?a01:0);
-  a53=(a49?a36:0);
-  a21=(a21+a53);
-  a21=log(a21);
-  a20=(a20*a21);
-  a20=exp(a20);
-  a09=(a09*a20);
-  a21=arg[3]? arg[3][2] : 0;
-  a21=(a17-a21);
-  a09=(a09*a21);
-  a09=(a49?a09:0);
-  a37=(a37-a09);
-  a09=(a49?a20:0);
-  a44=(a44<=a09);
-  a53=(a27<a09);
-  a09=(a53?a09:0);
-  a02=(!a53);
-  a02=(a02?a01:0);
-  a09=(a09+a02);
-  a02=(1./a09);
-  a02=(a53?a02:0);
-  a02=(a44?a02:0);
-  a44=(!a44);
-  a44=(a44?a47:0);
-  a02=(a02+a44);
-  a41=(a41*a02);
-  a41=(a41*a21);
-  a37=(a37-a41);
-  a41=arg[6]? arg[6][2] : 0;
-  a41=(a46*a41);
-  a37=(a37-a41);
-  a20=(a36*a20);
-  a04=casadi_sign(a04);
-  a20=(a20*a04);
-  a19=(a19*a20);
-  a49=(a49?a19:0);
-  a36=(a36/a09);
-  a36=(a36*a04);
-  a39=(a39*a36);
-  a53=(a53?a39:0);
-  a49=(a49+a53);
-  a53=arg[5]? arg[5][2] : 0;
-  a46=(a46*a53);
-  a49=(a49+a46);
-  a49=(a49+a21);
-  a48=(a49/a48);
-  a21=(a01<a48);
-  a46=(a21?a01:0);
-  a21=(!a21);
-  a53=(a48<a43);
-  a43=(a53?a43:0);
-  a53=(!a53);
-  a53=(a53?a48:0);
-  a43=(a43+a53);
-  a21=(a21?a43:0);
-  a46=(a46+a21);
-  a31=(a31?a46:0);
-  a46=casadi_sign(a49);
-  a40=(a40?a46:0);
-  a31=(a31+a40);
-  a42=(a42*a31);
-  a37=(a37-a42);
-  a42=casadi_fabs(a49);
-  a31=(a42==a27);
-  a40=(!a31);
-  a31=(a31?a01:0);
-  a21=(a40?a42:0);
-  a31=(a31+a21);
-  a31=log(a31);
-  a50=(a50*a31);
-  a50=exp(a50);
-  a31=(a42*a50);
-  a31=(a31*a46);
-  a45=(a45*a31);
-  a45=(a40?a45:0);
-  a37=(a37-a45);
-  a40=(a40?a50:0);
-  a27=(a27<a40);
-  a40=(a27?a40:0);
-  a50=(!a27);
-  a50=(a50?a01:0);
-  a40=(a40+a50);
-  a42=(a42/a40);
-  a42=(a42*a46);
-  a34=(a34*a42);
-  a27=(a27?a34:0);
-  a37=(a37-a27);
-  a27=(a33*a37);
-  a06=(a06+a27);
-  a30=(a30+a06);
-  if (res[0]!=0) res[0][0]=a30;
-  a30=(a38-a12);
-  a30=(a00*a30);
-  a06=(a30*a17);
-  a06=(a06-a14);
-  a06=(a06*a29);
-  a14=(a22*a05);
-  a27=(a25*a08);
-  a14=(a14-a27);
-  a27=(a13*a05);
-  a14=(a14+a27);
-  a27=(a14*a17);
-  a34=(a27*a24);
-  a06=(a06+a34);
-  a30=(a30*a29);
-  a14=(a14*a24);
-  a30=(a30+a14);
-  a30=(a30+a27);
-  a30=(a30*a17);
-  a06=(a06+a30);
-  a30=-3.7200000000000003e+01;
-  a30=(a30*a07);
-  a07=1.0200000000000000e+00;
-  a07=(a07*a03);
-  a30=(a30+a07);
-  a07=-8.4399999999999995e+00;
-  a07=(a07*a10);
-  a03=2.4900000000000000e-01;
-  a03=(a03*a16);
-  a07=(a07+a03);
-  a03=-2.8199999999999999e-02;
-  a03=(a03*a10);
-  a07=(a07+a03);
-  a30=(a30+a07);
-  a06=(a06+a30);
-  a11=(a11*a23);
-  a30=6.7930000000000001e+00;
-  a22=(a22*a08);
-  a25=(a25*a05);
-  a05=(a22+a25);
-  a05=(a05+a26);
-  a13=(a13*a08);
-  a05=(a05+a13);
-  a05=(2.*a05);
-  a30=(a30+a05);
-  a30=(a30*a35);
-  a11=(a11+a30);
-  a30=3.3300000000000002e-01;
-  a22=(a22+a30);
-  a22=(a22+a25);
-  a22=(a22+a13);
-  a13=2.5000000000000001e-03;
-  a22=(a22+a13);
-  a13=(a22*a37);
-  a11=(a11+a13);
-  a06=(a06+a11);
-  if (res[0]!=0) res[0][1]=a06;
-  a12=(a12-a38);
-  a00=(a00*a12);
-  a12=(a00*a24);
-  a12=(a12-a32);
-  a12=(a12*a29);
-  a00=(a00*a29);
-  a00=(a00-a14);
-  a00=(a00*a24);
-  a12=(a12+a00);
-  a12=(a12+a07);
-  a33=(a33*a23);
-  a22=(a22*a35);
-  a33=(a33+a22);
-  a22=1.1624999999999999e+00;
-  a22=(a22*a37);
-  a33=(a33+a22);
-  a12=(a12+a33);
-  if (res[0]!=0) res[0][2]=a12;
-  if (res[1]!=0) res[1][0]=a18;
-  if (res[1]!=0) res[1][1]=a15;
-  if (res[1]!=0) res[1][2]=a49;
-  return 0;
-}
-
-CASADI_SYMBOL_EXPORT int fopgen_foptsmc_law(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f6(arg, res, iw, w, mem);
-}
-
-CASADI_SYMBOL_EXPORT int fopgen_foptsmc_law_checkout(void) {
-  return 0;
-}
-
-CASADI_SYMBOL_EXPORT void fopgen_foptsmc_law_release(int mem) {
-}
-
-CASADI_SYMBOL_EXPORT void fopgen_foptsmc_law_incref(void) {
-}
-
-CASADI_SYMBOL_EXPORT void fopgen_foptsmc_law_decref(void) {
-}
-
-CASADI_SYMBOL_EXPORT casadi_int fopgen_foptsmc_law_n_in(void) { return 8;}
-
-CASADI_SYMBOL_EXPORT casadi_int fopgen_foptsmc_law_n_out(void) { return 2;}
-
-CASADI_SYMBOL_EXPORT casadi_real fopgen_foptsmc_law_default_in(casadi_int i) {
-  switch (i) {
-    default: return 0;
-  }
-}
-
-CASADI_SYMBOL_EXPORT const char* fopgen_foptsmc_law_name_in(casadi_int i) {
-  switch (i) {
-    case 0: return "q";
-    case 1: return "qd";
-    case 2: return "q_des";
-    case 3: return "qd_des";
-    case 4: return "qdd_des";
-    case 5: return "d_alpha_sign_e";
-    case 6: return "d_1alpha_sign_e";
-    case 7: return "p";
-    default: return 0;
-  }
-}
-
-CASADI_SYMBOL_EXPORT const char* fopgen_foptsmc_law_name_out(casadi_int i) {
-  switch (i) {
-    case 0: return "tau";
-    case 1: return "sigma";
-    default: return 0;
-  }
-}
-
-CASADI_SYMBOL_EXPORT const casadi_int* fopgen_foptsmc_law_sparsity_in(casadi_int i) {
-  switch (i) {
-    case 0: return casadi_s0;
-    case 1: return casadi_s0;
-    case 2: return casadi_s0;
-    case 3: return casadi_s0;
-    case 4: return casadi_s0;
-    case 5: return casadi_s0;
-    case 6: return casadi_s0;
-    case 7: return casadi_s3;
-    default: return 0;
-  }
-}
-
-CASADI_SYMBOL_EXPORT const casadi_int* fopgen_foptsmc_law_sparsity_out(casadi_int i) {
-  switch (i) {
-    case 0: return casadi_s0;
-    case 1: return casadi_s0;
-    default: return 0;
-  }
-}
-
-CASADI_SYMBOL_EXPORT int fopgen_foptsmc_law_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
-  if (sz_arg) *sz_arg = 8;
-  if (sz_res) *sz_res = 2;
-  if (sz_iw) *sz_iw = 0;
-  if (sz_w) *sz_w = 0;
-  return 0;
-}
-
-CASADI_SYMBOL_EXPORT int fopgen_foptsmc_law_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
-  if (sz_arg) *sz_arg = 8*sizeof(const casadi_real*);
-  if (sz_res) *sz_res = 2*sizeof(casadi_real*);
-  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
-  if (sz_w) *sz_w = 0*sizeof(casadi_real);
-  return 0;
-}
-
-/* fopgen_baseline_switch:(q[3],qd[3],q_des[3],qd_des[3],p[7])->(sign_s[3]) */
-static int casadi_f7(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
-  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
-  a00=arg[0]? arg[0][0] : 0;
-  a01=arg[2]? arg[2][0] : 0;
-  a00=(a00-a01);
-  a01=arg[4]? arg[4][0] : 0;
-  a02=casadi_fabs(a00);
-  a03=arg[4]? arg[4][2] : 0;
-  a04=1.;
-  a03=(a03-a04);
-  a05=pow(a02,a03);
-  a02=(a02*a05);
-  a05=casadi_sign(a00);
-  a02=(a02*a05);
-  a02=(a01*a02);
-  a00=(a00+a02);
-  a02=0.;
-  a05=arg[1]? arg[1][0] : 0;
-  a06=arg[3]? arg[3][0] : 0;
-  a05=(a05-a06);
-  a06=casadi_fabs(a05);
-  a07=2.;
-  a08=arg[4]? arg[4][3] : 0;
-  a07=(a07-a08);
-  a06=pow(a06,a07);
-  a08=(a02<a06);
-  a09=arg[4]? arg[4][1] : 0;
-  a10=casadi_sq(a05);
-  a06=(a08?a06:0);
-  a11=(!a08);
-  a11=(a11?a04:0);
-  a06=(a06+a11);
-  a10=(a10/a06);
-  a05=casadi_sign(a05);
-  a10=(a10*a05);
-  a10=(a09*a10);
-  a08=(a08?a10:0);
-  a00=(a00+a08);
-  a00=casadi_sign(a00);
-  if (res[0]!=0) res[0][0]=a00;
-  a00=arg[0]? arg[0][1] : 0;
-  a08=arg[2]? arg[2][1] : 0;
-  a00=(a00-a08);
-  a08=casadi_fabs(a00);
-  a10=pow(a08,a03);
-  a08=(a08*a10);
-  a10=casadi_sign(a00);
-  a08=(a08*a10);
-  a08=(a01*a08);
-  a00=(a00+a08);
-  a08=arg[1]? arg[1][1] : 0;
-  a10=arg[3]? arg[3][1] : 0;
-  a08=(a08-a10);
-  a10=casadi_fabs(a08);
-  a10=pow(a10,a07);
-  a05=(a02<a10);
-  a06=casadi_sq(a08);
-  a10=(a05?a10:0);
-  a11=(!a05);
-  a11=(a11?a04:0);
-  a10=(a10+a11);
-  a06=(a06/a10);
-  a08=casadi_sign(a08);
-  a06=(a06*a08);
-  a06=(a09*a06);
-  a05=(a05?a06:0);
-  a00=(a00+a05);
-  a00=casadi_sign(a00);
-  if (res[0]!=0) res[0][1]=a00;
-  a00=arg[0]? arg[0][2] : 0;
-  a05=arg[2]? arg[2][2] : 0;
-  a00=(a00-a05);
-  a05=casadi_fabs(a00);
-  a03=pow(a05,a03);
-  a05=(a05*a03);
-  a03=casadi_sign(a00);
-  a05=(a05*a03);
-  a01=(a01*a05);
-  a00=(a00+a01);
-  a01=arg[1]? arg[1][2] : 0;
-  a05=arg[3]? arg[3][2] : 0;
-  a01=(a01-a05);
-  a05=casadi_fabs(a01);
-  a05=pow(a05,a07);
-  a02=(a02<a05);
-  a07=casadi_sq(a01);
-  a05=(a02?a05:0);
-  a03=(!a02);
-  a03=(a03?a04:0);
-  a05=(a05+a03);
-  a07=(a07/a05);
-  a01=casadi_sign(a01);
-  a07=(a07*a01);
-  a09=(a09*a07);
-  a02=(a02?a09:0);
-  a00=(a00+a02);
-  a00=casadi_sign(a00);
-  if (res[0]!=0) res[0][2]=a00;
-  return 0;
-}
-
-CASADI_SYMBOL_EXPORT int fopgen_baseline_switch(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f7(arg, res, iw, w, mem);
-}
-
-CASADI_SYMBOL_EXPORT int fopgen_baseline_switch_checkout(void) {
-  return 0;
-}
-
-CASADI_SYMBOL_EXPORT void fopgen_baseline_switch_release(int mem) {
-}
-
-CASADI_SYMBOL_EXPORT void fopgen_baseline_switch_incref(void) {
-}
-
-CASADI_SYMBOL_EXPORT void fopgen_baseline_switch_decref(void) {
-}
-
-CASADI_SYMBOL_EXPORT casadi_int fopgen_baseline_switch_n_in(void) { return 5;}
-
-CASADI_SYMBOL_EXPORT casadi_int fopgen_baseline_switch_n_out(void) { return 1;}
-
-CASADI_SYMBOL_EXPORT casadi_real fopgen_baseline_switch_default_in(casadi_int i) {
-  switch (i) {
-    default: return 0;
-  }
-}
-
-CASADI_SYMBOL_EXPORT const char* fopgen_baseline_switch_name_in(casadi_int i) {
-  switch (i) {
-    case 0: return "q";
-    case 1: return "qd";
-    case 2: return "q_des";
-    case 3: return "qd_des";
-    case 4: return "p";
-    default: return 0;
-  }
-}
-
-CASADI_SYMBOL_EXPORT const char* fopgen_baseline_switch_name_out(casadi_int i) {
-  switch (i) {
-    case 0: return "sign_s";
-    default: return 0;
-  }
-}
-
-CASADI_SYMBOL_EXPORT const casadi_int* fopgen_baseline_switch_sparsity_in(casadi_int i) {
-  switch (i) {
-    case 0: return casadi_s0;
-    case 1: return casadi_s0;
-    case 2: return casadi_s0;
-    case 3: return casadi_s0;
-    case 4: return casadi_s4;
-    default: return 0;
-  }
-}
-
-CASADI_SYMBOL_EXPORT const casadi_int* fopgen_baseline_switch_sparsity_out(casadi_int i) {
-  switch (i) {
-    case 0: return casadi_s0;
-    default: return 0;
-  }
-}
-
-CASADI_SYMBOL_EXPORT int fopgen_baseline_switch_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
-  if (sz_arg) *sz_arg = 5;
-  if (sz_res) *sz_res = 1;
-  if (sz_iw) *sz_iw = 0;
-  if (sz_w) *sz_w = 0;
-  return 0;
-}
-
-CASADI_SYMBOL_EXPORT int fopgen_baseline_switch_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
-  if (sz_arg) *sz_arg = 5*sizeof(const casadi_real*);
-  if (sz_res) *sz_res = 1*sizeof(casadi_real*);
-  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
-  if (sz_w) *sz_w = 0*sizeof(casadi_real);
-  return 0;
-}
-
-/* fopgen_baseline_law:(q[3],qd[3],q_des[3],qd_des[3],qdd_des[3],d_alpha_sign_s[3],khat[3],p[7])->(tau[3],s[3],khat_dot[3]) */
-static int casadi_f8(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
-  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
-  casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
-  casadi_real a24, a25, a26, a27, a28, a29, a30, a31, a32, a33, a34, a35;
-  casadi_real a36, a37, a38, a39, a40, a41, a42, a43, a44, a45;
-  a00=5.0000000000000000e-01;
-  a01=2.9799999999999999e-01;
-  a02=arg[0]? arg[0][1] : 0;
-  a03=sin(a02);
-  a04=arg[0]? arg[0][2] : 0;
-  a05=cos(a04);
-  a06=(a03*a05);
-  a07=cos(a02);
-  a08=sin(a04);
-  a09=(a07*a08);
-  a10=(a06+a09);
-  a11=(2.*a10);
-  a12=(a05*a07);
-  a13=(a08*a03);
-  a12=(a12-a13);
-  a13=(a11*a12);
-  a14=(a01*a13);
-  a15=1.3799999999999999e+00;
-  a16=(2.*a07);
-  a16=(a16*a03);
-  a16=(a15*a16);
-  a14=(a14-a16);
-  a16=(a07*a05);
-  a17=(a03*a08);
-  a16=(a16-a17);
-  a17=-2.1299999999999999e-02;
-  a18=(a17*a12);
-  a18=(a16*a18);
-  a19=(a17*a10);
-  a20=(a05*a03);
-  a21=(a08*a07);
-  a20=(a20+a21);
-  a21=(a19*a20);
-  a18=(a18-a21);
-  a14=(a14+a18);
-  a18=-1.4200000000000001e-02;
-  a21=(a18*a07);
-  a21=(a07*a21);
-  a18=(a18*a03);
-  a22=(a18*a03);
-  a21=(a21-a22);
-  a14=(a14+a21);
-  a21=-1.0000000000000000e-04;
-  a22=(a21*a13);
-  a14=(a14+a22);
-  a22=3.7200000000000000e-01;
-  a23=(a22*a07);
-  a24=(a23*a12);
-  a25=(a22*a03);
-  a25=(a10*a25);
-  a24=(a24-a25);
-  a25=-1.0999999999999999e-02;
-  a26=(a25*a03);
-  a26=(a16*a26);
-  a27=(a25*a07);
-  a28=(a27*a20);
-  a26=(a26+a28);
-  a24=(a24-a26);
-  a26=1.2500000000000000e-03;
-  a13=(a26*a13);
-  a24=(a24+a13);
-  a13=1.2400000000000000e-03;
-  a28=(a13*a07);
-  a29=(a28*a12);
-  a30=(a13*a03);
-  a30=(a10*a30);
-  a29=(a29-a30);
-  a24=(a24+a29);
-  a29=-5.8000000000000000e-05;
-  a30=(a29*a12);
-  a30=(a16*a30);
-  a31=(a29*a10);
-  a32=(a31*a20);
-  a30=(a30-a32);
-  a24=(a24+a30);
-  a24=(2.*a24);
-  a14=(a14+a24);
-  a14=(a00*a14);
-  a24=arg[1]? arg[1][1] : 0;
-  a30=(a14*a24);
-  a11=(a11*a16);
-  a32=(a01*a11);
-  a17=(a17*a16);
-  a17=(a16*a17);
-  a09=(a09+a06);
-  a06=(a19*a09);
-  a17=(a17-a06);
-  a32=(a32+a17);
-  a17=(a21*a11);
-  a32=(a32+a17);
-  a17=(a23*a16);
-  a06=(a27*a09);
-  a17=(a17-a06);
-  a11=(a26*a11);
-  a17=(a17+a11);
-  a11=(a28*a16);
-  a17=(a17+a11);
-  a29=(a29*a16);
-  a29=(a16*a29);
-  a11=(a31*a09);
-  a29=(a29-a11);
-  a17=(a17+a29);
-  a17=(2.*a17);
-  a32=(a32+a17);
-  a32=(a00*a32);
-  a17=arg[1]? arg[1][2] : 0;
-  a29=(a32*a17);
-  a30=(a30+a29);
-  a29=arg[1]? arg[1][0] : 0;
-  a30=(a30*a29);
-  a14=(a14*a29);
-  a11=6.8999999999999995e-01;
-  a06=(a11*a07);
-  a33=-1.3400000000000001e-01;
-  a34=(a33*a20);
-  a06=(a06-a34);
-  a35=2.3800000000000002e-02;
-  a36=(a35*a03);
-  a06=(a06-a36);
-  a36=-3.7900000000000000e-03;
-  a12=(a36*a12);
-  a06=(a06+a12);
-  a37=4.3100000000000001e-04;
-  a20=(a37*a20);
-  a06=(a06+a20);
-  a06=(a06*a24);
-  a06=(a14+a06);
-  a38=(a36*a16);
-  a39=(a33*a09);
-  a38=(a38-a39);
-  a09=(a37*a09);
-  a38=(a38+a09);
-  a12=(a12-a34);
-  a12=(a12+a20);
-  a20=(a38+a12);
-  a20=(a00*a20);
-  a20=(a20*a17);
-  a06=(a06+a20);
-  a06=(a06*a24);
-  a30=(a30+a06);
-  a32=(a32*a29);
-  a06=(a12+a38);
-  a06=(a00*a06);
-  a06=(a06*a24);
-  a06=(a32+a06);
-  a20=(a38*a17);
-  a06=(a06+a20);
-  a06=(a06*a17);
-  a30=(a30+a06);
-  a06=2.5699999999999998e+00;
-  a20=casadi_sq(a07);
-  a15=(a15*a20);
-  a06=(a06+a15);
-  a15=casadi_sq(a10);
-  a01=(a01*a15);
-  a06=(a06+a01);
-  a19=(a19*a16);
-  a06=(a06+a19);
-  a18=(a18*a07);
-  a06=(a06+a18);
-  a21=(a21*a15);
-  a06=(a06+a21);
-  a23=(a23*a10);
-  a27=(a27*a16);
-  a23=(a23+a27);
-  a15=(a26*a15);
-  a23=(a23+a15);
-  a28=(a28*a10);
-  a23=(a23+a28);
-  a31=(a31*a16);
-  a23=(a23+a31);
-  a23=(2.*a23);
-  a06=(a06+a23);
-  a23=arg[4]? arg[4][0] : 0;
-  a31=arg[3]? arg[3][0] : 0;
-  a31=(a29-a31);
-  a28=casadi_fabs(a31);
-  a15=2.;
-  a27=arg[7]? arg[7][3] : 0;
-  a15=(a15-a27);
-  a28=pow(a28,a15);
-  a21=casadi_sign(a31);
-  a18=(a28*a21);
-  a19=arg[7]? arg[7][1] : 0;
-  a27=(a19*a27);
-  a18=(a18/a27);
-  a01=1.;
-  a20=arg[7]? arg[7][0] : 0;
-  a34=arg[7]? arg[7][2] : 0;
-  a09=(a20*a34);
-  a39=arg[0]? arg[0][0] : 0;
-  a40=arg[2]? arg[2][0] : 0;
-  a39=(a39-a40);
-  a40=casadi_fabs(a39);
-  a34=(a34-a01);
-  a41=pow(a40,a34);
-  a42=(a09*a41);
-  a42=(a01+a42);
-  a18=(a18*a42);
-  a23=(a23-a18);
-  a18=arg[6]? arg[6][0] : 0;
-  a42=arg[7]? arg[7][4] : 0;
-  a18=(a18+a42);
-  a43=arg[5]? arg[5][0] : 0;
-  a18=(a18*a43);
-  a23=(a23-a18);
-  a18=arg[7]? arg[7][5] : 0;
-  a40=(a40*a41);
-  a41=casadi_sign(a39);
-  a40=(a40*a41);
-  a40=(a20*a40);
-  a39=(a39+a40);
-  a40=0.;
-  a41=(a40<a28);
-  a31=casadi_sq(a31);
-  a28=(a41?a28:0);
-  a43=(!a41);
-  a43=(a43?a01:0);
-  a28=(a28+a43);
-  a31=(a31/a28);
-  a31=(a31*a21);
-  a31=(a19*a31);
-  a41=(a41?a31:0);
-  a39=(a39+a41);
-  a41=(a18*a39);
-  a23=(a23-a41);
-  a06=(a06*a23);
-  a11=(a11*a03);
-  a33=(a33*a16);
-  a11=(a11+a33);
-  a35=(a35*a07);
-  a11=(a11+a35);
-  a36=(a36*a10);
-  a11=(a11+a36);
-  a37=(a37*a16);
-  a11=(a11-a37);
-  a35=arg[4]? arg[4][1] : 0;
-  a41=arg[3]? arg[3][1] : 0;
-  a41=(a24-a41);
-  a31=casadi_fabs(a41);
-  a31=pow(a31,a15);
-  a21=casadi_sign(a41);
-  a28=(a31*a21);
-  a28=(a28/a27);
-  a43=arg[2]? arg[2][1] : 0;
-  a02=(a02-a43);
-  a43=casadi_fabs(a02);
-  a44=pow(a43,a34);
-  a45=(a09*a44);
-  a45=(a01+a45);
-  a28=(a28*a45);
-  a35=(a35-a28);
-  a28=arg[6]? arg[6][1] : 0;
-  a28=(a28+a42);
-  a45=arg[5]? arg[5][1] : 0;
-  a28=(a28*a45);
-  a35=(a35-a28);
-  a43=(a43*a44);
-  a44=casadi_sign(a02);
-  a43=(a43*a44);
-  a43=(a20*a43);
-  a02=(a02+a43);
-  a43=(a40<a31);
-  a41=casadi_sq(a41);
-  a31=(a43?a31:0);
-  a44=(!a43);
-  a44=(a44?a01:0);
-  a31=(a31+a44);
-  a41=(a41/a31);
-  a41=(a41*a21);
-  a41=(a19*a41);
-  a43=(a43?a41:0);
-  a02=(a02+a43);
-  a43=(a18*a02);
-  a35=(a35-a43);
-  a43=(a11*a35);
-  a06=(a06+a43);
-  a33=(a33+a36);
-  a33=(a33-a37);
-  a37=arg[4]? arg[4][2] : 0;
-  a36=arg[3]? arg[3][2] : 0;
-  a36=(a17-a36);
-  a43=casadi_fabs(a36);
-  a43=pow(a43,a15);
-  a15=casadi_sign(a36);
-  a41=(a43*a15);
-  a41=(a41/a27);
-  a27=arg[2]? arg[2][2] : 0;
-  a04=(a04-a27);
-  a27=casadi_fabs(a04);
-  a34=pow(a27,a34);
-  a09=(a09*a34);
-  a09=(a01+a09);
-  a41=(a41*a09);
-  a37=(a37-a41);
-  a41=arg[6]? arg[6][2] : 0;
-  a41=(a41+a42);
-  a42=arg[5]? arg[5][2] : 0;
-  a41=(a41*a42);
-  a37=(a37-a41);
-  a27=(a27*a34);
-  a34=casadi_sign(a04);
-  a27=(a27*a34);
-  a20=(a20*a27);
-  a04=(a04+a20);
-  a40=(a40<a43);
-  a36=casadi_sq(a36);
-  a43=(a40?a43:0);
-  a20=(!a40);
-  a20=(a20?a01:0);
-  a43=(a43+a20);
-  a36=(a36/a43);
-  a36=(a36*a15);
-  a19=(a19*a36);
-  a40=(a40?a19:0);
-  a04=(a04+a40);
-  a18=(a18*a04);
-  a37=(a37-a18);
-  a18=(a33*a37);
-  a06=(a06+a18);
-  a30=(a30+a06);
-  if (res[0]!=0) res[0][0]=a30;
-  a30=(a38-a12);
-  a30=(a00*a30);
-  a06=(a30*a17);
-  a06=(a06-a14);
-  a06=(a06*a29);
-  a14=(a22*a05);
-  a18=(a25*a08);
-  a14=(a14-a18);
-  a18=(a13*a05);
-  a14=(a14+a18);
-  a18=(a14*a17);
-  a40=(a18*a24);
-  a06=(a06+a40);
-  a30=(a30*a29);
-  a14=(a14*a24);
-  a30=(a30+a14);
-  a30=(a30+a18);
-  a30=(a30*a17);
-  a06=(a06+a30);
-  a30=-3.7200000000000003e+01;
-  a30=(a30*a07);
-  a07=1.0200000000000000e+00;
-  a07=(a07*a03);
-  a30=(a30+a07);
-  a07=-8.4399999999999995e+00;
-  a07=(a07*a10);
-  a03=2.4900000000000000e-01;
-  a03=(a03*a16);
-  a07=(a07+a03);
-  a03=-2.8199999999999999e-02;
-  a03=(a03*a10);
-  a07=(a07+a03);
-  a30=(a30+a07);
-  a06=(a06+a30);
-  a11=(a11*a23);
-  a30=6.7930000000000001e+00;
-  a22=(a22*a08);
-  a25=(a25*a05);
-  a05=(a22+a25);
-  a05=(a05+a26);
-  a13=(a13*a08);
-  a05=(a05+a13);
-  a05=(2.*a05);
-  a30=(a30+a05);
-  a30=(a30*a35);
-  a11=(a11+a30);
-  a30=3.3300000000000002e-01;
-  a22=(a22+a30);
-  a22=(a22+a25);
-  a22=(a22+a13);
-  a13=2.5000000000000001e-03;
-  a22=(a22+a13);
-  a13=(a22*a37);
-  a11=(a11+a13);
-  a06=(a06+a11);
-  if (res[0]!=0) res[0][1]=a06;
-  a12=(a12-a38);
-  a00=(a00*a12);
-  a12=(a00*a24);
-  a12=(a12-a32);
-  a12=(a12*a29);
-  a00=(a00*a29);
-  a00=(a00-a14);
-  a00=(a00*a24);
-  a12=(a12+a00);
-  a12=(a12+a07);
-  a33=(a33*a23);
-  a22=(a22*a35);
-  a33=(a33+a22);
-  a22=1.1624999999999999e+00;
-  a22=(a22*a37);
-  a33=(a33+a22);
-  a12=(a12+a33);
-  if (res[0]!=0) res[0][2]=a12;
-  if (res[1]!=0) res[1][0]=a39;
-  if (res[1]!=0) res[1][1]=a02;
-  if (res[1]!=0) res[1][2]=a04;
-  a12=arg[7]? arg[7][6] : 0;
-  a39=casadi_fabs(a39);
-  a39=(a12*a39);
-  if (res[2]!=0) res[2][0]=a39;
-  a02=casadi_fabs(a02);
-  a02=(a12*a02);
-  if (res[2]!=0) res[2][1]=a02;
-  a04=casadi_fabs(a04);
-  a12=(a12*a04);
-  if (res[2]!=0) res[2][2]=a12;
-  return 0;
-}
-
-CASADI_SYMBOL_EXPORT int fopgen_baseline_law(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f8(arg, res, iw, w, mem);
-}
-
-CASADI_SYMBOL_EXPORT int fopgen_baseline_law_checkout(void) {
-  return 0;
-}
-
-CASADI_SYMBOL_EXPORT void fopgen_baseline_law_release(int mem) {
-}
-
-CASADI_SYMBOL_EXPORT void fopgen_baseline_law_incref(void) {
-}
-
-CASADI_SYMBOL_EXPORT void fopgen_baseline_law_decref(void) {
-}
-
-CASADI_SYMBOL_EXPORT casadi_int fopgen_baseline_law_n_in(void) { return 8;}
-
-CASADI_SYMBOL_EXPORT casadi_int fopgen_baseline_law_n_out(void) { return 3;}
-
-CASADI_SYMBOL_EXPORT casadi_real fopgen_baseline_law_default_in(casadi_int i) {
-  switch (i) {
-    default: return 0;
-  }
-}
-
-CASADI_SYMBOL_EXPORT const char* fopgen_baseline_law_name_in(casadi_int i) {
-  switch (i) {
-    case 0: return "q";
-    case 1: return "qd";
-    case 2: return "q_des";
-    case 3: return "qd_des";
-    case 4: return "qdd_des";
-    case 5: return "d_alpha_sign_s";
-    case 6: return "khat";
-    case 7: return "p";
-    default: return 0;
-  }
-}
-
-CASADI_SYMBOL_EXPORT const char* fopgen_baseline_law_name_out(casadi_int i) {
-  switch (i) {
-    case 0: return "tau";
-    case 1: return "s";
-    case 2: return "khat_dot";
-    default: return 0;
-  }
-}
-
-CASADI_SYMBOL_EXPORT const casadi_int* fopgen_baseline_law_sparsity_in(casadi_int i) {
-  switch (i) {
-    case 0: return casadi_s0;
-    case 1: return casadi_s0;
-    case 2: return casadi_s0;
-    case 3: return casadi_s0;
-    case 4: return casadi_s0;
-    case 5: return casadi_s0;
-    case 6: return casadi_s0;
-    case 7: return casadi_s4;
-    default: return 0;
-  }
-}
-
-CASADI_SYMBOL_EXPORT const casadi_int* fopgen_baseline_law_sparsity_out(casadi_int i) {
-  switch (i) {
-    case 0: return casadi_s0;
-    case 1: return casadi_s0;
-    case 2: return casadi_s0;
-    default: return 0;
-  }
-}
-
-CASADI_SYMBOL_EXPORT int fopgen_baseline_law_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
-  if (sz_arg) *sz_arg = 8;
-  if (sz_res) *sz_res = 3;
-  if (sz_iw) *sz_iw = 0;
-  if (sz_w) *sz_w = 0;
-  return 0;
-}
-
-CASADI_SYMBOL_EXPORT int fopgen_baseline_law_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
-  if (sz_arg) *sz_arg = 8*sizeof(const casadi_real*);
-  if (sz_res) *sz_res = 3*sizeof(casadi_real*);
-  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
-  if (sz_w) *sz_w = 0*sizeof(casadi_real);
-  return 0;
-}
-
-/* fopgen_foptsmc_surface:(q[3],qd[3],q_des[3],qd_des[3],d_alpha_sign_e[3],p[13])->(sigma[3],powers[12]) */
-static int casadi_f9(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
-  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
-  casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20;
-  a00=arg[0]? arg[0][0] : 0;
-  a01=arg[2]? arg[2][0] : 0;
-  a00=(a00-a01);
-  a01=casadi_fabs(a00);
-  a02=0.;
-  a03=(a01==a02);
-  a04=(!a03);
-  a05=arg[5]? arg[5][0] : 0;
-  a06=arg[5]? arg[5][5] : 0;
-  a07=2.;
-  a06=(a06/a07);
-  a08=1.;
-  a03=(a03?a08:0);
-  a09=(a04?a01:0);
-  a03=(a03+a09);
-  a03=log(a03);
-  a03=(a06*a03);
-  a03=exp(a03);
-  a09=(a01*a03);
-  a00=casadi_sign(a00);
-  a09=(a09*a00);
-  a09=(a05*a09);
-  a09=(a04?a09:0);
-  a04=(a04?a03:0);
-  a03=(a02<a04);
-  a10=arg[5]? arg[5][1] : 0;
-  a11=(a03?a04:0);
-  a12=(!a03);
-  a12=(a12?a08:0);
-  a11=(a11+a12);
-  a01=(a01/a11);
-  a01=(a01*a00);
-  a01=(a10*a01);
-  a01=(a03?a01:0);
-  a09=(a09+a01);
-  a01=arg[5]? arg[5][2] : 0;
-  a00=arg[4]? arg[4][0] : 0;
-  a00=(a01*a00);
-  a09=(a09+a00);
-  a00=arg[1]? arg[1][0] : 0;
-  a12=arg[3]? arg[3][0] : 0;
-  a00=(a00-a12);
-  a09=(a09+a00);
-  if (res[0]!=0) res[0][0]=a09;
-  a00=arg[0]? arg[0][1] : 0;
-  a12=arg[2]? arg[2][1] : 0;
-  a00=(a00-a12);
-  a12=casadi_fabs(a00);
-  a13=(a12==a02);
-  a14=(!a13);
-  a13=(a13?a08:0);
-  a15=(a14?a12:0);
-  a13=(a13+a15);
-  a13=log(a13);
-  a13=(a06*a13);
-  a13=exp(a13);
-  a15=(a12*a13);
-  a00=casadi_sign(a00);
-  a15=(a15*a00);
-  a15=(a05*a15);
-  a15=(a14?a15:0);
-  a14=(a14?a13:0);
-  a13=(a02<a14);
-  a16=(a13?a14:0);
-  a17=(!a13);
-  a17=(a17?a08:0);
-  a16=(a16+a17);
-  a12=(a12/a16);
-  a12=(a12*a00);
-  a12=(a10*a12);
-  a12=(a13?a12:0);
-  a15=(a15+a12);
-  a12=arg[4]? arg[4][1] : 0;
-  a12=(a01*a12);
-  a15=(a15+a12);
-  a12=arg[1]? arg[1][1] : 0;
-  a00=arg[3]? arg[3][1] : 0;
-  a12=(a12-a00);
-  a15=(a15+a12);
-  if (res[0]!=0) res[0][1]=a15;
-  a12=arg[0]? arg[0][2] : 0;
-  a00=arg[2]? arg[2][2] : 0;
-  a12=(a12-a00);
-  a00=casadi_fabs(a12);
-  a17=(a00==a02);
-  a18=(!a17);
-  a17=(a17?a08:0);
-  a19=(a18?a00:0);
-  a17=(a17+a19);
-  a17=log(a17);
-  a17=(a06*a17);
-  a17=exp(a17);
-  a19=(a00*a17);
-  a12=casadi_sign(a12);
-  a19=(a19*a12);
-  a05=(a05*a19);
-  a05=(a18?a05:0);
-  a18=(a18?a17:0);
-  a17=(a02<a18);
-  a19=(a17?a18:0);
-  a20=(!a17);
-  a20=(a20?a08:0);
-  a19=(a19+a20);
-  a00=(a00/a19);
-  a00=(a00*a12);
-  a10=(a10*a00);
-  a10=(a17?a10:0);
-  a05=(a05+a10);
-  a10=arg[4]? arg[4][2] : 0;
-  a01=(a01*a10);
-  a05=(a05+a01);
-  a01=arg[1]? arg[1][2] : 0;
-  a10=arg[3]? arg[3][2] : 0;
-  a01=(a01-a10);
-  a05=(a05+a01);
-  if (res[0]!=0) res[0][2]=a05;
-  if (res[1]!=0) res[1][0]=a04;
-  if (res[1]!=0) res[1][1]=a14;
-  if (res[1]!=0) res[1][2]=a18;
-  a01=arg[5]? arg[5][10] : 0;
-  a10=(a01==a02);
-  a00=(!a10);
-  a10=(a10?a08:0);
-  a01=(a00?a01:0);
-  a10=(a10+a01);
-  a10=log(a10);
-  a06=(a06*a10);
-  a06=exp(a06);
-  a00=(a00?a06:0);
-  a04=(a00<=a04);
-  a11=(1./a11);
-  a03=(a03?a11:0);
-  a03=(a04?a03:0);
-  a04=(!a04);
-  a11=(a02<a00);
-  a06=(a11?a00:0);
-  a10=(!a11);
-  a10=(a10?a08:0);
-  a06=(a06+a10);
-  a06=(1./a06);
-  a11=(a11?a06:0);
-  a04=(a04?a11:0);
-  a03=(a03+a04);
-  if (res[1]!=0) res[1][3]=a03;
-  a14=(a00<=a14);
-  a16=(1./a16);
-  a13=(a13?a16:0);
-  a13=(a14?a13:0);
-  a14=(!a14);
-  a14=(a14?a11:0);
-  a13=(a13+a14);
-  if (res[1]!=0) res[1][4]=a13;
-  a00=(a00<=a18);
-  a19=(1./a19);
-  a17=(a17?a19:0);
-  a17=(a00?a17:0);
-  a00=(!a00);
-  a00=(a00?a11:0);
-  a17=(a17+a00);
-  if (res[1]!=0) res[1][5]=a17;
-  a09=casadi_fabs(a09);
-  a17=(a09==a02);
-  a00=(!a17);
-  a11=arg[5]? arg[5][6] : 0;
-  a11=(a11/a07);
-  a17=(a17?a08:0);
-  a07=(a00?a09:0);
-  a17=(a17+a07);
-  a17=log(a17);
-  a17=(a11*a17);
-  a17=exp(a17);
-  a07=(a09*a17);
-  a07=(a00?a07:0);
-  if (res[1]!=0) res[1][6]=a07;
-  a15=casadi_fabs(a15);
-  a07=(a15==a02);
-  a19=(!a07);
-  a07=(a07?a08:0);
-  a18=(a19?a15:0);
-  a07=(a07+a18);
-  a07=log(a07);
-  a07=(a11*a07);
-  a07=exp(a07);
-  a18=(a15*a07);
-  a18=(a19?a18:0);
-  if (res[1]!=0) res[1][7]=a18;
-  a05=casadi_fabs(a05);
-  a18=(a05==a02);
-  a13=(!a18);
-  a18=(a18?a08:0);
-  a14=(a13?a05:0);
-  a18=(a18+a14);
-  a18=log(a18);
-  a11=(a11*a18);
-  a11=exp(a11);
-  a18=(a05*a11);
-  a18=(a13?a18:0);
-  if (res[1]!=0) res[1][8]=a18;
-  a00=(a00?a17:0);
-  a17=(a02<a00);
-  a00=(a17?a00:0);
-  a18=(!a17);
-  a18=(a18?a08:0);
-  a00=(a00+a18);
-  a09=(a09/a00);
-  a17=(a17?a09:0);
-  if (res[1]!=0) res[1][9]=a17;
-  a19=(a19?a07:0);
-  a07=(a02<a19);
-  a19=(a07?a19:0);
-  a17=(!a07);
-  a17=(a17?a08:0);
-  a19=(a19+a17);
-  a15=(a15/a19);
-  a07=(a07?a15:0);
-  if (res[1]!=0) res[1][10]=a07;
-  a13=(a13?a11:0);
-  a02=(a02<a13);
-  a13=(a02?a13:0);
-  a11=(!a02);
-  a11=(a11?a08:0);
-  a13=(a13+a11);
-  a05=(a05/a13);
-  a02=(a02?a05:0);
-  if (res[1]!=0) res[1][11]=a02;
-  return 0;
-}
-
-CASADI_SYMBOL_EXPORT int fopgen_foptsmc_surface(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f9(arg, res, iw, w, mem);
-}
-
-CASADI_SYMBOL_EXPORT int fopgen_foptsmc_surface_checkout(void) {
-  return 0;
-}
-
-CASADI_SYMBOL_EXPORT void fopgen_foptsmc_surface_release(int mem) {
-}
-
-CASADI_SYMBOL_EXPORT void fopgen_foptsmc_surface_incref(void) {
-}
-
-CASADI_SYMBOL_EXPORT void fopgen_foptsmc_surface_decref(void) {
-}
-
-CASADI_SYMBOL_EXPORT casadi_int fopgen_foptsmc_surface_n_in(void) { return 6;}
-
-CASADI_SYMBOL_EXPORT casadi_int fopgen_foptsmc_surface_n_out(void) { return 2;}
-
-CASADI_SYMBOL_EXPORT casadi_real fopgen_foptsmc_surface_default_in(casadi_int i) {
-  switch (i) {
-    default: return 0;
-  }
-}
-
-CASADI_SYMBOL_EXPORT const char* fopgen_foptsmc_surface_name_in(casadi_int i) {
-  switch (i) {
-    case 0: return "q";
-    case 1: return "qd";
-    case 2: return "q_des";
-    case 3: return "qd_des";
-    case 4: return "d_alpha_sign_e";
-    case 5: return "p";
-    default: return 0;
-  }
-}
-
-CASADI_SYMBOL_EXPORT const char* fopgen_foptsmc_surface_name_out(casadi_int i) {
-  switch (i) {
-    case 0: return "sigma";
-    case 1: return "powers";
-    default: return 0;
-  }
-}
-
-CASADI_SYMBOL_EXPORT const casadi_int* fopgen_foptsmc_surface_sparsity_in(casadi_int i) {
-  switch (i) {
-    case 0: return casadi_s0;
-    case 1: return casadi_s0;
-    case 2: return casadi_s0;
-    case 3: return casadi_s0;
-    case 4: return casadi_s0;
-    case 5: return casadi_s3;
-    default: return 0;
-  }
-}
-
-CASADI_SYMBOL_EXPORT const casadi_int* fopgen_foptsmc_surface_sparsity_out(casadi_int i) {
-  switch (i) {
-    case 0: return casadi_s0;
-    case 1: return casadi_s5;
-    default: return 0;
-  }
-}
-
-CASADI_SYMBOL_EXPORT int fopgen_foptsmc_surface_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
-  if (sz_arg) *sz_arg = 6;
-  if (sz_res) *sz_res = 2;
-  if (sz_iw) *sz_iw = 0;
-  if (sz_w) *sz_w = 0;
-  return 0;
-}
-
-CASADI_SYMBOL_EXPORT int fopgen_foptsmc_surface_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
-  if (sz_arg) *sz_arg = 6*sizeof(const casadi_real*);
-  if (sz_res) *sz_res = 2*sizeof(casadi_real*);
-  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
-  if (sz_w) *sz_w = 0*sizeof(casadi_real);
-  return 0;
-}
-
-/* fopgen_foptsmc_torque:(q[3],qd[3],q_des[3],qd_des[3],qdd_des[3],d_1alpha_sign_e[3],sigma[3],powers[12],p[13])->(tau[3]) */
-static int casadi_f10(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
-  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
-  casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
-  casadi_real a24, a25, a26, a27, a28, a29, a30, a31, a32, a33, a34, a35;
-  casadi_real a36, a37, a38, a39, a40, a41, a42;
-  a00=5.0000000000000000e-01;
-  a01=2.9799999999999999e-01;
-  a02=arg[0]? arg[0][1] : 0;
-  a03=sin(a02);
-  a04=arg[0]? arg[0][2] : 0;
-  a05=cos(a04);
-  a06=(a03*a05);
-  a07=cos(a02);
-  a08=sin(a04);
-  a09=(a07*a08);
-  a10=(a06+a09);
-  a11=(2.*a10);
-  a12=(a05*a07);
-  a13=(a08*a03);
-  a12=(a12-a13);
-  a13=(a11*a12);
-  a14=(a01*a13);
-  a15=1.3799999999999999e+00;
-  a16=(2.*a07);
-  a16=(a16*a03);
-  a16=(a15*a16);
-  a14=(a14-a16);
-  a16=(a07*a05);
-  a17=(a03*a08);
-  a16=(a16-a17);
-  a17=-2.1299999999999999e-02;
-  a18=(a17*a12);
-  a18=(a16*a18);
-  a19=(a17*a10);
-  a20=(a05*a03);
-  a21=(a08*a07);
-  a20=(a20+a21);
-  a21=(a19*a20);
-  a18=(a18-a21);
-  a14=(a14+a18);
-  a18=-1.4200000000000001e-02;
-  a21=(a18*a07);
-  a21=(a07*a21);
-  a18=(a18*a03);
-  a22=(a18*a03);
-  a21=(a21-a22);
-  a14=(a14+a21);
-  a21=-1.0000000000000000e-04;
-  a22=(a21*a13);
-  a14=(a14+a22);
-  a22=3.7200000000000000e-01;
-  a23=(a22*a07);
-  a24=(a23*a12);
-  a25=(a22*a03);
-  a25=(a10*a25);
-  a24=(a24-a25);
-  a25=-1.0999999999999999e-02;
-  a26=(a25*a03);
-  a26=(a16*a26);
-  a27=(a25*a07);
-  a28=(a27*a20);
-  a26=(a26+a28);
-  a24=(a24-a26);
-  a26=1.2500000000000000e-03;
-  a13=(a26*a13);
-  a24=(a24+a13);
-  a13=1.2400000000000000e-03;
-  a28=(a13*a07);
-  a29=(a28*a12);
-  a30=(a13*a03);
-  a30=(a10*a30);
-  a29=(a29-a30);
-  a24=(a24+a29);
-  a29=-5.8000000000000000e-05;
-  a30=(a29*a12);
-  a30=(a16*a30);
-  a31=(a29*a10);
-  a32=(a31*a20);
-  a30=(a30-a32);
-  a24=(a24+a30);
-  a24=(2.*a24);
-  a14=(a14+a24);
-  a14=(a00*a14);
-  a24=arg[1]? arg[1][1] : 0;
-  a30=(a14*a24);
-  a11=(a11*a16);
-  a32=(a01*a11);
-  a17=(a17*a16);
-  a17=(a16*a17);
-  a09=(a09+a06);
-  a06=(a19*a09);
-  a17=(a17-a06);
-  a32=(a32+a17);
-  a17=(a21*a11);
-  a32=(a32+a17);
-  a17=(a23*a16);
-  a06=(a27*a09);
-  a17=(a17-a06);
-  a11=(a26*a11);
-  a17=(a17+a11);
-  a11=(a28*a16);
-  a17=(a17+a11);
-  a29=(a29*a16);
-  a29=(a16*a29);
-  a11=(a31*a09);
-  a29=(a29-a11);
-  a17=(a17+a29);
-  a17=(2.*a17);
-  a32=(a32+a17);
-  a32=(a00*a32);
-  a17=arg[1]? arg[1][2] : 0;
-  a29=(a32*a17);
-  a30=(a30+a29);
-  a29=arg[1]? arg[1][0] : 0;
-  a30=(a30*a29);
-  a14=(a14*a29);
-  a11=6.8999999999999995e-01;
-  a06=(a11*a07);
-  a33=-1.3400000000000001e-01;
-  a34=(a33*a20);
-  a06=(a06-a34);
-  a35=2.3800000000000002e-02;
-  a36=(a35*a03);
-  a06=(a06-a36);
-  a36=-3.7900000000000000e-03;
-  a12=(a36*a12);
-  a06=(a06+a12);
-  a37=4.3100000000000001e-04;
-  a20=(a37*a20);
-  a06=(a06+a20);
-  a06=(a06*a24);
-  a06=(a14+a06);
-  a38=(a36*a16);
-  a39=(a33*a09);
-  a38=(a38-a39);
-  a09=(a37*a09);
-  a38=(a38+a09);
-  a12=(a12-a34);
-  a12=(a12+a20);
-  a20=(a38+a12);
-  a20=(a00*a20);
-  a20=(a20*a17);
-  a06=(a06+a20);
-  a06=(a06*a24);
-  a30=(a30+a06);
-  a32=(a32*a29);
-  a06=(a12+a38);
-  a06=(a00*a06);
-  a06=(a06*a24);
-  a06=(a32+a06);
-  a20=(a38*a17);
-  a06=(a06+a20);
-  a06=(a06*a17);
-  a30=(a30+a06);
-  a06=2.5699999999999998e+00;
-  a20=casadi_sq(a07);
-  a15=(a15*a20);
-  a06=(a06+a15);
-  a15=casadi_sq(a10);
-  a01=(a01*a15);
-  a06=(a06+a01);
-  a19=(a19*a16);
-  a06=(a06+a19);
-  a18=(a18*a07);
-  a06=(a06+a18);
-  a21=(a21*a15);
-  a06=(a06+a21);
-  a23=(a23*a10);
-  a27=(a27*a16);
-  a23=(a23+a27);
-  a15=(a26*a15);
-  a23=(a23+a15);
-  a28=(a28*a10);
-  a23=(a23+a28);
-  a31=(a31*a16);
-  a23=(a23+a31);
-  a23=(2.*a23);
-  a06=(a06+a23);
-  a23=arg[4]? arg[4][0] : 0;
-  a31=arg[8]? arg[8][0] : 0;
-  a28=1.;
-  a15=arg[8]? arg[8][5] : 0;
-  a27=2.;
-  a15=(a15/a27);
-  a27=(a28+a15);
-  a31=(a31*a27);
-  a27=arg[7]? arg[7][0] : 0;
-  a27=(a31*a27);
-  a21=arg[3]? arg[3][0] : 0;
-  a21=(a29-a21);
-  a27=(a27*a21);
-  a23=(a23-a27);
-  a27=arg[8]? arg[8][1] : 0;
-  a15=(a28-a15);
-  a27=(a27*a15);
-  a15=arg[7]? arg[7][3] : 0;
-  a15=(a27*a15);
-  a15=(a15*a21);
-  a23=(a23-a15);
-  a15=arg[8]? arg[8][2] : 0;
-  a21=arg[5]? arg[5][0] : 0;
-  a21=(a15*a21);
-  a23=(a23-a21);
-  a21=arg[8]? arg[8][7] : 0;
-  a18=arg[8]? arg[8][8] : 0;
-  a19=arg[0]? arg[0][0] : 0;
-  a19=casadi_sq(a19);
-  a02=casadi_sq(a02);
-  a19=(a19+a02);
-  a04=casadi_sq(a04);
-  a19=(a19+a04);
-  a19=sqrt(a19);
-  a18=(a18*a19);
-  a21=(a21+a18);
-  a18=arg[8]? arg[8][9] : 0;
-  a19=casadi_sq(a29);
-  a04=casadi_sq(a24);
-  a19=(a19+a04);
-  a04=casadi_sq(a17);
-  a19=(a19+a04);
-  a18=(a18*a19);
-  a21=(a21+a18);
-  a18=0.;
-  a19=arg[8]? arg[8][11] : 0;
-  a18=(a18<a19);
-  a04=arg[6]? arg[6][0] : 0;
-  a19=(a18?a19:0);
-  a02=(!a18);
-  a01=(a02?a28:0);
-  a19=(a19+a01);
-  a01=(a04/a19);
-  a20=(a28<a01);
-  a34=(a20?a28:0);
-  a20=(!a20);
-  a09=-1.;
-  a39=(a01<a09);
-  a40=(a39?a09:0);
-  a39=(!a39);
-  a39=(a39?a01:0);
-  a40=(a40+a39);
-  a20=(a20?a40:0);
-  a34=(a34+a20);
-  a34=(a18?a34:0);
-  a04=casadi_sign(a04);
-  a20=(a02?a04:0);
-  a34=(a34+a20);
-  a34=(a21*a34);
-  a23=(a23-a34);
-  a34=arg[8]? arg[8][3] : 0;
-  a20=arg[7]? arg[7][6] : 0;
-  a20=(a20*a04);
-  a20=(a34*a20);
-  a23=(a23-a20);
-  a20=arg[8]? arg[8][4] : 0;
-  a40=arg[7]? arg[7][9] : 0;
-  a40=(a40*a04);
-  a40=(a20*a40);
-  a23=(a23-a40);
-  a06=(a06*a23);
-  a11=(a11*a03);
-  a33=(a33*a16);
-  a11=(a11+a33);
-  a35=(a35*a07);
-  a11=(a11+a35);
-  a36=(a36*a10);
-  a11=(a11+a36);
-  a37=(a37*a16);
-  a11=(a11-a37);
-  a35=arg[4]? arg[4][1] : 0;
-  a40=arg[7]? arg[7][1] : 0;
-  a40=(a31*a40);
-  a04=arg[3]? arg[3][1] : 0;
-  a04=(a24-a04);
-  a40=(a40*a04);
-  a35=(a35-a40);
-  a40=arg[7]? arg[7][4] : 0;
-  a40=(a27*a40);
-  a40=(a40*a04);
-  a35=(a35-a40);
-  a40=arg[5]? arg[5][1] : 0;
-  a40=(a15*a40);
-  a35=(a35-a40);
-  a40=arg[6]? arg[6][1] : 0;
-  a04=(a40/a19);
-  a39=(a28<a04);
-  a01=(a39?a28:0);
-  a39=(!a39);
-  a41=(a04<a09);
-  a42=(a41?a09:0);
-  a41=(!a41);
-  a41=(a41?a04:0);
-  a42=(a42+a41);
-  a39=(a39?a42:0);
-  a01=(a01+a39);
-  a01=(a18?a01:0);
-  a40=casadi_sign(a40);
-  a39=(a02?a40:0);
-  a01=(a01+a39);
-  a01=(a21*a01);
-  a35=(a35-a01);
-  a01=arg[7]? arg[7][7] : 0;
-  a01=(a01*a40);
-  a01=(a34*a01);
-  a35=(a35-a01);
-  a01=arg[7]? arg[7][10] : 0;
-  a01=(a01*a40);
-  a01=(a20*a01);
-  a35=(a35-a01);
-  a01=(a11*a35);
-  a06=(a06+a01);
-  a33=(a33+a36);
-  a33=(a33-a37);
-  a37=arg[4]? arg[4][2] : 0;
-  a36=arg[7]? arg[7][2] : 0;
-  a31=(a31*a36);
-  a36=arg[3]? arg[3][2] : 0;
-  a36=(a17-a36);
-  a31=(a31*a36);
-  a37=(a37-a31);
-  a31=arg[7]? arg[7][5] : 0;
-  a27=(a27*a31);
-  a27=(a27*a36);
-  a37=(a37-a27);
-  a27=arg[5]? arg[5][2] : 0;
-  a15=(a15*a27);
-  a37=(a37-a15);
-  a15=arg[6]? arg[6][2] : 0;
-  a19=(a15/a19);
-  a27=(a28<a19);
-  a28=(a27?a28:0);
-  a27=(!a27);
-  a36=(a19<a09);
-  a09=(a36?a09:0);
-  a36=(!a36);
-  a36=(a36?a19:0);
-  a09=(a09+a36);
-  a27=(a27?a09:0);
-  a28=(a28+a27);
-  a18=(a18?a28:0);
-  a15=casadi_sign(a15);
-  a02=(a02?a15:0);
-  a18=(a18+a02);
-  a21=(a21*a18);
-  a37=(a37-a21);
-  a21=arg[7]? arg[7][8] : 0;
-  a21=(a21*a15);
-  a34=(a34*a21);
-  a37=(a37-a34);
-  a34=arg[7]? arg[7][11] : 0;
-  a34=(a34*a15);
-  a20=(a20*a34);
-  a37=(a37-a20);
-  a20=(a33*a37);
-  a06=(a06+a20);
-  a30=(a30+a06);
-  if (res[0]!=0) res[0][0]=a30;
-  a30=(a38-a12);
-  a30=(a00*a30);
-  a06=(a30*a17);
-  a06=(a06-a14);
-  a06=(a06*a29);
-  a14=(a22*a05);
-  a20=(a25*a08);
-  a14=(a14-a20);
-  a20=(a13*a05);
-  a14=(a14+a20);
-  a20=(a14*a17);
-  a34=(a20*a24);
-  a06=(a06+a34);
-  a30=(a30*a29);
-  a14=(a14*a24);
-  a30=(a30+a14);
-  a30=(a30+a20);
-  a30=(a30*a17);
-  a06=(a06+a30);
-  a30=-3.7200000000000003e+01;
-  a30=(a30*a07);
-  a07=1.0200000000000000e+00;
-  a07=(a07*a03);
-  a30=(a30+a07);
-  a07=-8.4399999999999995e+00;
-  a07=(a07*a10);
-  a03=2.4900000000000000e-01;
-  a03=(a03*a16);
-  a07=(a07+a03);
-  a03=-2.8199999999999999e-02;
-  a03=(a03*a10);
-  a07=(a07+a03);
-  a30=(a30+a07);
-  a06=(a06+a30);
-  a11=(a11*a23);
-  a30=6.7930000000000001e+00;
-  a22=(a22*a08);
-  a25=(a25*a05);
-  a05=(a22+a25);
-  a05=(a05+a26);
-  a13=(a13*a08);
-  a05=(a05+a13);
-  a05=(2.*a05);
-  a30=(a30+a05);
-  a30=(a30*a35);
-  a11=(a11+a30);
-  a30=3.3300000000000002e-01;
-  a22=(a22+a30);
-  a22=(a22+a25);
-  a22=(a22+a13);
-  a13=2.5000000000000001e-03;
-  a22=(a22+a13);
-  a13=(a22*a37);
-  a11=(a11+a13);
-  a06=(a06+a11);
-  if (res[0]!=0) res[0][1]=a06;
-  a12=(a12-a38);
-  a00=(a00*a12);
-  a12=(a00*a24);
-  a12=(a12-a32);
-  a12=(a12*a29);
-  a00=(a00*a29);
-  a00=(a00-a14);
-  a00=(a00*a24);
-  a12=(a12+a00);
-  a12=(a12+a07);
-  a33=(a33*a23);
-  a22=(a22*a35);
-  a33=(a33+a22);
-  a22=1.1624999999999999e+00;
-  a22=(a22*a37);
-  a33=(a33+a22);
-  a12=(a12+a33);
-  if (res[0]!=0) res[0][2]=a12;
-  return 0;
-}
-
-CASADI_SYMBOL_EXPORT int fopgen_foptsmc_torque(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f10(arg, res, iw, w, mem);
-}
-
-CASADI_SYMBOL_EXPORT int fopgen_foptsmc_torque_checkout(void) {
-  return 0;
-}
-
-CASADI_SYMBOL_EXPORT void fopgen_foptsmc_torque_release(int mem) {
-}
-
-CASADI_SYMBOL_EXPORT void fopgen_foptsmc_torque_incref(void) {
-}
-
-CASADI_SYMBOL_EXPORT void fopgen_foptsmc_torque_decref(void) {
-}
-
-CASADI_SYMBOL_EXPORT casadi_int fopgen_foptsmc_torque_n_in(void) { return 9;}
-
-CASADI_SYMBOL_EXPORT casadi_int fopgen_foptsmc_torque_n_out(void) { return 1;}
-
-CASADI_SYMBOL_EXPORT casadi_real fopgen_foptsmc_torque_default_in(casadi_int i) {
-  switch (i) {
-    default: return 0;
-  }
-}
-
-CASADI_SYMBOL_EXPORT const char* fopgen_foptsmc_torque_name_in(casadi_int i) {
-  switch (i) {
-    case 0: return "q";
-    case 1: return "qd";
-    case 2: return "q_des";
-    case 3: return "qd_des";
-    case 4: return "qdd_des";
-    case 5: return "d_1alpha_sign_e";
-    case 6: return "sigma";
-    case 7: return "powers";
-    case 8: return "p";
-    default: return 0;
-  }
-}
-
-CASADI_SYMBOL_EXPORT const char* fopgen_foptsmc_torque_name_out(casadi_int i) {
-  switch (i) {
-    case 0: return "tau";
-    default: return 0;
-  }
-}
-
-CASADI_SYMBOL_EXPORT const casadi_int* fopgen_foptsmc_torque_sparsity_in(casadi_int i) {
-  switch (i) {
-    case 0: return casadi_s0;
-    case 1: return casadi_s0;
-    case 2: return casadi_s0;
-    case 3: return casadi_s0;
-    case 4: return casadi_s0;
-    case 5: return casadi_s0;
-    case 6: return casadi_s0;
-    case 7: return casadi_s5;
-    case 8: return casadi_s3;
-    default: return 0;
-  }
-}
-
-CASADI_SYMBOL_EXPORT const casadi_int* fopgen_foptsmc_torque_sparsity_out(casadi_int i) {
-  switch (i) {
-    case 0: return casadi_s0;
-    default: return 0;
-  }
-}
-
-CASADI_SYMBOL_EXPORT int fopgen_foptsmc_torque_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
-  if (sz_arg) *sz_arg = 9;
-  if (sz_res) *sz_res = 1;
-  if (sz_iw) *sz_iw = 0;
-  if (sz_w) *sz_w = 0;
-  return 0;
-}
-
-CASADI_SYMBOL_EXPORT int fopgen_foptsmc_torque_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
-  if (sz_arg) *sz_arg = 9*sizeof(const casadi_real*);
-  if (sz_res) *sz_res = 1*sizeof(casadi_real*);
-  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
-  if (sz_w) *sz_w = 0*sizeof(casadi_real);
-  return 0;
-}
-
 /* fopgen_paper_trajectory:(t)->(q_des[3],qd_des[3],qdd_des[3]) */
-static int casadi_f11(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f6(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a0, a1, a2, a3, a4, a5, a6;
   a0=3.1415926535897931e+00;
   a1=arg[0]? arg[0][0] : 0;
@@ -3720,7 +1676,7 @@ static int casadi_f11(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int fopgen_paper_trajectory(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f11(arg, res, iw, w, mem);
+  return casadi_f6(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int fopgen_paper_trajectory_checkout(void) {
@@ -3795,7 +1751,7 @@ CASADI_SYMBOL_EXPORT int fopgen_paper_trajectory_work_bytes(casadi_int *sz_arg, 
 }
 
 /* fopgen_sinusoid:(t,center,amplitude,omega,phase)->(q_des,qd_des,qdd_des) */
-static int casadi_f12(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f7(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a0, a1, a2, a3, a4;
   a0=arg[1]? arg[1][0] : 0;
   a1=arg[2]? arg[2][0] : 0;
@@ -3822,7 +1778,7 @@ static int casadi_f12(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int fopgen_sinusoid(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f12(arg, res, iw, w, mem);
+  return casadi_f7(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int fopgen_sinusoid_checkout(void) {
@@ -3904,8 +1860,8 @@ CASADI_SYMBOL_EXPORT int fopgen_sinusoid_work_bytes(casadi_int *sz_arg, casadi_i
   return 0;
 }
 
-/* fopgen_predefined_time_bound:(p[13],n)->(T1,T2) */
-static int casadi_f13(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+/* fopgen_predefined_time_bound:(p[14],n)->(T1,T2) */
+static int casadi_f8(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a0, a1, a2, a3, a4, a5;
   a0=3.1415926535897931e+00;
   a1=arg[0]? arg[0][5] : 0;
@@ -3938,7 +1894,7 @@ static int casadi_f13(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int fopgen_predefined_time_bound(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f13(arg, res, iw, w, mem);
+  return casadi_f8(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int fopgen_predefined_time_bound_checkout(void) {

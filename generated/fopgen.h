@@ -107,114 +107,24 @@ int fopgen_plant_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *
 #define fopgen_plant_SZ_RES 2
 #define fopgen_plant_SZ_IW 0
 #define fopgen_plant_SZ_W 0
-int fopgen_foptsmc_switch(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
-int fopgen_foptsmc_switch_checkout(void);
-void fopgen_foptsmc_switch_release(int mem);
-void fopgen_foptsmc_switch_incref(void);
-void fopgen_foptsmc_switch_decref(void);
-casadi_int fopgen_foptsmc_switch_n_in(void);
-casadi_int fopgen_foptsmc_switch_n_out(void);
-casadi_real fopgen_foptsmc_switch_default_in(casadi_int i);
-const char* fopgen_foptsmc_switch_name_in(casadi_int i);
-const char* fopgen_foptsmc_switch_name_out(casadi_int i);
-const casadi_int* fopgen_foptsmc_switch_sparsity_in(casadi_int i);
-const casadi_int* fopgen_foptsmc_switch_sparsity_out(casadi_int i);
-int fopgen_foptsmc_switch_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
-int fopgen_foptsmc_switch_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
-#define fopgen_foptsmc_switch_SZ_ARG 3
-#define fopgen_foptsmc_switch_SZ_RES 1
-#define fopgen_foptsmc_switch_SZ_IW 0
-#define fopgen_foptsmc_switch_SZ_W 0
-int fopgen_foptsmc_law(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
-int fopgen_foptsmc_law_checkout(void);
-void fopgen_foptsmc_law_release(int mem);
-void fopgen_foptsmc_law_incref(void);
-void fopgen_foptsmc_law_decref(void);
-casadi_int fopgen_foptsmc_law_n_in(void);
-casadi_int fopgen_foptsmc_law_n_out(void);
-casadi_real fopgen_foptsmc_law_default_in(casadi_int i);
-const char* fopgen_foptsmc_law_name_in(casadi_int i);
-const char* fopgen_foptsmc_law_name_out(casadi_int i);
-const casadi_int* fopgen_foptsmc_law_sparsity_in(casadi_int i);
-const casadi_int* fopgen_foptsmc_law_sparsity_out(casadi_int i);
-int fopgen_foptsmc_law_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
-int fopgen_foptsmc_law_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
-#define fopgen_foptsmc_law_SZ_ARG 8
-#define fopgen_foptsmc_law_SZ_RES 2
-#define fopgen_foptsmc_law_SZ_IW 0
-#define fopgen_foptsmc_law_SZ_W 0
-int fopgen_baseline_switch(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
-int fopgen_baseline_switch_checkout(void);
-void fopgen_baseline_switch_release(int mem);
-void fopgen_baseline_switch_incref(void);
-void fopgen_baseline_switch_decref(void);
-casadi_int fopgen_baseline_switch_n_in(void);
-casadi_int fopgen_baseline_switch_n_out(void);
-casadi_real fopgen_baseline_switch_default_in(casadi_int i);
-const char* fopgen_baseline_switch_name_in(casadi_int i);
-const char* fopgen_baseline_switch_name_out(casadi_int i);
-const casadi_int* fopgen_baseline_switch_sparsity_in(casadi_int i);
-const casadi_int* fopgen_baseline_switch_sparsity_out(casadi_int i);
-int fopgen_baseline_switch_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
-int fopgen_baseline_switch_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
-#define fopgen_baseline_switch_SZ_ARG 5
-#define fopgen_baseline_switch_SZ_RES 1
-#define fopgen_baseline_switch_SZ_IW 0
-#define fopgen_baseline_switch_SZ_W 0
-int fopgen_baseline_law(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
-int fopgen_baseline_law_checkout(void);
-void fopgen_baseline_law_release(int mem);
-void fopgen_baseline_law_incref(void);
-void fopgen_baseline_law_decref(void);
-casadi_int fopgen_baseline_law_n_in(void);
-casadi_int fopgen_baseline_law_n_out(void);
-casadi_real fopgen_baseline_law_default_in(casadi_int i);
-const char* fopgen_baseline_law_name_in(casadi_int i);
-const char* fopgen_baseline_law_name_out(casadi_int i);
-const casadi_int* fopgen_baseline_law_sparsity_in(casadi_int i);
-const casadi_int* fopgen_baseline_law_sparsity_out(casadi_int i);
-int fopgen_baseline_law_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
-int fopgen_baseline_law_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
-#define fopgen_baseline_law_SZ_ARG 8
-#define fopgen_baseline_law_SZ_RES 3
-#define fopgen_baseline_law_SZ_IW 0
-#define fopgen_baseline_law_SZ_W 0
-int fopgen_foptsmc_surface(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
-int fopgen_foptsmc_surface_checkout(void);
-void fopgen_foptsmc_surface_release(int mem);
-void fopgen_foptsmc_surface_incref(void);
-void fopgen_foptsmc_surface_decref(void);
-casadi_int fopgen_foptsmc_surface_n_in(void);
-casadi_int fopgen_foptsmc_surface_n_out(void);
-casadi_real fopgen_foptsmc_surface_default_in(casadi_int i);
-const char* fopgen_foptsmc_surface_name_in(casadi_int i);
-const char* fopgen_foptsmc_surface_name_out(casadi_int i);
-const casadi_int* fopgen_foptsmc_surface_sparsity_in(casadi_int i);
-const casadi_int* fopgen_foptsmc_surface_sparsity_out(casadi_int i);
-int fopgen_foptsmc_surface_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
-int fopgen_foptsmc_surface_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
-#define fopgen_foptsmc_surface_SZ_ARG 6
-#define fopgen_foptsmc_surface_SZ_RES 2
-#define fopgen_foptsmc_surface_SZ_IW 0
-#define fopgen_foptsmc_surface_SZ_W 0
-int fopgen_foptsmc_torque(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
-int fopgen_foptsmc_torque_checkout(void);
-void fopgen_foptsmc_torque_release(int mem);
-void fopgen_foptsmc_torque_incref(void);
-void fopgen_foptsmc_torque_decref(void);
-casadi_int fopgen_foptsmc_torque_n_in(void);
-casadi_int fopgen_foptsmc_torque_n_out(void);
-casadi_real fopgen_foptsmc_torque_default_in(casadi_int i);
-const char* fopgen_foptsmc_torque_name_in(casadi_int i);
-const char* fopgen_foptsmc_torque_name_out(casadi_int i);
-const casadi_int* fopgen_foptsmc_torque_sparsity_in(casadi_int i);
-const casadi_int* fopgen_foptsmc_torque_sparsity_out(casadi_int i);
-int fopgen_foptsmc_torque_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
-int fopgen_foptsmc_torque_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
-#define fopgen_foptsmc_torque_SZ_ARG 9
-#define fopgen_foptsmc_torque_SZ_RES 1
-#define fopgen_foptsmc_torque_SZ_IW 0
-#define fopgen_foptsmc_torque_SZ_W 0
+int fopgen_inverse_dynamics(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int fopgen_inverse_dynamics_checkout(void);
+void fopgen_inverse_dynamics_release(int mem);
+void fopgen_inverse_dynamics_incref(void);
+void fopgen_inverse_dynamics_decref(void);
+casadi_int fopgen_inverse_dynamics_n_in(void);
+casadi_int fopgen_inverse_dynamics_n_out(void);
+casadi_real fopgen_inverse_dynamics_default_in(casadi_int i);
+const char* fopgen_inverse_dynamics_name_in(casadi_int i);
+const char* fopgen_inverse_dynamics_name_out(casadi_int i);
+const casadi_int* fopgen_inverse_dynamics_sparsity_in(casadi_int i);
+const casadi_int* fopgen_inverse_dynamics_sparsity_out(casadi_int i);
+int fopgen_inverse_dynamics_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int fopgen_inverse_dynamics_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define fopgen_inverse_dynamics_SZ_ARG 3
+#define fopgen_inverse_dynamics_SZ_RES 1
+#define fopgen_inverse_dynamics_SZ_IW 0
+#define fopgen_inverse_dynamics_SZ_W 0
 int fopgen_paper_trajectory(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
 int fopgen_paper_trajectory_checkout(void);
 void fopgen_paper_trajectory_release(int mem);

@@ -12,20 +12,15 @@ static const double torque_limit[3] = {97.6, 186.4, 89.4};
 static const double home[3] = {0.0, 0.0, 0.0};
 
 static const fop_robot_desc desc = {
-    3, 3, "puma560", joint_names,
+    4, 3, "puma560", joint_names,
     torque_limit, 0, 0, 0, home,
-    "a415e7c8114b1280", "3.8.2",
+    "472e65cc31a73031", "3.8.2",
     FOP_FUNCTION(fopgen_mass),
     FOP_FUNCTION(fopgen_bias),
     FOP_FUNCTION(fopgen_gravity),
     FOP_FUNCTION(fopgen_coriolis),
     FOP_FUNCTION(fopgen_plant),
-    FOP_FUNCTION(fopgen_foptsmc_switch),
-    FOP_FUNCTION(fopgen_foptsmc_law),
-    FOP_FUNCTION(fopgen_baseline_switch),
-    FOP_FUNCTION(fopgen_baseline_law),
-    FOP_FUNCTION(fopgen_foptsmc_surface),
-    FOP_FUNCTION(fopgen_foptsmc_torque)
+    FOP_FUNCTION(fopgen_inverse_dynamics)
 };
 
 FOPGEN_EXPORT const fop_robot_desc *fop_robot_desc_puma560(void) { return &desc; }

@@ -31,7 +31,13 @@ int main(void) {
     const long long n = 100000;
     fop_controller *c = NULL;
     fop_plant *p = NULL;
-    if (fop_controller_create_foptsmc(NULL, dt, NULL, &c) || fop_plant_create(&p)) return 2;
+    /* FOP_AB_LAW=baseline times the comparison controller (default: FoPtSMC). */
+    const char *law = getenv("FOP_AB_LAW");
+    const int baseline = law && law[0] == 'b';
+    if ((baseline ? fop_controller_create_baseline(NULL, dt, NULL, &c)
+                  : fop_controller_create_foptsmc(NULL, dt, NULL, &c)) ||
+        fop_plant_create(&p))
+        return 2;
     fop_loop_config cfg;
     fop_loop_config_default(&cfg);
     long long *a = malloc(8 * n), *b = malloc(8 * n), *s = malloc(8 * n);

@@ -24,7 +24,8 @@ import casadi as ca
 from .robot import RobotModel
 
 #: Order of the runtime parameter vector of the generated baseline law.
-PARAM_NAMES = ("k1", "k2", "g1", "g2", "kappa0", "kappa1", "rho_a")
+#: (the rows of the law's table, symbolic/laws/baseline.py; ``alpha`` is the engine's order).
+PARAM_NAMES = ("k1", "k2", "g1", "g2", "kappa0", "kappa1", "rho_a", "alpha")
 
 
 def param_symbols() -> tuple[ca.SX, dict[str, ca.SX]]:

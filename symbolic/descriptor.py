@@ -15,8 +15,10 @@ import casadi as ca
 from .functions import ROBOT_SIGNATURES
 from .robot import RobotModel
 
-#: Descriptor layout version (FOP_ROBOT_ABI_VERSION in foptsmc.h).
-ABI_VERSION = 3
+#: Descriptor layout version (FOP_ROBOT_ABI_VERSION in foptsmc.h, checked at compile time
+#: through the generated fopgen_abi.h).  4: the arm only (the laws have their own
+#: descriptors, symbolic/law_descriptor.py), with inverse_dynamics.
+ABI_VERSION = 4
 
 
 def c_double(x: float) -> str:

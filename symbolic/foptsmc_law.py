@@ -51,8 +51,10 @@ from .bounds import gains_for_settling_time  # noqa: F401  (casadi-free, re-expo
 from .robot import RobotModel
 
 #: Order of the runtime parameter vector ``p`` of the generated law.
-PARAM_NAMES = ("a1", "a2", "a3", "b1", "b2", "eta", "mu", "phi1", "phi2", "phi3", "e_min",
-               "boundary_layer", "error_layer")
+#: (the rows of the law's table, symbolic/laws/foptsmc.py; ``alpha`` is the engine's order,
+#: which the generated functions carry but do not use).
+PARAM_NAMES = ("a1", "a2", "a3", "b1", "b2", "eta", "mu", "alpha", "phi1", "phi2", "phi3",
+               "e_min", "boundary_layer", "error_layer")
 
 
 def param_symbols() -> tuple[ca.SX, dict[str, ca.SX]]:

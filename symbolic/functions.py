@@ -7,9 +7,10 @@ the generated code.
 Two groups:
 
 * :func:`robot_functions` -- everything that depends on the arm, for any
-  :class:`~symbolic.robot.RobotModel`: its model terms (M, h, G), the plant of eq. (3) and
-  both control laws (eq. 6 and 10; the comparison controller).  The C runtime reaches them
-  through a robot descriptor (``fop_robot_desc`` in ``foptsmc.h``);
+  :class:`~symbolic.robot.RobotModel`: its model terms (M, h, G, M a + h) and the plant of
+  eq. (3).  The C runtime reaches them through a robot descriptor (``fop_robot_desc`` in
+  ``foptsmc.h``); the control laws are not in it: each law (``symbolic/laws/``) has its
+  functions (:func:`law_functions`) and its own descriptor per robot (``fop_law_desc``);
 * :func:`shared_functions` -- what does not: the paper's trajectory (Section 4), the
   sinusoid trajectory per joint and the predefined-time bounds (eq. 20, 28).
 
@@ -23,7 +24,7 @@ import functools
 
 import casadi as ca
 
-from . import baseline_law, foptsmc_law, puma560, scenario, trajectories
+from . import foptsmc_law, law, laws, puma560, scenario, trajectories
 from .robot import RobotModel
 
 N = puma560.N_JOINTS
@@ -31,25 +32,16 @@ N = puma560.N_JOINTS
 #: Runtime parameter vector of the generated plant.
 PLANT_PARAM_NAMES = ("disturbance_scale",)
 
-#: Robot functions in descriptor order: short name -> (input names, output names).
+#: Robot functions in descriptor order: short name -> (input names, output names).  The
+#: robot descriptor (ABI 4) is the arm only; each law has its own descriptor
+#: (:mod:`.law_descriptor`, functions from :func:`.law.functions`).
 ROBOT_SIGNATURES = {
     "mass": (("q",), ("M",)),
     "bias": (("q", "qd"), ("h",)),
     "gravity": (("q",), ("G",)),
     "coriolis": (("q", "qd"), ("C",)),
     "plant": (("t", "q", "qd", "tau", "p"), ("M", "force")),
-    "foptsmc_switch": (("q", "q_des", "p"), ("sign_e",)),
-    "foptsmc_law": (("q", "qd", "q_des", "qd_des", "qdd_des", "d_alpha_sign_e",
-                     "d_1alpha_sign_e", "p"), ("tau", "sigma")),
-    "baseline_switch": (("q", "qd", "q_des", "qd_des", "p"), ("sign_s",)),
-    "baseline_law": (("q", "qd", "q_des", "qd_des", "qdd_des", "d_alpha_sign_s", "khat", "p"),
-                     ("tau", "s", "khat_dot")),
-    # foptsmc_law in two halves, what the C controller calls (see
-    # foptsmc_law.surface_and_powers); descriptor ABI 3.
-    "foptsmc_surface": (("q", "qd", "q_des", "qd_des", "d_alpha_sign_e", "p"),
-                        ("sigma", "powers")),
-    "foptsmc_torque": (("q", "qd", "q_des", "qd_des", "qdd_des", "d_1alpha_sign_e", "sigma",
-                        "powers", "p"), ("tau",)),
+    "inverse_dynamics": (("q", "qd", "a"), ("tau",)),
 }
 
 
@@ -76,16 +68,9 @@ def robot_functions(robot: RobotModel, prefix: str) -> dict[str, ca.Function]:
     """The robot's generated functions (see :data:`ROBOT_SIGNATURES`), named
     ``prefix + short name``.  ``coriolis`` only if the model has C(q, qd)."""
     n = robot.n
-    q, qd, tau = (ca.SX.sym(s, n) for s in ("q", "qd", "tau"))
-    q_des, qd_des, qdd_des = (ca.SX.sym(s, n) for s in ("q_des", "qd_des", "qdd_des"))
-    da, d1a = ca.SX.sym("d_alpha_sign_e", n), ca.SX.sym("d_1alpha_sign_e", n)
-    ds, khat = ca.SX.sym("d_alpha_sign_s", n), ca.SX.sym("khat", n)
-    sigma_in = ca.SX.sym("sigma", n)
-    powers_in = ca.SX.sym("powers", len(foptsmc_law.POWER_NAMES) * n)
+    q, qd, tau, acc = (ca.SX.sym(s, n) for s in ("q", "qd", "tau", "a"))
     t = ca.SX.sym("t")
     pp = ca.SX.sym("p", len(PLANT_PARAM_NAMES))
-    p, k = foptsmc_law.param_symbols()
-    pb, kb = baseline_law.param_symbols()
 
     # densify: the C side reads every output as a dense, column-major array.
     m = ca.densify(robot.mass(q))
@@ -94,24 +79,8 @@ def robot_functions(robot: RobotModel, prefix: str) -> dict[str, ca.Function]:
         "bias": ([q, qd], [ca.densify(robot.bias(q, qd))]),
         "gravity": ([q], [ca.densify(robot.gravity(q))]),
         "plant": ([t, q, qd, tau, pp], [m, ca.densify(plant_force(robot, t, q, qd, tau, pp))]),
-        "foptsmc_switch": ([q, q_des, p],
-                           [ca.densify(foptsmc_law.switching_signal(q, q_des, k))]),
-        "foptsmc_law": ([q, qd, q_des, qd_des, qdd_des, da, d1a, p],
-                        [ca.densify(v) for v in foptsmc_law.control_law(
-                            robot, q, qd, q_des, qd_des, qdd_des, da, d1a, k)]),
-        "baseline_switch": ([q, qd, q_des, qd_des, pb],
-                            [ca.densify(baseline_law.switching_signal(
-                                q, qd, q_des, qd_des, kb))]),
-        "baseline_law": ([q, qd, q_des, qd_des, qdd_des, ds, khat, pb],
-                         [ca.densify(v) for v in baseline_law.control_law(
-                             robot, q, qd, q_des, qd_des, qdd_des, ds, khat, kb)]),
+        "inverse_dynamics": ([q, qd, acc], [ca.densify(robot.inverse_dynamics(q, qd, acc))]),
     }
-    surface = foptsmc_law.surface_and_powers(q, qd, q_des, qd_des, da, k)
-    expr["foptsmc_surface"] = ([q, qd, q_des, qd_des, da, p], [ca.densify(v) for v in surface])
-    expr["foptsmc_torque"] = ([q, qd, q_des, qd_des, qdd_des, d1a, sigma_in, powers_in, p],
-                              [ca.densify(foptsmc_law.torque(robot, q, qd, q_des, qd_des,
-                                                             qdd_des, d1a, sigma_in,
-                                                             powers_in, k))])
     if robot.coriolis is not None:
         expr["coriolis"] = ([q, qd], [ca.densify(robot.coriolis(q, qd))])
     out = {}
@@ -156,14 +125,34 @@ def puma560_functions() -> dict[str, ca.Function]:
 
 @functools.lru_cache(maxsize=None)
 def all_functions() -> tuple[ca.Function, ...]:
-    """Every function of the built-in library, in the order they appear in ``generated/``."""
+    """Every function of the built-in library's ``fopgen.c`` (the PUMA 560's robot functions
+    and the shared ones), in the order they appear in ``generated/``."""
     return tuple(puma560_functions().values()) + tuple(shared_functions())
 
 
+def law_functions(law_or_name, robot: RobotModel, prefix: str) -> dict[str, ca.Function]:
+    """A law's generated functions for ``robot`` (:func:`symbolic.law.functions`); the law
+    by name (built in) or a :class:`~symbolic.law.Law`."""
+    spec = laws.get(law_or_name) if isinstance(law_or_name, str) else law_or_name
+    return law.functions(spec, robot, prefix)
+
+
+@functools.lru_cache(maxsize=None)
+def puma560_law_functions(name: str) -> dict[str, ca.Function]:
+    """The PUMA 560's functions of built-in law ``name`` (prefix ``fopgen_``):
+    ``fopgen_<law>_signal``, ``_surface``, ``_torque`` as the law has them."""
+    return law_functions(name, puma560.model(), "fopgen_")
+
+
 def get(name: str) -> ca.Function:
-    """The built-in function called ``name`` (with or without the ``fopgen_`` prefix)."""
+    """The built-in function called ``name`` (with or without the ``fopgen_`` prefix): a
+    robot or shared function, or a PUMA 560 law function ``<law>_<role>``."""
     full = name if name.startswith("fopgen_") else "fopgen_" + name
     for f in all_functions():
         if f.name() == full:
             return f
+    for law_name in laws.names():
+        for f in puma560_law_functions(law_name).values():
+            if f.name() == full:
+                return f
     raise KeyError(f"no generated function named {full!r}")

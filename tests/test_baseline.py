@@ -23,11 +23,12 @@ def test_first_step_matches_casadi_law(trial):
     q, qd, q_des, qd_des, qdd_des = (RNG.uniform(-1, 1, 3) for _ in range(5))
     ctl = foptsmc.Controller(p, dt=dt, controller="baseline")
     tau_c = ctl.step(0.0, q, qd, q_des, qd_des, qdd_des)
-    sign_s = np.asarray(functions.get("baseline_switch")(q, qd, q_des, qd_des,
+    khat = np.zeros(3)
+    sign_s = np.asarray(functions.get("baseline_signal")(q, qd, q_des, qd_des, qdd_des, khat,
                                                           p.law_vector())).ravel()
-    tau, s, _ = functions.get("baseline_law")(q, qd, q_des, qd_des, qdd_des,
-                                              dt ** -p.alpha * sign_s, np.zeros(3),
-                                              p.law_vector())
+    tau, s, _ = functions.get("baseline_torque")(q, qd, q_des, qd_des, qdd_des,
+                                                 dt ** -p.alpha * sign_s, np.zeros(3), khat,
+                                                 p.law_vector(), dt, np.zeros(3), np.zeros(0))
     np.testing.assert_allclose(tau_c, np.asarray(tau).ravel(), rtol=1e-12, atol=1e-9)
     np.testing.assert_allclose(ctl.sigma, np.asarray(s).ravel(), rtol=1e-12, atol=1e-12)
 

@@ -10,6 +10,31 @@ import foptsmc
 from foptsmc.symbolic import functions
 
 RNG = np.random.default_rng(7)
+DT = 1e-4
+
+
+def fused_law():
+    """The law of eq. (10) with sigma of eq. (6) as ONE CasADi function, built here from
+    symbolic/foptsmc_law.py (the C library ships only its two halves)."""
+    import casadi as ca
+    from foptsmc.symbolic import foptsmc_law, puma560
+    syms = [ca.SX.sym(name, 3) for name in ("q", "qd", "q_des", "qd_des", "qdd_des", "da",
+                                            "d1a")]
+    p, k = foptsmc_law.param_symbols()
+    tau, sigma = foptsmc_law.control_law(puma560.model(), *syms, k)
+    return ca.Function("foptsmc_fused", syms + [p], [tau, sigma])
+
+
+def halves():
+    """The generated halves (what the C step calls), with the law interface's inputs."""
+    surface, torque = (functions.get(name) for name in ("foptsmc_surface", "foptsmc_torque"))
+
+    def run(q, qd, q_des, qd_des, qdd_des, da, d1a, p):
+        stage = (q, qd, q_des, qd_des, qdd_des, da, d1a, np.zeros(0), p, DT)
+        sigma, powers = surface(*stage)
+        tau, _, _ = torque(*stage, sigma, powers)
+        return tau, sigma
+    return run
 
 
 @pytest.mark.parametrize("trial", range(10))
@@ -27,19 +52,19 @@ def test_first_step_matches_casadi_law(trial):
     tau_c = ctl.step(0.0, q, qd, q_des, qd_des, qdd_des)
     sign_e = np.sign(q - q_des)
     da = dt ** -params.alpha * sign_e
-    tau, sigma = functions.get("foptsmc_law")(q, qd, q_des, qd_des, qdd_des, da, da / dt,
-                                              params.law_vector())
+    tau, sigma = fused_law()(q, qd, q_des, qd_des, qdd_des, da, da / dt,
+                             params.law_vector())
     np.testing.assert_allclose(tau_c, np.asarray(tau).ravel(), rtol=1e-12, atol=1e-9)
     np.testing.assert_allclose(ctl.sigma, np.asarray(sigma).ravel(), rtol=1e-12, atol=1e-12)
 
 
 @pytest.mark.parametrize("layers", [(0.0, 0.0), (1e-2, 1e-4)])
 def test_the_two_halves_are_the_law_bit_for_bit(layers):
-    """foptsmc_surface then foptsmc_torque (what the C step calls) give the fused
-    foptsmc_law's sigma and tau exactly: the same operations on the same values, including
-    e = 0, sigma = 0 and the e_min floor."""
-    law, surface, torque = (functions.get(name) for name in
-                            ("foptsmc_law", "foptsmc_surface", "foptsmc_torque"))
+    """foptsmc_surface then foptsmc_torque (what the C step calls) give the fused law of
+    eq. (10) (built in this test from symbolic/) sigma and tau exactly: the same operations
+    on the same values, including e = 0, sigma = 0 and the e_min floor."""
+    law = fused_law()
+    surface, torque = (functions.get(name) for name in ("foptsmc_surface", "foptsmc_torque"))
     rng = np.random.default_rng(11)
     for trial in range(200):
         params = foptsmc.FoPtSMCParams(e_min=[0.0, 1e-6, 1e-2][trial % 3],
@@ -53,8 +78,9 @@ def test_the_two_halves_are_the_law_bit_for_bit(layers):
             q_des[0], qd_des[0], da[0] = q[0], qd[0], 0.0
         tau, sigma = (np.asarray(v).ravel() for v in law(q, qd, q_des, qd_des, qdd_des, da,
                                                          d1a, p))
-        sigma2, powers = surface(q, qd, q_des, qd_des, da, p)
-        tau2 = np.asarray(torque(q, qd, q_des, qd_des, qdd_des, d1a, sigma2, powers, p)).ravel()
+        stage = (q, qd, q_des, qd_des, qdd_des, da, d1a, np.zeros(0), p, DT)
+        sigma2, powers = surface(*stage)
+        tau2 = np.asarray(torque(*stage, sigma2, powers)[0]).ravel()
         assert np.array_equal(np.asarray(sigma2).ravel(), sigma), trial
         assert np.array_equal(tau2, tau), trial
         assert np.all(np.isfinite(tau))
@@ -63,7 +89,7 @@ def test_the_two_halves_are_the_law_bit_for_bit(layers):
 def test_singular_term_rule_at_zero_error():
     """e = 0 exactly: the paper's rule (e_min = 0) drops |e|^(-eta/2) edot; a floor keeps it
     finite at e_min^(-eta/2) edot."""
-    law = functions.get("foptsmc_law")
+    law = halves()
     z = np.zeros(3)
     qd = np.array([0.3, -0.2, 0.1])
     paper = foptsmc.FoPtSMCParams(e_min=0.0)

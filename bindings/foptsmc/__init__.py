@@ -26,6 +26,7 @@ from . import model
 from .controller import Controller
 from .errors import FoptsmcError, InvalidInputError
 from .fractional import FractionalDerivative
+from .laws import Law, laws
 from .loop import Loop
 from .params import BaselineParams, FoPtSMCParams, gains_for_settling_time, predefined_time_bound
 from .robot import Robot
@@ -49,6 +50,7 @@ def __getattr__(name: str):
 
 
 __all__ = [
+    "Law", "laws",
     "BaselineParams", "Controller", "FoPtSMCParams", "gains_for_settling_time", "FoptsmcError", "FractionalDerivative",
     "InvalidInputError", "Loop", "Robot", "SimulationResult", "Trajectory", "model",
     "predefined_time_bound", "simulate",

@@ -4,8 +4,8 @@ functions.py, scenario.py). Do not edit: run `python -m symbolic.codegen`.
 The runtime parameter layouts of the generated laws and plant, and the paper's initial
 state, without CasADi (``import foptsmc`` does not load it)."""
 
-FOPTSMC_PARAM_NAMES = ('a1', 'a2', 'a3', 'b1', 'b2', 'eta', 'mu', 'phi1', 'phi2', 'phi3', 'e_min', 'boundary_layer', 'error_layer')
-BASELINE_PARAM_NAMES = ('k1', 'k2', 'g1', 'g2', 'kappa0', 'kappa1', 'rho_a')
+FOPTSMC_PARAM_NAMES = ('a1', 'a2', 'a3', 'b1', 'b2', 'eta', 'mu', 'alpha', 'phi1', 'phi2', 'phi3', 'e_min', 'boundary_layer', 'error_layer')
+BASELINE_PARAM_NAMES = ('k1', 'k2', 'g1', 'g2', 'kappa0', 'kappa1', 'rho_a', 'alpha')
 PLANT_PARAM_NAMES = ('disturbance_scale',)
 PAPER_Q0 = (-0.2, -0.2, -0.2)
 PAPER_QD0 = (0.0, 0.0, 0.0)

@@ -270,6 +270,11 @@ def _time_calls(fn, n: int, warm: int = 500) -> list[int]:
     return out
 
 
+def reference_law(name: str):
+    from .controller import resolve_law
+    return resolve_law(name)
+
+
 def bench_python_paths(n: int) -> dict:
     run = simulate(t_final=n * 1e-4)
     qdd = np.array([_functions.get("paper_trajectory")(t)[2] for t in run.t[:n]]).reshape(n, 3)
@@ -280,16 +285,22 @@ def bench_python_paths(n: int) -> dict:
     version = lib.fop_version
     bare_ns = _time_calls(lambda k: version(), n)
 
-    ref_ctl = reference.FoPtSMCReference(FoPtSMCParams(), 1e-4, n + 600,
-                                         _functions.puma560_functions(), 3)
+    spec, law_fns = reference.law_functions(reference_law("foptsmc"), None)
+    ref_ctl = reference.LawReference(spec, FoPtSMCParams().law_vector(), 1e-4, n + 600,
+                                     law_fns, 3)
     ref_ns = _time_calls(lambda k: ref_ctl.step(run.q[k], run.qd[k], run.q_des[k],
                                                 run.qd_des[k], qdd[k]), n)
 
-    law = _functions.get("foptsmc_law")
+    surface, torque = law_fns["surface"], law_fns["torque"]
     p = FoPtSMCParams().law_vector()
-    da = np.ones(3)
-    casadi_ns = _time_calls(lambda k: law(run.q[k], run.qd[k], run.q_des[k], run.qd_des[k],
-                                          qdd[k], da, da, p), n)
+    da, none = np.ones(3), np.zeros(0)
+
+    def casadi_law(k):  # the law's two CasADi functions, as the C step calls them
+        stage = (run.q[k], run.qd[k], run.q_des[k], run.qd_des[k], qdd[k], da, da, none, p,
+                 1e-4)
+        sigma, aux = surface(*stage)
+        return torque(*stage, sigma, aux)
+    casadi_ns = _time_calls(casadi_law, n)
     return {
         "cffi_controller_step_ns": stats(cffi_ns),
         "bare_cffi_call_ns": stats(bare_ns),

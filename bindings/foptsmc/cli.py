@@ -219,6 +219,30 @@ def _urdf_file(path: str) -> pathlib.Path:
     return p
 
 
+def _law_args(args):
+    """(law, {name: value}) of --law / --controller and --param."""
+    from .controller import resolve_law
+    from .errors import InvalidInputError
+    from .laws import Law
+
+    name = args.controller
+    try:
+        law = Law.from_file(name) if name.endswith(".py") else resolve_law(name)
+    except InvalidInputError as exc:
+        raise CLIError(str(exc)) from None
+    values = {}
+    for item in args.param:
+        key, sep, text = item.partition("=")
+        if not sep or not key:
+            raise CLIError(f"--param {item!r} must be NAME=VALUE")
+        try:
+            nums = [float(v) for v in text.split(",")]
+        except ValueError:
+            raise CLIError(f"--param {item!r}: VALUE must be numbers") from None
+        values[key] = nums[0] if len(nums) == 1 else nums
+    return law, values
+
+
 def _cmd_run(args) -> int:
     import foptsmc
     from foptsmc import bench, metrics
@@ -227,11 +251,14 @@ def _cmd_run(args) -> int:
     paper = robot.key == "builtin"  # the PUMA 560 on the paper's trajectory
     params = foptsmc.FoPtSMCParams()
     scenario = _scenario_options(args, robot)
+    law_obj, law_params = _law_args(args)
     if args.controller == "foptsmc" and (args.boundary_layer or args.error_layer):
         params = params.replace(boundary_layer=args.boundary_layer,
                                 error_layer=args.error_layer)
     elif args.boundary_layer or args.error_layer:
         raise CLIError("--boundary-layer and --error-layer apply to --controller foptsmc")
+    if args.controller == "foptsmc" and law_params:
+        params = params.replace(**law_params)
     t1, t2 = foptsmc.predefined_time_bound(params, n=robot.n)
     bound = t1 + t2
     t_final = args.t_final
@@ -239,9 +266,9 @@ def _cmd_run(args) -> int:
         t_final = 10.0 if paper else max(5.0, 1.5 * bound)
     trajectory = robot.default_trajectory()
     t0 = time.perf_counter()
-    res = foptsmc.simulate(controller=args.controller, backend=args.backend, t_final=t_final,
+    res = foptsmc.simulate(controller=law_obj, backend=args.backend, t_final=t_final,
                            dt=args.dt, robot=robot, trajectory=trajectory,
-                           params=params if args.controller == "foptsmc" else None,
+                           params=params if args.controller == "foptsmc" else (law_params or None),
                            progress=args.backend == "python" and _progress(), **scenario)
     wall = time.perf_counter() - t0
     n_samples = len(res.t)
@@ -255,7 +282,7 @@ def _cmd_run(args) -> int:
     peak = np.abs(res.tau).max(axis=0)
     band = 1e-3
     settle = metrics.settling_time(res.t, res.e, band)
-    law = "FoPtSMC" if args.controller == "foptsmc" else "baseline"
+    law = {"foptsmc": "FoPtSMC", "baseline": "baseline"}.get(law_obj.name, law_obj.name)
     if paper:
         print(f"{law}, PUMA 560 (3 joints), paper Section 4 / Table 1; backend: "
               f"{args.backend}")
@@ -298,7 +325,7 @@ def _cmd_run(args) -> int:
           f"{1e6 * wall / max(n_run, 1):.3f} us")
     if args.bench_cycles > 0:
         b = bench.bench_robot_steps(robot, args.bench_cycles, dt=args.dt,
-                                    controller=args.controller,
+                                    controller=law_obj,
                                     warm=min(args.bench_cycles, 2000))
         c, p = b["controller_step_ns"], b["plant_rk4_step_ns"]
         print(f"  C controller step (fop_bench_loop, {args.bench_cycles} cycles): median "
@@ -308,7 +335,7 @@ def _cmd_run(args) -> int:
         out = pathlib.Path(args.out)
         out.mkdir(parents=True, exist_ok=True)
         stem = "paper" if paper and args.controller == "foptsmc" else \
-            f"{robot.name}_{args.controller}"
+            f"{robot.name}_{law_obj.name}"
         path = out / f"{stem}_{args.backend}.npz"
         np.savez(path, t=res.t, q=res.q, qd=res.qd, q_des=res.q_des, qd_des=res.qd_des,
                  e=res.e, tau=res.tau, sigma=res.sigma, tau_command=res.tau_command,
@@ -554,7 +581,13 @@ def main(argv: list[str] | None = None) -> int:
                         "max(5, 1.5 (T1 + T2)) otherwise")
     r.add_argument("--dt", type=positive_float, default=1e-4, help="controller period (s), default 1e-4")
     r.add_argument("--backend", choices=("c", "python"), default="c")
-    r.add_argument("--controller", choices=("foptsmc", "baseline"), default="foptsmc")
+    r.add_argument("--controller", "--law", dest="controller", default="foptsmc",
+                   metavar="LAW", help="control law: a built-in one (foptsmc, baseline, "
+                   "computed_torque, ...; `foptsmc laws` lists them) or a law file (.py "
+                   "defining LAW, see docs/contributing-laws.md); default foptsmc")
+    r.add_argument("--param", action="append", default=[], metavar="NAME=VALUE",
+                   help="a law parameter (repeatable; VALUE: a number or comma-separated "
+                        "numbers, one per joint), e.g. --param kp=400")
     _add_robot_args(r, "puma560")
     r.add_argument("--bench-cycles", type=nonnegative_int, default=20000, metavar="N",
                    help="also time N C controller steps (fop_bench_loop), default 20000; "

@@ -1,6 +1,7 @@
 """The controller running in C: one ``step`` per sample period ``dt``."""
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -9,11 +10,11 @@ from ._ffi import ffi, lib
 from .arrays import positive_dt, real_scalar, real_vector, show
 from .errors import InvalidInputError, check_create, raise_for_status
 from .fractional import frac_config_from
+from .laws import Law, laws as laws_table
 from .params import PARAMS_FOR
 from .robot import resolve as resolve_robot
 from .trajectory import Trajectory
 
-CONTROLLERS = tuple(PARAMS_FOR)
 _NAMES = ("q", "qd", "q_des", "qd_des", "qdd_des")
 _NDARRAY = np.ndarray
 _F64 = np.dtype(np.float64)
@@ -21,33 +22,107 @@ _SEQUENCES = (list, tuple)
 _SCALARS = (float, int)  # exact types: bool (a subclass of int) is not one of them
 _ISFINITE = math.isfinite
 _STEP = lib.fop_controller_step
-_CREATE = {"foptsmc": lib.fop_controller_create_foptsmc_for,
-           "baseline": lib.fop_controller_create_baseline_for}
+_BUILTIN_LAWS: dict[str, Law] = {}
 
 
-def checked_params(controller: str, params):
-    """The parameter object for ``controller`` (defaults if None), type-checked."""
-    if controller not in CONTROLLERS:
+def controllers() -> tuple[str, ...]:
+    """The built-in laws' names (the C library's, in registry order)."""
+    return tuple(laws_table())
+
+
+CONTROLLERS = controllers()
+
+
+class LawParams:
+    """Parameters of a law without a typed class (e.g. ``computed_torque``): ``values`` maps
+    row names to a number or one number per joint; rows not given take the table's default.
+    Checked against the law's table (in C) when a controller is made or changed."""
+
+    def __init__(self, law: Law, values: dict | None = None):
+        self.law = law
+        self.values = dict(values or {})
+        rows = {r.name for r in law.table()} if law.is_builtin else None
+        if rows is not None:
+            for key in self.values:
+                if key not in rows:
+                    raise InvalidInputError(f"law {law.name} has no parameter {key!r}; it has "
+                                            f"{', '.join(sorted(rows))}")
+
+    def vector(self, robot) -> list[float]:
+        return self.law.vector(robot, self.values)
+
+    def replace(self, **changes) -> "LawParams":
+        return LawParams(self.law, {**self.values, **changes})
+
+    def __getitem__(self, name):
+        return self.values[name]
+
+    def __repr__(self) -> str:
+        return f"LawParams({self.law.name!r}, {self.values!r})"
+
+
+def resolve_law(controller) -> Law:
+    """A built-in law by name (one Law object per name, kept for the program's life: it
+    holds the compiled descriptors), or a :class:`Law`."""
+    if isinstance(controller, Law):
+        return controller
+    if not isinstance(controller, str) or controller not in CONTROLLERS:
         raise InvalidInputError(f"controller = {show(controller)} must be one of "
-                                f"{CONTROLLERS}")
-    cls = PARAMS_FOR[controller]
-    params = cls() if params is None else params
-    if not isinstance(params, cls):
-        raise InvalidInputError(f"params must be {cls.__name__} for controller "
-                                f"{controller!r}, got {type(params).__name__}")
-    return params
+                                f"{CONTROLLERS} (or a foptsmc.Law)")
+    if controller not in _BUILTIN_LAWS:
+        _BUILTIN_LAWS[controller] = Law.builtin(controller)
+    return _BUILTIN_LAWS[controller]
 
 
-def create_c_controller(controller: str, params, dt: float, fractional: dict | None,
+def checked_params(controller, params):
+    """The parameter object for ``controller`` (defaults if None; a dict is converted),
+    type-checked: the typed class of FoPtSMC and the baseline, :class:`LawParams` else."""
+    law = resolve_law(controller)
+    cls = PARAMS_FOR.get(law.name) if law.is_builtin else None
+    if cls is not None:
+        if params is None:
+            return cls()
+        if isinstance(params, dict):
+            names = {f.name for f in dataclasses.fields(cls)}
+            for key in params:
+                if key not in names:
+                    raise InvalidInputError(f"law {law.name} has no parameter {key!r}; it has "
+                                            f"{', '.join(sorted(names))}")
+            return cls(**params)
+        if not isinstance(params, cls):
+            raise InvalidInputError(f"params must be {cls.__name__} for controller "
+                                    f"{law.name!r}, got {type(params).__name__}")
+        return params
+    if params is None or isinstance(params, dict):
+        return LawParams(law, params)
+    if isinstance(params, LawParams) and params.law.name == law.name:
+        return params
+    raise InvalidInputError(f"params for law {law.name!r} must be a dict of its parameters, "
+                            f"got {type(params).__name__}")
+
+
+def param_vector(params, robot) -> list[float]:
+    """The law's parameter vector of a parameter object for ``robot``."""
+    if isinstance(params, LawParams):
+        return params.vector(robot)
+    return [float(v) for v in params.law_vector()]
+
+
+def create_c_controller(controller, params, dt: float, fractional: dict | None,
                         robot=None):
-    """(cdata fop_controller*, params) for the named controller and robot (a
-    :class:`Robot`), owned by the GC."""
-    params = checked_params(controller, params)
+    """(cdata fop_controller*, params) for the law ``controller`` (a built-in name or a
+    :class:`Law`) and robot (a :class:`Robot`), owned by the GC."""
+    law = resolve_law(controller)
+    params = checked_params(law, params)
     robot = resolve_robot(robot)
     cfg = frac_config_from(fractional)
+    desc = law.descriptor(robot)
+    vec = param_vector(params, robot)
     out = ffi.new("fop_controller **")
-    check_create(_CREATE[controller](robot._ptr, params.to_c(), dt, cfg, out))
-    return ffi.gc(out[0], lib.fop_controller_destroy), params
+    check_create(lib.fop_controller_create(robot._ptr, desc, ffi.new("double[]", vec),
+                                           len(vec), dt, cfg, out))
+    # The destructor holds the Law (and so its compiled descriptor) while the controller lives.
+    return ffi.gc(out[0], lambda p, _law=law: lib.fop_controller_destroy(p)), params
 
 
 class Controller:
@@ -64,12 +139,15 @@ class Controller:
 
     def __init__(self, params=None, dt: float = 1e-4,
                  controller: str = "foptsmc", fractional: dict | None = None,
-                 robot=None, trajectory=None):
+                 robot=None, trajectory=None, law=None):
         self.dt = positive_dt(dt)
-        self.name = controller
+        if law is not None:
+            controller = law
+        self.law = resolve_law(controller)
+        self.name = self.law.name
         self.robot = resolve_robot(robot)
         n = self.robot.n
-        self._ptr, self.params = create_c_controller(controller, params, self.dt, fractional,
+        self._ptr, self.params = create_c_controller(self.law, params, self.dt, fractional,
                                                      self.robot)
         if trajectory is not None and not isinstance(trajectory, Trajectory):
             raise InvalidInputError(f"trajectory must be a foptsmc.Trajectory, got "
@@ -143,8 +221,34 @@ class Controller:
         raise_for_status(status, message)
 
     def reset(self) -> None:
-        """Forget the fractional memory (a fresh run from t = 0)."""
+        """Forget the fractional memory and the law state (a fresh run from t = 0)."""
         lib.fop_controller_reset(self._ptr)
+
+    def set_params(self, params=None, **values) -> None:
+        """Change parameters between steps (``params``: a dict or a parameter object, and/or
+        keyword values), without re-creating the controller: all changes are checked
+        together against the law's table (in C) and applied at once, or none is (a refused
+        change raises and leaves the controller as it was).  The fractional memory and the
+        law state are kept; the fractional order cannot change."""
+        if params is not None and not isinstance(params, dict):
+            new = checked_params(self.law, params)
+            if values:
+                new = new.replace(**values)
+        else:
+            new = self.params.replace(**dict(params or {}, **values))
+        vec = param_vector(new, self.robot)
+        check_create(lib.fop_controller_set_params(self._ptr, ffi.new("double[]", vec),
+                                                   len(vec)))
+        self.params = new
+
+    @property
+    def state(self) -> np.ndarray:
+        """The law state (e.g. the baseline's adaptive gain khat); empty if none."""
+        n = int(self.law.descriptor(self.robot).n_state)
+        out = np.zeros(n)
+        if n:
+            check_create(lib.fop_controller_state(self._ptr, ffi.from_buffer("double[]", out), n))
+        return out
 
     def __repr__(self) -> str:
         return (f"Controller({self.name!r}, robot={self.robot.name!r}, dt={self.dt}, "

@@ -101,41 +101,46 @@ def _col(x) -> np.ndarray:
     return np.asarray(x).ravel()
 
 
-class FoPtSMCReference:
-    """FoPtSMC step: sign(e) -> full-memory GL -> the CasADi law (eq. 6, 10)."""
+class LawReference:
+    """One law's step from its CasADi functions (``symbolic/law.py``): signal -> full-memory
+    GL (laws with channels) -> [surface] -> torque, the state x updated to x_next -- the
+    same sequence as the C controller, with the independent fractional sum."""
 
-    def __init__(self, params, dt: float, n: int, fns, nq: int):
-        self._switch = fns["foptsmc_switch"]
-        self._law = fns["foptsmc_law"]
-        self._frac = FullMemoryGL(params.alpha, dt, nq, n)
-        self._p = params.law_vector()
+    def __init__(self, spec, p, dt: float, n: int, fns, nq: int):
+        self._signal, self._surface = fns.get("signal"), fns.get("surface")
+        self._torque = fns["torque"]
+        self._p = np.asarray(p, dtype=float)
+        self._dt = dt
+        self._nq = nq
+        self._frac = None
+        if spec.order is not None:
+            offset = [o for r, o, _ in spec.layout(nq) if r.name == spec.order][0]
+            self._frac = FullMemoryGL(float(self._p[offset]), dt, spec.channels(nq), n)
+        self.x = np.full(spec.state * nq, float(spec.state_init))
+        self._empty = np.zeros(0)
 
     def step(self, q, qd, q_des, qd_des, qdd_des):
-        d_alpha, d_1alpha = self._frac.step(_col(self._switch(q, q_des, self._p)))
-        tau, sigma = self._law(q, qd, q_des, qd_des, qdd_des, d_alpha, d_1alpha, self._p)
+        base = (q, qd, q_des, qd_des, qdd_des)
+        if self._frac is not None:
+            d_alpha, d_1alpha = self._frac.step(_col(self._signal(*base, self.x, self._p)))
+        else:
+            d_alpha = d_1alpha = self._empty
+        stage = base + (d_alpha, d_1alpha, self.x, self._p, self._dt)
+        if self._surface is not None:
+            sigma, aux = self._surface(*stage)
+            tau, _, x_next = self._torque(*stage, sigma, aux)
+        else:
+            tau, sigma, x_next = self._torque(*stage, np.zeros(self._nq), self._empty)
+        self.x = _col(x_next)
         return _col(tau), _col(sigma)
 
 
-class BaselineReference:
-    """Comparison-controller step: sign(s) -> full-memory GL -> the CasADi law; the
-    adaptive gain integrated by forward Euler at the controller rate (as in C)."""
-
-    def __init__(self, params, dt: float, n: int, fns, nq: int):
-        self._switch = fns["baseline_switch"]
-        self._law = fns["baseline_law"]
-        self._frac = FullMemoryGL(params.alpha, dt, nq, n)
-        self._p = params.law_vector()
-        self._dt = dt
-        self.khat = np.zeros(nq)
-
-    def step(self, q, qd, q_des, qd_des, qdd_des):
-        d_alpha, _ = self._frac.step(_col(self._switch(q, qd, q_des, qd_des, self._p)))
-        tau, s, khat_dot = self._law(q, qd, q_des, qd_des, qdd_des, d_alpha, self.khat, self._p)
-        self.khat = self.khat + self._dt * _col(khat_dot)
-        return _col(tau), _col(s)
-
-
-REFERENCES = {"foptsmc": FoPtSMCReference, "baseline": BaselineReference}
+def law_functions(law, robot):
+    """The CasADi functions of ``law`` (a :class:`foptsmc.Law`) for ``robot``."""
+    spec = law.spec
+    if robot is None or (robot.name == "puma560" and robot.key == "builtin" and law.is_builtin):
+        return spec, _functions.puma560_law_functions(spec.name)
+    return spec, _functions.law_functions(spec, robot.model, f"fopgen_{robot.name}_")
 
 
 def simulate(controller: str, params, dt: float, n: int, q0, qd0, substeps: int = 1,
@@ -162,7 +167,11 @@ def simulate(controller: str, params, dt: float, n: int, q0, qd0, substeps: int 
         from .loop_io import LoopIO
         io = LoopIO.from_options(nq)
     plant_fns = fns if plant_robot is None else plant_robot.functions
-    ctl = REFERENCES[controller](params, dt, n, fns, nq)
+    from .controller import param_vector, resolve_law
+    from .robot import resolve as resolve_robot
+    law = resolve_law(controller)
+    spec, law_fns = law_functions(law, robot)
+    ctl = LawReference(spec, param_vector(params, resolve_robot(robot)), dt, n, law_fns, nq)
     plant = ReferencePlant(plant_fns, disturbance_scale)
     rng = io.source()
     names = ("q", "qd", "q_des", "qd_des", "e", "tau", "sigma", "tau_command")

@@ -131,6 +131,7 @@ class Robot:
         check_create(lib.fop_robot_create(getattr(handle, getter)(), out))
         ptr = ffi.gc(out[0], lib.fop_robot_destroy)
         robot = cls(model, ptr, keepalive=(robot_ffi, handle), key=key)
+        robot._library = so  # also holds the laws generated with it (foptsmc.laws.Law)
         _LOADED[key] = robot
         return robot
 

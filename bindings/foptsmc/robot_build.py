@@ -58,7 +58,8 @@ def _symbolic_digest() -> str:
     """Hash of the symbolic sources and templates that generate robot code."""
     root = pathlib.Path(_symbolic_package().__file__).resolve().parent
     h = hashlib.sha256()
-    for path in sorted(root.glob("*.py")) + sorted((root / "templates").glob("*.in")):
+    for path in (sorted(root.glob("*.py")) + sorted((root / "laws").glob("*.py"))
+                 + sorted((root / "templates").glob("*.in"))):
         h.update(path.name.encode())
         h.update(path.read_bytes())
     return h.hexdigest()
@@ -140,6 +141,57 @@ def library_for(model, key: str) -> pathlib.Path:
             except OSError as exc:
                 raise FoptsmcError(f"cannot store the robot library in {final}: {exc}") \
                     from None
+    finally:
+        if tmp.exists():
+            shutil.rmtree(tmp, ignore_errors=True)
+    return lib
+
+
+def law_library_file(robot_name: str, law_name: str) -> str:
+    return f"libfoptsmc_law_{robot_name}_{law_name}.so"
+
+
+def law_cache_key(robot_hash: str, law_content: str) -> str:
+    """SHA-256 (first 20 hex digits) of a law package's inputs: the robot's content hash,
+    the law's source, the generators and the runtime header (as :func:`cache_key`)."""
+    import casadi as ca
+    h = hashlib.sha256()
+    for part in (robot_hash.encode(), law_content.encode(), ca.__version__.encode(),
+                 _version().encode(), _symbolic_digest().encode(), header_path().read_bytes(),
+                 os.environ.get("CC", "").encode(), os.environ.get("CFLAGS", "").encode()):
+        h.update(hashlib.sha256(part).digest())
+    return h.hexdigest()[:20]
+
+
+def law_library_for(law, model, robot_hash: str) -> pathlib.Path:
+    """Path of the compiled law package of ``law`` (a symbolic Law) for ``model`` (whose
+    loaded library has content hash ``robot_hash``), built into the cache if needed, the
+    same way as robots (temporary folder renamed into place)."""
+    key = law_cache_key(robot_hash, law.content())
+    root = cache_root() / "laws"
+    final = root / f"{model.name}-{law.name}-{key}"
+    lib = final / "build" / law_library_file(model.name, law.name)
+    if lib.is_file():
+        return lib
+    root.mkdir(parents=True, exist_ok=True)
+    tmp = pathlib.Path(tempfile.mkdtemp(prefix=f".{model.name}-{law.name}-", dir=root))
+    target = f"foptsmc_law_{model.name}_{law.name}"
+    try:
+        src = tmp / "src"
+        _symbolic_package().write_law(law, model, src, header=header_path(),
+                                      version=_version(), robot_hash=robot_hash)
+        cmake = _cmake()
+        _run([cmake, "-S", str(src), "-B", str(tmp / "build"), "-DCMAKE_BUILD_TYPE=Release"],
+             tmp, f"configuring law {law.name} for robot {model.name}")
+        _run([cmake, "--build", str(tmp / "build"), "--target", target], tmp,
+             f"compiling law {law.name} for robot {model.name}")
+        try:
+            os.rename(tmp, final)
+        except OSError:
+            if lib.is_file():
+                return lib
+            shutil.rmtree(final, ignore_errors=True)
+            os.rename(tmp, final)
     finally:
         if tmp.exists():
             shutil.rmtree(tmp, ignore_errors=True)

@@ -305,7 +305,8 @@ def simulate(controller: str = "foptsmc", backend: str = "c", t_final: float = 1
         saturated = out.pop("saturated")
     else:
         raise InvalidInputError(f"backend = {show(backend)} must be 'c' or 'python'")
-    return SimulationResult(t=t, controller=controller, backend=backend, dt=dt,
+    name = getattr(controller, "name", controller)  # a foptsmc.Law or a built-in name
+    return SimulationResult(t=t, controller=name, backend=backend, dt=dt,
                             params=params, robot=robot.name, trajectory=trajectory.kind,
                             saturation=saturated / steps, seed=io.seed, log_every=log_every,
                             plant=plant_robot.name, options=options,

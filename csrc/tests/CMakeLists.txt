@@ -1,4 +1,4 @@
-foreach(name test_model test_fractional test_controller test_robot test_trajectory
+foreach(name test_model test_fractional test_controller test_robot test_trajectory test_law
              test_generic_loop test_loop_options)
   add_executable(${name} ${name}.c)
   target_link_libraries(${name} PRIVATE foptsmc_static)

@@ -253,9 +253,11 @@ static const long long *no_sparsity(long long i) { (void)i; return NULL; }
 static const long long sparse_diag[] = {3, 3, 0, 0, 1, 2, 3, 0, 1, 2};
 static const long long *sparse(long long i) { (void)i; return sparse_diag; }
 
-/* A robot made from the PUMA 560 descriptor with failing generated functions (valid). */
+/* A robot made from the PUMA 560 descriptor with a failing plant function (valid), and the
+ * built-in laws with failing functions, which controllers of that robot use. */
 static fop_robot_desc failing_desc;
 static fop_robot *failing_robot;
+static fop_law_desc failing_foptsmc, failing_baseline;
 
 static const fop_robot *random_robot(void) {
     switch (below(4)) {
@@ -421,6 +423,16 @@ static void case_frac(void) {
 static int create_controller(int kind, int use_for, const fop_robot *robot,
                              const fop_foptsmc_params *fp, const fop_baseline_params *bp,
                              double dt, const fop_frac_config *frac, fop_controller **out) {
+    if (use_for && robot == failing_robot) {
+        /* The generic create with a failing law (the structs are the tables' vectors). */
+        const int base = kind == FOP_CONTROLLER_BASELINE;
+        const void *p = base ? (const void *)bp : (const void *)fp;
+        return fop_controller_create(robot, base ? &failing_baseline : &failing_foptsmc,
+                                     (const double *)p,
+                                     base ? (int)(sizeof *bp / sizeof(double))
+                                          : (int)(sizeof *fp / sizeof(double)),
+                                     dt, frac, out);
+    }
     if (kind == FOP_CONTROLLER_BASELINE)
         return use_for ? fop_controller_create_baseline_for(robot, bp, dt, frac, out)
                        : fop_controller_create_baseline(bp, dt, frac, out);
@@ -756,10 +768,11 @@ static const char *const bad_names[FOP_MAX_JOINTS] = {"j1", NULL, "j3"};
 
 static void model_calls(const fop_robot *r, int n);
 
+enum { N_ROBOT_FUNCTIONS = 6 };
+
 static fop_function *function_field(fop_robot_desc *d, int i) {
     fop_function *fs[] = {&d->mass, &d->bias, &d->gravity, &d->coriolis, &d->plant,
-                          &d->foptsmc_switch, &d->foptsmc_law, &d->baseline_switch,
-                          &d->baseline_law, &d->foptsmc_surface, &d->foptsmc_torque};
+                          &d->inverse_dynamics};
     return fs[i];
 }
 
@@ -789,8 +802,8 @@ static void case_robot(void) {
     fop_robot_desc d = *puma_desc;
     /* fn_bad: a corruption of a function entry, certainly refused only if the (optional)
      * coriolis function was left alone or it was the only corruption. */
-    int fn_bad = 0, touched_coriolis = 0, perm[11];
-    for (int i = 0; i < 11; ++i) perm[i] = i;
+    int fn_bad = 0, touched_coriolis = 0, perm[N_ROBOT_FUNCTIONS];
+    for (int i = 0; i < N_ROBOT_FUNCTIONS; ++i) perm[i] = i;
     const int corruptions = 1 + below(3);
     char what[96] = "corrupted descriptor:";
     for (int k = 0; k < corruptions; ++k) {
@@ -816,7 +829,7 @@ static void case_robot(void) {
                 if (below(2)) d.content_hash = NULL; else d.casadi_version = NULL;
                 break;
             case 9: { /* a function without an entry point */
-                const int fi = below(11);
+                const int fi = below(N_ROBOT_FUNCTIONS);
                 fop_function *f = function_field(&d, fi);
                 touched_coriolis |= fi == 3;
                 switch (below(6)) {
@@ -830,7 +843,7 @@ static void case_robot(void) {
                 break;
             }
             case 10: { /* another function in its place */
-                const int a = below(11), b = below(11);
+                const int a = below(N_ROBOT_FUNCTIONS), b = below(N_ROBOT_FUNCTIONS);
                 const fop_function tmp = *function_field(&d, a);
                 *function_field(&d, a) = *function_field(&d, b);
                 *function_field(&d, b) = tmp;
@@ -841,7 +854,7 @@ static void case_robot(void) {
                 break;
             }
             case 11: { /* lying counts, shapes or a failing work() */
-                const int fi = below(11);
+                const int fi = below(N_ROBOT_FUNCTIONS);
                 fop_function *f = function_field(&d, fi);
                 touched_coriolis |= fi == 3;
                 switch (below(4)) {
@@ -860,10 +873,9 @@ static void case_robot(void) {
             default: d.name = "fuzzed"; break; /* valid */
         }
     }
-    /* Swapped functions: shapes differ, except bias <-> foptsmc_switch (both (q, qd) -> n),
-     * which gives a well-formed (if meaningless) robot. */
-    for (int i = 0; i < 11; ++i)
-        if (perm[i] != i && !((i == 1 && perm[i] == 5) || (i == 5 && perm[i] == 1))) fn_bad = 1;
+    /* Swapped functions: every two of the robot's functions differ in shape. */
+    for (int i = 0; i < N_ROBOT_FUNCTIONS; ++i)
+        if (perm[i] != i) fn_bad = 1;
     const int expect_bad = desc_data_bad(&d) || (fn_bad && (corruptions == 1 || !touched_coriolis));
     fop_robot *r = NULL;
     const int null_out = chance(0.02), null_desc = chance(0.02);
@@ -1212,16 +1224,18 @@ int main(int argc, char **argv) {
     const long long cases = argc > 2 ? strtoll(argv[2], NULL, 0) : 10000;
     rng_state = seed;
     puma_desc = fop_robot_desc_puma560();
-    real_law_eval = puma_desc->foptsmc_torque.eval; /* the half the step calls last */
-    real_surface_eval = puma_desc->foptsmc_surface.eval;
+    failing_foptsmc = *fop_law_builtin("foptsmc");
+    failing_baseline = *fop_law_builtin("baseline");
+    real_law_eval = failing_foptsmc.torque.eval; /* the half the step calls last */
+    real_surface_eval = failing_foptsmc.surface.eval;
     real_plant_eval = puma_desc->plant.eval;
-    real_switch_eval = puma_desc->baseline_switch.eval;
+    real_switch_eval = failing_baseline.signal.eval;
+    failing_foptsmc.torque.eval = failing_law;
+    failing_foptsmc.surface.eval = failing_surface;
+    failing_baseline.signal.eval = failing_switch;
     failing_desc = *puma_desc;
     failing_desc.name = "puma560_failing";
-    failing_desc.foptsmc_torque.eval = failing_law;
-    failing_desc.foptsmc_surface.eval = failing_surface;
     failing_desc.plant.eval = failing_plant;
-    failing_desc.baseline_switch.eval = failing_switch;
     if (fop_robot_create(&failing_desc, &failing_robot) != FOP_OK) {
         fprintf(stderr, "cannot create the failing robot: %s\n", fop_last_error());
         return 2;

@@ -162,6 +162,46 @@ static void robot_agnostic_paths(void) {
     fop_trajectory_destroy(samp);
 }
 
+/* fop_controller_set_params / set_param between steps: accepted and refused calls (the
+ * refusal formats its message into the per-thread buffer, without allocating). */
+static void set_params_paths(void) {
+    fop_controller *c = NULL, *b = NULL;
+    CHECK_STATUS(fop_controller_create_foptsmc(NULL, 1e-4, NULL, &c), FOP_OK);
+    CHECK_STATUS(fop_controller_create_baseline(NULL, 1e-4, NULL, &b), FOP_OK);
+    const int np = fop_law_n_values(fop_controller_law(c));
+    double p[FOP_MAX_LAW_VALUES], pb[FOP_MAX_LAW_VALUES];
+    CHECK_STATUS(fop_controller_get_params(c, p, FOP_MAX_LAW_VALUES), FOP_OK);
+    CHECK_STATUS(fop_controller_get_params(b, pb, FOP_MAX_LAW_VALUES), FOP_OK);
+    const int nb = fop_law_n_values(fop_controller_law(b));
+    double q[3] = {-0.2, -0.2, -0.2}, qd[3] = {0, 0, 0}, qs[3], qds[3], qdds[3], u[3];
+    const double kp = 12.0, bad_g1 = 1.2, three[3] = {0.5, 0.6, 0.7};
+    int s_ok = -1, s_bad = -1, s_name = -1, s_bad_name = -1, s_order = -1, s_ok_b = -1;
+    counting = 1;
+    for (int k = 0; k < 200; ++k) {
+        fop_paper_trajectory(k * 1e-4, qs, qds, qdds);
+        p[0] = 6.0 + 1e-3 * k; /* a1 */
+        s_ok = fop_controller_set_params(c, p, np);
+        fop_controller_step(c, q, qd, qs, qds, qdds, u, NULL);
+        s_name = fop_controller_set_param(c, "b1", &kp, 1);
+        s_ok_b = fop_controller_set_param(b, "kappa0", three, 1);
+        fop_controller_step(b, q, qd, qs, qds, qdds, u, NULL);
+    }
+    p[0] = -1.0;
+    s_bad = fop_controller_set_params(c, p, np);
+    s_bad_name = fop_controller_set_param(b, "g1", &bad_g1, 1);
+    pb[nb - 1] = 0.5; /* alpha: fixed at create */
+    s_order = fop_controller_set_params(b, pb, nb);
+    counting = 0;
+    CHECK_STATUS(s_ok, FOP_OK);
+    CHECK_STATUS(s_name, FOP_OK);
+    CHECK_STATUS(s_ok_b, FOP_OK);
+    CHECK_STATUS(s_bad, FOP_ERR_PARAM);
+    CHECK_STATUS(s_bad_name, FOP_ERR_PARAM);
+    CHECK_STATUS(s_order, FOP_ERR_PARAM);
+    fop_controller_destroy(c);
+    fop_controller_destroy(b);
+}
+
 int main(void) {
     /* Sanity: the interposition sees allocations at all. */
     counting = 1;
@@ -170,6 +210,9 @@ int main(void) {
     free(probe);
     CHECK(n_alloc == 1);
     n_alloc = n_free = 0;
+
+    set_params_paths();
+    CHECK(n_alloc == 0);
 
     fop_controller *c = NULL;
     fop_plant *plant = NULL;

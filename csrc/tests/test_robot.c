@@ -208,12 +208,7 @@ int main(void) {
             {offsetof(fop_robot_desc, bias), "bias"},
             {offsetof(fop_robot_desc, gravity), "gravity"},
             {offsetof(fop_robot_desc, plant), "plant"},
-            {offsetof(fop_robot_desc, foptsmc_switch), "foptsmc_switch"},
-            {offsetof(fop_robot_desc, foptsmc_law), "foptsmc_law"},
-            {offsetof(fop_robot_desc, baseline_switch), "baseline_switch"},
-            {offsetof(fop_robot_desc, baseline_law), "baseline_law"},
-            {offsetof(fop_robot_desc, foptsmc_surface), "foptsmc_surface"},
-            {offsetof(fop_robot_desc, foptsmc_torque), "foptsmc_torque"},
+            {offsetof(fop_robot_desc, inverse_dynamics), "inverse_dynamics"},
         };
         for (size_t k = 0; k < sizeof required / sizeof required[0]; ++k) {
             d = *pd;
@@ -227,8 +222,8 @@ int main(void) {
         d.plant.work = NULL;
         EXPECT_REFUSED(&d, FOP_ERR_ROBOT, "plant");
         d = *pd;
-        d.foptsmc_law.sparsity_in = NULL;
-        EXPECT_REFUSED(&d, FOP_ERR_ROBOT, "foptsmc_law");
+        d.inverse_dynamics.sparsity_in = NULL;
+        EXPECT_REFUSED(&d, FOP_ERR_ROBOT, "inverse_dynamics");
 
         /* Swapped functions: wrong input / output counts, or wrong sizes. */
         d = *pd;
@@ -240,8 +235,8 @@ int main(void) {
         EXPECT_REFUSED(&d, FOP_ERR_ROBOT, "gravity");
         CHECK_MSG("output");
         d = *pd;
-        d.foptsmc_law = pd->baseline_law; /* 3 outputs instead of 2 */
-        EXPECT_REFUSED(&d, FOP_ERR_ROBOT, "foptsmc_law");
+        d.inverse_dynamics = pd->plant; /* 5 inputs and 2 outputs instead of 3 and 1 */
+        EXPECT_REFUSED(&d, FOP_ERR_ROBOT, "inverse_dynamics");
         d = *pd;
         d.coriolis = pd->bias; /* the optional one is still checked when present */
         EXPECT_REFUSED(&d, FOP_ERR_ROBOT, "coriolis");
