@@ -235,7 +235,11 @@ class Controller:
             if values:
                 new = new.replace(**values)
         else:
-            new = self.params.replace(**dict(params or {}, **values))
+            changes = dict(params or {}, **values)
+            if isinstance(self.params, LawParams):
+                new = self.params.replace(**changes)
+            else:  # a typed class: unknown names are refused by checked_params
+                new = checked_params(self.law, {**dataclasses.asdict(self.params), **changes})
         vec = param_vector(new, self.robot)
         check_create(lib.fop_controller_set_params(self._ptr, ffi.new("double[]", vec),
                                                    len(vec)))
