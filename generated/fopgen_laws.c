@@ -4,9 +4,11 @@
 
 const fop_law_desc *fop_law_desc_puma560_foptsmc(void);
 const fop_law_desc *fop_law_desc_puma560_baseline(void);
+const fop_law_desc *fop_law_desc_puma560_computed_torque(void);
 
 const fop_law_desc *(*const fopgen_builtin_laws[])(void) = {
     fop_law_desc_puma560_foptsmc,
     fop_law_desc_puma560_baseline,
+    fop_law_desc_puma560_computed_torque,
 };
-const int fopgen_n_builtin_laws = 2;
+const int fopgen_n_builtin_laws = 3;

@@ -11,6 +11,7 @@ import importlib
 REGISTRY = {
     "foptsmc": "foptsmc",
     "baseline": "baseline",
+    "computed_torque": "computed_torque",
 }
 
 
