@@ -172,7 +172,8 @@ class Robot:
         check_create(lib.fop_robot_create(desc, out))
         ptr = ffi.gc(out[0], lib.fop_robot_destroy)
         robot = cls(model, ptr, keepalive=(robot_ffi, handle), key=key)
-        robot._library = so  # also holds the laws generated with it (foptsmc.laws.Law)
+        # The library (its path) also holds the laws generated with it (foptsmc.laws.Law).
+        robot._library = robot_build.library_for(model, key)
         _LOADED[key] = robot
         return robot
 
