@@ -77,6 +77,7 @@ int fop_controller_create(const fop_robot *robot, const fop_law_desc *law, const
     c->n_aux = law->n_aux;
     c->channels = law->channels;
     c->uses_d1alpha = law->flags & FOP_LAW_USES_D1ALPHA;
+    c->applied_torque = (law->flags & FOP_LAW_APPLIED_TORQUE) && law->n_state >= 1;
     const size_t total = 2 * static_cast<size_t>(c->np) + 2 * c->n_state + 3 * c->channels +
                          2 * n + c->n_aux;
     c->block = static_cast<double *>(std::calloc(total + 1, sizeof(double)));
@@ -203,6 +204,21 @@ int fop_controller_get_params(const fop_controller *c, double *p, int n) {
 }
 
 const fop_law_desc *fop_controller_law(const fop_controller *c) { return c ? c->law : nullptr; }
+
+int fop_controller_set_applied_torque(fop_controller *c, const double *tau) {
+    if (!c) return FOP_ERR_NULL;
+    if (!tau) {
+        c->error = "fop_controller_set_applied_torque: tau is NULL";
+        return FOP_ERR_NULL;
+    }
+    if (!fop::all_finite(tau, c->nq)) {
+        c->error = "fop_controller_set_applied_torque: tau contains NaN or Inf";
+        return FOP_ERR_NONFINITE;
+    }
+    if (c->applied_torque)
+        for (int i = 0; i < c->nq; ++i) c->x[i] = tau[i];
+    return FOP_OK;
+}
 
 int fop_controller_state(const fop_controller *c, double *x, int n) {
     fop::clear_last_error();

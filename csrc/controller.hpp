@@ -16,6 +16,7 @@ struct fop_controller {
     double dt = 0;
     int np = 0, n_state = 0, n_aux = 0, channels = 0;
     bool uses_d1alpha = false;
+    bool applied_torque = false;  // FOP_LAW_APPLIED_TORQUE: x[0..nq) is the previous torque
     // One block allocated at create: p (np), p_next (np, set_param's scratch), x, x_next
     // (n_state), u, d_alpha, d_1alpha (channels), tau_new, sigma_new (nq), aux (n_aux).
     double *block = nullptr;

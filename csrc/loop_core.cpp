@@ -158,11 +158,16 @@ int loop_core_control(LoopCore &L) {
         L.stage = fop_controller_error(L.c);
         return s;
     }
+    bool clipped = false;
     for (int i = 0; i < nq; ++i) {
         const double cmd = L.tau_cmd[i], lim = L.limit[i];
         L.saturated[i] = std::fabs(cmd) > lim;
+        clipped |= L.saturated[i];
         L.tau[i] = cmd > lim ? lim : (cmd < -lim ? -lim : cmd);
     }
+    // A law that estimates from its last torque (FOP_LAW_APPLIED_TORQUE) learns what the
+    // plant received (the command itself when nothing was clipped: nothing to tell).
+    if (clipped && L.c->applied_torque) fop_controller_set_applied_torque(L.c, L.tau);
     return FOP_OK;
 }
 

@@ -5,10 +5,14 @@
 const fop_law_desc *fop_law_desc_puma560_foptsmc(void);
 const fop_law_desc *fop_law_desc_puma560_baseline(void);
 const fop_law_desc *fop_law_desc_puma560_computed_torque(void);
+const fop_law_desc *fop_law_desc_puma560_foptsmc_tde(void);
+const fop_law_desc *fop_law_desc_puma560_foptsmc_tde_hybrid(void);
 
 const fop_law_desc *(*const fopgen_builtin_laws[])(void) = {
     fop_law_desc_puma560_foptsmc,
     fop_law_desc_puma560_baseline,
     fop_law_desc_puma560_computed_torque,
+    fop_law_desc_puma560_foptsmc_tde,
+    fop_law_desc_puma560_foptsmc_tde_hybrid,
 };
-const int fopgen_n_builtin_laws = 3;
+const int fopgen_n_builtin_laws = 5;

@@ -38,10 +38,9 @@ def _bounded(limit) -> ca.SX:
     return limit > 0
 
 
-def scale_reaching(tau_nom: ca.SX, tau_full: ca.SX, tau_max: ca.SX) -> ca.SX:
-    """tau_nom + lambda (tau_full - tau_nom) with the largest lambda in [0, 1] that keeps
-    |tau_i| <= tau_max_i on every joint with tau_max_i > 0 (tau_max = 0 everywhere:
-    tau_full exactly).  Elementwise bounds, one lambda (see the module docstring)."""
+def reaching_scale(tau_nom: ca.SX, tau_full: ca.SX, tau_max: ca.SX) -> ca.SX:
+    """The largest lambda in [0, 1] with |tau_nom_i + lambda (tau_full_i - tau_nom_i)| <=
+    tau_max_i on every joint with tau_max_i > 0 (1 when none is bounded or binding)."""
     d = tau_full - tau_nom
     lam = ca.SX(1)
     n = tau_nom.shape[0]
@@ -52,8 +51,20 @@ def scale_reaching(tau_nom: ca.SX, tau_full: ca.SX, tau_max: ca.SX) -> ca.SX:
         li = ca.if_else(di == 0, 1, room / safe)
         li = ca.if_else(li < 0, 0, ca.if_else(li > 1, 1, li))
         lam = ca.if_else(ca.logic_and(_bounded(lim), li < lam), li, lam)
-    # lambda = 1 (no joint bounded, or none binding) gives tau_full itself, not a re-sum.
-    return ca.if_else(lam < 1, tau_nom + lam * d, tau_full)
+    return lam
+
+
+def blend(nominal: ca.SX, full: ca.SX, lam) -> ca.SX:
+    """nominal + lam (full - nominal); lam = 1 gives ``full`` itself (not a re-sum, so the
+    law with its bounds off is bit for bit the law without them)."""
+    return ca.if_else(lam < 1, nominal + lam * (full - nominal), full)
+
+
+def scale_reaching(tau_nom: ca.SX, tau_full: ca.SX, tau_max: ca.SX) -> ca.SX:
+    """tau_nom + lambda (tau_full - tau_nom) with lambda of :func:`reaching_scale`:
+    |tau_i| <= tau_max_i on every joint with tau_max_i > 0 (tau_max = 0 everywhere:
+    tau_full exactly).  Elementwise bounds, one lambda (see the module docstring)."""
+    return blend(tau_nom, tau_full, reaching_scale(tau_nom, tau_full, tau_max))
 
 
 def velocity_barrier(u: ca.SX, qd: ca.SX, v_max: ca.SX, horizon) -> ca.SX:

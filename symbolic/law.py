@@ -13,6 +13,10 @@ Python file for a user's, see :func:`load_file`).  It declares
 * its **state** x (``state`` entries per joint, initial value ``state_init``), whose next
   value x_next the law computes (generated code, so e.g. x + dt xdot is the same double
   operations as a hand-written update);
+* ``applied_torque=True``: the first n values of x (and of x_next) are the law's previous
+  torque, and the loops overwrite them with the torque actually applied after their torque
+  limits (``fop_controller_set_applied_torque``), so that a law that estimates from its
+  last torque (time-delay estimation) is told what the actuators did, not what it asked;
 * its functions over any :class:`~symbolic.robot.RobotModel`, called with a
   :class:`LawInputs` of CasADi symbols:
 
@@ -150,6 +154,7 @@ class Law:
     state_init: float = 0.0
     state_doc: str = "the law state"
     aux: int = 0
+    applied_torque: bool = False
     source: str = ""
 
     def __post_init__(self):
@@ -178,6 +183,9 @@ class Law:
             v = getattr(self, what)
             if not isinstance(v, int) or isinstance(v, bool) or not 0 <= v <= 8:
                 raise ValueError(f"law {self.name}: {what} = {v!r} must be an int in [0, 8]")
+        if self.applied_torque and self.state < 1:
+            raise ValueError(f"law {self.name}: applied_torque needs the previous torque as "
+                             "the first n state values (state >= 1)")
         if not math.isfinite(self.state_init):
             raise ValueError(f"law {self.name}: state_init must be finite")
 

@@ -26,6 +26,8 @@ ABI_VERSION = 1
 FLAG_LO_CLOSED, FLAG_HI_CLOSED, FLAG_PER_JOINT, FLAG_ORDER = 1, 2, 4, 8
 #: Law flags (FOP_LAW_* in foptsmc.h): the law reads D^(1+alpha) (else the engine skips it).
 LAW_USES_D1ALPHA = 1
+#: The first n state values are the previous torque, set to the applied one by the loops.
+LAW_APPLIED_TORQUE = 2
 
 ROLES = ("signal", "surface", "torque")
 
@@ -43,16 +45,18 @@ def row_flags(law: Law, row) -> int:
     return flags
 
 
-def law_flags(fns: dict[str, ca.Function]) -> int:
-    """LAW_USES_D1ALPHA if a stage depends on its d_1alpha input."""
+def law_flags(fns: dict[str, ca.Function], law: Law | None = None) -> int:
+    """LAW_USES_D1ALPHA if a stage depends on its d_1alpha input; LAW_APPLIED_TORQUE if the
+    law declares ``applied_torque``."""
+    flags = LAW_APPLIED_TORQUE if law is not None and law.applied_torque else 0
     for role in ("surface", "torque"):
         f = fns.get(role)
         if f is None:
             continue
         ins = f.sx_in()
         if ins[6].numel() and any(ca.depends_on(out, ins[6]) for out in f.call(ins)):
-            return LAW_USES_D1ALPHA
-    return 0
+            return flags | LAW_USES_D1ALPHA
+    return flags
 
 
 def source(law: Law, robot: RobotModel, fns: dict[str, ca.Function], getter: str,
@@ -84,7 +88,7 @@ def source(law: Law, robot: RobotModel, fns: dict[str, ca.Function], getter: str
               f"    {ABI_VERSION}, {n}, {c_string(law.name)}, {c_string(law.title)},",
               f"    {c_string(robot_hash)}, {c_string(digest)}, {c_string(ca.__version__)},",
               f"    {len(rows)}, rows, {law.n_values(n)},",
-              f"    {law.channels(n)}, {order_row}, {law_flags(fns)},",
+              f"    {law.channels(n)}, {order_row}, {law_flags(fns, law)},",
               f"    {law.state * n}, {c_double(law.state_init)}, {c_string(law.state_doc)},"
               f" {law.aux * n},",
               "    " + ",\n    ".join(entries), "};", "",

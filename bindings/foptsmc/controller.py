@@ -7,7 +7,7 @@ import math
 import numpy as np
 
 from ._ffi import ffi, lib
-from .arrays import positive_dt, real_scalar, real_vector, show
+from .arrays import positive_dt, real_scalar, real_vector, show, vector
 from .errors import InvalidInputError, check_create, raise_for_status
 from .fractional import frac_config_from
 from .laws import Law, laws as laws_table
@@ -253,6 +253,16 @@ class Controller:
         if n:
             check_create(lib.fop_controller_state(self._ptr, ffi.from_buffer("double[]", out), n))
         return out
+
+    def set_applied_torque(self, tau) -> None:
+        """Tell the controller the torque the actuators applied for its last step (e.g.
+        its command after your torque limits).  Laws that estimate from their last torque
+        (``foptsmc_tde``, ``foptsmc_tde_hybrid``) keep it in their state; other laws ignore
+        it.  NaN or Inf raises :class:`InvalidInputError` and changes nothing."""
+        buf = np.ascontiguousarray(vector(tau, "tau", self.robot.n), dtype=float)
+        status = lib.fop_controller_set_applied_torque(self._ptr, ffi.from_buffer("double[]", buf))
+        if status != lib.FOP_OK:
+            raise InvalidInputError(ffi.string(lib.fop_controller_error(self._ptr)).decode())
 
     def __repr__(self) -> str:
         return (f"Controller({self.name!r}, robot={self.robot.name!r}, dt={self.dt}, "

@@ -117,7 +117,14 @@ class LawReference:
             offset = [o for r, o, _ in spec.layout(nq) if r.name == spec.order][0]
             self._frac = FullMemoryGL(float(self._p[offset]), dt, spec.channels(nq), n)
         self.x = np.full(spec.state * nq, float(spec.state_init))
+        self._applied = bool(getattr(spec, "applied_torque", False))
         self._empty = np.zeros(0)
+
+    def applied(self, tau) -> None:
+        """The torque the plant received (after limits): a law that estimates from its last
+        torque keeps it in x[:n] (``applied_torque``), as fop_controller_set_applied_torque."""
+        if self._applied:
+            self.x[:self._nq] = tau
 
     def step(self, q, qd, q_des, qd_des, qdd_des):
         base = (q, qd, q_des, qd_des, qdd_des)
@@ -191,6 +198,8 @@ def simulate(controller: str, params, dt: float, n: int, q0, qd0, substeps: int 
         if not (np.all(np.isfinite(command)) and np.all(np.isfinite(sigma))):
             _fail(out["t"][k], "fop_controller_step: the law produced a non-finite torque")
         tau, sat = io.apply_limit(command)
+        if np.any(sat) and hasattr(ctl, "applied"):
+            ctl.applied(tau)
         saturated += sat
         out["q"][k], out["qd"][k], out["q_des"][k], out["qd_des"][k] = q, qd, q_des, qd_des
         out["e"][k], out["tau"][k], out["sigma"][k] = q - q_des, tau, sigma

@@ -125,6 +125,10 @@ enum { FOP_PARAM_LO_CLOSED = 1, FOP_PARAM_HI_CLOSED = 2, FOP_PARAM_PER_JOINT = 4
        FOP_PARAM_ORDER = 8 };
 /* Law flags: the law reads D^(1+alpha) (else the engine does not compute it). */
 enum { FOP_LAW_USES_D1ALPHA = 1 };
+/* Law flags: the first nq state values are the law's previous torque; the loops overwrite
+ * them with the torque actually applied (after their limits), see
+ * fop_controller_set_applied_torque. */
+enum { FOP_LAW_APPLIED_TORQUE = 2 };
 
 typedef struct fop_law_param {
     const char *name;
@@ -369,6 +373,12 @@ int fop_controller_get_params(const fop_controller *c, double *p, int n);
 const fop_law_desc *fop_controller_law(const fop_controller *c);
 /* The law state (n values, n >= the law's n_state; FOP_ERR_SIZE otherwise). */
 int fop_controller_state(const fop_controller *c, double *x, int n);
+/* Tell the controller the torque the actuators applied for its last step (nq values, e.g.
+ * its command after torque limits).  For a law with FOP_LAW_APPLIED_TORQUE (time-delay
+ * estimation) this replaces the previous torque in its state; for other laws it does
+ * nothing.  Never allocates; FOP_ERR_NULL / FOP_ERR_NONFINITE change nothing.  The closed
+ * loops call it at every sample whose command was clipped. */
+int fop_controller_set_applied_torque(fop_controller *c, const double *tau);
 
 /* The compatible API: the typed structs of the two original laws (the same rows as their
  * tables, in order).  For the built-in PUMA 560.  p and frac may be NULL (defaults). */

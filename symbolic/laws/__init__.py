@@ -12,6 +12,8 @@ REGISTRY = {
     "foptsmc": "foptsmc",
     "baseline": "baseline",
     "computed_torque": "computed_torque",
+    "foptsmc_tde": "foptsmc_tde",
+    "foptsmc_tde_hybrid": "foptsmc_tde_hybrid",
 }
 
 
