@@ -228,7 +228,9 @@ def _run_robot_and_plant(args):
 
     given = [k for k in ("urdf", "robot", "mjcf") if getattr(args, k, None) is not None]
     if len(given) > 1:
-        raise CLIError(f"give one of --urdf, --robot, --mjcf, not {' and '.join(given)}")
+        both = "not both" if len(given) == 2 else "not all"
+        raise CLIError(f"give one of --urdf, --robot, --mjcf, {both} of "
+                       + " and ".join(f"--{k}" for k in given))
     plant = None
     if args.mujoco is not None:
         path = pathlib.Path(args.mujoco)
