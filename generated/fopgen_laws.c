@@ -5,10 +5,12 @@
 const fop_law_desc *fop_law_desc_puma560_foptsmc(void);
 const fop_law_desc *fop_law_desc_puma560_baseline(void);
 const fop_law_desc *fop_law_desc_puma560_computed_torque(void);
+const fop_law_desc *fop_law_desc_puma560_super_twisting(void);
 
 const fop_law_desc *(*const fopgen_builtin_laws[])(void) = {
     fop_law_desc_puma560_foptsmc,
     fop_law_desc_puma560_baseline,
     fop_law_desc_puma560_computed_torque,
+    fop_law_desc_puma560_super_twisting,
 };
-const int fopgen_n_builtin_laws = 3;
+const int fopgen_n_builtin_laws = 4;

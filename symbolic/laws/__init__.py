@@ -12,6 +12,7 @@ REGISTRY = {
     "foptsmc": "foptsmc",
     "baseline": "baseline",
     "computed_torque": "computed_torque",
+    "super_twisting": "super_twisting",
 }
 
 
