@@ -65,8 +65,12 @@ def test_simulate_bad_arguments():
         foptsmc.simulate(t_final=-1.0)
     with pytest.raises(ValueError, match="substeps"):
         foptsmc.simulate(t_final=0.01, substeps=0)
+    # A dict of parameters is accepted (issue 18); a parameter object of another law, or a
+    # name the law does not have, is not.
     with pytest.raises(ValueError, match="params"):
-        foptsmc.simulate(t_final=0.01, params={"a1": 1})
+        foptsmc.simulate(t_final=0.01, params=foptsmc.BaselineParams())
+    with pytest.raises(ValueError, match="no parameter 'a9'"):
+        foptsmc.simulate(t_final=0.01, params={"a9": 1})
 
 
 def test_divergent_run_reports_numeric_error():

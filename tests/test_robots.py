@@ -270,8 +270,9 @@ def test_any_number_of_joints(n):
 
 
 def test_robot_library_exports_only_its_descriptor():
-    """A generated robot's shared library exports one symbol, fop_robot_desc_<name>: its
-    CasADi functions and helpers are internal (no clash between robots or with user code)."""
+    """A generated robot's shared library exports its descriptor, fop_robot_desc_<name>, and
+    those of the laws generated with it (fop_law_desc_<name>_foptsmc): its CasADi functions
+    and helpers are internal (no clash between robots or with user code)."""
     import shutil
 
     from foptsmc import robot_build
@@ -286,7 +287,8 @@ def test_robot_library_exports_only_its_descriptor():
                          text=True, check=True).stdout
     names = {line.split()[-1] for line in out.splitlines() if line.strip()}
     names -= {"_init", "_fini", "__bss_start", "_edata", "_end"}
-    assert names == {"fop_robot_desc_ur5"}, sorted(names)[:20]
+    # The robot's descriptor and those of the laws generated with it (foptsmc), nothing else.
+    assert names == {"fop_robot_desc_ur5", "fop_law_desc_ur5_foptsmc"}, sorted(names)[:20]
 
 
 def test_unevenly_spaced_samples_keep_the_last_one():
