@@ -40,7 +40,9 @@ def test_table_matches_saved_data(reproduced):
     data = np.load(reproduced / "reproduce_data.npz")
     table = json.loads((reproduced / "metrics.json").read_text())
     dt, bound = table["dt"], table["T1"] + table["T2"]
-    assert set(table["controllers"]) == {"foptsmc", "baseline", "baseline_matched"}
+    assert set(table["controllers"]) == {"foptsmc", "baseline", "baseline_matched",
+                                         "computed_torque", "super_twisting",
+                                         "super_twisting_layer"}
     t = data["t"]
     for name, row in table["controllers"].items():
         e, tau = data[f"{name}__e"], data[f"{name}__tau"]
@@ -70,6 +72,10 @@ def test_matched_baseline_has_similar_peak_torque(reproduced):
     rows = json.loads((reproduced / "metrics.json").read_text())["controllers"]
     target = max(rows["foptsmc"]["peak_abs_tau"])
     assert max(rows["baseline_matched"]["peak_abs_tau"]) == pytest.approx(target, rel=0.02)
+    # computed torque is matched the same way (kd = 2 sqrt(kp)).
+    assert max(rows["computed_torque"]["peak_abs_tau"]) == pytest.approx(target, rel=0.02)
+    p = rows["computed_torque"]["params"]
+    assert p["kd"] == pytest.approx(2 * np.sqrt(p["kp"]), rel=1e-12)
 
 
 def test_montecarlo_foptsmc_within_its_bound(tmp_path):

@@ -33,7 +33,45 @@ SAVED = ("q", "qd", "q_des", "qd_des", "e", "tau", "sigma")
 
 LABELS = {"foptsmc": "FoPtSMC (Table 1)",
           "baseline": "baseline, restated ref. 31 (reference gains)",
-          "baseline_matched": "baseline, peak-torque matched"}
+          "baseline_matched": "baseline, peak-torque matched",
+          "computed_torque": "computed torque, peak-torque matched (kd = 2 sqrt(kp))",
+          "super_twisting": "super-twisting on eq. 6 (gains from the ST condition)",
+          "super_twisting_layer": "super-twisting, error layer 1e-4 rad"}
+
+#: Laws compared in the metrics table (and saved in the data file) but not drawn: the
+#: figures stay those of FoPtSMC and the baseline.
+TABLE_ONLY = ("computed_torque", "super_twisting", "super_twisting_layer")
+
+
+def matched_computed_torque(target_peak: float, t_final: float, dt: float, tol: float = 0.02,
+                            lo: float = 1.0, hi: float = 1e6, max_iter: int = 40) -> dict:
+    """computed_torque gains {kp, kd = 2 sqrt(kp)} (critically damped) whose max_j peak
+    |tau_j| ~= target_peak (bisection in log kp; at t = 0 the torque is M (qdd_d - kd edot
+    - kp e) + h, growing with kp)."""
+    def peak(kp: float) -> float:
+        p = {"kp": kp, "kd": 2.0 * np.sqrt(kp)}
+        return float(np.abs(simulate("computed_torque", t_final=t_final, dt=dt,
+                                     params=p).tau).max())
+
+    for _ in range(max_iter):
+        mid = float(np.sqrt(lo * hi))
+        value = peak(mid)
+        if abs(value - target_peak) <= tol * target_peak:
+            break
+        lo, hi = (mid, hi) if value < target_peak else (lo, mid)
+    return {"kp": mid, "kd": 2.0 * float(np.sqrt(mid))}
+
+
+def run_table_only(runs: dict, t_final: float, dt: float) -> dict:
+    """The runs of :data:`TABLE_ONLY` on the paper's scenario: computed torque matched to
+    FoPtSMC's peak torque (as baseline_matched), super-twisting with its defaults (the
+    gains' condition of symbolic/laws/super_twisting.py with the measured L)."""
+    target = float(np.abs(runs["foptsmc"].tau).max())
+    ct = matched_computed_torque(target, t_final=min(t_final, 0.05), dt=dt)
+    return {"computed_torque": simulate("computed_torque", t_final=t_final, dt=dt, params=ct),
+            "super_twisting": simulate("super_twisting", t_final=t_final, dt=dt),
+            "super_twisting_layer": simulate("super_twisting", t_final=t_final, dt=dt,
+                                             params={"error_layer": 1e-4})}
 
 
 def matched_baseline(target_peak: float, t_final: float, dt: float, tol: float = 0.02,
@@ -78,7 +116,9 @@ def run_all(t_final: float = 10.0, dt: float = 1e-4, match: bool = True,
 def table(runs: dict, t_bound: float, dt: float) -> dict:
     rows = {}
     for name, r in runs.items():
-        rows[name] = {"label": LABELS[name], "params": dataclasses.asdict(r.params),
+        params = r.params.values if hasattr(r.params, "values") and not \
+            dataclasses.is_dataclass(r.params) else dataclasses.asdict(r.params)
+        rows[name] = {"label": LABELS[name], "params": params,
                       **metrics.compute(r.t, r.e, r.tau, dt, t_bound)}
     return rows
 
@@ -108,12 +148,22 @@ def to_markdown(rows: dict, t1: float, t2: float, t_final: float, dt: float) -> 
             ("total variation of tau (N m)", "total_variation_tau", ".3e")]
     for label, key, fmt in spec:
         lines.append(f"| {label} | " + " | ".join(_fmt(rows[n][key], fmt) for n in names) + " |")
-    bound = {n: (f"{t1 + t2:.4f}" if n == "foptsmc" else "none (finite-time)") for n in names}
+    bound = {n: (f"{t1 + t2:.4f}" if n == "foptsmc" else
+                 "none (exponential)" if n == "computed_torque" else "none (finite-time)")
+             for n in names}
     lines.append("| predefined-time bound T1 + T2 (s) | " + " | ".join(bound[n] for n in names)
                  + " |")
     if "baseline_matched" in rows:
         lines += ["", f"baseline_matched uses kappa1 = "
                       f"{rows['baseline_matched']['params']['kappa1']:.4g}."]
+    if "computed_torque" in rows:
+        p = rows["computed_torque"]["params"]
+        lines += ["", f"computed_torque uses kp = {p['kp']:.4g}, kd = {p['kd']:.4g} "
+                      "(kd = 2 sqrt(kp), peak |tau| matched to FoPtSMC's)."]
+    if "super_twisting" in rows:
+        lines += ["", "super_twisting uses its defaults (k1 = 10, k2 = 6: k2 > L, "
+                      "k1^2 >= 4 L (k2 + L) / (k2 - L) with L = 2.5 rad/s^3 measured; "
+                      "the surface gains of Table 1)."]
     return "\n".join(lines) + "\n"
 
 
@@ -215,9 +265,10 @@ def reproduce(out: str | pathlib.Path = "results/reproduce", t_final: float = 10
     out.mkdir(parents=True, exist_ok=True)
     t1, t2 = predefined_time_bound()
     runs = run_all(t_final, dt, match, progress)
-    rows = table(runs, t1 + t2, dt)
+    every = {**runs, **run_table_only(runs, t_final, dt)}
+    rows = table(every, t1 + t2, dt)
     files = figures(runs, out, t1 + t2)
-    files.append(save_data(runs, out))
+    files.append(save_data(every, out))
     md = out / "metrics.md"
     md.write_text(to_markdown(rows, t1, t2, t_final, dt))
     js = out / "metrics.json"
