@@ -66,3 +66,22 @@ def test_baseline_state_is_exposed_and_kept():
 def test_unknown_law_is_named():
     with pytest.raises(InvalidInputError, match="must be one of"):
         foptsmc.Controller(law="no_such_law")
+
+
+def test_cli_laws_lists_every_builtin_law(capsys):
+    from foptsmc import cli
+    assert cli.main(["laws"]) == 0
+    out = capsys.readouterr().out
+    for name in foptsmc.laws():
+        assert f"{name}: " in out
+    assert "kp" in out and "per joint" in out and "> g2" in out
+
+
+def test_cli_run_takes_a_law_and_its_parameters(capsys):
+    from foptsmc import cli
+    assert cli.main(["run", "--law", "computed_torque", "--param", "kp=900",
+                     "--param", "kd=60", "--t-final", "0.2", "--bench-cycles", "0"]) == 0
+    assert "computed_torque, PUMA 560" in capsys.readouterr().out
+    assert cli.main(["run", "--law", "computed_torque", "--param", "kp=-1",
+                     "--t-final", "0.2", "--bench-cycles", "0"]) == 2
+    assert "kp" in capsys.readouterr().err

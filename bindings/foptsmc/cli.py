@@ -219,6 +219,23 @@ def _urdf_file(path: str) -> pathlib.Path:
     return p
 
 
+def _cmd_laws(args) -> int:
+    """The built-in laws' tables (per-joint rows shown for the PUMA 560's 3 joints)."""
+    from .laws import laws
+
+    for name, info in laws().items():
+        extra = (f"{info['channels']} fractional channels" if info["channels"]
+                 else "no fractional channels") + (f", state of {info['state']}"
+                                                   if info["state"] else "")
+        print(f"{name}: {info['title']} ({extra})")
+        for r in info["params"]:
+            size = " per joint" if r.per_joint else ""
+            cons = f", > {r.greater_than}" if r.greater_than else ""
+            unit = f" {r.unit}" if r.unit else ""
+            print(f"  {r.name:15s} {r.default:<10g} in {r.range_text()}{cons}{size}{unit}: {r.doc}")
+    return 0
+
+
 def _law_args(args):
     """(law, {name: value}) of --law / --controller and --param."""
     from .controller import resolve_law
@@ -611,6 +628,8 @@ def main(argv: list[str] | None = None) -> int:
     r.add_argument("--log-every", type=positive_int, default=1, metavar="K",
                    help="log every K-th sample (default 1)")
     r.set_defaults(func=_cmd_run)
+    lw = sub.add_parser("laws", help="list the built-in control laws and their parameters")
+    lw.set_defaults(func=_cmd_laws)
     bg = sub.add_parser("budget", help="gains for a torque budget: shortest predefined time "
                                        "for a box of initial conditions, or largest box for "
                                        "--T1/--T2 (exit status 3: none passes)")
