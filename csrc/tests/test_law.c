@@ -181,5 +181,31 @@ int main(void) {
     CHECK_STATUS(fop_controller_state(b, x2, 3), FOP_OK);
     CHECK(x2[0] == 0.0);
     fop_controller_destroy(b);
+    /* A law without channels and with per-joint rows (computed torque): a scalar by name
+     * is broadcast, a vector sets each joint, the torque is M (qdd_d - kd edot - kp e) + h. */
+    const fop_law_desc *ct = fop_law_builtin("computed_torque");
+    CHECK(ct && ct->channels == 0 && ct->signal.eval == NULL && ct->n_values == 6);
+    fop_controller *k = NULL;
+    CHECK_STATUS(fop_controller_create(NULL, ct, NULL, 0, 1e-4, NULL, &k), FOP_OK);
+    const double kp3[3] = {100.0, 200.0, 300.0}, kd1 = 30.0;
+    CHECK_STATUS(fop_controller_set_param(k, "kp", kp3, 3), FOP_OK);
+    CHECK_STATUS(fop_controller_set_param(k, "kd", &kd1, 1), FOP_OK);
+    double kv[6];
+    CHECK_STATUS(fop_controller_get_params(k, kv, 6), FOP_OK);
+    CHECK(kv[0] == 100.0 && kv[2] == 300.0 && kv[3] == 30.0 && kv[5] == 30.0);
+    const double bad3[3] = {1.0, -1.0, 1.0};
+    CHECK_STATUS(fop_controller_set_param(k, "kp", bad3, 3), FOP_ERR_PARAM);
+    CHECK_MSG("kp[1]");
+    const double q[3] = {0.1, -0.2, 0.3}, qd[3] = {0.2, 0.0, -0.1}, z[3] = {0, 0, 0};
+    double tk[3], m[9], h[3];
+    CHECK_STATUS(fop_controller_step(k, q, qd, z, z, z, tk, NULL), FOP_OK);
+    CHECK_STATUS(fop_robot_mass(fop_robot_puma560(), q, m), FOP_OK);
+    CHECK_STATUS(fop_robot_bias(fop_robot_puma560(), q, qd, h), FOP_OK);
+    for (int i = 0; i < 3; ++i) {
+        double want = h[i];
+        for (int j = 0; j < 3; ++j) want += m[i + 3 * j] * (-30.0 * qd[j] - kp3[j] * q[j]);
+        CHECK_CLOSE(tk[i], want, 1e-9 * (1.0 + fabs(want)));
+    }
+    fop_controller_destroy(k);
     return CHECK_REPORT("test_law");
 }
