@@ -85,3 +85,22 @@ def test_cli_run_takes_a_law_and_its_parameters(capsys):
     assert cli.main(["run", "--law", "computed_torque", "--param", "kp=-1",
                      "--t-final", "0.2", "--bench-cycles", "0"]) == 2
     assert "kp" in capsys.readouterr().err
+
+
+def test_a_sweep_takes_any_law_by_name():
+    from foptsmc import sweep
+    from foptsmc.sweep import engine
+    spec = {"sweep": {"name": "ct", "batch_size": 2}, "run": {"t_final": 0.1, "dt": 1e-4},
+            "controllers": [{"label": "ct", "kind": "computed_torque",
+                             "params": {"kd": 30.0}}],
+            "axes": {"params.kp": [100.0, 900.0]}}
+    t = engine.execute(sweep.load(spec), workers=0, progress=False).table.to_pydict()
+    assert t["controller"] == ["ct", "ct"] and t["kind"] == ["computed_torque"] * 2
+    assert t["error"] == ["", ""] and t["params.kp"] == [100.0, 900.0]
+    assert t["final_abs_e"][1] < t["final_abs_e"][0]  # the stiffer gain tracks closer
+    bad = dict(spec, controllers=[{"label": "ct", "kind": "computed_torque",
+                                   "params": {"zeta": 1.0}}])
+    with pytest.raises(sweep.SpecError, match="zeta"):
+        sweep.load(bad)
+    with pytest.raises(sweep.SpecError, match="built-in law"):
+        sweep.load(dict(spec, controllers=[{"label": "x", "kind": "pid"}]))

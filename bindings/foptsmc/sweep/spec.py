@@ -171,7 +171,12 @@ def simulate_options() -> set[str]:
 
 
 def param_fields(kind: str) -> set[str]:
-    return {f.name for f in dataclasses.fields(PARAMS_FOR[kind])}
+    """The parameters of law ``kind``: the typed class's fields (foptsmc, baseline), else the
+    law's table rows."""
+    if kind in PARAMS_FOR:
+        return {f.name for f in dataclasses.fields(PARAMS_FOR[kind])}
+    from ..laws import laws
+    return {r.name for r in laws()[kind]["params"]}
 
 
 def _require(option: str, key: str):
@@ -436,8 +441,9 @@ def load(source, base: pathlib.Path | None = None) -> Spec:
         c = dict(_table(c, key))
         _unknown(c, CONTROLLER_KEYS, key)
         kind = c.get("kind", "foptsmc")
-        if kind not in PARAMS_FOR:
-            _fail(f"{key}.kind", f"must be \"foptsmc\" or \"baseline\", got {kind!r}")
+        from ..laws import laws as _laws
+        if not isinstance(kind, str) or kind not in _laws():
+            _fail(f"{key}.kind", f"must be a built-in law ({', '.join(_laws())}), got {kind!r}")
         label = _str(c.get("label", kind), f"{key}.label")
         if label in labels:
             _fail(f"{key}.label", f"{label!r} is used twice")
@@ -448,9 +454,10 @@ def load(source, base: pathlib.Path | None = None) -> Spec:
             if k not in fields:
                 hint = " (the options of issue 9)" if k in ("boundary_layer",
                                                            "error_layer") else ""
+                holder = PARAMS_FOR[kind].__name__ if kind in PARAMS_FOR else "table"
                 raise SpecError(f"sweep spec: {key}.params.{k}: unknown parameter of "
                                 f"{kind}; option {k} needs a foptsmc whose "
-                                f"{PARAMS_FOR[kind].__name__} has it{hint}. Parameters: "
+                                f"{holder} has it{hint}. Parameters: "
                                 f"{', '.join(sorted(fields))}")
             params[k] = _real(v, f"{key}.params.{k}")
         entry = {"label": label, "kind": kind, "params": params, "T1": None, "T2": None}
@@ -543,7 +550,10 @@ def controller_params(controller: dict, n: int, overrides: dict | None = None,
         for k in ("a1", "a2", "b1", "b2"):
             values.pop(k, None)
         return gains_for_settling_time(t1t2[0], t1t2[1], n=n, **values)
-    return PARAMS_FOR[controller["kind"]](**values)
+    if controller["kind"] in PARAMS_FOR:
+        return PARAMS_FOR[controller["kind"]](**values)
+    from ..controller import checked_params  # any other law: its table's names, checked in C
+    return checked_params(controller["kind"], values)
 
 
 def _check_params(data: dict) -> None:
