@@ -66,3 +66,41 @@ def test_baseline_state_is_exposed_and_kept():
 def test_unknown_law_is_named():
     with pytest.raises(InvalidInputError, match="must be one of"):
         foptsmc.Controller(law="no_such_law")
+
+
+def test_cli_laws_lists_every_builtin_law(capsys):
+    from foptsmc import cli
+    assert cli.main(["laws"]) == 0
+    out = capsys.readouterr().out
+    for name in foptsmc.laws():
+        assert f"{name}: " in out
+    assert "kp" in out and "per joint" in out and "> g2" in out
+
+
+def test_cli_run_takes_a_law_and_its_parameters(capsys):
+    from foptsmc import cli
+    assert cli.main(["run", "--law", "computed_torque", "--param", "kp=900",
+                     "--param", "kd=60", "--t-final", "0.2", "--bench-cycles", "0"]) == 0
+    assert "computed_torque, PUMA 560" in capsys.readouterr().out
+    assert cli.main(["run", "--law", "computed_torque", "--param", "kp=-1",
+                     "--t-final", "0.2", "--bench-cycles", "0"]) == 2
+    assert "kp" in capsys.readouterr().err
+
+
+def test_a_sweep_takes_any_law_by_name():
+    from foptsmc import sweep
+    from foptsmc.sweep import engine
+    spec = {"sweep": {"name": "ct", "batch_size": 2}, "run": {"t_final": 0.1, "dt": 1e-4},
+            "controllers": [{"label": "ct", "kind": "computed_torque",
+                             "params": {"kd": 30.0}}],
+            "axes": {"params.kp": [100.0, 900.0]}}
+    t = engine.execute(sweep.load(spec), workers=0, progress=False).table.to_pydict()
+    assert t["controller"] == ["ct", "ct"] and t["kind"] == ["computed_torque"] * 2
+    assert t["error"] == ["", ""] and t["params.kp"] == [100.0, 900.0]
+    assert t["final_abs_e"][1] < t["final_abs_e"][0]  # the stiffer gain tracks closer
+    bad = dict(spec, controllers=[{"label": "ct", "kind": "computed_torque",
+                                   "params": {"zeta": 1.0}}])
+    with pytest.raises(sweep.SpecError, match="zeta"):
+        sweep.load(bad)
+    with pytest.raises(sweep.SpecError, match="built-in law"):
+        sweep.load(dict(spec, controllers=[{"label": "x", "kind": "pid"}]))
