@@ -31,8 +31,15 @@ MIN_AXIS, MAX_AXIS = 1e-12, 1e12
 
 
 def check_size(data: bytes | str, source: str, error: Callable[[str], Exception]) -> None:
-    """Refuse text longer than :data:`MAX_BYTES`, before parsing."""
-    size = len(data) if isinstance(data, bytes) else len(data.encode("utf-8", "surrogatepass"))
+    """Refuse text longer than :data:`MAX_BYTES`, or a str that is not valid Unicode (a
+    lone surrogate: the XML parser would raise UnicodeEncodeError), before parsing."""
+    if isinstance(data, str):
+        try:
+            data = data.encode("utf-8")
+        except UnicodeEncodeError as exc:
+            raise error(f"URDF text ({source}) is not valid Unicode: a lone surrogate at "
+                        f"position {exc.start}") from None
+    size = len(data)
     if size > MAX_BYTES:
         raise error(f"URDF ({source}) has {size} bytes; at most {MAX_BYTES} are accepted")
 

@@ -190,6 +190,7 @@ def test_robot_builtin_checks_type(name):
     ({"joints": 5}, "joints"), ({"joints": ["j0", 1]}, "joints"), ({"name": 3}, "name"),
     ({"root": ["base"]}, "root"), ({"tip": 1.0}, "tip"), ({"home": "0"}, "home"),
     ({"home": [True]}, "home"), ({"path": "/nonexistent\0file"}, "URDF"),
+    ({"path": '<robot name="a\ud800"/>'}, "surrogate"),
 ])
 def test_robot_from_urdf_checks_argument_types(kwargs, word):
     args = {"path": _urdf(), **kwargs}

@@ -424,3 +424,24 @@ def test_loaded_robot_is_found_before_parsing(monkeypatch):
 
     monkeypatch.setattr(urdf, "load", no_parse)
     assert foptsmc.Robot.ur5() is first
+
+
+def test_cmake_and_manifest_injection_variants(base_model, tmp_path):
+    """The robot name reaches CMake (targets, file names): a URDF's <robot name> holding
+    CMake syntax is sanitised to an identifier, and a model whose name was forced past the
+    check is refused by the generator.  A joint name that closes a JSON string stays one
+    string in the manifest."""
+    evil = 'x")\nexecute_process(COMMAND touch pwned)\n#${X}$<1:y>'
+    model = urdf.load(_urdf(["a"], robot=evil))
+    assert re.fullmatch(r"[a-z][a-z0-9_]{0,39}", model.name)
+    forced = dataclasses.replace(base_model)
+    object.__setattr__(forced, "name", 'fz")\nexecute_process(COMMAND touch pwned)#')
+    with pytest.raises(ValueError, match="identifier"):
+        package.write(forced, tmp_path / "p", header=robot_build.header_path(), version="1")
+    with pytest.raises(ValueError, match="version"):
+        package.write(base_model, tmp_path / "q", header=robot_build.header_path(),
+                      version='1")\nexecute_process(COMMAND touch pwned)#')
+    names = ('a", "robot": "pwned', "b\\u0000\n")
+    files = _project(dataclasses.replace(base_model, joint_names=names), tmp_path / "m")
+    manifest = json.loads(files["manifest.json"])
+    assert manifest["robot"] == "fz" and manifest["joint_names"] == list(names)

@@ -263,7 +263,7 @@ def _cmd_run(args) -> int:
     else:
         print(f"{law}, robot {robot.name} ({robot.n} joints), trajectory: "
               f"{trajectory.kind} around home; backend: {args.backend}")
-    print(f"  robot {robot.name}, n = {robot.n}: {', '.join(robot.joint_names)}")
+    print(f"  robot {robot.name}, n = {robot.n}: {_names(robot.joint_names)}")
     print(f"  {n_run} samples" + (f" ({n_samples} logged)" if n_run != n_samples else "")
           + f", dt = {args.dt:g} s, t_final = {t_final:g} s, wall time {wall:.3f} s")
     print(f"  predefined-time bound T1 + T2 = {t1:.4f} + {t2:.4f} = {bound:.4f} s"
@@ -430,6 +430,12 @@ def _cmd_budget(args) -> int:
     return 0 if res.feasible else 3
 
 
+def _names(names) -> str:
+    """Joint names for the terminal: a name with control characters (a URDF's text could
+    hold terminal escapes) is shown as its Python literal."""
+    return ", ".join(n if n.isprintable() else ascii(n) for n in names)
+
+
 def _cmd_codegen(args) -> int:
     import foptsmc
     from foptsmc import robot_build, robots
@@ -474,7 +480,7 @@ def _cmd_codegen(args) -> int:
                                version=foptsmc.__version__, key=key)
     except ValueError as exc:  # a name the generated code cannot hold (e.g. a NUL)
         raise CLIError(f"URDF: {exc}") from None
-    print(f"robot {model.name} ({model.n} joints: {', '.join(model.joint_names)}): "
+    print(f"robot {model.name} ({model.n} joints: {_names(model.joint_names)}): "
           f"{len(paths)} files written to {out}")
     for path in paths:
         print(f"  {path}")

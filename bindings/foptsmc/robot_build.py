@@ -231,7 +231,11 @@ def _build(model, key: str, root: pathlib.Path) -> pathlib.Path:
 
 def _discard(folder: pathlib.Path) -> None:
     """Move a bad cached build out of the way (atomically: a rename), then delete it."""
-    trash = pathlib.Path(tempfile.mkdtemp(prefix=".trash-", dir=folder.parent))
+    try:
+        trash = pathlib.Path(tempfile.mkdtemp(prefix=".trash-", dir=folder.parent))
+    except OSError as exc:
+        raise FoptsmcError(f"cannot replace the bad cached robot library in {folder}: "
+                           f"{exc.strerror or exc}") from None
     try:
         os.rename(folder, trash / "old")
     except FileNotFoundError:  # another process moved it already
