@@ -1,8 +1,12 @@
-// Plant of paper eq. (3)/(4) for any robot: the generated M(q) and
-// force = tau + s v - h (v: the robot's uncertainty terms), the n x n solve by a
-// square-root-free LDL^T (unrolled at compile time for the common arm sizes n = 3, 6, 7,
-// run-time n otherwise; no allocation either way), integrated by classical fixed-step RK4
-// with tau held constant (zero-order hold).
+// Plant of paper eq. (3)/(4) for any robot, integrated by classical fixed-step RK4 with tau
+// held constant (zero-order hold).  The robot's generated plant function has one of two
+// forms, told apart by its outputs (checked once by fop_robot_create):
+//   (M, force)  M(q) and force = tau + s v - h (v: the robot's uncertainty terms); the
+//               n x n solve here, by a square-root-free LDL^T (unrolled at compile time for
+//               the common arm sizes n = 3, 6, 7, run-time n otherwise; the PUMA 560);
+//   (qdd)       the forward dynamics qdd = M^-1 (tau + s v - h) generated whole (URDF
+//               arms: the articulated-body algorithm of symbolic/aba.py), no solve here.
+// No allocation either way.
 #include "plant.hpp"
 
 #include <cmath>
@@ -85,9 +89,24 @@ int spd_solve<3>(int, double *__restrict m, const double *__restrict b, double *
 
 // qdd = M^-1 force.  N > 0: n = N at compile time, M and force on the stack; N = 0: the
 // plant's buffers.  Same arithmetic either way.
+constexpr const char *kNotFiniteMessage =
+    "plant: M(q), the force or the acceleration is not finite (the state, the torque or the "
+    "disturbance diverged)";
+
 template <int N>
 int acceleration(fop_plant *p, double t, const double *q, const double *qd, const double *tau,
                  double *qdd) {
+    if (p->forward) {  // qdd generated whole: nothing to solve
+        if (p->ws.in(&t, q, qd, tau, p->pp).out(qdd).eval(p->robot->desc->plant) != FOP_OK) {
+            p->error = "plant: generated plant function failed";
+            return FOP_ERR_GENERATED;
+        }
+        if (!fop::all_finite(qdd, N > 0 ? N : p->nq)) {
+            p->error = kNotFiniteMessage;
+            return FOP_ERR_NUMERIC;
+        }
+        return FOP_OK;
+    }
     double m_stack[N > 0 ? N * N : 1], f_stack[N > 0 ? N : 1];
     double *m = N > 0 ? m_stack : p->m, *force = N > 0 ? f_stack : p->force;
     if (p->ws.in(&t, q, qd, tau, p->pp).out(m, force).eval(p->robot->desc->plant) != FOP_OK) {
@@ -95,10 +114,8 @@ int acceleration(fop_plant *p, double t, const double *q, const double *qd, cons
         return FOP_ERR_GENERATED;
     }
     if (const int s = spd_solve<N>(p->nq, m, force, qdd)) {
-        p->error = s == kNotFinite
-                       ? "plant: M(q), the force or the acceleration is not finite (the state, the "
-                         "torque or the disturbance diverged)"
-                       : "plant: the inertia matrix is not positive definite";
+        p->error = s == kNotFinite ? kNotFiniteMessage
+                                   : "plant: the inertia matrix is not positive definite";
         return FOP_ERR_NUMERIC;
     }
     return FOP_OK;
@@ -171,11 +188,17 @@ int plant_rk4(fop_plant *p, double t, double *q, double *qd, const double *tau, 
 
 int plant_terms(fop_plant *p, double t, const double *q, const double *qd, const double *tau,
                 double *m, double *force) {
+    if (p->forward)  // the generated forward dynamics: force receives qdd, m is untouched
+        return p->ws.in(&t, q, qd, tau, p->pp).out(force).eval(p->robot->desc->plant);
     return p->ws.in(&t, q, qd, tau, p->pp).out(m, force).eval(p->robot->desc->plant);
 }
 
 bool plant_solve(fop_plant *p, const double *m, const double *force, double *qdd,
                  double *work) {
+    if (p->forward) {  // force already is qdd (plant_terms): nothing is solved
+        for (int i = 0; i < p->nq; ++i) qdd[i] = force[i];
+        return all_finite(qdd, p->nq);
+    }
     // n = 3 reads M only; the LDL^T sizes factorise a copy in work (n^2 doubles).
     if (p->nq == 3) return spd_solve<3>(3, const_cast<double *>(m), force, qdd) == 0;
     for (int i = 0; i < p->nq * p->nq; ++i) work[i] = m[i];
@@ -210,6 +233,7 @@ int fop_plant_create_for(const fop_robot *robot, fop_plant **out) {
     fop_plant *p = new (mem) fop_plant();
     p->robot = robot;
     p->nq = robot->nq;
+    p->forward = robot->desc->plant.n_out() == 1;  // (qdd) rather than (M, force)
     p->pp[FOPGEN_PLANT_P_DISTURBANCE_SCALE] = 1.0;
     const size_t n = static_cast<size_t>(p->nq);
     // M, force, 8 RK4 stages, 2 stage states, 2 new states.

@@ -16,19 +16,23 @@ struct fop_plant {
     // sizes other than 3, 6, 7, whose stages are on the stack).
     double *block = nullptr;
     double *m = nullptr, *force = nullptr, *stages = nullptr;
+    bool forward = false;             // the generated plant gives qdd (forward dynamics), not
+                                      // (M, force): no solve (see plant.cpp)
     fop::Workspace ws;
     const char *error = "";
 };
 
 namespace fop {
-// qdd = M^-1 force from the generated plant terms at time t, Cholesky solve (no allocation).
+// qdd at time t: the generated forward dynamics, or M^-1 force from the generated plant
+// terms by an LDL^T solve (no allocation).
 int plant_acceleration(fop_plant *p, double t, const double *q, const double *qd,
                        const double *tau, double *qdd);
-// The generated plant terms M (n x n, column-major) and force at (t, q, qd, tau).
+// The generated plant terms M (n x n, column-major) and force at (t, q, qd, tau); for a
+// forward-dynamics plant, qdd into force (m untouched).
 int plant_terms(fop_plant *p, double t, const double *q, const double *qd, const double *tau,
                 double *m, double *force);
 // qdd = M^-1 force, m unchanged (work: nq^2 doubles of scratch); false if M is not
-// positive definite or not finite.
+// positive definite or not finite.  Forward-dynamics plant: qdd = force (plant_terms' qdd).
 bool plant_solve(fop_plant *p, const double *m, const double *force, double *qdd,
                  double *work);
 // One RK4 step of length h from time t with tau held constant; (q, qd) updated in place

@@ -100,7 +100,11 @@ int validate(const fop_robot_desc *d, fop_robot *r) {
         if (!f.work || !f.n_in || !f.n_out || !f.sparsity_in || !f.sparsity_out)
             return fop::fail(FOP_ERR_ROBOT, "robot %s: function %s lacks an entry point", name,
                              s.field);
-        const int n_in = count(s.in, 9), n_out = count(s.out, 4);
+        // The plant has two forms (plant.cpp): (M, force), or qdd, the forward dynamics.
+        static const Shape kPlantQdd[4] = {kVec};
+        const Shape *outs =
+            s.fn == &fop_robot_desc::plant && f.n_out() == 1 ? kPlantQdd : s.out;
+        const int n_in = count(s.in, 9), n_out = count(outs, 4);
         if (f.n_in() != n_in || f.n_out() != n_out)
             return fop::fail(FOP_ERR_ROBOT,
                              "robot %s: %s has %lld inputs and %lld outputs, expected %d and %d",
@@ -110,7 +114,7 @@ int validate(const fop_robot_desc *d, fop_robot *r) {
             if (st != FOP_OK) return st;
         }
         for (int i = 0; i < n_out; ++i) {
-            int st = check_pattern(name, s.field, "output", i, f.sparsity_out(i), s.out[i], n);
+            int st = check_pattern(name, s.field, "output", i, f.sparsity_out(i), outs[i], n);
             if (st != FOP_OK) return st;
         }
         int st = sizes.add(f);

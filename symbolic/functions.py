@@ -37,6 +37,7 @@ ROBOT_SIGNATURES = {
     "bias": (("q", "qd"), ("h",)),
     "gravity": (("q",), ("G",)),
     "coriolis": (("q", "qd"), ("C",)),
+    # (M, force), or ("qdd",) for a model with forward dynamics (see plant_outputs).
     "plant": (("t", "q", "qd", "tau", "p"), ("M", "force")),
     "foptsmc_switch": (("q", "q_des", "p"), ("sign_e",)),
     "foptsmc_law": (("q", "qd", "q_des", "qd_des", "qdd_des", "d_alpha_sign_e",
@@ -72,6 +73,33 @@ def plant_force(robot: RobotModel, t, q, qd, tau, p) -> ca.SX:
     return force
 
 
+def plant_torque(robot: RobotModel, t, q, qd, tau, p) -> ca.SX:
+    """The generalised force that drives the plant besides h: ``tau + s (v_1 + ...)``, the
+    same uncertainty terms and disturbance scale s = p[0] as :func:`plant_force`."""
+    scale = p[0]
+    total = tau
+    for term in robot.plant_uncertainty(t, q, qd):
+        total = total + scale * term
+    return total
+
+
+def plant_outputs(robot: RobotModel, t, q, qd, tau, p) -> tuple[list[ca.SX], tuple[str, ...]]:
+    """The plant function's outputs and their names, in one of two forms:
+
+    * ``(M, force)`` of :func:`plant_force`: the caller solves M qdd = force (the PUMA 560,
+      whose closed-form M is cheap at n = 3; its reproduction keeps this arithmetic);
+    * ``(qdd,)`` when the model has :attr:`RobotModel.forward_dynamics` (URDF arms: the
+      articulated-body algorithm of :mod:`symbolic.aba`): qdd = M^-1 (tau + s v - h)
+      generated whole, O(n), no n x n solve left to the caller.
+
+    The C plant and the Python reference tell the forms apart by the number of outputs."""
+    if robot.forward_dynamics is not None:
+        qdd = robot.forward_dynamics(q, qd, plant_torque(robot, t, q, qd, tau, p))
+        return [ca.densify(qdd)], ("qdd",)
+    return ([ca.densify(robot.mass(q)), ca.densify(plant_force(robot, t, q, qd, tau, p))],
+            ROBOT_SIGNATURES["plant"][1])
+
+
 def robot_functions(robot: RobotModel, prefix: str) -> dict[str, ca.Function]:
     """The robot's generated functions (see :data:`ROBOT_SIGNATURES`), named
     ``prefix + short name``.  ``coriolis`` only if the model has C(q, qd)."""
@@ -89,11 +117,12 @@ def robot_functions(robot: RobotModel, prefix: str) -> dict[str, ca.Function]:
 
     # densify: the C side reads every output as a dense, column-major array.
     m = ca.densify(robot.mass(q))
+    plant_res, plant_names = plant_outputs(robot, t, q, qd, tau, pp)
     expr = {
         "mass": ([q], [m]),
         "bias": ([q, qd], [ca.densify(robot.bias(q, qd))]),
         "gravity": ([q], [ca.densify(robot.gravity(q))]),
-        "plant": ([t, q, qd, tau, pp], [m, ca.densify(plant_force(robot, t, q, qd, tau, pp))]),
+        "plant": ([t, q, qd, tau, pp], plant_res),
         "foptsmc_switch": ([q, q_des, p],
                            [ca.densify(foptsmc_law.switching_signal(q, q_des, k))]),
         "foptsmc_law": ([q, qd, q_des, qd_des, qdd_des, da, d1a, p],
@@ -119,6 +148,8 @@ def robot_functions(robot: RobotModel, prefix: str) -> dict[str, ca.Function]:
         if short not in expr:
             continue
         args, res = expr[short]
+        if short == "plant":
+            names_out = plant_names
         # Common subexpressions (M and h share a chain's kinematics; the trajectory-free law
         # repeats sin/cos of q) are evaluated once: the same operations on the same values,
         # so the same results, bit for bit, with less work.

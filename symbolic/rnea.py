@@ -144,3 +144,45 @@ def inverse_dynamics(kin_dyn, gravity, q: ca.SX, qd: ca.SX, qdd: ca.SX) -> ca.SX
     if missing:  # every joint of the chain is on the tree (adam built it from the names)
         raise ValueError(f"joints {missing} are not in adam's tree")
     return ca.vertcat(*tau)
+
+
+class Node:
+    """One node of adam's tree as constants: link i and the joint from its parent.
+
+    ``parent`` (index, None for the root), ``joint`` (index into q, None for a fixed joint
+    or the root), ``origin`` (3 x 3 rotation of the joint's origin in the parent's frame)
+    and ``offset`` (its position), ``axis`` (unit joint axis in frame i, None if fixed), the
+    link's ``mass``, ``com`` and ``inertia`` (about the centre of mass, in frame i)."""
+
+    __slots__ = ("parent", "joint", "origin", "offset", "axis", "mass", "com", "inertia")
+
+    def __init__(self, **kw):
+        for key in self.__slots__:
+            setattr(self, key, kw[key])
+
+
+def node_constants(kin_dyn) -> list[Node]:
+    """The constants of every node of ``kin_dyn``'s tree (an
+    ``adam.casadi.KinDynComputations``), in adam's order (parents before children), read
+    as :func:`inverse_dynamics` reads them: a reusable helper (the articulated-body pass of
+    :mod:`symbolic.aba` walks the same tree)."""
+    algo = kin_dyn.rbdalgos
+    math = algo.math
+    out = []
+    for i, node in enumerate(algo.model.tree):
+        link, joint, _ = node.get_elements()
+        inertial = link.inertial
+        turn = _const(math.R_from_RPY(inertial.origin.rpy))
+        const = {"mass": float(_const(inertial.mass).ravel()[0]),
+                 "com": _const(inertial.origin.xyz).ravel(),
+                 "inertia": turn @ _const(inertial.inertia.get_matrix()) @ turn.T}
+        if i == algo._root_index:
+            out.append(Node(parent=None, joint=None, origin=None, offset=None, axis=None,
+                            **const))
+            continue
+        j = algo._joint_indices_per_node[i]
+        out.append(Node(parent=algo._parent_indices[i], joint=j,
+                        origin=_const(math.R_from_RPY(joint.origin.rpy)),
+                        offset=_const(joint.origin.xyz).ravel(),
+                        axis=_const(joint.axis).ravel() if j is not None else None, **const))
+    return out

@@ -70,6 +70,11 @@ class RobotModel:
         arm as :attr:`mass` and :attr:`bias_terms`: a copy that changes those (e.g.
         ``dataclasses.replace``) must change or clear this too, as
         :func:`symbolic.variants.plant_variant` does.
+    forward_dynamics:
+        ``(q, qd, tau) -> qdd`` with M(q) qdd + h(q, qd) = tau by a recursive algorithm
+        (URDF models: the articulated-body pass of :mod:`symbolic.aba`, O(n)), or None:
+        then the plant gives M and the force and its caller solves (the PUMA's closed forms).
+        Like :attr:`recursive_inverse_dynamics`, it must describe the same arm.
     """
 
     name: str
@@ -88,6 +93,7 @@ class RobotModel:
     source: str = ""
     disturbance: Optional[Callable[[ca.SX, ca.SX, ca.SX], ca.SX]] = None
     recursive_inverse_dynamics: Optional[Callable[[ca.SX, ca.SX, ca.SX], ca.SX]] = None
+    forward_dynamics: Optional[Callable[[ca.SX, ca.SX, ca.SX], ca.SX]] = None
 
     def __post_init__(self):
         if not _C_IDENT.match(self.name):

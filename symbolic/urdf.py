@@ -32,7 +32,7 @@ from typing import Optional, Sequence, Union
 import casadi as ca
 import numpy as np
 
-from . import rnea
+from . import aba, rnea
 from .robot import RobotModel
 
 #: Gravity in the root frame of the URDF, as Pinocchio's default.
@@ -447,6 +447,8 @@ def load(urdf: Union[str, bytes, pathlib.Path], joints: Optional[Sequence[str]] 
         g_expr = kd.gravity_term(H, q)[6:]
         qdd = ca.SX.sym("qdd", n)
         id_expr = rnea.inverse_dynamics(kd, kd.g, q, qd, qdd)
+        tau_sym = ca.SX.sym("tau", n)
+        fd_expr = aba.forward_dynamics(kd, kd.g, q, qd, tau_sym)
     except URDFError:
         raise
     except Exception as exc:  # adam / urdf_parser_py: report, don't dump their internals
@@ -456,6 +458,7 @@ def load(urdf: Union[str, bytes, pathlib.Path], joints: Optional[Sequence[str]] 
     f_bias = ca.Function("urdf_h", [q, qd], [h_expr])
     f_grav = ca.Function("urdf_G", [q], [g_expr])
     f_id = ca.Function("urdf_ID", [q, qd, qdd], [id_expr])
+    f_fd = ca.Function("urdf_FD", [q, qd, tau_sym], [fd_expr])
 
     # -- M must be positive definite: a joint that moves no inertia makes it singular ----
     lower = tuple(float(j.lower) for j in chain)
@@ -490,6 +493,7 @@ def load(urdf: Union[str, bytes, pathlib.Path], joints: Optional[Sequence[str]] 
             bias_terms=lambda q, qd: (f_bias(q, qd),),
             gravity=lambda q: f_grav(q),
             recursive_inverse_dynamics=lambda q, qd, a: f_id(q, qd, a),
+            forward_dynamics=lambda q, qd, tau: f_fd(q, qd, tau),
             torque_limit=(tuple(efforts) if all(e is not None and e > 0 for e in efforts)
                           else None),
             position_lower=lower, position_upper=upper,

@@ -73,7 +73,10 @@ def plant_variant(model: RobotModel, name: str, disturbance: Optional[Callable] 
             gravity=lambda q: s * base.gravity(q),
             coriolis=None if base.coriolis is None else (lambda q, qd: s * base.coriolis(q, qd)),
             recursive_inverse_dynamics=None if base.recursive_inverse_dynamics is None else (
-                lambda q, qd, a: s * base.recursive_inverse_dynamics(q, qd, a)))
+                lambda q, qd, a: s * base.recursive_inverse_dynamics(q, qd, a)),
+            # s M qdd + s h = tau  <=>  M qdd + h = tau / s
+            forward_dynamics=None if base.forward_dynamics is None else (
+                lambda q, qd, tau: base.forward_dynamics(q, qd, tau / s)))
     if disturbance is not None:
         changes["disturbance"] = disturbance
     return dataclasses.replace(model, **changes)

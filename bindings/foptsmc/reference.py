@@ -65,13 +65,24 @@ class FullMemoryGL:
 
 
 class ReferencePlant:
-    """M qdd = tau + v - h (eq. 3; for the PUMA Section 4's v = v_d + v_u), RK4 with ZOH."""
+    """M qdd = tau + v - h (eq. 3; for the PUMA Section 4's v = v_d + v_u), RK4 with ZOH.
+
+    The plant function gives (M, force), solved here by LAPACK, or qdd itself (a URDF arm's
+    generated forward dynamics, :func:`symbolic.functions.plant_outputs`), told apart by
+    its number of outputs as in C."""
 
     def __init__(self, fns, disturbance_scale: float = 1.0):
         self._plant = fns["plant"]
+        n_out = getattr(self._plant, "n_out", None)  # a casadi.Function (or a stand-in)
+        self._forward = n_out is not None and n_out() == 1
         self._p = np.array([disturbance_scale])
 
     def acceleration(self, t, q, qd, tau) -> np.ndarray:
+        if self._forward:
+            qdd = np.asarray(self._plant(t, q, qd, tau, self._p)).ravel()
+            if not np.all(np.isfinite(qdd)):
+                _fail(t, "plant: the acceleration is not finite (inputs too large?)")
+            return qdd
         m, force = self._plant(t, q, qd, tau, self._p)
         m, force = np.asarray(m), np.asarray(force).ravel()
         if not (np.all(np.isfinite(m)) and np.all(np.isfinite(force))):

@@ -87,7 +87,8 @@ typedef struct fop_function {
  * Functions (n = nq; inputs -> outputs, all dense):
  *   mass            q -> M (n x n)               bias     q, qd -> h = C qd + G
  *   gravity         q -> G                       coriolis q, qd -> C (n x n), eval may be NULL
- *   plant           t, q, qd, tau, p[plant_np] -> M, force  (M qdd = force, eq. 3)
+ *   plant           t, q, qd, tau, p[plant_np] -> M, force  (M qdd = force, eq. 3),
+ *                   or -> qdd  (the forward dynamics generated whole; told by n_out)
  *   foptsmc_switch  q, q_des, p -> sign(e) (or sat(e / error_layer))
  *   foptsmc_law     q, qd, q_des, qd_des, qdd_des, D^a sign e, D^(1+a) sign e, p -> tau, sigma
  *   baseline_switch q, qd, q_des, qd_des, p -> sign(s)
