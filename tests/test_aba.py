@@ -198,3 +198,25 @@ def test_closed_loop_against_todays_plant(name):
     np.testing.assert_allclose(c.q[s], py["q"][s], rtol=0, atol=1e-9)
     np.testing.assert_allclose(c.qd[s], py["qd"][s], rtol=0, atol=1e-7)
     np.testing.assert_allclose(c.tau[s], py["tau"][s], rtol=1e-6, atol=1e-6)
+
+
+def test_side_by_side_benchmark_builds_and_prints(monkeypatch):
+    """Smoke run of the benchmark's C++ program (bindings/foptsmc/pinocchio_bench) without
+    Pinocchio (whose build takes minutes): it builds against the package's libfoptsmc, times
+    the UR5's generated parts on the same states and says which plant form it met; and
+    foptsmc bench's section skips in one line without Pinocchio."""
+    from foptsmc import bench_pinocchio
+
+    exe = bench_pinocchio.build(None)  # cached beside the robot packages
+    r = bench_pinocchio.run_robot(exe, None, "ur5", states=64)
+    assert r["robot"] == "ur5" and r["n"] == 6 and r["plant_form"] == "qdd"
+    parts = r["median_ns"]
+    assert set(parts) == {"generated_law_torque", "generated_mass_bias",
+                          "generated_plant_eval", "generated_plant_step"}
+    assert all(v > 0 for v in parts.values()) and r["ratios"] == {}
+    monkeypatch.setattr(bench_pinocchio, "pinocchio_prefix",
+                        lambda: (None, "Pinocchio is not installed"))
+    skipped = bench_pinocchio.run(progress=False)
+    assert skipped == {"skipped": "Pinocchio is not installed"}
+    assert bench_pinocchio.to_markdown(skipped) == [
+        "Pinocchio side by side: skipped (Pinocchio is not installed)."]

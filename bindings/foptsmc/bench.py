@@ -17,6 +17,9 @@ What is measured (all medians and percentiles, after warm-up):
 * per robot (``--robot``, repeatable): the same controller / plant / closed-loop step
   latencies on the robot's default trajectory (``bench_robot_steps``), side by side with the
   PUMA 560's, and the ratio of controller-step medians robot / puma560;
+* the generated dynamics of the UR5 and the Panda side by side with Pinocchio's rnea,
+  crba + nonLinearEffects and aba on the same states, and their ratios
+  (:mod:`.bench_pinocchio`; skipped with a one-line message without the ``pin`` wheel);
 * the fractional engine's cost per step against history length (``bench_fractional``);
 * optionally the wall-clock real-time loop (``fop_rt_run``).
 """
@@ -334,7 +337,7 @@ def bench_realtime(seconds: float) -> dict:
 
 
 def run(quick: bool = False, realtime: float | None = None, progress: bool = True,
-        robots=("puma560",), native_lib=None) -> dict:
+        robots=("puma560",), native_lib=None, pinocchio: bool | None = None) -> dict:
     n_c = 100_000 if quick else 1_000_000
     n_py = 2_000 if quick else 20_000
     say = print if progress else (lambda *a, **k: None)
@@ -358,15 +361,32 @@ def run(quick: bool = False, realtime: float | None = None, progress: bool = Tru
     }
     say("fractional engine against history length ...")
     frac = bench_fractional.run(n_steps=100_000 if quick else 1_000_000, progress=progress)
+    if pinocchio is None:  # the first build of the C++ side takes minutes: not in --quick
+        pinocchio = not quick
+    pin = (bench_pinocchio_section(progress) if pinocchio else
+           {"skipped": "not run in --quick runs (its first build takes minutes)"})
+    if not pinocchio:
+        say(f"Pinocchio side by side: skipped ({pin['skipped']})")
     report = {"benchmark": "foptsmc", "machine": machine_info(), "quick": quick,
               "c": c, "scenario_10s": scen, "python": py, "ratios_median": ratios,
               "fractional": frac, "robots": robots_r, "builds": builds,
               "ratios_robot_over_puma560_controller_step_median":
-                  {k: v["controller_step_ratio"] for k, v in robots_r.items()}}
+                  {k: v["controller_step_ratio"] for k, v in robots_r.items()},
+              "pinocchio": pin}
     if realtime:
         say(f"real-time loop for {realtime:g} s ...")
         report["realtime"] = bench_realtime(realtime)
     return report
+
+
+def bench_pinocchio_section(progress: bool = True) -> dict:
+    """:func:`bench_pinocchio.run` for the UR5 and the Panda; a skip is said in one line."""
+    from . import bench_pinocchio
+
+    out = bench_pinocchio.run(progress=progress)
+    if "skipped" in out and progress:
+        print(f"Pinocchio side by side: skipped ({out['skipped']})")
+    return out
 
 
 def _row(name: str, s: dict, unit: str = "ns") -> str:
@@ -434,6 +454,9 @@ def to_markdown(r: dict) -> str:
                       "controller and plant, whose code then competes for the caches). The "
                       "rest columns are the whole step minus its parts (timed apart, so they "
                       "can be negative)."]
+    if "pinocchio" in r:
+        from . import bench_pinocchio
+        lines += ["", *bench_pinocchio.to_markdown(r["pinocchio"])]
     if "builds" in r:
         lines += ["", *builds_markdown(r["builds"])]
     lines += ["", bench_fractional.to_markdown(r["fractional"])]

@@ -44,16 +44,18 @@ def pinocchio_prefix():
     return None, f"no Pinocchio C++ headers beside {path} (the pin wheel ships them)"
 
 
-def build(prefix: pathlib.Path, jobs: int = 2) -> pathlib.Path:
+def build(prefix, jobs: int = 2) -> pathlib.Path:
     """The compiled benchmark (cached under the foptsmc cache, keyed by its sources, the
-    runtime library and the Pinocchio prefix); RuntimeError with CMake's output if it
-    does not build."""
+    runtime library and the Pinocchio prefix; ``prefix`` None: without Pinocchio, the
+    generated code only); RuntimeError with CMake's output if it does not build."""
     lib = robot_build.runtime_dir() / "libfoptsmc.so"
     h = hashlib.sha256()
     for part in (SOURCE / "CMakeLists.txt", SOURCE / "pin_bench.cpp", lib,
                  robot_build.header_path()):
         h.update(hashlib.sha256(part.read_bytes()).digest())
     h.update(str(prefix).encode())
+    options = ([f"-DPINOCCHIO_PREFIX={prefix}"] if prefix is not None
+               else ["-DFOP_BENCH_PINOCCHIO=OFF"])
     out = robot_build.cache_root() / "pinocchio-bench" / h.hexdigest()[:20]
     exe = out / "fop_pin_bench"
     if exe.is_file():
@@ -65,8 +67,8 @@ def build(prefix: pathlib.Path, jobs: int = 2) -> pathlib.Path:
     shutil.rmtree(work, ignore_errors=True)
     steps = ([cmake, "-S", str(SOURCE), "-B", str(work), "-DCMAKE_BUILD_TYPE=Release",
               f"-DFOPTSMC_INCLUDE_DIR={robot_build.header_path().parent}",
-              f"-DFOPTSMC_LIBRARY={lib}", f"-DPINOCCHIO_PREFIX={prefix}"],
-             [cmake, "--build", str(work), "-j", str(jobs)])
+              f"-DFOPTSMC_LIBRARY={lib}", *options],
+             [cmake, "--build", str(work), "-j", str(jobs), "--target", "fop_pin_bench"])
     for cmd in steps:
         res = subprocess.run(cmd, capture_output=True, text=True)
         if res.returncode != 0:
@@ -108,30 +110,33 @@ RATIOS = {  # name -> (Pinocchio part, its count, generated part)
 
 def run_robot(exe: pathlib.Path, pinocchio, name: str, states: int = 1024,
               seed: int = 23) -> dict:
-    """One robot's timings (ns, medians) and the ratios Pinocchio / generated."""
+    """One robot's timings (ns, medians) and the ratios Pinocchio / generated
+    (``pinocchio`` None: the generated code only)."""
     from .params import FoPtSMCParams
     from .robot import Robot
 
     robot = Robot.builtin(name)
     so = robot_build.library_for(robot.model, robot.key)
-    pmodel = pinocchio.buildModelFromUrdf(str(_urdf_path(name)))
-    if pmodel.nq != robot.n or pmodel.nv != robot.n:
-        raise RuntimeError(f"{name}: Pinocchio's model has nq = {pmodel.nq}, nv = "
-                           f"{pmodel.nv}, the robot {robot.n} joints")
     with tempfile.TemporaryDirectory() as tmp:
         tmp = pathlib.Path(tmp)
         write_states(tmp / "states.bin", robot, FoPtSMCParams().law_vector(), states, seed)
-        pmodel.saveToBinary(str(tmp / "model.bin"))
-        res = subprocess.run([str(exe), str(tmp / "states.bin"), str(so),
-                              f"fop_robot_desc_{robot.name}", str(tmp / "model.bin")],
-                             capture_output=True, text=True, timeout=600)
+        cmd = [str(exe), str(tmp / "states.bin"), str(so), f"fop_robot_desc_{robot.name}"]
+        if pinocchio is not None:
+            pmodel = pinocchio.buildModelFromUrdf(str(_urdf_path(name)))
+            if pmodel.nq != robot.n or pmodel.nv != robot.n:
+                raise RuntimeError(f"{name}: Pinocchio's model has nq = {pmodel.nq}, nv = "
+                                   f"{pmodel.nv}, the robot {robot.n} joints")
+            pmodel.saveToBinary(str(tmp / "model.bin"))
+            cmd.append(str(tmp / "model.bin"))
+        res = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
     if res.returncode != 0:
         raise RuntimeError(f"fop_pin_bench failed for {name}: {res.stderr.strip()}")
     out = json.loads(res.stdout)
     med = out["median_ns"]
     out["ratios"] = {key: count * med[p] / med[g] for key, (p, count, g) in RATIOS.items()
                      if p in med and g in med}
-    out["pinocchio_version"] = pinocchio.__version__
+    if pinocchio is not None:
+        out["pinocchio_version"] = pinocchio.__version__
     return out
 
 

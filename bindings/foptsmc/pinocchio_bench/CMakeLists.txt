@@ -7,7 +7,7 @@
 #   cmake -S . -B build -DFOPTSMC_INCLUDE_DIR=<dir of foptsmc.h> -DFOPTSMC_LIBRARY=<libfoptsmc>
 #         [-DCMAKE_PREFIX_PATH=<site-packages>/cmeel.prefix] [-DFOP_BENCH_PINOCCHIO=OFF]
 cmake_minimum_required(VERSION 3.18)
-project(fop_pin_bench LANGUAGES CXX)
+project(fop_pin_bench LANGUAGES C CXX)
 
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -35,6 +35,14 @@ endif()
 # directly and the compile definitions are read from its exported targets file
 # (BOOST_MPL_LIMIT_LIST_SIZE=30, ...).  Models come from Model::loadFromBinary: the
 # wheel's URDF parser header needs the missing urdfdom headers too.
+# The instruction-cache footprint of a closed loop, for valgrind's cache simulation.
+add_executable(fop_icache_loop icache_loop.c)
+target_include_directories(fop_icache_loop PRIVATE "${FOPTSMC_INCLUDE_DIR}")
+target_link_libraries(fop_icache_loop PRIVATE "${FOPTSMC_LIBRARY}" ${CMAKE_DL_LIBS})
+if(FOPTSMC_LIBRARY MATCHES "\\.a$")
+  target_link_libraries(fop_icache_loop PRIVATE stdc++ m)
+endif()
+
 set(FOP_BENCH_WITH_PINOCCHIO OFF)
 set(PINOCCHIO_PREFIX "" CACHE PATH "Prefix of a Pinocchio install (e.g. cmeel.prefix)")
 if(FOP_BENCH_PINOCCHIO)
