@@ -7,7 +7,8 @@
 # bindings/foptsmc/pinocchio_bench (this tree's; no Pinocchio) linked with that library.
 # The sides then run alternately ROUNDS times (default 5) on the same random states;
 # every line and the medians are printed.  Everything goes under build/ab-robot/.
-# "." is the working tree.  Needs .venv (CasADi, adam) as made by scripts/setup.sh.
+# "." is the working tree.  Needs .venv (CasADi, adam) as made by scripts/setup.sh, and
+# revisions whose robot descriptor has inverse_dynamics (ABI 4).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 py=$root/.venv/bin/python
@@ -58,10 +59,9 @@ for robot in $robots; do  # the same states for both sides
     "$py" -c "
 import sys, pathlib
 from foptsmc import bench_pinocchio, robots
-from foptsmc.params import FoPtSMCParams
 from foptsmc.symbolic import urdf
 m = urdf.load(robots.path('$robot'))
-bench_pinocchio.write_states(pathlib.Path(sys.argv[1]), m, FoPtSMCParams().law_vector(), 1024, 23)
+bench_pinocchio.write_states(pathlib.Path(sys.argv[1]), m, 1024, 23)
 " "$out/states-$robot.bin"
 done
 : > "$out/results.txt"

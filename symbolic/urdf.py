@@ -14,6 +14,10 @@ over adam's tree (:mod:`symbolic.rnea`).  Conventions:
   the file (a gripper's prismatic fingers, a second arm, ...) is made ``fixed``, locked at
   q = 0, so the masses it carries stay in the model.  This also sidesteps adam 0.5.0's
   prismatic-joint bug, which breaks any file containing a prismatic joint, used or not.
+* Joint terms (:mod:`symbolic.robot`): each chain joint's ``<dynamics damping friction>``
+  (URDF's viscous damping, N m s/rad, and Coulomb friction, N m; default 0) enter the
+  model, as does an ``armature`` (URDF has none), and ``load``'s ``armature``,
+  ``damping``, ``friction`` arguments replace the file's (a number or one per joint).
 * A link without ``<inertial>`` has zero mass (as in adam and Pinocchio), which is fine
   for frames such as ``world`` or ``tool0``; if the joints' loads leave M(q) singular,
   :func:`load` says which joint moves no inertia.
@@ -32,8 +36,8 @@ from typing import Optional, Sequence, Union
 import casadi as ca
 import numpy as np
 
-from . import aba, rnea
-from .robot import RobotModel
+from . import aba, rnea, urdf_checks
+from .robot import RobotModel, with_joint_terms
 
 #: Gravity in the root frame of the URDF, as Pinocchio's default.
 GRAVITY = (0.0, 0.0, -9.81)
@@ -49,7 +53,7 @@ class URDFError(ValueError):
 
 class _Joint:
     __slots__ = ("name", "type", "parent", "child", "lower", "upper", "effort", "velocity",
-                 "element")
+                 "element", "damping", "friction")
 
     def __init__(self, element: ET.Element):
         self.element = element
@@ -66,6 +70,14 @@ class _Joint:
             if limit is not None else (lambda key: None)
         self.lower, self.upper = get("lower"), get("upper")
         self.effort, self.velocity = get("effort"), get("velocity")
+        dynamics = element.find("dynamics")
+        where = f"joint {self.name!r} <dynamics>"
+        self.damping = _float(dynamics, "damping", where) or 0.0
+        self.friction = _float(dynamics, "friction", where) or 0.0
+        for key in ("damping", "friction"):
+            value = getattr(self, key)
+            if not (math.isfinite(value) and value >= 0.0):
+                raise URDFError(f"{where}: {key}={value!r} must be finite and >= 0")
         if self.type == "continuous":
             self.lower, self.upper = -math.inf, math.inf
         elif self.type == "revolute":
@@ -153,6 +165,7 @@ def _read(urdf: Union[str, bytes, pathlib.Path]) -> tuple[ET.Element, str]:
         source = str(p)
     else:
         raise URDFError(f"urdf must be a path or URDF XML text, got {type(urdf).__name__}")
+    urdf_checks.check_size(text, source, URDFError)
     try:
         root = ET.fromstring(text)
     except ET.ParseError as exc:
@@ -238,7 +251,8 @@ def load(urdf: Union[str, bytes, pathlib.Path], joints: Optional[Sequence[str]] 
          root: Optional[str] = None, tip: Optional[str] = None,
          name: Optional[str] = None,
          home: Optional[Sequence[float]] = None,
-         payload: Optional[tuple[float, Sequence[float]]] = None) -> RobotModel:
+         payload: Optional[tuple[float, Sequence[float]]] = None,
+         armature=None, damping=None, friction=None) -> RobotModel:
     """The fixed-base dynamics of a serial chain of a URDF, as a :class:`RobotModel`.
 
     Parameters
@@ -263,11 +277,17 @@ def load(urdf: Union[str, bytes, pathlib.Path], joints: Optional[Sequence[str]] 
         chain's last joint moves, at (x, y, z) in that link's frame (m) -- a fixed link
         added to the tree before adam computes the dynamics, so M, h and G include it
         exactly.  For a plant that differs from the controller's model.
+    armature, damping, friction:
+        Joint terms (kg m^2, N m s/rad, N m): a number for every joint or one per joint,
+        replacing the file's (``<dynamics damping friction>``; armature: 0).  None: the
+        file's.
 
     Without ``joints``, ``root`` or ``tip``, the chain is all movable joints of the file,
     which must form one serial chain.  Raises :class:`URDFError` on any problem.
     """
     tree, source = _read(urdf)
+    urdf_checks.check_counts(tree, URDFError)
+    urdf_checks.check_numbers(tree, URDFError)
 
     # -- links and joints --------------------------------------------------------------
     links: dict[str, ET.Element] = {}
@@ -486,14 +506,20 @@ def load(urdf: Union[str, bytes, pathlib.Path], joints: Optional[Sequence[str]] 
         for jn, v, lo, hi in zip(names, home, lower, upper):
             if not lo <= v <= hi:
                 raise URDFError(f"home {v} of joint {jn!r} is outside [{lo}, {hi}]")
+    def forward_dynamics(q, qd, tau, armature=None):
+        """qdd of the rigid arm (symbolic/aba.py); with ``armature`` on M's diagonal."""
+        if armature is None or not any(a != 0.0 for a in armature):
+            return f_fd(q, qd, tau)
+        return aba.forward_dynamics(kd, kd.g, q, qd, tau, armature=armature)
+
     try:
-        return RobotModel(
+        rigid = RobotModel(
             name=name, n=n, joint_names=tuple(names),
             mass=lambda q: f_mass(q),
             bias_terms=lambda q, qd: (f_bias(q, qd),),
             gravity=lambda q: f_grav(q),
             recursive_inverse_dynamics=lambda q, qd, a: f_id(q, qd, a),
-            forward_dynamics=lambda q, qd, tau: f_fd(q, qd, tau),
+            forward_dynamics=forward_dynamics,
             torque_limit=(tuple(efforts) if all(e is not None and e > 0 for e in efforts)
                           else None),
             position_lower=lower, position_upper=upper,
@@ -502,6 +528,12 @@ def load(urdf: Union[str, bytes, pathlib.Path], joints: Optional[Sequence[str]] 
             home=home,
             source=source,
         )
+        file_terms = {"damping": tuple(j.damping for j in chain),
+                      "friction": tuple(j.friction for j in chain)}
+        return with_joint_terms(
+            rigid, armature=armature,
+            damping=file_terms["damping"] if damping is None else damping,
+            friction=file_terms["friction"] if friction is None else friction)
     except ValueError as exc:
         raise URDFError(str(exc)) from None
 

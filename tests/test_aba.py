@@ -67,15 +67,21 @@ def _solve(model):
 
 @pytest.mark.parametrize("case", sorted(CASES))
 def test_forward_dynamics_against_pinocchio_aba(case):
-    model = urdf.load(CASES[case]())
+    loaded = urdf.load(CASES[case]())
+    # Pinocchio's aba has no joint damping or friction (the file's <dynamics> terms): the
+    # rigid arm against it, the loaded model (with them) against its own M and h
+    model = loaded.rigid if loaded.rigid is not None else loaded
     pmodel = _pin_model(case)
     data = pmodel.createData()
     fd, solve = _fd(model), _solve(model)
+    fd_loaded, solve_loaded = _fd(loaded), _solve(loaded)
     worst = np.zeros(2)
     for q, qd, tau in _states(model, seed=len(case)):
         ref = pin.aba(pmodel, data, pin.integrate(pmodel, pin.neutral(pmodel), q), qd, tau)
         got = fd(q, qd, tau)
-        worst = np.maximum(worst, [_rel(got, ref), _rel(got, solve(q, qd, tau))])
+        worst = np.maximum(worst, [_rel(got, ref), max(
+            _rel(got, solve(q, qd, tau)),
+            _rel(fd_loaded(q, qd, tau), solve_loaded(q, qd, tau)))])
     print(f"{case}: ABA vs pinocchio.aba {worst[0]:.2e}, vs M^-1 (tau - h) {worst[1]:.2e}")
     assert np.all(worst <= TOL), worst
 
@@ -83,7 +89,8 @@ def test_forward_dynamics_against_pinocchio_aba(case):
 def test_joint_terms_enter_as_documented():
     """armature adds to M's diagonal (as Pinocchio's Model.armature), a joint torque to tau:
     the few lines that take the joint terms of "Real arms" once RobotModel has them."""
-    model = urdf.load(CASES["panda"]())
+    loaded = urdf.load(CASES["panda"]())
+    model = loaded.rigid if loaded.rigid is not None else loaded  # without the file's terms
     captured = {}
     real = aba.forward_dynamics
 
@@ -211,7 +218,7 @@ def test_side_by_side_benchmark_builds_and_prints(monkeypatch):
     r = bench_pinocchio.run_robot(exe, None, "ur5", states=64)
     assert r["robot"] == "ur5" and r["n"] == 6 and r["plant_form"] == "qdd"
     parts = r["median_ns"]
-    assert set(parts) == {"generated_law_torque", "generated_mass_bias",
+    assert set(parts) == {"generated_inverse_dynamics", "generated_mass_bias",
                           "generated_plant_eval", "generated_plant_step"}
     assert all(v > 0 for v in parts.values()) and r["ratios"] == {}
     monkeypatch.setattr(bench_pinocchio, "pinocchio_prefix",
@@ -220,3 +227,25 @@ def test_side_by_side_benchmark_builds_and_prints(monkeypatch):
     assert skipped == {"skipped": "Pinocchio is not installed"}
     assert bench_pinocchio.to_markdown(skipped) == [
         "Pinocchio side by side: skipped (Pinocchio is not installed)."]
+
+
+@pytest.mark.parametrize("mass_scale", [1.0, 1.7])
+def test_forward_dynamics_with_the_models_joint_terms(mass_scale):
+    """A model with armature, damping and friction (symbolic.robot.with_joint_terms) and a
+    plant variant of it with scaled inertia: its generated forward dynamics is
+    (M + diag(a))^-1 (tau - h - d qd - f tanh(qd / v_s)) of its own M and h."""
+    from foptsmc.symbolic.robot import with_joint_terms
+
+    base = urdf.load(CASES["panda"]())
+    n = base.n
+    model = with_joint_terms(base, armature=np.linspace(0.1, 0.3, n),
+                             damping=np.linspace(0.5, 1.5, n), friction=0.8)
+    if mass_scale != 1.0:
+        model = variants.plant_variant(model, "scaled", mass_scale=mass_scale)
+    assert model.forward_dynamics is not None and model.has_joint_terms()
+    fd, solve = _fd(model), _solve(model)
+    worst = max(_rel(fd(q, qd, tau), solve(q, qd, tau)) for q, qd, tau in _states(base, 13))
+    assert worst <= TOL, worst
+    rigid = _fd(base)
+    q, qd, tau = next(_states(base, 14))
+    assert _rel(fd(q, qd, tau), rigid(q, qd, tau)) > 1e-3  # the terms do enter

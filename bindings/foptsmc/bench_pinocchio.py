@@ -3,7 +3,7 @@
 Pinocchio (the ``pin`` wheel, the test oracle of the URDF dynamics) is what a user of a
 URDF arm would otherwise call.  This module builds ``pinocchio_bench/`` (C++, CMake) against
 the package's ``libfoptsmc`` and the wheel's headers and libraries, and runs it per robot:
-the robot's generated package (its law's torque half, M + h, one plant evaluation and the
+the robot's generated package (its inverse dynamics, M + h, one plant evaluation and the
 RK4 plant step through ``fop_plant_step``) and Pinocchio's ``rnea``, ``crba`` +
 ``nonLinearEffects`` and ``aba`` are timed in one process on the same random states (see
 ``pin_bench.cpp`` for the method).  The Pinocchio model is built by the Python bindings from
@@ -80,7 +80,7 @@ def build(prefix, jobs: int = 2) -> pathlib.Path:
     return exe
 
 
-def write_states(path: pathlib.Path, robot, law_vector, count: int, seed: int) -> None:
+def write_states(path: pathlib.Path, robot, count: int, seed: int) -> None:
     """``count`` random states of ``robot`` for pin_bench.cpp: q uniform within its limits
     (and [-pi, pi]), qd in [-2, 2] rad/s, tau within its torque limits (else +-50 N m),
     a in [-20, 20] rad/s^2."""
@@ -92,15 +92,14 @@ def write_states(path: pathlib.Path, robot, law_vector, count: int, seed: int) -
     rows = np.hstack([rng.uniform(lo, hi, (count, n)), rng.uniform(-2.0, 2.0, (count, n)),
                       rng.uniform(-limit, limit, (count, n)),
                       rng.uniform(-20.0, 20.0, (count, n))])
-    law = np.asarray(law_vector, dtype=np.float64)
     with open(path, "wb") as f:
-        np.array([count, n, law.size], dtype=np.int64).tofile(f)
-        law.tofile(f)
+        np.array([count, n], dtype=np.int64).tofile(f)
         np.ascontiguousarray(rows, dtype=np.float64).tofile(f)
 
 
 RATIOS = {  # name -> (Pinocchio part, its count, generated part)
-    "pinocchio_rnea_over_generated_law_torque": ("pinocchio_rnea", 1, "generated_law_torque"),
+    "pinocchio_rnea_over_generated_inverse_dynamics": ("pinocchio_rnea", 1,
+                                                       "generated_inverse_dynamics"),
     "pinocchio_crba_nle_over_generated_mass_bias": ("pinocchio_crba_nle", 1,
                                                     "generated_mass_bias"),
     "pinocchio_aba_over_generated_plant_eval": ("pinocchio_aba", 1, "generated_plant_eval"),
@@ -112,14 +111,13 @@ def run_robot(exe: pathlib.Path, pinocchio, name: str, states: int = 1024,
               seed: int = 23) -> dict:
     """One robot's timings (ns, medians) and the ratios Pinocchio / generated
     (``pinocchio`` None: the generated code only)."""
-    from .params import FoPtSMCParams
     from .robot import Robot
 
     robot = Robot.builtin(name)
     so = robot_build.library_for(robot.model, robot.key)
     with tempfile.TemporaryDirectory() as tmp:
         tmp = pathlib.Path(tmp)
-        write_states(tmp / "states.bin", robot, FoPtSMCParams().law_vector(), states, seed)
+        write_states(tmp / "states.bin", robot, states, seed)
         cmd = [str(exe), str(tmp / "states.bin"), str(so), f"fop_robot_desc_{robot.name}"]
         if pinocchio is not None:
             pmodel = pinocchio.buildModelFromUrdf(str(_urdf_path(name)))
@@ -165,7 +163,7 @@ def run(robots=ROBOTS, progress: bool = True) -> dict:
     return out
 
 
-LABELS = {"generated_law_torque": "generated: law torque half (Newton-Euler M a + h)",
+LABELS = {"generated_inverse_dynamics": "generated: inverse dynamics M a + h (Newton-Euler)",
           "generated_mass_bias": "generated: M + h",
           "generated_plant_eval": "generated: plant function, one evaluation",
           "generated_plant_step": "generated: plant step (RK4, fop_plant_step)",

@@ -17,6 +17,7 @@ import json
 import math
 import os
 import pathlib
+import shlex
 import sys
 import sysconfig
 import time
@@ -219,19 +220,80 @@ def _urdf_file(path: str) -> pathlib.Path:
     return p
 
 
+def _run_robot_and_plant(args):
+    """(robot, plant) of ``foptsmc run``: --mjcf FILE is the controller's model from an
+    MJCF; --mujoco FILE makes MuJoCo the plant, with the controller's model from
+    --urdf/--mjcf/--robot, by default the file's own (Robot.from_mjcf)."""
+    import foptsmc
+
+    given = [k for k in ("urdf", "robot", "mjcf") if getattr(args, k, None) is not None]
+    if len(given) > 1:
+        raise CLIError(f"give one of --urdf, --robot, --mjcf, not {' and '.join(given)}")
+    plant = None
+    if args.mujoco is not None:
+        path = pathlib.Path(args.mujoco)
+        if not path.is_file():
+            raise CLIError(f"MuJoCo model file {args.mujoco!r} does not exist")
+        plant = foptsmc.MujocoPlant(path, timestep=args.mujoco_timestep)
+    elif args.mujoco_timestep is not None:
+        raise CLIError("--mujoco-timestep: only with --mujoco")
+    mjcf = args.mjcf if args.mjcf is not None else (
+        args.mujoco if plant is not None and not given else None)
+    if mjcf is not None:
+        if not pathlib.Path(mjcf).is_file():
+            raise CLIError(f"MJCF file {mjcf!r} does not exist")
+        extra = [f"--{k}" for k in ("root", "tip") if getattr(args, k)]
+        if extra:
+            raise CLIError(f"{', '.join(extra)}: not with an MJCF (use --joints)")
+        robot = foptsmc.Robot.from_mjcf(pathlib.Path(mjcf), joints=args.joints,
+                                        name=args.name)
+    else:
+        robot = _robot(args)
+    return robot, plant
+
+
+def _law_args(args):
+    """(law, {name: value}) of --law / --controller and --param."""
+    from .controller import resolve_law
+    from .errors import InvalidInputError
+    from .laws import Law
+
+    name = args.controller
+    try:
+        law = Law.from_file(name) if name.endswith(".py") else resolve_law(name)
+    except InvalidInputError as exc:
+        raise CLIError(str(exc)) from None
+    values = {}
+    for item in args.param:
+        key, sep, text = item.partition("=")
+        if not sep or not key:
+            raise CLIError(f"--param {item!r} must be NAME=VALUE")
+        try:
+            nums = [float(v) for v in text.split(",")]
+        except ValueError:
+            raise CLIError(f"--param {item!r}: VALUE must be numbers") from None
+        values[key] = nums[0] if len(nums) == 1 else nums
+    return law, values
+
+
 def _cmd_run(args) -> int:
     import foptsmc
     from foptsmc import bench, metrics
 
-    robot = _robot(args)
+    robot, mujoco_plant = _run_robot_and_plant(args)
     paper = robot.key == "builtin"  # the PUMA 560 on the paper's trajectory
     params = foptsmc.FoPtSMCParams()
     scenario = _scenario_options(args, robot)
+    if mujoco_plant is not None:
+        scenario["plant"] = mujoco_plant
+    law_obj, law_params = _law_args(args)
     if args.controller == "foptsmc" and (args.boundary_layer or args.error_layer):
         params = params.replace(boundary_layer=args.boundary_layer,
                                 error_layer=args.error_layer)
     elif args.boundary_layer or args.error_layer:
         raise CLIError("--boundary-layer and --error-layer apply to --controller foptsmc")
+    if args.controller == "foptsmc" and law_params:
+        params = params.replace(**law_params)
     t1, t2 = foptsmc.predefined_time_bound(params, n=robot.n)
     bound = t1 + t2
     t_final = args.t_final
@@ -239,9 +301,9 @@ def _cmd_run(args) -> int:
         t_final = 10.0 if paper else max(5.0, 1.5 * bound)
     trajectory = robot.default_trajectory()
     t0 = time.perf_counter()
-    res = foptsmc.simulate(controller=args.controller, backend=args.backend, t_final=t_final,
+    res = foptsmc.simulate(controller=law_obj, backend=args.backend, t_final=t_final,
                            dt=args.dt, robot=robot, trajectory=trajectory,
-                           params=params if args.controller == "foptsmc" else None,
+                           params=params if args.controller == "foptsmc" else (law_params or None),
                            progress=args.backend == "python" and _progress(), **scenario)
     wall = time.perf_counter() - t0
     n_samples = len(res.t)
@@ -255,7 +317,7 @@ def _cmd_run(args) -> int:
     peak = np.abs(res.tau).max(axis=0)
     band = 1e-3
     settle = metrics.settling_time(res.t, res.e, band)
-    law = "FoPtSMC" if args.controller == "foptsmc" else "baseline"
+    law = {"foptsmc": "FoPtSMC", "baseline": "baseline"}.get(law_obj.name, law_obj.name)
     if paper:
         print(f"{law}, PUMA 560 (3 joints), paper Section 4 / Table 1; backend: "
               f"{args.backend}")
@@ -263,6 +325,10 @@ def _cmd_run(args) -> int:
         print(f"{law}, robot {robot.name} ({robot.n} joints), trajectory: "
               f"{trajectory.kind} around home; backend: {args.backend}")
     print(f"  robot {robot.name}, n = {robot.n}: {', '.join(robot.joint_names)}")
+    if "mujoco" in res.options:
+        mj = res.options["mujoco"]
+        print(f"  plant: MuJoCo {mj['version']} ({mj['file']}), integrator {mj['integrator']}, "
+              f"timestep {mj['timestep']:g} s ({mj['steps_per_sample']} mj_step per sample)")
     print(f"  {n_run} samples" + (f" ({n_samples} logged)" if n_run != n_samples else "")
           + f", dt = {args.dt:g} s, t_final = {t_final:g} s, wall time {wall:.3f} s")
     print(f"  predefined-time bound T1 + T2 = {t1:.4f} + {t2:.4f} = {bound:.4f} s"
@@ -281,7 +347,7 @@ def _cmd_run(args) -> int:
     else:
         print(f"  max |e| for t >= T1 + T2: n/a (t_final < T1 + T2)")
     print("  peak |tau| (N m): " + "  ".join(f"{v:.1f}" for v in peak))
-    _print_scenario(res, scenario, params)
+    _print_scenario(res, {k: v for k, v in scenario.items() if k != "plant"}, params)
     user_limit = res.options.get("torque_limit")
     limits = user_limit if user_limit is not None else robot.torque_limit
     for i, (jn, v) in enumerate(zip(robot.joint_names, peak)):
@@ -298,7 +364,7 @@ def _cmd_run(args) -> int:
           f"{1e6 * wall / max(n_run, 1):.3f} us")
     if args.bench_cycles > 0:
         b = bench.bench_robot_steps(robot, args.bench_cycles, dt=args.dt,
-                                    controller=args.controller,
+                                    controller=law_obj,
                                     warm=min(args.bench_cycles, 2000))
         c, p = b["controller_step_ns"], b["plant_rk4_step_ns"]
         print(f"  C controller step (fop_bench_loop, {args.bench_cycles} cycles): median "
@@ -308,7 +374,7 @@ def _cmd_run(args) -> int:
         out = pathlib.Path(args.out)
         out.mkdir(parents=True, exist_ok=True)
         stem = "paper" if paper and args.controller == "foptsmc" else \
-            f"{robot.name}_{args.controller}"
+            f"{robot.name}_{law_obj.name}"
         path = out / f"{stem}_{args.backend}.npz"
         np.savez(path, t=res.t, q=res.q, qd=res.qd, q_des=res.q_des, qd_des=res.qd_des,
                  e=res.e, tau=res.tau, sigma=res.sigma, tau_command=res.tau_command,
@@ -316,6 +382,12 @@ def _cmd_run(args) -> int:
                  scenario=json.dumps({"seed": res.seed, "log_every": res.log_every,
                                       "dt": res.dt, "plant": res.plant, **res.options}))
         print(f"  data written to {path}")
+    if res.guarantee is not None:
+        for line in res.guarantee.lines():
+            print("  " + line)
+        if res.t[-1] >= res.guarantee.t_band and not res.guarantee.held:
+            print("  the predefined-time guarantee did not hold (exit status 1)")
+            return 1
     return 0
 
 
@@ -468,14 +540,18 @@ def _cmd_codegen(args) -> int:
             key = robot_build.cache_key(pathlib.Path(src_path).read_bytes(), options)
     except _urdf.URDFError as exc:
         raise CLIError(f"URDF: {exc}") from None
-    paths = _package.write(model, out, header=robot_build.header_path(),
-                           version=foptsmc.__version__, key=key,
-                           runtime_hint=str(robot_build.runtime_dir()))
+    try:
+        paths = _package.write(model, out, header=robot_build.header_path(),
+                               version=foptsmc.__version__, key=key)
+    except ValueError as exc:  # a name the generated code cannot hold (e.g. a NUL)
+        raise CLIError(f"URDF: {exc}") from None
     print(f"robot {model.name} ({model.n} joints: {', '.join(model.joint_names)}): "
           f"{len(paths)} files written to {out}")
     for path in paths:
         print(f"  {path}")
-    print("build and run the example closed loop:")
+    print("build and run the example closed loop (the project names no folder of this "
+          "machine: FOPTSMC_ROOT says where the runtime is):")
+    print(f"  export FOPTSMC_ROOT={shlex.quote(str(robot_build.runtime_dir()))}")
     print(f"  cmake -S {out} -B {out / 'build'} && cmake --build {out / 'build'}")
     print(f"  {out / 'build' / (model.name + '_loop')}")
     return 0
@@ -546,6 +622,9 @@ def main(argv: list[str] | None = None) -> int:
     ap = _Parser(prog="foptsmc", description=__doc__,
                  formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--version", action=_VersionAction)
+    given = sys.argv[1:] if argv is None else list(argv)
+    if given[:1] == ["--version"] and len(given) > 1:  # argparse exits at --version
+        ap.error(f"--version takes no other arguments, got {' '.join(given[1:])!r}")
     sub = ap.add_subparsers(dest="command", required=True)
     r = sub.add_parser("run", help="run one scenario (default: the paper's) and print a "
                                    "summary")
@@ -554,8 +633,23 @@ def main(argv: list[str] | None = None) -> int:
                         "max(5, 1.5 (T1 + T2)) otherwise")
     r.add_argument("--dt", type=positive_float, default=1e-4, help="controller period (s), default 1e-4")
     r.add_argument("--backend", choices=("c", "python"), default="c")
-    r.add_argument("--controller", choices=("foptsmc", "baseline"), default="foptsmc")
+    r.add_argument("--controller", "--law", dest="controller", default="foptsmc",
+                   metavar="LAW", help="control law: a built-in one (foptsmc, baseline, "
+                   "computed_torque, ...; `foptsmc laws` lists them) or a law file (.py "
+                   "defining LAW, see docs/contributing-laws.md); default foptsmc")
+    r.add_argument("--param", action="append", default=[], metavar="NAME=VALUE",
+                   help="a law parameter (repeatable; VALUE: a number or comma-separated "
+                        "numbers, one per joint), e.g. --param kp=400")
     _add_robot_args(r, "puma560")
+    r.add_argument("--mjcf", metavar="FILE",
+                   help="the controller's model from an MJCF (Robot.from_mjcf; needs the "
+                        "mujoco extra)")
+    r.add_argument("--mujoco", metavar="FILE",
+                   help="MuJoCo as the plant (MJCF or URDF file; its integrator and "
+                        "timestep); the controller's model: --urdf/--mjcf/--robot, default "
+                        "the file's own")
+    r.add_argument("--mujoco-timestep", type=positive_float, default=None, metavar="S",
+                   help="with --mujoco: replace the file's timestep (dt must be a multiple)")
     r.add_argument("--bench-cycles", type=nonnegative_int, default=20000, metavar="N",
                    help="also time N C controller steps (fop_bench_loop), default 20000; "
                         "0: skip")

@@ -7,9 +7,9 @@ the Python reference).  Model terms are evaluated by the generated C code.
 from __future__ import annotations
 
 import functools
+import os
 import pathlib
 
-import cffi
 import numpy as np
 
 from . import robot_build, robots as _robots
@@ -49,6 +49,7 @@ class Robot:
         self._keepalive = keepalive   # the dlopen'd library and its FFI, if any
         self.key = key
         self._origin = None           # how to rebuild it: (urdf source, options) or None
+        self.mjcf_options = None      # from_mjcf: the file's timestep and integrator
         # Whether the plant has uncertainty terms for disturbance_scale to scale: the PUMA's
         # v_u + v_d (Section 4), or a variant's disturbance; URDF arms have none.
         self.has_uncertainty = key == "builtin"
@@ -85,6 +86,8 @@ class Robot:
     @classmethod
     def builtin(cls, name: str) -> "Robot":
         """``"puma560"``, or a shipped URDF robot (``"ur5"``, ``"panda"``)."""
+        if not isinstance(name, str):
+            raise InvalidInputError(f"robot name must be a str, got {type(name).__name__}")
         if name == "puma560":
             return cls.puma560()
         if name not in _robots.BUILTIN:
@@ -95,47 +98,88 @@ class Robot:
 
     @classmethod
     def from_urdf(cls, path, joints=None, root=None, tip=None, name=None,
-                  home=None) -> "Robot":
+                  home=None, armature=None, damping=None, friction=None) -> "Robot":
         """The serial chain of revolute joints of a URDF (file path, or the XML text).
 
         The chain: ``joints`` (names, root to tip), or the movable joints between links
         ``root`` and ``tip``, or -- if the file has one chain -- all of them; other movable
         joints are locked at 0.  The first call generates and compiles the robot's C code
-        (a few seconds); the library is cached (see :mod:`foptsmc.robot_build`)."""
+        (a few seconds); the library is cached (see :mod:`foptsmc.robot_build`).
+
+        Joint terms (in M and h of the law and of the plant; see ``symbolic.robot``): the
+        file's ``<dynamics damping friction>``, replaced by ``armature`` (kg m^2),
+        ``damping`` (N m s/rad), ``friction`` (N m) where given -- each a number for every
+        joint or one number per joint, >= 0."""
+        _check_urdf_args(path, joints, root, tip, name, home)
         source = cls._source_bytes(path)
+        if isinstance(joints, str):
+            joints = [joints]
         options = {"joints": tuple(joints) if joints is not None else None, "root": root,
                    "tip": tip, "name": name, "home": tuple(home) if home is not None else None}
+        terms = _joint_term_options(armature=armature, damping=damping, friction=friction)
+        if terms:
+            options["joint_terms"] = repr(sorted(terms.items()))
+        key = robot_build.cache_key(source, options)
+        if key in _LOADED:  # loaded in this process: no parsing (issue 21)
+            return _LOADED[key]
         urdf = _symbolic("urdf")
         try:
-            model = urdf.load(path if not isinstance(path, pathlib.Path) else path,
-                              joints=joints, root=root, tip=tip, name=name, home=home)
+            model = urdf.load(path, joints=joints, root=root, tip=tip, name=name, home=home,
+                              **terms)
         except urdf.URDFError as exc:
             raise InvalidInputError(f"URDF: {exc}") from None
-        key = robot_build.cache_key(source, options)
-        if key in _LOADED:
-            return _LOADED[key]
         robot = cls._load(model, key)
         robot._origin = (source, options)
         return robot
 
     @classmethod
+    def from_mjcf(cls, path, joints=None, name=None, home=None, armature=None,
+                  damping=None, friction=None) -> "Robot":
+        """The arm of an MJCF (MuJoCo's XML; path or text) as MuJoCo compiles it: body
+        frames, inertias, joint axes and ranges, and the joint terms ``armature``,
+        ``damping``, ``frictionloss`` (see ``symbolic.mjcf``).  Needs the ``mujoco``
+        package (``pip install 'foptsmc[mujoco]'``).
+
+        ``joints``: the chain's hinge joints, root to tip (default: every hinge joint);
+        ``home``: default the file's keyframe named ``home``; ``armature``, ``damping``,
+        ``friction``: replace the file's joint terms (a number or one per joint).
+        Generated and compiled like :meth:`from_urdf` (cached); the MJCF's timestep and
+        integrator are in :attr:`mjcf_options`."""
+        mjcf = _symbolic("mjcf")
+        if not isinstance(path, (bytes, str, pathlib.Path)):
+            raise InvalidInputError(f"MJCF must be a path or MJCF XML text, got "
+                                    f"{type(path).__name__}")
+        try:
+            spec = mjcf.to_urdf(path, joints)
+        except mjcf.MJCFError as exc:
+            raise InvalidInputError(f"MJCF: {exc}") from None
+        terms = _joint_term_options(len(spec["joints"]), armature=armature, damping=damping,
+                                    friction=friction)
+        for key in ("armature", "damping", "friction"):
+            terms.setdefault(key, spec[key])
+        urdf = _symbolic("urdf")
+        robot = cls.from_urdf(spec["urdf"].encode(), joints=spec["joints"],
+                              name=name or urdf._sanitise(spec["name"] or "mjcf"),
+                              home=spec["home"] if home is None else home, **terms)
+        robot.mjcf_options = {"timestep": spec["timestep"], "integrator": spec["integrator"]}
+        return robot
+
+    @classmethod
     def _load(cls, model, key: str) -> "Robot":
         """Generate, compile (or find in the cache) and load the library of ``model``."""
-        so = robot_build.library_for(model, key)
-        robot_ffi = cffi.FFI()
-        robot_ffi.include(ffi)
-        getter = f"fop_robot_desc_{model.name}"
-        robot_ffi.cdef(f"const fop_robot_desc *{getter}(void);")
-        handle = robot_ffi.dlopen(str(so))
+        robot_ffi, handle, desc = robot_build.load(model, key)
         out = ffi.new("fop_robot **")
-        check_create(lib.fop_robot_create(getattr(handle, getter)(), out))
+        check_create(lib.fop_robot_create(desc, out))
         ptr = ffi.gc(out[0], lib.fop_robot_destroy)
         robot = cls(model, ptr, keepalive=(robot_ffi, handle), key=key)
+        # also holds the laws generated with it (foptsmc.laws.Law); cached, not rebuilt
+        robot._library = robot_build.library_for(model, key)
         _LOADED[key] = robot
         return robot
 
     def variant(self, *, disturbance=None, mass_scale: float = 1.0, payload=None,
-                name: str | None = None) -> "Robot":
+                name: str | None = None, armature=None, damping=None,
+                friction=None) -> "Robot":
         """The same arm with a different plant, for ``simulate(robot=self, plant=...)``:
         the controller keeps this robot's model, the loop simulates the variant.
 
@@ -145,8 +189,11 @@ class Robot:
         ``simulate(disturbance_scale=...)``; ``mass_scale``: every link's mass and inertia
         times this factor (M, C qd + G, G scale exactly); ``payload``: ``(mass, (x, y, z))``,
         a point mass (kg) on the last link at that offset (m) -- URDF robots only (the
-        PUMA's closed-form model has no link frames).  Generated and compiled like
-        :meth:`from_urdf` (cached)."""
+        PUMA's closed-form model has no link frames); ``armature``, ``damping``,
+        ``friction``: the plant's joint terms (a number for every joint or one per joint),
+        in place of this robot's own (:attr:`armature`, ...) -- a plant whose joints the
+        controller does not know.  Generated and compiled like :meth:`from_urdf`
+        (cached)."""
         variants = _symbolic("variants")
         if name is not None:
             if not isinstance(name, str):
@@ -160,6 +207,10 @@ class Robot:
                                     "model (use mass_scale or a disturbance)")
         scale = _real_number(mass_scale, "mass_scale")
         spec = {"mass_scale": scale, "payload": None}
+        terms = _joint_term_options(self.n, armature=armature, damping=damping,
+                                    friction=friction)
+        if terms:
+            spec["joint_terms"] = tuple(sorted(terms.items()))
         if payload is not None:
             try:
                 mass, offset = payload
@@ -199,7 +250,8 @@ class Robot:
             base = self.model
         try:
             model = variants.plant_variant(base, name, disturbance, scale,
-                                           source=f"{base.source} (plant variant {spec})")
+                                           source=f"{base.source} (plant variant {spec})",
+                                           **terms)
         except ValueError as exc:
             raise InvalidInputError(str(exc)) from None
         robot = self._load(model, key)
@@ -209,15 +261,39 @@ class Robot:
         return robot
 
     @staticmethod
-    def _source_bytes(path) -> bytes:
+    def _is_xml(path) -> bool:
+        return isinstance(path, str) and path.lstrip().startswith("<")
+
+    @classmethod
+    def _source_bytes(cls, path) -> bytes:
         if isinstance(path, bytes):
             return path
-        if isinstance(path, str) and path.lstrip().startswith("<"):
-            return path.encode()
+        if cls._is_xml(path):
+            return path.encode("utf-8", "surrogatepass")
         p = pathlib.Path(path)
-        if not p.is_file():
-            raise InvalidInputError(f"URDF file {str(p)!r} does not exist")
-        return p.read_bytes()
+        try:
+            if not p.is_file():
+                raise InvalidInputError(f"URDF file {str(p)!r} does not exist")
+            return p.read_bytes()
+        except (OSError, ValueError) as exc:  # unreadable, or a NUL in the path
+            raise InvalidInputError(f"cannot read URDF file {str(p)!r}: "
+                                    f"{getattr(exc, 'strerror', None) or exc}") from None
+
+    # --- joint terms (of the model the C code was generated from) -------------------------
+    @property
+    def armature(self) -> tuple:
+        """Per-joint armature (kg m^2) on M's diagonal (zeros: none)."""
+        return self.model.armature or (0.0,) * self.n
+
+    @property
+    def damping(self) -> tuple:
+        """Per-joint viscous damping (N m s/rad) in h (zeros: none)."""
+        return self.model.damping or (0.0,) * self.n
+
+    @property
+    def friction(self) -> tuple:
+        """Per-joint Coulomb friction magnitude f (N m), in h as f tanh(qd / v_s)."""
+        return self.model.friction or (0.0,) * self.n
 
     # --- model terms (generated C) -------------------------------------------------------
     def _vec(self, value, name):
@@ -285,6 +361,48 @@ def _real_number(value, name: str) -> float:
             value, (int, float, np.integer, np.floating)):
         raise InvalidInputError(f"{name} = {value!r} must be a number")
     return float(value)
+
+
+def _check_urdf_args(path, joints, root, tip, name, home) -> None:
+    """Types of :meth:`Robot.from_urdf`'s arguments (InvalidInputError naming the one)."""
+    if not isinstance(path, (str, bytes, os.PathLike)):
+        raise InvalidInputError(f"urdf must be a path or the URDF XML text (str or bytes), "
+                                f"got {type(path).__name__}")
+    if joints is not None and not isinstance(joints, str):
+        if not isinstance(joints, (list, tuple)) or \
+                not all(isinstance(j, str) for j in joints):
+            raise InvalidInputError(f"joints must be a list of joint names (str), got "
+                                    f"{joints!r}"[:300])
+    for label, value in (("root", root), ("tip", tip), ("name", name)):
+        if value is not None and not isinstance(value, str):
+            raise InvalidInputError(f"{label} must be a str, got {type(value).__name__}")
+    if home is not None:
+        if not isinstance(home, (list, tuple, np.ndarray)):
+            raise InvalidInputError(f"home must be a sequence of numbers, got "
+                                    f"{type(home).__name__}")
+        for v in home:
+            _real_number(v, "home")
+
+
+def _joint_term_options(n=None, **terms) -> dict:
+    """The given joint terms, checked (a number, or n numbers when ``n`` is known, each
+    finite and >= 0) and made hashable; InvalidInputError naming the bad one."""
+    robot_module = _symbolic("robot")
+    out = {}
+    for key, value in terms.items():
+        if value is None:
+            continue
+        if isinstance(value, np.ndarray):
+            value = value.tolist()
+        count = n
+        if count is None:
+            count = 1 if np.ndim(value) == 0 else len(value)
+        try:
+            values = robot_module.joint_term_values(value, count, key)
+        except (ValueError, TypeError) as exc:
+            raise InvalidInputError(str(exc)) from None
+        out[key] = values[0] if np.ndim(value) == 0 else values
+    return out
 
 
 def resolve(robot) -> Robot:

@@ -55,9 +55,16 @@ class SimulationResult:
     log_every: int = 1
     plant: str | None = None
     options: dict = dataclasses.field(default_factory=dict)
+    #: FoPtSMC runs: did the predefined-time guarantee hold (foptsmc.guarantee.Guarantee:
+    #: ``held`` and per-joint fields); None for the comparison controller.
+    guarantee: object = None
 
     def max_abs_error_after(self, t0: float) -> float:
-        """max |e_i(t)| over joints and t >= t0 (rad)."""
+        """max |e_i(t)| over joints and t >= t0 (rad); NaN if no sample has t >= t0.
+        ``t0``: a real number (not NaN)."""
+        t0 = real_scalar(t0, "t0", finite=False)
+        if math.isnan(t0):
+            raise InvalidInputError("t0 is NaN")
         mask = self.t >= t0
         return float(np.max(np.abs(self.e[mask]))) if mask.any() else float("nan")
 
@@ -83,9 +90,13 @@ def log_bytes(samples: int, nq: int) -> int:
 
 
 def initial_state(robot, trajectory, q0, qd0):
-    """(q0, qd0): the given values, or the paper's x(0) = x_d(0) - 0.2 rad per joint and
-    xd(0) = 0 (for the paper's scenario: (-0.2, -0.2, -0.2), 0)."""
+    """(q0, qd0): the given values; for a smooth start, the state it starts from; else the
+    paper's x(0) = x_d(0) - 0.2 rad per joint and xd(0) = 0 (for the paper's scenario:
+    (-0.2, -0.2, -0.2), 0)."""
     n = robot.n
+    if trajectory.kind == "smooth_start":
+        q0 = trajectory._data["q0"] if q0 is None else q0
+        qd0 = trajectory._data["qd0"] if qd0 is None else qd0
     if q0 is None and trajectory.kind == "paper":
         q0 = _layout.PAPER_Q0  # Table 1, exactly (symbolic/scenario.py)
     elif q0 is None:
@@ -113,6 +124,9 @@ def max_run_steps() -> int:
 def _plant_robot(plant, robot):
     if plant is None:
         return robot
+    from .mujoco_plant import MujocoPlant
+    if isinstance(plant, MujocoPlant):  # joint names are checked when it is created
+        return plant
     plant = resolve_robot(plant)
     if plant.n != robot.n:
         raise InvalidInputError(f"the plant {plant.name} has {plant.n} joints, the "
@@ -278,14 +292,28 @@ def simulate(controller: str = "foptsmc", backend: str = "c", t_final: float = 1
         log.t = as_ptr(t)
         for name in LOGGED:
             setattr(log, name, as_ptr(out[name]))
-        plant_ptr = create_c_plant(plant_robot, scale)
+        monitor = None
+        if controller == "foptsmc":  # the guarantee monitor, updated inside the C loop
+            from . import guarantee as _guarantee
+            monitor = _guarantee.new_monitor(params, robot, dt)
+            log.monitor = monitor
         written = ffi.new("long long *")
-        check_create(lib.fop_loop_run(ptr, plant_ptr, cfg, log, written))
+        if _is_mujoco(plant_robot):  # MuJoCo's mj_step as the plant, still one C call
+            plant_ptr, options["mujoco"] = plant_robot.create(robot, dt)
+            check_create(lib.fop_loop_run_ops(ptr, plant_robot.ops(plant_ptr), cfg, log,
+                                              written))
+        else:
+            plant_ptr = create_c_plant(plant_robot, scale)
+            check_create(lib.fop_loop_run(ptr, plant_ptr, cfg, log, written))
         saturated = np.array([log.saturated[i] for i in range(nq)], dtype=float)
+        verdict = None if monitor is None else _guarantee.from_monitor(
+            monitor, robot, (steps - 1) * dt)
     elif backend == "python":
         from . import reference  # the oracle: loads CasADi
 
         params = checked_params(controller, params)
+        if _is_mujoco(plant_robot):
+            raise InvalidInputError("a MujocoPlant runs in C only (backend='c')")
         if fractional:
             raise InvalidInputError("the Python reference always uses the full-memory sum; "
                                     "'fractional' applies to backend='c' only")
@@ -303,13 +331,34 @@ def simulate(controller: str = "foptsmc", backend: str = "c", t_final: float = 1
                 bar.close()
         t = out.pop("t")
         saturated = out.pop("saturated")
+        verdict = None
+        if controller == "foptsmc":
+            from . import guarantee as _guarantee
+            verdict = _guarantee.from_log(_LogView(t, dt, out), robot, params)
     else:
         raise InvalidInputError(f"backend = {show(backend)} must be 'c' or 'python'")
-    return SimulationResult(t=t, controller=controller, backend=backend, dt=dt,
+    name = getattr(controller, "name", controller)  # a foptsmc.Law or a built-in name
+    return SimulationResult(t=t, controller=name, backend=backend, dt=dt,
                             params=params, robot=robot.name, trajectory=trajectory.kind,
                             saturation=saturated / steps, seed=io.seed, log_every=log_every,
-                            plant=plant_robot.name, options=options,
+                            plant=plant_robot.name, options=options, guarantee=verdict,
                             **{k: out[k] for k in LOGGED})
+
+
+@dataclasses.dataclass
+class _LogView:
+    """What guarantee.from_log reads of a run, before the result exists."""
+    t: np.ndarray
+    dt: float
+    out: dict
+
+    def __getattr__(self, name):
+        return self.out[name]
+
+
+def _is_mujoco(plant) -> bool:
+    from .mujoco_plant import MujocoPlant
+    return isinstance(plant, MujocoPlant)
 
 
 def create_c_plant(robot, disturbance_scale: float = 1.0):

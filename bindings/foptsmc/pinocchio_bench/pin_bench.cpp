@@ -4,14 +4,14 @@
 //
 //   fop_pin_bench STATES ROBOT_LIBRARY DESCRIPTOR_GETTER [PINOCCHIO_MODEL.bin]
 //
-// STATES: int64 K, n, np; the law's np parameters (FoPtSMC defaults); K records of 4 n
-// doubles (q, qd, tau, a); written by bench_pinocchio.py.  ROBOT_LIBRARY: a generated robot package (libfoptsmc_robot_<name>.so)
+// STATES: int64 K, n; K records of 4 n doubles (q, qd, tau, a); written by
+// bench_pinocchio.py.  ROBOT_LIBRARY: a generated robot package (libfoptsmc_robot_<name>.so)
 // whose DESCRIPTOR_GETTER (fop_robot_desc_<name>) is passed to fop_robot_create of the
 // libfoptsmc this program is linked with.  The Pinocchio model is the one the Python
 // bindings built from the same URDF (Model::saveToBinary).
 //
-// Timed, per state (ns): the generated torque half of the law (foptsmc_torque: the
-// Newton-Euler M a + h plus the law's bracket), M + h (the generated mass and bias), one
+// Timed, per state (ns): the generated inverse dynamics (M a + h: for URDF arms one
+// Newton-Euler pass, what the laws call), M + h (the generated mass and bias), one
 // plant evaluation (the generated plant function: (M, force) or qdd), the plant step
 // (fop_plant_step: RK4, 4 plant evaluations and, for (M, force), 4 solves); Pinocchio's
 // rnea(q, qd, a), crba(q) + nonLinearEffects(q, qd) and aba(q, qd, tau).  Method as
@@ -82,18 +82,15 @@ int main(int argc, char **argv) {
     if (argc < 4) return fail("usage: fop_pin_bench STATES ROBOT_LIBRARY GETTER [MODEL.bin]");
     FILE *fp = std::fopen(argv[1], "rb");
     if (!fp) return fail(std::string("cannot open ") + argv[1]);
-    int64_t head[3] = {0, 0, 0};
-    if (std::fread(head, sizeof(int64_t), 3, fp) != 3 || head[0] < 16 || head[0] > 1000000 ||
-        head[1] < 1 || head[1] > FOP_MAX_JOINTS || head[2] < 1 || head[2] > 1000) {
+    int64_t head[2] = {0, 0};
+    if (std::fread(head, sizeof(int64_t), 2, fp) != 2 || head[0] < 16 || head[0] > 1000000 ||
+        head[1] < 1 || head[1] > FOP_MAX_JOINTS) {
         std::fclose(fp);
         return fail("bad states header");
     }
     const int K = static_cast<int>(head[0]) / 16 * 16, n = static_cast<int>(head[1]);
-    std::vector<double> law_p(static_cast<size_t>(head[2]));
     std::vector<double> st(static_cast<size_t>(head[0]) * 4 * n);
-    const bool read_ok =
-        std::fread(law_p.data(), sizeof(double), law_p.size(), fp) == law_p.size() &&
-        std::fread(st.data(), sizeof(double), st.size(), fp) == st.size();
+    const bool read_ok = std::fread(st.data(), sizeof(double), st.size(), fp) == st.size();
     std::fclose(fp);
     if (!read_ok) return fail("short states file");
     auto q = [&](int k) { return st.data() + static_cast<size_t>(k) * 4 * n; };
@@ -114,13 +111,8 @@ int main(int argc, char **argv) {
     if (fop_plant_create_for(robot, &plant) != FOP_OK) return fail(fop_last_error());
     const bool forward = desc->plant.n_out() == 1;
 
-    Call torque(desc->foptsmc_torque), mass(desc->mass), bias(desc->bias),
+    Call inverse(desc->inverse_dynamics), mass(desc->mass), bias(desc->bias),
         plant_fn(desc->plant);
-    if (torque.f->sparsity_in(8)[0] != static_cast<long long>(law_p.size()))
-        return fail("the law's parameter count differs from the states file's");
-    // sigma, D^(1+a) sign e and the powers (4 n) at zero: the torque half's arithmetic does
-    // not depend on their values.
-    std::vector<double> zeros(static_cast<size_t>(torque.f->sparsity_in(7)[0]) + n, 0.0);
     std::vector<double> out_m(static_cast<size_t>(n) * n), out_v(n), pp(8, 0.0);
     pp[0] = 1.0;  // disturbance scale
     double sink = 0.0;
@@ -132,10 +124,8 @@ int main(int argc, char **argv) {
         std::vector<double> groups;
     };
     std::vector<Part> parts;
-    parts.push_back({"generated_law_torque", [&](int k) {
-                         status |= torque({q(k), qd(k), q(k), qd(k), acc(k), zeros.data(),
-                                           zeros.data(), zeros.data(), law_p.data()},
-                                          {out_v.data()});
+    parts.push_back({"generated_inverse_dynamics", [&](int k) {
+                         status |= inverse({q(k), qd(k), acc(k)}, {out_v.data()});
                          sink += out_v[0];
                      }, {}});
     parts.push_back({"generated_mass_bias", [&](int k) {
