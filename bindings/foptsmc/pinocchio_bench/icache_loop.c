@@ -3,6 +3,7 @@
  * package, regulating to its home pose, under valgrind's cache simulation:
  *   valgrind --tool=callgrind --cache-sim=yes --I1=32768,8,64 \
  *       fop_icache_loop ROBOT_LIBRARY GETTER MODE N
+ * The controller runs the FoPtSMC law generated with the robot (fop_law_desc_<name>_foptsmc).
  * MODE: loop (controller then plant, every cycle), controller (controller steps only, on
  * the states of the loop recorded first), plant (plant steps only, the same states).
  * The I1 misses per cycle of `loop` beyond those of the two parts alone are what the
@@ -28,8 +29,14 @@ int main(int argc, char **argv) {
     fop_robot *robot = NULL;
     fop_controller *c = NULL;
     fop_plant *p = NULL;
-    if (fop_robot_create(getter(), &robot) || fop_controller_create_foptsmc_for(robot, NULL, 1e-4, NULL, &c)
-        || fop_plant_create_for(robot, &p))
+    /* the FoPtSMC law generated with the robot (its package holds the built-in laws) */
+    char law_name[200];
+    snprintf(law_name, sizeof law_name, "fop_law_desc_%s_foptsmc", getter()->name);
+    const fop_law_desc *(*law)(void) = (const fop_law_desc *(*)(void))dlsym(h, law_name);
+    if (!law) return fprintf(stderr, "no %s in %s\n", law_name, argv[1]), 1;
+    if (fop_robot_create(getter(), &robot) ||
+        fop_controller_create(robot, law(), NULL, 0, 1e-4, NULL, &c) ||
+        fop_plant_create_for(robot, &p))
         return fprintf(stderr, "%s\n", fop_last_error()), 1;
     const int nq = fop_robot_nq(robot);
     const fop_robot_desc *d = getter();
