@@ -87,12 +87,12 @@ int spd_solve<3>(int, double *__restrict m, const double *__restrict b, double *
     return 0;
 }
 
-// qdd = M^-1 force.  N > 0: n = N at compile time, M and force on the stack; N = 0: the
-// plant's buffers.  Same arithmetic either way.
 constexpr const char *kNotFiniteMessage =
     "plant: M(q), the force or the acceleration is not finite (the state, the torque or the "
     "disturbance diverged)";
 
+// qdd: the generated forward dynamics, or M^-1 force.  N > 0: n = N at compile time, M and
+// force on the stack; N = 0: the plant's buffers.  Same arithmetic either way.
 template <int N>
 int acceleration(fop_plant *p, double t, const double *q, const double *qd, const double *tau,
                  double *qdd) {
