@@ -113,6 +113,12 @@ class RobotModel:
         arm as :attr:`mass` and :attr:`bias_terms`: a copy that changes those (e.g.
         ``dataclasses.replace``) must change or clear this too, as
         :func:`symbolic.variants.plant_variant` does.
+    forward_dynamics:
+        ``(q, qd, tau, armature=None) -> qdd`` with (M(q) + diag(armature)) qdd + h(q, qd)
+        = tau by a recursive algorithm (URDF models: the articulated-body pass of
+        :mod:`symbolic.aba`, O(n)), or None: then the plant gives M and the force and its
+        caller solves (the PUMA's closed forms).  Like :attr:`recursive_inverse_dynamics`,
+        it must describe the same arm (:func:`with_joint_terms` adds the joint terms).
     """
 
     name: str
@@ -131,6 +137,7 @@ class RobotModel:
     source: str = ""
     disturbance: Optional[Callable[[ca.SX, ca.SX, ca.SX], ca.SX]] = None
     recursive_inverse_dynamics: Optional[Callable[[ca.SX, ca.SX, ca.SX], ca.SX]] = None
+    forward_dynamics: Optional[Callable[..., ca.SX]] = None
     armature: Optional[tuple[float, ...]] = None
     damping: Optional[tuple[float, ...]] = None
     friction: Optional[tuple[float, ...]] = None
@@ -288,6 +295,17 @@ def with_joint_terms(model: RobotModel, armature=None, damping=None, friction=No
                 tau = tau + ca.vertcat(*[arm[i] * a[i] for i in range(n)])
             return tau
 
+    fd = None
+    if base.forward_dynamics is not None:
+        def fd(q, qd, tau, armature=None):
+            # (M + diag(a)) qdd + h + d qd + f tanh(qd / v_s) = tau: the armature goes into
+            # each joint's articulated inertia, the joint torque to the joint's torque
+            # (symbolic/aba.py)
+            if armature is not None:
+                raise ValueError("forward_dynamics of a model with joint terms takes no "
+                                 "further armature")
+            return base.forward_dynamics(q, qd, tau - joint_torque(qd), armature=arm)
+
     return dataclasses.replace(base, mass=mass, bias_terms=bias_terms,
-                               recursive_inverse_dynamics=rid, friction_velocity=v_s,
-                               rigid=base, **terms)
+                               recursive_inverse_dynamics=rid, forward_dynamics=fd,
+                               friction_velocity=v_s, rigid=base, **terms)

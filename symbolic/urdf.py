@@ -36,7 +36,7 @@ from typing import Optional, Sequence, Union
 import casadi as ca
 import numpy as np
 
-from . import rnea, urdf_checks
+from . import aba, rnea, urdf_checks
 from .robot import RobotModel, with_joint_terms
 
 #: Gravity in the root frame of the URDF, as Pinocchio's default.
@@ -467,6 +467,8 @@ def load(urdf: Union[str, bytes, pathlib.Path], joints: Optional[Sequence[str]] 
         g_expr = kd.gravity_term(H, q)[6:]
         qdd = ca.SX.sym("qdd", n)
         id_expr = rnea.inverse_dynamics(kd, kd.g, q, qd, qdd)
+        tau_sym = ca.SX.sym("tau", n)
+        fd_expr = aba.forward_dynamics(kd, kd.g, q, qd, tau_sym)
     except URDFError:
         raise
     except Exception as exc:  # adam / urdf_parser_py: report, don't dump their internals
@@ -476,6 +478,7 @@ def load(urdf: Union[str, bytes, pathlib.Path], joints: Optional[Sequence[str]] 
     f_bias = ca.Function("urdf_h", [q, qd], [h_expr])
     f_grav = ca.Function("urdf_G", [q], [g_expr])
     f_id = ca.Function("urdf_ID", [q, qd, qdd], [id_expr])
+    f_fd = ca.Function("urdf_FD", [q, qd, tau_sym], [fd_expr])
 
     # -- M must be positive definite: a joint that moves no inertia makes it singular ----
     lower = tuple(float(j.lower) for j in chain)
@@ -503,6 +506,12 @@ def load(urdf: Union[str, bytes, pathlib.Path], joints: Optional[Sequence[str]] 
         for jn, v, lo, hi in zip(names, home, lower, upper):
             if not lo <= v <= hi:
                 raise URDFError(f"home {v} of joint {jn!r} is outside [{lo}, {hi}]")
+    def forward_dynamics(q, qd, tau, armature=None):
+        """qdd of the rigid arm (symbolic/aba.py); with ``armature`` on M's diagonal."""
+        if armature is None or not any(a != 0.0 for a in armature):
+            return f_fd(q, qd, tau)
+        return aba.forward_dynamics(kd, kd.g, q, qd, tau, armature=armature)
+
     try:
         rigid = RobotModel(
             name=name, n=n, joint_names=tuple(names),
@@ -510,6 +519,7 @@ def load(urdf: Union[str, bytes, pathlib.Path], joints: Optional[Sequence[str]] 
             bias_terms=lambda q, qd: (f_bias(q, qd),),
             gravity=lambda q: f_grav(q),
             recursive_inverse_dynamics=lambda q, qd, a: f_id(q, qd, a),
+            forward_dynamics=forward_dynamics,
             torque_limit=(tuple(efforts) if all(e is not None and e > 0 for e in efforts)
                           else None),
             position_lower=lower, position_upper=upper,

@@ -74,6 +74,13 @@ def plant_variant(model: RobotModel, name: str, disturbance: Optional[Callable] 
     changes = {"name": name, "source": source or f"{model.source} (plant variant)"}
     if s != 1.0:
         rigid = base
+
+        def forward_dynamics(q, qd, tau, armature=None):
+            # (s M + diag(a)) qdd + s h = tau  <=>  (M + diag(a / s)) qdd + h = tau / s
+            return rigid.forward_dynamics(
+                q, qd, tau / s, armature=None if armature is None else
+                tuple(a / s for a in armature))
+
         base = dataclasses.replace(
             rigid,
             mass=lambda q: s * rigid.mass(q),
@@ -82,7 +89,8 @@ def plant_variant(model: RobotModel, name: str, disturbance: Optional[Callable] 
             coriolis=None if rigid.coriolis is None else (
                 lambda q, qd: s * rigid.coriolis(q, qd)),
             recursive_inverse_dynamics=None if rigid.recursive_inverse_dynamics is None else (
-                lambda q, qd, a: s * rigid.recursive_inverse_dynamics(q, qd, a)))
+                lambda q, qd, a: s * rigid.recursive_inverse_dynamics(q, qd, a)),
+            forward_dynamics=None if rigid.forward_dynamics is None else forward_dynamics)
     terms = {"armature": armature, "damping": damping, "friction": friction}
     if s != 1.0 or any(v is not None for v in terms.values()):
         terms = {k: (getattr(model, k) if v is None else v) for k, v in terms.items()}

@@ -92,7 +92,8 @@ typedef struct fop_function {
  * Functions (n = nq; inputs -> outputs, all dense):
  *   mass            q -> M (n x n)               bias     q, qd -> h = C qd + G
  *   gravity         q -> G                       coriolis q, qd -> C (n x n), eval may be NULL
- *   plant           t, q, qd, tau, p[plant_np] -> M, force  (M qdd = force, eq. 3)
+ *   plant           t, q, qd, tau, p[plant_np] -> M, force  (M qdd = force, eq. 3),
+ *                   or -> qdd  (the forward dynamics generated whole; told by n_out)
  *   inverse_dynamics q, qd, a -> M(q) a + h(q, qd)  (URDF: one Newton-Euler pass)
  * Limits and home may be NULL (not given by the source). */
 typedef struct fop_robot_desc {
