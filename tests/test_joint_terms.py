@@ -145,3 +145,19 @@ def test_controller_that_knows_the_terms_tracks_and_one_that_does_not_is_worse()
     bad = foptsmc.simulate(robot=blind, plant=plant, t_final=t1 + t2 + 0.5)
     assert good.max_abs_error_after(t1 + t2) < 1e-4
     assert bad.max_abs_error_after(t1 + t2) > 10 * good.max_abs_error_after(t1 + t2)
+
+
+def test_monitor_in_c_equals_the_same_verdict_from_the_python_log():
+    """The C monitor against guarantee.from_log on the same run's full log; a plant whose
+    joint terms the controller does not know is reported as not held."""
+    from foptsmc import guarantee
+    knows = foptsmc.Robot.from_urdf(TWO_LINK, armature=0.05, damping=[3.0, 2.0])
+    blind = foptsmc.Robot.from_urdf(TWO_LINK)
+    plant = blind.variant(armature=0.05, damping=[3.0, 2.0])
+    t1, t2 = foptsmc.predefined_time_bound(n=2)
+    good = foptsmc.simulate(robot=knows, t_final=t1 + t2 + 0.2)
+    assert good.guarantee == guarantee.from_log(good, knows, good.params)
+    assert good.guarantee.held
+    bad = foptsmc.simulate(robot=blind, plant=plant, t_final=t1 + t2 + 0.2)
+    assert not bad.guarantee.held
+    assert bad.guarantee == guarantee.from_log(bad, blind, bad.params)

@@ -107,3 +107,39 @@ def test_joint_names_and_order_are_checked(tmp_path):
     with pytest.raises(foptsmc.InvalidInputError, match="C only"):
         foptsmc.simulate(robot=foptsmc.Robot.from_mjcf(ARMS["panda"]), plant=plant,
                          t_final=0.01, backend="python")
+
+
+def test_monitor_reports_the_guarantee_on_mujoco():
+    """The monitor: the MJCF's own model on MuJoCo held; the same rigid bodies without joint
+    terms (the URDF situation) not held, named per joint; the offline lumped uncertainty
+    shows why (above rho on the distal joints) and sizes phi1."""
+    from foptsmc import guarantee
+    path = ARMS["panda"]
+    plant = foptsmc.MujocoPlant(path, timestep=DT)
+    t1, t2 = foptsmc.predefined_time_bound()
+    own = foptsmc.simulate(robot=foptsmc.Robot.from_mjcf(path), plant=plant,
+                           t_final=t1 + t2 + 0.2)
+    assert own.guarantee.held and all(own.guarantee.band_held)
+    assert max(own.guarantee.sigma_reached_at) < t2
+    rigid = foptsmc.Robot.from_mjcf(path, armature=0.0, damping=0.0, name="panda_rigid")
+    bad = foptsmc.simulate(robot=rigid, plant=plant, t_final=t1 + t2 + 0.2)
+    g = bad.guarantee
+    assert not g.held and not g.band_held[6]
+    assert any("band missed" in line for line in g.lines())
+    np.testing.assert_allclose(g.max_abs_e_after, [
+        np.abs(bad.e[bad.t >= g.t_band, i]).max() for i in range(7)], rtol=0, atol=0)
+    u_bad = guarantee.realised_uncertainty(bad, rigid)
+    u_own = guarantee.realised_uncertainty(own, foptsmc.Robot.from_mjcf(path))
+    assert u_bad["fraction_above"][6] > 0.5 and u_own["fraction_above"].max() == 0.0
+    assert u_bad["phi1_needed"] > 10 * foptsmc.FoPtSMCParams().phi1
+
+
+def test_chunked_monitor_equals_the_single_run():
+    path = ARMS["ur5e"]
+    kw = dict(robot=foptsmc.Robot.from_mjcf(path),
+              plant=foptsmc.MujocoPlant(path, timestep=DT), t_final=3.0)
+    whole = foptsmc.simulate(**kw).guarantee
+    loop = foptsmc.Loop(log_every=50, **kw)
+    while not loop.done:
+        loop.advance(4000)
+    assert loop.guarantee == whole
