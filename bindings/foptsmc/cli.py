@@ -227,7 +227,8 @@ def _run_robot_and_plant(args):
 
     given = [k for k in ("urdf", "robot", "mjcf") if getattr(args, k, None) is not None]
     if len(given) > 1:
-        raise CLIError(f"give one of --urdf, --robot, --mjcf, not {' and '.join(given)}")
+        raise CLIError(f"give one of --urdf, --robot, --mjcf (got "
+                       f"{' and '.join('--' + g for g in given)}: not both)")
     plant = None
     if args.mujoco is not None:
         path = pathlib.Path(args.mujoco)
@@ -572,7 +573,25 @@ def _cmd_bench(args) -> int:
     for path in bench.write(report, pathlib.Path(args.out)):
         print(f"wrote {path}")
     print(bench.to_markdown(report))
+    if args.mujoco:
+        _bench_mujoco(args)
     return 0
+
+
+def _bench_mujoco(args) -> None:
+    """foptsmc bench --mujoco FILE: the MuJoCo loop against its parts, the monitor A/B."""
+    from . import bench_mujoco
+
+    for f in args.mujoco:
+        if not pathlib.Path(f).is_file():
+            raise CLIError(f"MuJoCo model file {f!r} does not exist")
+    report = bench_mujoco.run([pathlib.Path(f) for f in args.mujoco], quick=args.quick)
+    out = pathlib.Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "mujoco.json").write_text(json.dumps(report, indent=2))
+    (out / "mujoco.md").write_text(bench_mujoco.to_markdown(report) + "\n")
+    print(f"wrote {out / 'mujoco.json'}\nwrote {out / 'mujoco.md'}")
+    print(bench_mujoco.to_markdown(report))
 
 
 def _cmd_bench_fractional(args) -> int:
@@ -707,6 +726,10 @@ def main(argv: list[str] | None = None) -> int:
     bb.add_argument("--native-lib", metavar="PATH",
                     help="libfoptsmc.so of a build with -DFOPTSMC_NATIVE=ON (-march=native): "
                          "its PUMA 560 steps, breakdown and scenario beside the package's")
+    bb.add_argument("--mujoco", action="append", metavar="FILE",
+                    help="also the MuJoCo closed loop on this MJCF against mj_step alone + "
+                         "the controller step, and the guarantee monitor's cost (A/B); "
+                         "repeatable; needs the mujoco extra")
     bb.set_defaults(func=_cmd_bench)
     b = sub.add_parser("bench-fractional", help="fractional engine: cost and accuracy")
     b.add_argument("--out", type=out_dir, default="results", metavar="DIR",
