@@ -8,8 +8,11 @@ Two measurements, each in one run of the same process:
   torque, timed inside C) plus the controller step (``fop_bench_loop``'s median).  The
   target is loop <= 1.3 x (mj_step + controller).
 * **Monitor A/B.**  The built-in PUMA 560 loop (``fop_loop_run``, RK4 plant, no log) with
-  and without the guarantee monitor, alternated over ``passes`` passes; the monitor's cost
-  per sample (difference of the medians) against the controller step.  Target <= 5 %.
+  and without the guarantee monitor, alternated over ``passes`` short passes; the
+  monitor's cost per sample is the difference of the fastest passes (the minimum filters
+  out preemption by other processes, which on a shared machine is far larger than the
+  monitor's few comparisons; the medians are reported too) against the controller step.
+  Target <= 5 %.
 """
 from __future__ import annotations
 
@@ -67,7 +70,7 @@ def bench_mujoco_loop(path, samples: int = 20_000, passes: int = 5, dt: float = 
             "ratio_loop_over_parts": loop / (mj + ctl_ns)}
 
 
-def bench_monitor(samples: int = 50_000, passes: int = 9, dt: float = 1e-4) -> dict:
+def bench_monitor(samples: int = 5_000, passes: int = 61, dt: float = 1e-4) -> dict:
     from . import bench, guarantee
     from .controller import create_c_controller
     from .robot import Robot
@@ -89,9 +92,11 @@ def bench_monitor(samples: int = 50_000, passes: int = 9, dt: float = 1e-4) -> d
             check_create(lib.fop_loop_run(ctl, plant, cfg, log, ffi.NULL))
             times[mode].append((time.perf_counter_ns() - t0) / samples)
     ctl_ns = bench.bench_robot_steps(robot, samples)["controller_step_ns"]["median"]
-    off, on = float(np.median(times["off"])), float(np.median(times["on"]))
+    off, on = float(np.min(times["off"])), float(np.min(times["on"]))
     return {"robot": robot.name, "samples": samples, "passes": passes,
             "loop_ns_per_sample_without": off, "loop_ns_per_sample_with": on,
+            "loop_ns_per_sample_median_without": float(np.median(times["off"])),
+            "loop_ns_per_sample_median_with": float(np.median(times["on"])),
             "monitor_ns_per_sample": on - off, "controller_step_ns_median": ctl_ns,
             "monitor_over_controller_step": (on - off) / ctl_ns}
 
@@ -99,7 +104,7 @@ def bench_monitor(samples: int = 50_000, passes: int = 9, dt: float = 1e-4) -> d
 def run(paths, quick: bool = False) -> dict:
     samples = 5_000 if quick else 20_000
     return {"mujoco_loops": [bench_mujoco_loop(p, samples=samples) for p in paths],
-            "monitor": bench_monitor(samples=10_000 if quick else 50_000)}
+            "monitor": bench_monitor(passes=11 if quick else 61)}
 
 
 def to_markdown(report: dict) -> str:
@@ -115,7 +120,7 @@ def to_markdown(report: dict) -> str:
                      f"{r['ratio_loop_over_parts']:.2f} |")
     m = report["monitor"]
     lines += ["", f"Monitor A/B ({m['robot']}, {m['samples']} samples x {m['passes']} passes, "
-              f"medians): loop {m['loop_ns_per_sample_without']:.0f} ns/sample without, "
+              f"fastest pass): loop {m['loop_ns_per_sample_without']:.0f} ns/sample without, "
               f"{m['loop_ns_per_sample_with']:.0f} with; monitor "
               f"{m['monitor_ns_per_sample']:.1f} ns = "
               f"{100 * m['monitor_over_controller_step']:.1f} % of the controller step "
