@@ -14,8 +14,8 @@ pin = pytest.importorskip("pinocchio")
 
 from foptsmc.symbolic import mjcf  # noqa: E402
 
-DATA = pathlib.Path(__file__).resolve().parent / "data" / "mjcf"
-ARMS = {"panda": DATA / "panda.xml", "ur5e": DATA / "ur5e.xml"}
+ARMS = {name: foptsmc.robots.mjcf_path(name) for name in ("panda", "ur5e")}
+DATA = ARMS["panda"].parent
 TOL = 1e-10
 
 

@@ -11,8 +11,8 @@ import foptsmc
 
 mujoco = pytest.importorskip("mujoco")
 
-DATA = pathlib.Path(__file__).resolve().parent / "data" / "mjcf"
-ARMS = {"panda": DATA / "panda.xml", "ur5e": DATA / "ur5e.xml"}
+ARMS = {name: foptsmc.robots.mjcf_path(name) for name in ("panda", "ur5e")}
+DATA = ARMS["panda"].parent
 DT = 1e-4
 
 

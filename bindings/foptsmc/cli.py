@@ -532,8 +532,9 @@ def _cmd_reproduce(args) -> int:
     print(f"reproducing the paper's Section 4 ({args.t_final:g} s at 10 kHz, in C)"
           + ("" if args.no_practice else ", then the practice section") + " ...")
     result = reproduce.reproduce(out=args.out, t_final=args.t_final, match=not args.no_match,
-                                 progress=_progress(), practice=not args.no_practice)
-    for name in ("metrics.md", "practice.md"):
+                                 progress=_progress(), practice=not args.no_practice,
+                                 engine=not args.no_engine)
+    for name in ("metrics.md", "practice.md", "real_arms.md"):
         md = next((p for p in result["files"] if p.name == name), None)
         if md is not None:
             print(md.read_text())
@@ -699,6 +700,9 @@ def main(argv: list[str] | None = None) -> int:
     rp.add_argument("--no-practice", action="store_true",
                     help="skip the practice section (torque limits, boundary layers, dt; "
                          "its runs last --t-final too)")
+    rp.add_argument("--no-engine", action="store_true",
+                    help="skip the independent-engine section (MuJoCo; skipped anyway "
+                         "without the mujoco package)")
     rp.set_defaults(func=_cmd_reproduce)
     mc = sub.add_parser("montecarlo", help="settling times from random initial conditions")
     mc.add_argument("--n", type=positive_int, default=200, help="initial conditions, default 200")

@@ -16,12 +16,12 @@ import numpy as np
 DT = 1e-4
 
 
-def cases(mjcf_dir: pathlib.Path):
+def cases():
     """(arm, model label, Robot, plant label, plant factory) rows."""
     import foptsmc
     out = []
-    for arm, fname in (("Panda (Menagerie)", "panda.xml"), ("UR5e (Menagerie)", "ur5e.xml")):
-        path = mjcf_dir / fname
+    for arm, name in (("Panda (Menagerie)", "panda"), ("UR5e (Menagerie)", "ur5e")):
+        path = foptsmc.robots.mjcf_path(name)
         own = foptsmc.Robot.from_mjcf(path)
         rigid = foptsmc.Robot.from_mjcf(path, armature=0.0, damping=0.0,
                                         name=f"{own.name}_rigid")
@@ -39,12 +39,12 @@ def cases(mjcf_dir: pathlib.Path):
     return out
 
 
-def table(mjcf_dir: pathlib.Path) -> list[dict]:
+def table() -> list[dict]:
     import foptsmc
     from . import metrics
     rows = []
     t1, t2 = foptsmc.predefined_time_bound()
-    for arm, label, robot, plant_label, make in cases(mjcf_dir):
+    for arm, label, robot, plant_label, make in cases():
         run = foptsmc.simulate(robot=robot, plant=make(), t_final=t1 + t2 + 1.0, dt=DT)
         settle = metrics.settling_time(run.t, run.e, 1e-3)
         peak = np.abs(run.tau).max(axis=0)
@@ -74,7 +74,28 @@ def markdown(rows: list[dict]) -> str:
     return "\n".join(lines)
 
 
-if __name__ == "__main__":  # python -m foptsmc.real_arms [MJCF_DIR]
-    import sys
-    folder = pathlib.Path(sys.argv[1] if len(sys.argv) > 1 else "tests/data/mjcf")
-    print(markdown(table(folder)))
+def write(out: pathlib.Path) -> list[pathlib.Path]:
+    """The section for ``foptsmc reproduce``: ``real_arms.md`` and ``real_arms.json`` in
+    ``out``, or, without the mujoco package, ``real_arms.md`` saying it was skipped."""
+    import json
+    md = out / "real_arms.md"
+    head = ("# On an independent physics engine (MuJoCo)\n\nThe FoPtSMC law (Table 1 "
+            "gains, 0.2 rad off, 10 kHz) on each arm with the controller's model with and "
+            "without the arm's joint terms, against the project's own plant and MuJoCo "
+            "(mj_step at 1e-4 s, the file's integrator).  Guarantee: the monitor's verdict "
+            "(foptsmc.guarantee).\n\n")
+    try:
+        import mujoco  # noqa: F401
+    except ImportError:
+        md.write_text(head + "Skipped: the mujoco package is not installed "
+                      "(pip install 'foptsmc[mujoco]').\n")
+        return [md]
+    rows = table()
+    md.write_text(head + markdown(rows) + "\n")
+    js = out / "real_arms.json"
+    js.write_text(json.dumps(rows, indent=2))
+    return [md, js]
+
+
+if __name__ == "__main__":  # python -m foptsmc.real_arms
+    print(markdown(table()))

@@ -201,7 +201,8 @@ def save_data(runs: dict, out: pathlib.Path) -> pathlib.Path:
 
 def reproduce(out: str | pathlib.Path = "results/reproduce", t_final: float = 10.0,
               dt: float = 1e-4, match: bool = True, progress: bool = False,
-              practice: bool = False, practice_options: dict | None = None) -> dict:
+              practice: bool = False, practice_options: dict | None = None,
+              engine: bool = False) -> dict:
     """Run, plot, tabulate; return {"files": [...], "table": rows} (and "practice": the
     practice report when ``practice``).
 
@@ -210,7 +211,12 @@ def reproduce(out: str | pathlib.Path = "results/reproduce", t_final: float = 10
     ``practice_options`` passed to :func:`foptsmc.practice.run`; its files
     (``practice.md``, ``practice.json``, ``practice_*.png``) are written beside the
     paper's, which it leaves unchanged.  ``foptsmc reproduce`` turns it on
-    (``--no-practice`` skips it)."""
+    (``--no-practice`` skips it).
+
+    ``engine``: also the independent-engine section (:mod:`foptsmc.real_arms`: Menagerie
+    arms x model with / without joint terms x own plant / MuJoCo, ``real_arms.md``), skipped
+    with a message when ``mujoco`` is not installed; ``foptsmc reproduce`` turns it on
+    (``--no-engine`` skips it)."""
     out = pathlib.Path(out)
     out.mkdir(parents=True, exist_ok=True)
     t1, t2 = predefined_time_bound()
@@ -232,4 +238,7 @@ def reproduce(out: str | pathlib.Path = "results/reproduce", t_final: float = 10
                                **(practice_options or {}))
         result["files"] += _practice.write(report, out)
         result["practice"] = report
+    if engine:
+        from . import real_arms
+        result["files"] += real_arms.write(out)
     return result

@@ -35,6 +35,17 @@ BUILTIN: dict[str, dict] = {
 }
 
 
+#: Dynamics-only MJCF copies of MuJoCo Menagerie arms (``mjcf/``; see its README.md).
+MJCF = {"panda": "panda.xml", "ur5e": "ur5e.xml"}
+
+
+def mjcf_path(name: str) -> pathlib.Path:
+    """Path of a shipped MJCF (``"panda"``, ``"ur5e"``: Menagerie's, dynamics only)."""
+    if name not in MJCF:
+        raise KeyError(f"no shipped MJCF {name!r}; shipped: {', '.join(sorted(MJCF))}")
+    return pathlib.Path(str(resources.files(__name__) / "mjcf" / MJCF[name]))
+
+
 def names() -> tuple[str, ...]:
     """The names of the shipped robots, sorted."""
     return tuple(sorted(BUILTIN))
