@@ -18,6 +18,12 @@ over adam's tree (:mod:`symbolic.rnea`).  Conventions:
   (URDF's viscous damping, N m s/rad, and Coulomb friction, N m; default 0) enter the
   model, as does an ``armature`` (URDF has none), and ``load``'s ``armature``,
   ``damping``, ``friction`` arguments replace the file's (a number or one per joint).
+* A revolute joint without a position range (no ``lower``/``upper``, or lower = upper)
+  is taken as unlimited, like a continuous one (URDF's default range is [0, 0]).
+* Inertia tensors that are not positive semi-definite are an error on the links the chain
+  moves and a :class:`URDFWarning` elsewhere (a fixed base: those links add nothing to the
+  dynamics).  A mimic joint in the chain is refused; one outside the chain that follows a
+  chain joint is locked at 0, with a warning.
 * A link without ``<inertial>`` has zero mass (as in adam and Pinocchio), which is fine
   for frames such as ``world`` or ``tool0``; if the joints' loads leave M(q) singular,
   :func:`load` says which joint moves no inertia.
@@ -30,6 +36,7 @@ from __future__ import annotations
 import math
 import pathlib
 import re
+import warnings
 import xml.etree.ElementTree as ET
 from typing import Optional, Sequence, Union
 
@@ -49,6 +56,10 @@ _JOINT_TYPES = _MOVABLE + ("fixed",)
 
 class URDFError(ValueError):
     """The URDF cannot be read, or the chosen chain cannot be modelled."""
+
+
+class URDFWarning(UserWarning):
+    """Something of the URDF the model leaves out (named in the message)."""
 
 
 class _Joint:
@@ -81,10 +92,16 @@ class _Joint:
         if self.type == "continuous":
             self.lower, self.upper = -math.inf, math.inf
         elif self.type == "revolute":
+            if (self.lower is None and self.upper is None) or (
+                    self.lower is not None and self.lower == self.upper):
+                # No range (URDF's default is lower = upper = 0, which Pinocchio reads as
+                # such): a revolute joint that cannot move is no joint to control, so the
+                # model takes it as unlimited, like a continuous joint.
+                self.lower, self.upper = -math.inf, math.inf
             if self.lower is None:
-                self.lower = 0.0  # URDF defaults; Pinocchio reads them the same way
+                self.lower = -math.inf
             if self.upper is None:
-                self.upper = 0.0
+                self.upper = math.inf
             if self.lower > self.upper:
                 raise URDFError(f"joint {self.name!r}: lower limit {self.lower} > upper "
                                 f"limit {self.upper}")
@@ -109,8 +126,10 @@ def _float(element: Optional[ET.Element], key: str, where: str) -> Optional[floa
     return value
 
 
-def _check_inertial(link: ET.Element, name: str) -> None:
-    """Negative mass or an inertia tensor that is not positive semi-definite is an error."""
+def _check_inertial(link: ET.Element, name: str) -> Optional[str]:
+    """Negative mass or a malformed <inertial> is an error; an inertia tensor that is not
+    positive semi-definite is returned as a message (an error only if the chain moves the
+    link, see :func:`load`), else None."""
     inertial = link.find("inertial")
     if inertial is None:
         return
@@ -133,8 +152,9 @@ def _check_inertial(link: ET.Element, name: str) -> None:
         raise URDFError(f"link {name!r}: inertia is not finite")
     eig = np.linalg.eigvalsh(tensor)
     if eig[0] < -1e-12 * max(1.0, abs(eig[-1])):
-        raise URDFError(f"link {name!r}: inertia tensor is not positive semi-definite "
-                        f"(eigenvalues {eig.tolist()})")
+        return (f"link {name!r}: inertia tensor is not positive semi-definite "
+                f"(eigenvalues {eig.tolist()})")
+    return None
 
 
 _INERTIA_KEYS = ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")
@@ -332,8 +352,11 @@ def load(urdf: Union[str, bytes, pathlib.Path], joints: Optional[Sequence[str]] 
     if unreached:
         raise URDFError(f"links {unreached} are not connected to the root {base!r}: "
                         "the joints form a loop")
+    bad_inertia = {}
     for lname, el in links.items():
-        _check_inertial(el, lname)
+        problem = _check_inertial(el, lname)
+        if problem:
+            bad_inertia[lname] = problem
 
     def path_joints(link: str, stop: str) -> list[_Joint]:
         """Joints from ``stop`` (an ancestor) down to ``link``, root first."""
@@ -404,8 +427,39 @@ def load(urdf: Union[str, bytes, pathlib.Path], joints: Optional[Sequence[str]] 
         for j in chain:
             check_type(j)
 
-    # -- cleaned URDF for adam: other movable joints fixed at 0, no geometry ---------------
+    # -- what the chain moves: inertia problems there are errors, elsewhere warnings ----
     in_chain = {j.name for j in chain}
+    carried = set()
+    stack = [j.child for j in chain]
+    while stack:
+        lname = stack.pop()
+        if lname not in carried:
+            carried.add(lname)
+            stack.extend(j.child for j in children[lname])
+    for lname, problem in bad_inertia.items():
+        if lname in carried:
+            raise URDFError(problem)
+        # A fixed base: links no chain joint moves add nothing to M(q) or h(q, qd).
+        warnings.warn(f"URDF: {problem}; ignored: no joint of the chain moves it",
+                      URDFWarning, stacklevel=3)
+        inertial = links[lname].find("inertial")
+        links[lname].remove(inertial)
+    for j in chain:
+        mimic = j.element.find("mimic")
+        if mimic is not None:
+            raise URDFError(f"joint {j.name!r} mimics joint {mimic.get('joint')!r}: a mimic "
+                            "joint moves with its leader and cannot be an independent joint of "
+                            "the chain; choose a chain without it (joints=, tip=; command "
+                            "line: --joints, --tip)")
+    for j in jlist:
+        mimic = j.element.find("mimic")
+        if j.name not in in_chain and j.type != "fixed" and mimic is not None \
+                and mimic.get("joint") in in_chain and j.child in carried:
+            warnings.warn(f"URDF: joint {j.name!r} mimics chain joint {mimic.get('joint')!r} "
+                          "but is not in the chain: the model locks it at 0 (its motion with "
+                          "the leader is not modelled)", URDFWarning, stacklevel=3)
+
+    # -- cleaned URDF for adam: other movable joints fixed at 0, no geometry ---------------
     for j in jlist:
         if j.type != "fixed" and j.name not in in_chain:
             j.element.set("type", "fixed")
@@ -525,4 +579,4 @@ def load(urdf: Union[str, bytes, pathlib.Path], joints: Optional[Sequence[str]] 
         raise URDFError(str(exc)) from None
 
 
-__all__ = ["GRAVITY", "URDFError", "load"]
+__all__ = ["GRAVITY", "URDFError", "URDFWarning", "load"]

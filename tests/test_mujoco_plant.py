@@ -143,3 +143,16 @@ def test_chunked_monitor_equals_the_single_run():
     while not loop.done:
         loop.advance(4000)
     assert loop.guarantee == whole
+
+
+def test_reproduce_engine_section(tmp_path):
+    """foptsmc reproduce's independent-engine section: a row per arm x model x plant; on
+    MuJoCo the model without joint terms is not held, the MJCF's own is."""
+    from foptsmc import real_arms
+    files = real_arms.write(tmp_path)
+    text = (tmp_path / "real_arms.md").read_text()
+    assert [f.name for f in files] == ["real_arms.md", "real_arms.json"]
+    rows = [line for line in text.splitlines() if line.startswith("| Panda")]
+    assert len(rows) == 4
+    assert "MuJoCo | never" in rows[1] and "NOT held (joint5, joint6, joint7)" in rows[1]
+    assert "MuJoCo | 0.37" in rows[3] and rows[3].endswith("| held |")
