@@ -103,6 +103,9 @@ def _metrics(res, band: float, bound: float) -> dict:
         "total_variation_tau_j": np.sum(np.abs(np.diff(tau, axis=0)), axis=0),
         "saturation_j": _saturation(sat, n),
         "diverged": not finite,
+        # the monitor's verdict (foptsmc.guarantee; FoPtSMC runs only, else None)
+        "guarantee_held": None if getattr(res, "guarantee", None) is None
+        else bool(res.guarantee.held),
     }
 
 
@@ -209,6 +212,11 @@ def run_batch(data: dict, cols: dict) -> dict:
         for key in ("settling_time", "max_abs_e_after_bound", "final_abs_e"):
             put(key, math.nan if m is None else float(m[key]))
         put("settled_within_bound", bool(m is not None and m["settled_within_bound"]))
+        # 1.0 / 0.0: the guarantee monitor's verdict (foptsmc.guarantee); a FoPtSMC run
+        # that failed counts as 0.0; NaN for the comparison controller (no such bound)
+        held = m["guarantee_held"] if m is not None else (
+            False if c["kind"] == "foptsmc" else None)
+        put("guarantee_held", math.nan if held is None else float(held))
         for key in ("peak_abs_tau", "rms_tau", "total_variation_tau", "saturation"):
             per = np.full(n, math.nan) if m is None else m[f"{key}_j"]
             for j in range(n):
