@@ -31,6 +31,11 @@ inertia about c, all in frame i (qd_j = qdd_j = 0 for a fixed joint)::
     f_i   = F_i + sum over children k of R_k f_k
     n_i   = I dw_i + w_i x (I w_i) + c x F_i + sum over children k of (R_k n_k + r_k x R_k f_k)
     tau_j = z_i . n_i
+
+Joint terms (armature a, damping d, friction f; :mod:`symbolic.robot`) act on each joint
+alone, so the model's torque is this pass plus ``a_j qdd_j + d_j qd_j + f_j tanh(qd_j /
+v_s)``, added once for every model source by :func:`symbolic.robot.with_joint_terms`
+(this function stays the rigid bodies' Newton-Euler pass).
 """
 from __future__ import annotations
 
