@@ -141,7 +141,8 @@ def test_joint_offsets_rotated_inertias_and_a_locked_slide():
      'mass="1" pos="0 0 0" diaginertia="1 1 1"/></body></worldbody></mujoco>', "gravity"),
     ('<mujoco><worldbody><body><joint name="a"/></body></wor', "could not compile"),
 ])
-def test_unsupported_mjcf_is_refused_by_name(text, message):
+def test_unsupported_mjcf_is_refused_by_name(text, message, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)  # MuJoCo writes MUJOCO_LOG.TXT into the working folder
     with pytest.raises(mjcf.MJCFError, match=message):
         mjcf.load(text)
     with pytest.raises(foptsmc.InvalidInputError, match=message):
