@@ -51,8 +51,10 @@ from .bounds import gains_for_settling_time  # noqa: F401  (casadi-free, re-expo
 from .robot import RobotModel
 
 #: Order of the runtime parameter vector ``p`` of the generated law.
-PARAM_NAMES = ("a1", "a2", "a3", "b1", "b2", "eta", "mu", "phi1", "phi2", "phi3", "e_min",
-               "boundary_layer", "error_layer")
+#: (the rows of the law's table, symbolic/laws/foptsmc.py; ``alpha`` is the engine's order,
+#: which the generated functions carry but do not use).
+PARAM_NAMES = ("a1", "a2", "a3", "b1", "b2", "eta", "mu", "alpha", "phi1", "phi2", "phi3",
+               "e_min", "boundary_layer", "error_layer")
 
 
 def param_symbols() -> tuple[ca.SX, dict[str, ca.SX]]:
@@ -174,26 +176,41 @@ def surface_and_powers(q, qd, q_des, qd_des, d_alpha_sign_e, k) -> tuple[ca.SX, 
     return sigma, ca.vertcat(pe.p, singular_factor(pe, eta, k["e_min"]), ps.up, ps.down)
 
 
-def torque(robot: RobotModel, q, qd, q_des, qd_des, qdd_des, d_1alpha_sign_e, sigma,
-           powers, k) -> ca.SX:
-    """The second half of eq. (10): tau = h + M bracket (``robot.inverse_dynamics``) from
-    sigma and the ``powers`` of :func:`surface_and_powers`."""
-    n = robot.n
+def bracket(n: int, q, qd, q_des, qd_des, qdd_des, d_1alpha_sign_e, sigma, powers,
+            k) -> tuple[ca.SX, ca.SX]:
+    """The M bracket of eq. (10) from sigma and the ``powers`` of
+    :func:`surface_and_powers`, as (nominal, full): ``nominal`` is the sliding-phase part
+    (xdd_d and the terms of e, edot and D^(1+alpha) sign e that keep sigma at 0), ``full``
+    adds the reaching and robust terms (rho sign(sigma), b1, b2).  ``full`` is summed in
+    the order eq. (10) is written, so it is bit for bit the bracket of :func:`torque`; laws
+    that bound their reaching phase (``symbolic/actuator_limits.py``) scale the difference."""
     e_pow, e_singular, sigma_up, sigma_down = (powers[i * n:(i + 1) * n] for i in range(4))
     edot = qd - qd_des
     eta = k["eta"]
     sign_sigma = ca.sign(sigma)
     rho = robust_gain(q, qd, k)
-    bracket = (
+    nominal = (
         qdd_des
         - k["a1"] * (1 + eta / 2) * e_pow * edot
         - k["a2"] * (1 - eta / 2) * e_singular * edot
         - k["a3"] * d_1alpha_sign_e
+    )
+    full = (
+        nominal
         - rho * layered_sign(sigma, k["boundary_layer"])
         - k["b1"] * (sigma_up * sign_sigma)
         - k["b2"] * (sigma_down * sign_sigma)
     )
-    return robot.inverse_dynamics(q, qd, bracket)
+    return nominal, full
+
+
+def torque(robot: RobotModel, q, qd, q_des, qd_des, qdd_des, d_1alpha_sign_e, sigma,
+           powers, k) -> ca.SX:
+    """The second half of eq. (10): tau = h + M bracket (``robot.inverse_dynamics``) from
+    sigma and the ``powers`` of :func:`surface_and_powers` (the bracket: :func:`bracket`)."""
+    _, full = bracket(robot.n, q, qd, q_des, qd_des, qdd_des, d_1alpha_sign_e, sigma,
+                      powers, k)
+    return robot.inverse_dynamics(q, qd, full)
 
 
 def control_law(robot: RobotModel, q, qd, q_des, qd_des, qdd_des, d_alpha_sign_e,

@@ -26,6 +26,7 @@ from . import model
 from .controller import Controller
 from .errors import FoptsmcError, InvalidInputError
 from .fractional import FractionalDerivative
+from .laws import Law, laws
 from .loop import Loop
 from .mujoco_plant import MujocoPlant
 from .params import BaselineParams, FoPtSMCParams, gains_for_settling_time, predefined_time_bound
@@ -51,6 +52,7 @@ def __getattr__(name: str):
 
 __all__ = [
     "MujocoPlant",
+    "Law", "laws",
     "BaselineParams", "Controller", "FoPtSMCParams", "gains_for_settling_time", "FoptsmcError", "FractionalDerivative",
     "InvalidInputError", "Loop", "Robot", "SimulationResult", "Trajectory", "model",
     "predefined_time_bound", "simulate",

@@ -60,7 +60,11 @@ class SimulationResult:
     guarantee: object = None
 
     def max_abs_error_after(self, t0: float) -> float:
-        """max |e_i(t)| over joints and t >= t0 (rad)."""
+        """max |e_i(t)| over joints and t >= t0 (rad); NaN if no sample has t >= t0.
+        ``t0``: a real number (not NaN)."""
+        t0 = real_scalar(t0, "t0", finite=False)
+        if math.isnan(t0):
+            raise InvalidInputError("t0 is NaN")
         mask = self.t >= t0
         return float(np.max(np.abs(self.e[mask]))) if mask.any() else float("nan")
 
@@ -86,9 +90,13 @@ def log_bytes(samples: int, nq: int) -> int:
 
 
 def initial_state(robot, trajectory, q0, qd0):
-    """(q0, qd0): the given values, or the paper's x(0) = x_d(0) - 0.2 rad per joint and
-    xd(0) = 0 (for the paper's scenario: (-0.2, -0.2, -0.2), 0)."""
+    """(q0, qd0): the given values; for a smooth start, the state it starts from; else the
+    paper's x(0) = x_d(0) - 0.2 rad per joint and xd(0) = 0 (for the paper's scenario:
+    (-0.2, -0.2, -0.2), 0)."""
     n = robot.n
+    if trajectory.kind == "smooth_start":
+        q0 = trajectory._data["q0"] if q0 is None else q0
+        qd0 = trajectory._data["qd0"] if qd0 is None else qd0
     if q0 is None and trajectory.kind == "paper":
         q0 = _layout.PAPER_Q0  # Table 1, exactly (symbolic/scenario.py)
     elif q0 is None:
@@ -329,7 +337,8 @@ def simulate(controller: str = "foptsmc", backend: str = "c", t_final: float = 1
             verdict = _guarantee.from_log(_LogView(t, dt, out), robot, params)
     else:
         raise InvalidInputError(f"backend = {show(backend)} must be 'c' or 'python'")
-    return SimulationResult(t=t, controller=controller, backend=backend, dt=dt,
+    name = getattr(controller, "name", controller)  # a foptsmc.Law or a built-in name
+    return SimulationResult(t=t, controller=name, backend=backend, dt=dt,
                             params=params, robot=robot.name, trajectory=trajectory.kind,
                             saturation=saturated / steps, seed=io.seed, log_every=log_every,
                             plant=plant_robot.name, options=options, guarantee=verdict,

@@ -1,11 +1,29 @@
 /* Robots: the built-in PUMA 560, its descriptor through fop_robot_create, model terms
  * against fop_model_*, error codes, and descriptor validation (one corruption at a time). */
+#include <limits.h>
 #include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "check.h"
 #include "foptsmc.h"
+
+/* Work sizes a corrupted descriptor might report (issue 21: LLONG_MAX overflowed the
+ * workspace's size + 1, undefined behaviour found by UBSan). */
+static int huge_work(long long *a, long long *r, long long *iw, long long *w) {
+    *a = LLONG_MAX;
+    *r = 1;
+    *iw = 1;
+    *w = LLONG_MAX;
+    return 0;
+}
+static int negative_work(long long *a, long long *r, long long *iw, long long *w) {
+    *a = 1;
+    *r = 1;
+    *iw = -1;
+    *w = 4;
+    return 0;
+}
 
 /* fop_robot_create of a corrupted descriptor: the expected status, out reset to NULL and a
  * message naming the problem. */
@@ -208,12 +226,7 @@ int main(void) {
             {offsetof(fop_robot_desc, bias), "bias"},
             {offsetof(fop_robot_desc, gravity), "gravity"},
             {offsetof(fop_robot_desc, plant), "plant"},
-            {offsetof(fop_robot_desc, foptsmc_switch), "foptsmc_switch"},
-            {offsetof(fop_robot_desc, foptsmc_law), "foptsmc_law"},
-            {offsetof(fop_robot_desc, baseline_switch), "baseline_switch"},
-            {offsetof(fop_robot_desc, baseline_law), "baseline_law"},
-            {offsetof(fop_robot_desc, foptsmc_surface), "foptsmc_surface"},
-            {offsetof(fop_robot_desc, foptsmc_torque), "foptsmc_torque"},
+            {offsetof(fop_robot_desc, inverse_dynamics), "inverse_dynamics"},
         };
         for (size_t k = 0; k < sizeof required / sizeof required[0]; ++k) {
             d = *pd;
@@ -227,8 +240,15 @@ int main(void) {
         d.plant.work = NULL;
         EXPECT_REFUSED(&d, FOP_ERR_ROBOT, "plant");
         d = *pd;
-        d.foptsmc_law.sparsity_in = NULL;
-        EXPECT_REFUSED(&d, FOP_ERR_ROBOT, "foptsmc_law");
+        d.inverse_dynamics.sparsity_in = NULL;
+        EXPECT_REFUSED(&d, FOP_ERR_ROBOT, "inverse_dynamics");
+        /* Work sizes out of range: refused with the sizes named, nothing allocated. */
+        d = *pd;
+        d.mass.work = huge_work;
+        EXPECT_REFUSED(&d, FOP_ERR_ROBOT, "outside [0,");
+        d = *pd;
+        d.plant.work = negative_work;
+        EXPECT_REFUSED(&d, FOP_ERR_ROBOT, "-1");
 
         /* Swapped functions: wrong input / output counts, or wrong sizes. */
         d = *pd;
@@ -240,8 +260,8 @@ int main(void) {
         EXPECT_REFUSED(&d, FOP_ERR_ROBOT, "gravity");
         CHECK_MSG("output");
         d = *pd;
-        d.foptsmc_law = pd->baseline_law; /* 3 outputs instead of 2 */
-        EXPECT_REFUSED(&d, FOP_ERR_ROBOT, "foptsmc_law");
+        d.inverse_dynamics = pd->plant; /* 5 inputs and 2 outputs instead of 3 and 1 */
+        EXPECT_REFUSED(&d, FOP_ERR_ROBOT, "inverse_dynamics");
         d = *pd;
         d.coriolis = pd->bias; /* the optional one is still checked when present */
         EXPECT_REFUSED(&d, FOP_ERR_ROBOT, "coriolis");
