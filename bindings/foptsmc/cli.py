@@ -228,9 +228,8 @@ def _run_robot_and_plant(args):
 
     given = [k for k in ("urdf", "robot", "mjcf") if getattr(args, k, None) is not None]
     if len(given) > 1:
-        both = "not both" if len(given) == 2 else "not all"
-        raise CLIError(f"give one of --urdf, --robot, --mjcf, {both} of "
-                       + " and ".join(f"--{k}" for k in given))
+        raise CLIError(f"give one of --urdf, --robot, --mjcf (got "
+                       f"{' and '.join('--' + g for g in given)}: not both)")
     plant = None
     if args.mujoco is not None:
         path = pathlib.Path(args.mujoco)
@@ -588,8 +587,9 @@ def _cmd_reproduce(args) -> int:
     print(f"reproducing the paper's Section 4 ({args.t_final:g} s at 10 kHz, in C)"
           + ("" if args.no_practice else ", then the practice section") + " ...")
     result = reproduce.reproduce(out=args.out, t_final=args.t_final, match=not args.no_match,
-                                 progress=_progress(), practice=not args.no_practice)
-    for name in ("metrics.md", "practice.md"):
+                                 progress=_progress(), practice=not args.no_practice,
+                                 engine=not args.no_engine)
+    for name in ("metrics.md", "practice.md", "real_arms.md"):
         md = next((p for p in result["files"] if p.name == name), None)
         if md is not None:
             print(md.read_text())
@@ -629,7 +629,25 @@ def _cmd_bench(args) -> int:
     for path in bench.write(report, pathlib.Path(args.out)):
         print(f"wrote {path}")
     print(bench.to_markdown(report))
+    if args.mujoco:
+        _bench_mujoco(args)
     return 0
+
+
+def _bench_mujoco(args) -> None:
+    """foptsmc bench --mujoco FILE: the MuJoCo loop against its parts, the monitor A/B."""
+    from . import bench_mujoco
+
+    for f in args.mujoco:
+        if not pathlib.Path(f).is_file():
+            raise CLIError(f"MuJoCo model file {f!r} does not exist")
+    report = bench_mujoco.run([pathlib.Path(f) for f in args.mujoco], quick=args.quick)
+    out = pathlib.Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "mujoco.json").write_text(json.dumps(report, indent=2))
+    (out / "mujoco.md").write_text(bench_mujoco.to_markdown(report) + "\n")
+    print(f"wrote {out / 'mujoco.json'}\nwrote {out / 'mujoco.md'}")
+    print(bench_mujoco.to_markdown(report))
 
 
 def _cmd_bench_fractional(args) -> int:
@@ -748,6 +766,9 @@ def main(argv: list[str] | None = None) -> int:
     rp.add_argument("--no-practice", action="store_true",
                     help="skip the practice section (torque limits, boundary layers, dt; "
                          "its runs last --t-final too)")
+    rp.add_argument("--no-engine", action="store_true",
+                    help="skip the independent-engine section (MuJoCo; skipped anyway "
+                         "without the mujoco package)")
     rp.set_defaults(func=_cmd_reproduce)
     mc = sub.add_parser("montecarlo", help="settling times from random initial conditions")
     mc.add_argument("--n", type=positive_int, default=200, help="initial conditions, default 200")
@@ -775,6 +796,10 @@ def main(argv: list[str] | None = None) -> int:
     bb.add_argument("--native-lib", metavar="PATH",
                     help="libfoptsmc.so of a build with -DFOPTSMC_NATIVE=ON (-march=native): "
                          "its PUMA 560 steps, breakdown and scenario beside the package's")
+    bb.add_argument("--mujoco", action="append", metavar="FILE",
+                    help="also the MuJoCo closed loop on this MJCF against mj_step alone + "
+                         "the controller step, and the guarantee monitor's cost (A/B); "
+                         "repeatable; needs the mujoco extra")
     bb.set_defaults(func=_cmd_bench)
     b = sub.add_parser("bench-fractional", help="fractional engine: cost and accuracy")
     b.add_argument("--out", type=out_dir, default="results", metavar="DIR",
