@@ -2,24 +2,26 @@
 
 The shared library ``libfoptsmc.so`` and the public header ``include/foptsmc.h`` are
 installed inside this package by CMake (scikit-build-core) and found with
-:mod:`importlib.resources`.  The C declarations are read from the header's ``cffi``
-section, so they are written once, in C.
+:mod:`importlib.resources`.  The C declarations are written once, in the header's ``cffi``
+section; the build turns them into the out-of-line ABI module ``_fop_cffi`` (already
+parsed: ``import foptsmc`` does not run cffi's C parser).  Without that module (a tree
+that CMake did not install into) the header is parsed here, in-line.
 """
 from __future__ import annotations
 
 import importlib.resources
-import re
-
-import cffi
-
-ffi = cffi.FFI()
 
 
-def _cdef_from_header(text: str) -> str:
-    match = re.search(r"/\* --- cffi-begin --- \*/(.*)/\* --- cffi-end --- \*/", text, re.S)
-    if match is None:
-        raise RuntimeError("foptsmc.h has no cffi section")
-    return match.group(1)
+def _ffi():
+    try:
+        from ._fop_cffi import ffi as out_of_line
+        return out_of_line, False
+    except ImportError:
+        import cffi
+        return cffi.FFI(), True
+
+
+ffi, _INLINE = _ffi()
 
 
 def _editable_rebuild() -> None:
@@ -41,7 +43,9 @@ def _load():
         raise ImportError(
             f"compiled library not found at {library}: install foptsmc with "
             "'pip install .' so that CMake builds it")
-    ffi.cdef(_cdef_from_header(header.read_text()))
+    if _INLINE:
+        from ._cdef import from_header
+        ffi.cdef(from_header(header.read_text()))
     return ffi.dlopen(str(library))
 
 

@@ -31,6 +31,20 @@
 
 #include <stddef.h>
 
+/* FOP_API marks the public C API: the library is compiled with hidden visibility, so that
+ * only these fop_* functions leave libfoptsmc.so or any shared object that embeds
+ * libfoptsmc.a (generated fopgen_*, C++ internals and Eigen stay inside).  A program that
+ * uses the library needs nothing: FOP_API is empty or the default visibility there. */
+#if defined(_WIN32) && defined(FOPTSMC_SHARED_BUILD)
+#define FOP_API __declspec(dllexport)
+#elif defined(_WIN32) && defined(FOPTSMC_SHARED)
+#define FOP_API __declspec(dllimport)
+#elif defined(__GNUC__) || defined(__clang__)
+#define FOP_API __attribute__((visibility("default")))
+#else
+#define FOP_API
+#endif
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -61,13 +75,13 @@ enum { FOP_MAX_SUBSTEPS = 10000 };
 enum { FOP_ROBOT_ABI_VERSION = 3 };
 
 /* Library version, e.g. "0.1.0". */
-const char *fop_version(void);
+FOP_API const char *fop_version(void);
 /* CasADi version that produced the generated code, e.g. "3.8.2". */
-const char *fop_generated_casadi_version(void);
+FOP_API const char *fop_generated_casadi_version(void);
 /* Short fixed description of a status code. */
-const char *fop_status_string(int status);
+FOP_API const char *fop_status_string(int status);
 /* Detailed message of the last failed create/validate call in this thread ("" if none). */
-const char *fop_last_error(void);
+FOP_API const char *fop_last_error(void);
 
 /* ---------------------------------------------------------------------------------------
  * Robots.  A generated CasADi function, as the code generator emits it (casadi_real =
@@ -119,22 +133,22 @@ typedef struct fop_robot fop_robot;
 /* Check a descriptor (ABI version, nq, every function's inputs and outputs: counts, sizes,
  * dense) and create the immutable robot that controllers and plants share; it keeps `desc`
  * (which must outlive it).  FOP_ERR_ROBOT with fop_last_error() naming the problem. */
-int fop_robot_create(const fop_robot_desc *desc, fop_robot **out);
-void fop_robot_destroy(fop_robot *r);
+FOP_API int fop_robot_create(const fop_robot_desc *desc, fop_robot **out);
+FOP_API void fop_robot_destroy(fop_robot *r);
 /* The built-in PUMA 560 (paper, AKB), valid for the life of the program; never NULL. */
-const fop_robot *fop_robot_puma560(void);
+FOP_API const fop_robot *fop_robot_puma560(void);
 /* The descriptor of the built-in PUMA 560 (for fop_robot_create or inspection). */
-const fop_robot_desc *fop_robot_desc_puma560(void);
-int fop_robot_nq(const fop_robot *r);
-const char *fop_robot_name(const fop_robot *r);
-const fop_robot_desc *fop_robot_desc_of(const fop_robot *r);
+FOP_API const fop_robot_desc *fop_robot_desc_puma560(void);
+FOP_API int fop_robot_nq(const fop_robot *r);
+FOP_API const char *fop_robot_name(const fop_robot *r);
+FOP_API const fop_robot_desc *fop_robot_desc_of(const fop_robot *r);
 /* Model terms through the generated code (for analysis: these allocate scratch memory;
  * controller and plant steps do not).  m: nq * nq column-major; h, g: nq. */
-int fop_robot_mass(const fop_robot *r, const double *q, double *m);
-int fop_robot_bias(const fop_robot *r, const double *q, const double *qd, double *h);
-int fop_robot_gravity(const fop_robot *r, const double *q, double *g);
+FOP_API int fop_robot_mass(const fop_robot *r, const double *q, double *m);
+FOP_API int fop_robot_bias(const fop_robot *r, const double *q, const double *qd, double *h);
+FOP_API int fop_robot_gravity(const fop_robot *r, const double *q, double *g);
 /* FOP_ERR_CONFIG if the robot has no generated C(q, qd) (URDF robots provide h only). */
-int fop_robot_coriolis(const fop_robot *r, const double *q, const double *qd, double *c);
+FOP_API int fop_robot_coriolis(const fop_robot *r, const double *q, const double *qd, double *c);
 
 /* ---------------------------------------------------------------------------------------
  * Desired trajectories: q_d(t), qd_d(t), qdd_d(t) for nq joints.
@@ -142,25 +156,27 @@ int fop_robot_coriolis(const fop_robot *r, const double *q, const double *qd, do
 typedef struct fop_trajectory fop_trajectory;
 
 /* The paper's x_d(t) (Section 4), 3 joints, built in; never NULL. */
-const fop_trajectory *fop_trajectory_paper(void);
+FOP_API const fop_trajectory *fop_trajectory_paper(void);
 /* q_d,i(t) = center_i + amplitude_i sin(omega_i t + phase_i) (generated; exact derivatives).
  * Arrays of nq; phase may be NULL (zeros).  omega in rad/s. */
-int fop_trajectory_create_sinusoid(int nq, const double *center, const double *amplitude,
-                                   const double *omega, const double *phase,
-                                   fop_trajectory **out);
+FOP_API int fop_trajectory_create_sinusoid(int nq, const double *center,
+                                           const double *amplitude,
+                                           const double *omega, const double *phase,
+                                           fop_trajectory **out);
 /* Samples on a uniform grid t_k = t0 + k h, k = 0..n-1 (n >= 2), row-major [n][nq]; all
  * three arrays are required (foptsmc.Trajectory.from_samples computes missing derivatives)
  * and copied.  A time within 1e-9 h of a grid point gets that sample; between samples:
  * cubic Hermite of q (from q, qd) and of qd (from qd, qdd),
  * linear qdd; more than 1e-9 h before t0 / after the last sample: the first / last pose
  * held at rest (qd = qdd = 0). */
-int fop_trajectory_create_samples(int nq, long long n, double t0, double h, const double *q,
-                                  const double *qd, const double *qdd, fop_trajectory **out);
-void fop_trajectory_destroy(fop_trajectory *tr);
-int fop_trajectory_nq(const fop_trajectory *tr);
+FOP_API int fop_trajectory_create_samples(int nq, long long n, double t0, double h,
+                                          const double *q, const double *qd, const double *qdd,
+                                          fop_trajectory **out);
+FOP_API void fop_trajectory_destroy(fop_trajectory *tr);
+FOP_API int fop_trajectory_nq(const fop_trajectory *tr);
 /* Never allocates; FOP_ERR_NONFINITE for a non-finite t or result. */
-int fop_trajectory_eval(const fop_trajectory *tr, double t, double *q_des, double *qd_des,
-                        double *qdd_des);
+FOP_API int fop_trajectory_eval(const fop_trajectory *tr, double t, double *q_des, double *qd_des,
+                                double *qdd_des);
 
 /* ---------------------------------------------------------------------------------------
  * Fractional-derivative engine: D^alpha and D^(1+alpha) of a multichannel sampled signal,
@@ -180,33 +196,33 @@ typedef struct fop_frac_config {
 } fop_frac_config;
 
 /* Defaults: SOE, M0 = 64, horizon 3600 s, tolerance 1e-10 (see docs in fractional.hpp). */
-void fop_frac_config_default(fop_frac_config *cfg);
+FOP_API void fop_frac_config_default(fop_frac_config *cfg);
 
 typedef struct fop_frac fop_frac;
 
 /* alpha in (0, 1), dt > 0, 1 <= channels <= 64.  cfg may be NULL (defaults). */
-int fop_frac_create(double alpha, double dt, int channels, const fop_frac_config *cfg,
-                    fop_frac **out);
+FOP_API int fop_frac_create(double alpha, double dt, int channels, const fop_frac_config *cfg,
+                            fop_frac **out);
 /* Feed one sample x[channels]; write D^alpha and/or D^(1+alpha) at it (either may be NULL). */
-int fop_frac_step(fop_frac *f, const double *x, double *d_alpha, double *d_1alpha);
+FOP_API int fop_frac_step(fop_frac *f, const double *x, double *d_alpha, double *d_1alpha);
 /* Feed n samples x[n][channels] (row-major) in one call; outputs [n][channels] (either may
  * be NULL).  Stops at the first invalid sample and returns its status (the samples before
  * it are consumed; *n_done, if given, receives how many). */
-int fop_frac_run(fop_frac *f, const double *x, long long n, double *d_alpha, double *d_1alpha,
-                 long long *n_done);
-void fop_frac_reset(fop_frac *f);
-void fop_frac_destroy(fop_frac *f);
+FOP_API int fop_frac_run(fop_frac *f, const double *x, long long n, double *d_alpha, double *d_1alpha,
+                         long long *n_done);
+FOP_API void fop_frac_reset(fop_frac *f);
+FOP_API void fop_frac_destroy(fop_frac *f);
 /* Samples consumed since create/reset. */
-long long fop_frac_samples(const fop_frac *f);
+FOP_API long long fop_frac_samples(const fop_frac *f);
 /* Number of exponential terms K (0 for GL) and of exact-window taps. */
-int fop_frac_terms(const fop_frac *f);
-int fop_frac_window(const fop_frac *f);
+FOP_API int fop_frac_terms(const fop_frac *f);
+FOP_API int fop_frac_window(const fop_frac *f);
 /* 1 once samples x dt exceeds the SOE design horizon (cfg horizon, default 3600 s): the
  * tail nodes were designed for runs up to the horizon, so past it the accuracy is no longer
  * the designed tolerance (the engine keeps running; call fop_frac_reset to start over).
  * 0 before that, always 0 for GL (no horizon), and 0 for NULL. */
-int fop_frac_past_horizon(const fop_frac *f);
-const char *fop_frac_error(const fop_frac *f);
+FOP_API int fop_frac_past_horizon(const fop_frac *f);
+FOP_API const char *fop_frac_error(const fop_frac *f);
 
 /* ---------------------------------------------------------------------------------------
  * FoPtSMC parameters (paper Table 1 and the bound rho = phi1 + phi2 |x| + phi3 |xd|^2).
@@ -226,13 +242,13 @@ typedef struct fop_foptsmc_params {
     double boundary_layer, error_layer;
 } fop_foptsmc_params;
 
-void fop_foptsmc_params_default(fop_foptsmc_params *p);
+FOP_API void fop_foptsmc_params_default(fop_foptsmc_params *p);
 /* Predefined-time bounds of eq. (20) (T1, sliding phase) and (28) (T2, reaching phase) for
  * n joints (generated from symbolic/foptsmc_law.py). */
-int fop_foptsmc_predefined_time_bound(const fop_foptsmc_params *p, int n, double *t1,
-                                      double *t2);
+FOP_API int fop_foptsmc_predefined_time_bound(const fop_foptsmc_params *p, int n, double *t1,
+                                              double *t2);
 /* FOP_OK, or FOP_ERR_PARAM / FOP_ERR_NONFINITE with fop_last_error() naming the field. */
-int fop_foptsmc_params_check(const fop_foptsmc_params *p);
+FOP_API int fop_foptsmc_params_check(const fop_foptsmc_params *p);
 
 /* ---------------------------------------------------------------------------------------
  * Comparison controller: a restatement of the paper's ref. 31 (adaptive fractional-order
@@ -245,8 +261,8 @@ typedef struct fop_baseline_params {
     double alpha;
 } fop_baseline_params;
 
-void fop_baseline_params_default(fop_baseline_params *p);
-int fop_baseline_params_check(const fop_baseline_params *p);
+FOP_API void fop_baseline_params_default(fop_baseline_params *p);
+FOP_API int fop_baseline_params_check(const fop_baseline_params *p);
 
 /* ---------------------------------------------------------------------------------------
  * Controller: call step once per sample period dt (the fractional memory assumes it).
@@ -258,32 +274,32 @@ typedef enum fop_controller_kind { FOP_CONTROLLER_FOPTSMC = 0, FOP_CONTROLLER_BA
     fop_controller_kind;
 
 /* For the built-in PUMA 560.  p and frac may be NULL (defaults). */
-int fop_controller_create_foptsmc(const fop_foptsmc_params *p, double dt,
-                                  const fop_frac_config *frac, fop_controller **out);
-int fop_controller_create_baseline(const fop_baseline_params *p, double dt,
-                                   const fop_frac_config *frac, fop_controller **out);
+FOP_API int fop_controller_create_foptsmc(const fop_foptsmc_params *p, double dt,
+                                          const fop_frac_config *frac, fop_controller **out);
+FOP_API int fop_controller_create_baseline(const fop_baseline_params *p, double dt,
+                                           const fop_frac_config *frac, fop_controller **out);
 /* For any robot (NULL: the PUMA 560). */
-int fop_controller_create_foptsmc_for(const fop_robot *robot, const fop_foptsmc_params *p,
-                                      double dt, const fop_frac_config *frac,
-                                      fop_controller **out);
-int fop_controller_create_baseline_for(const fop_robot *robot, const fop_baseline_params *p,
-                                       double dt, const fop_frac_config *frac,
-                                       fop_controller **out);
-int fop_controller_kind_of(const fop_controller *c);
-const fop_robot *fop_controller_robot(const fop_controller *c);
+FOP_API int fop_controller_create_foptsmc_for(const fop_robot *robot, const fop_foptsmc_params *p,
+                                              double dt, const fop_frac_config *frac,
+                                              fop_controller **out);
+FOP_API int fop_controller_create_baseline_for(const fop_robot *robot, const fop_baseline_params *p,
+                                               double dt, const fop_frac_config *frac,
+                                               fop_controller **out);
+FOP_API int fop_controller_kind_of(const fop_controller *c);
+FOP_API const fop_robot *fop_controller_robot(const fop_controller *c);
 /* All arrays hold nq values; tau is required, sigma may be NULL and must not overlap tau
  * (FOP_ERR_CONFIG).  sigma receives the controller's sliding variable: sigma of eq. (6) for
  * FoPtSMC, s for the baseline. */
-int fop_controller_step(fop_controller *c, const double *q, const double *qd,
-                        const double *q_des, const double *qd_des, const double *qdd_des,
-                        double *tau, double *sigma);
-void fop_controller_reset(fop_controller *c);
-void fop_controller_destroy(fop_controller *c);
-double fop_controller_dt(const fop_controller *c);
-const char *fop_controller_error(const fop_controller *c);
+FOP_API int fop_controller_step(fop_controller *c, const double *q, const double *qd,
+                                const double *q_des, const double *qd_des, const double *qdd_des,
+                                double *tau, double *sigma);
+FOP_API void fop_controller_reset(fop_controller *c);
+FOP_API void fop_controller_destroy(fop_controller *c);
+FOP_API double fop_controller_dt(const fop_controller *c);
+FOP_API const char *fop_controller_error(const fop_controller *c);
 
 /* The paper's desired trajectory (Section 4) and its derivatives at time t (3 joints). */
-int fop_paper_trajectory(double t, double *q_des, double *qd_des, double *qdd_des);
+FOP_API int fop_paper_trajectory(double t, double *q_des, double *qd_des, double *qdd_des);
 
 /* ---------------------------------------------------------------------------------------
  * Plant: M qdd + h = tau + s v (paper eq. 3; v: the robot's generated uncertainty, for the
@@ -294,22 +310,22 @@ int fop_paper_trajectory(double t, double *q_des, double *qd_des, double *qdd_de
 typedef struct fop_plant fop_plant;
 
 /* For the built-in PUMA 560. */
-int fop_plant_create(fop_plant **out);
+FOP_API int fop_plant_create(fop_plant **out);
 /* For any robot (NULL: the PUMA 560). */
-int fop_plant_create_for(const fop_robot *robot, fop_plant **out);
+FOP_API int fop_plant_create_for(const fop_robot *robot, fop_plant **out);
 /* Advance (q, qd) in place by dt, in `substeps` RK4 steps of dt/substeps. */
-int fop_plant_step(fop_plant *p, double *q, double *qd, const double *tau, double dt,
-                   int substeps);
+FOP_API int fop_plant_step(fop_plant *p, double *q, double *qd, const double *tau, double dt,
+                           int substeps);
 /* qdd = M^-1 (tau + s v - h) at one state, at the plant's clock. */
-int fop_plant_acceleration(fop_plant *p, const double *q, const double *qd,
-                           const double *tau, double *qdd);
-void fop_plant_set_time(fop_plant *p, double t);
-double fop_plant_time(const fop_plant *p);
+FOP_API int fop_plant_acceleration(fop_plant *p, const double *q, const double *qd,
+                                   const double *tau, double *qdd);
+FOP_API void fop_plant_set_time(fop_plant *p, double t);
+FOP_API double fop_plant_time(const fop_plant *p);
 /* Scale of the robot's uncertainty terms (finite; 0 switches them off). */
-int fop_plant_set_disturbance_scale(fop_plant *p, double scale);
-const fop_robot *fop_plant_robot(const fop_plant *p);
-void fop_plant_destroy(fop_plant *p);
-const char *fop_plant_error(const fop_plant *p);
+FOP_API int fop_plant_set_disturbance_scale(fop_plant *p, double scale);
+FOP_API const fop_robot *fop_plant_robot(const fop_plant *p);
+FOP_API void fop_plant_destroy(fop_plant *p);
+FOP_API const char *fop_plant_error(const fop_plant *p);
 
 /* ---------------------------------------------------------------------------------------
  * How the controller meets the arm in the closed loops (fop_loop_*, fop_rt_run): limits on
@@ -362,20 +378,20 @@ typedef struct fop_log {
 
 /* The paper's: 10 s, 1 substep, x(0) = (-0.2, -0.2, -0.2) rad, xd(0) = 0, its trajectory,
  * every sample logged, no torque limit, exact measurements. */
-void fop_loop_config_default(fop_loop_config *cfg);
+FOP_API void fop_loop_config_default(fop_loop_config *cfg);
 /* Number of samples a run of cfg at controller period dt logs (all n_steps + 1 of them for
  * log_every = 1), or -1 if t_final, dt or log_every is invalid. */
-long long fop_loop_samples(const fop_loop_config *cfg, double dt);
+FOP_API long long fop_loop_samples(const fop_loop_config *cfg, double dt);
 /* Number of samples the run has (n_steps + 1, whatever log_every), or -1. */
-long long fop_loop_steps(const fop_loop_config *cfg, double dt);
+FOP_API long long fop_loop_steps(const fop_loop_config *cfg, double dt);
 /* Resets the controller (a fresh run from t = 0 with zero fractional history) and the
  * plant's clock, then runs; controller, plant and trajectory must have the same nq (they
  * may be different robots of that size: a plant that differs from the controller's model
  * is how model error is studied).
  * *n_written receives the number of samples logged (also on error: the log is valid up to
  * there).  On error the message is in fop_last_error(). */
-int fop_loop_run(fop_controller *c, fop_plant *p, const fop_loop_config *cfg, fop_log *log,
-                 long long *n_written);
+FOP_API int fop_loop_run(fop_controller *c, fop_plant *p, const fop_loop_config *cfg, fop_log *log,
+                         long long *n_written);
 
 /* The same run advanced in chunks, for long runs in bounded memory: create resets the
  * controller and the plant's clock and sets the state to cfg's q0, qd0 (it copies cfg and
@@ -384,8 +400,8 @@ int fop_loop_run(fop_controller *c, fop_plant *p, const fop_loop_config *cfg, fo
  * adds to nothing else; a run advanced in chunks gives the same samples, bit for bit, as
  * fop_loop_run.  Only create allocates.  Do not step c or p yourself between advances. */
 typedef struct fop_loop fop_loop;
-int fop_loop_create(fop_controller *c, fop_plant *p, const fop_loop_config *cfg,
-                    fop_loop **out);
+FOP_API int fop_loop_create(fop_controller *c, fop_plant *p, const fop_loop_config *cfg,
+                            fop_loop **out);
 /* Process up to max_samples samples (fewer at the end of the run; 0 once it is done).
  * log may be NULL; its capacity must hold the samples due in the chunk (at most
  * ceil(max_samples / log_every)).  *n_done (optional): samples processed; *n_written:
@@ -394,40 +410,40 @@ int fop_loop_create(fop_controller *c, fop_plant *p, const fop_loop_config *cfg,
  * the chunk: FOP_ERR_SIZE) processes nothing and leaves the loop usable; a failure inside
  * the run (a non-finite state or torque) stops the loop for good (every later call returns
  * FOP_ERR_CONFIG).  Message in fop_loop_error(). */
-int fop_loop_advance(fop_loop *l, long long max_samples, fop_log *log, long long *n_done,
-                     long long *n_written);
+FOP_API int fop_loop_advance(fop_loop *l, long long max_samples, fop_log *log, long long *n_done,
+                             long long *n_written);
 /* Samples processed so far, and samples the run has in all. */
-long long fop_loop_position(const fop_loop *l);
-long long fop_loop_length(const fop_loop *l);
+FOP_API long long fop_loop_position(const fop_loop *l);
+FOP_API long long fop_loop_length(const fop_loop *l);
 /* State at the next sample to process (t = position x dt), or at the last sample once the
  * run is done; q and qd hold nq values (either may be NULL). */
-int fop_loop_state(const fop_loop *l, double *t, double *q, double *qd);
+FOP_API int fop_loop_state(const fop_loop *l, double *t, double *q, double *qd);
 /* 1 once a failure inside the run has stopped the loop (0 otherwise, and for NULL). */
-int fop_loop_failed(const fop_loop *l);
-void fop_loop_destroy(fop_loop *l);
-const char *fop_loop_error(const fop_loop *l);
+FOP_API int fop_loop_failed(const fop_loop *l);
+FOP_API void fop_loop_destroy(fop_loop *l);
+FOP_API const char *fop_loop_error(const fop_loop *l);
 
 /* ---------------------------------------------------------------------------------------
  * Model (generated code) of the built-in PUMA 560: M(q), C(q, qd), G(q) (3 joints).
  */
-int fop_model_mass(const double *q, double *m);
-int fop_model_coriolis(const double *q, const double *qd, double *c);
-int fop_model_gravity(const double *q, double *g);
+FOP_API int fop_model_mass(const double *q, double *m);
+FOP_API int fop_model_coriolis(const double *q, const double *qd, double *c);
+FOP_API int fop_model_gravity(const double *q, double *g);
 
 /* ---------------------------------------------------------------------------------------
  * Timing (benchmarks; not for use inside a control loop).
  */
 
 /* Compiler, flags, Eigen version and build type this library was built with. */
-const char *fop_build_info(void);
+FOP_API const char *fop_build_info(void);
 /* Median cost (ns) of one clock_gettime(CLOCK_MONOTONIC) pair, over n calls (capped at 10^7;
  * -1 if the buffer cannot be allocated). */
-double fop_bench_timer_overhead(long long n);
+FOP_API double fop_bench_timer_overhead(long long n);
 /* Closed loop on cfg's trajectory for n cycles from cfg's initial state, timing every
  * controller step and every plant step (RK4, cfg->substeps) separately with
  * CLOCK_MONOTONIC; ctl_ns and plant_ns receive n values each (either may be NULL). */
-int fop_bench_loop(fop_controller *c, fop_plant *p, const fop_loop_config *cfg, long long n,
-                   long long *ctl_ns, long long *plant_ns);
+FOP_API int fop_bench_loop(fop_controller *c, fop_plant *p, const fop_loop_config *cfg, long long n,
+                           long long *ctl_ns, long long *plant_ns);
 /* Where a step's time goes: the closed loop of fop_bench_loop is run for n cycles and
  * recorded (allocates), then each part is replayed alone, `passes` times, over blocks of
  * 1024 recorded cycles (10 times each), timed in groups of 16 cycles; out[FOP_BENCH_PARTS]
@@ -446,8 +462,8 @@ enum {
     FOP_BENCH_PLANT_TERMS = 4, FOP_BENCH_PLANT_SOLVE = 5, FOP_BENCH_PLANT_STEP = 6,
     FOP_BENCH_PARTS = 7
 };
-int fop_bench_breakdown(fop_controller *c, fop_plant *p, const fop_loop_config *cfg,
-                        long long n, int passes, double *out);
+FOP_API int fop_bench_breakdown(fop_controller *c, fop_plant *p, const fop_loop_config *cfg,
+                                long long n, int passes, double *out);
 
 /* ---------------------------------------------------------------------------------------
  * Wall-clock real-time loop: the controller against the simulated plant at a fixed period,
@@ -476,12 +492,12 @@ typedef struct fop_rt_result {
 } fop_rt_result;
 
 /* 10 kHz, 1e5 cycles, SCHED_FIFO 80 and mlockall requested, the paper's x(0) and x_d. */
-void fop_rt_config_default(fop_rt_config *cfg);
+FOP_API void fop_rt_config_default(fop_rt_config *cfg);
 /* wake_ns[k]: wake-up latency of cycle k (actual wake-up minus its deadline);
  * compute_ns[k]: controller + plant time of cycle k.  Both hold cfg->cycles values and may
  * be NULL.  The controller is reset first; the plant starts at cfg's q0, qd0. */
-int fop_rt_run(fop_controller *c, fop_plant *p, const fop_rt_config *cfg, fop_rt_result *out,
-               long long *wake_ns, long long *compute_ns);
+FOP_API int fop_rt_run(fop_controller *c, fop_plant *p, const fop_rt_config *cfg, fop_rt_result *out,
+                       long long *wake_ns, long long *compute_ns);
 
 /* --- cffi-end --- */
 
