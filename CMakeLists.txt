@@ -1,5 +1,27 @@
 cmake_minimum_required(VERSION 3.18)
-project(foptsmc VERSION 0.1.0 LANGUAGES C CXX)
+# The version has one source, pyproject.toml; foptsmc.h's FOPTSMC_VERSION_* must agree.
+file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/pyproject.toml _fop_version_line
+     REGEX "^version = \"[0-9]+\\.[0-9]+\\.[0-9]+\"$" LIMIT_COUNT 1)
+string(REGEX REPLACE "^version = \"(.*)\"$" "\\1" _fop_version "${_fop_version_line}")
+if(NOT _fop_version)
+  message(FATAL_ERROR "pyproject.toml has no 'version = \"X.Y.Z\"' line")
+endif()
+project(foptsmc VERSION ${_fop_version} LANGUAGES C CXX)
+file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/csrc/include/foptsmc.h _fop_header_version
+     REGEX "^#define FOPTSMC_VERSION_STRING ")
+if(NOT _fop_header_version STREQUAL "#define FOPTSMC_VERSION_STRING \"${PROJECT_VERSION}\"")
+  message(FATAL_ERROR "csrc/include/foptsmc.h says '${_fop_header_version}' but "
+                      "pyproject.toml's version is ${PROJECT_VERSION}: update the "
+                      "FOPTSMC_VERSION_* lines of the header")
+endif()
+foreach(_part MAJOR MINOR PATCH)
+  file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/csrc/include/foptsmc.h _fop_line
+       REGEX "^#define FOPTSMC_VERSION_${_part} ")
+  if(NOT _fop_line STREQUAL "#define FOPTSMC_VERSION_${_part} ${PROJECT_VERSION_${_part}}")
+    message(FATAL_ERROR "csrc/include/foptsmc.h: '${_fop_line}' disagrees with "
+                        "pyproject.toml's version ${PROJECT_VERSION}")
+  endif()
+endforeach()
 
 # Layout: generated/ (CasADi output, committed) + csrc/ (hand-written C++ with a C API).
 # Targets:  foptsmc (shared, what Python's cffi loads)  foptsmc_static (for embedding),
@@ -36,6 +58,11 @@ option(FOPTSMC_INSTALL "Install rules, CMake package and pkg-config file"
 # OFF by default so that wheels and installed libraries stay portable; `foptsmc bench
 # --native-lib` compares such a build with the portable one.
 option(FOPTSMC_NATIVE "Compile the library with -march=native (not portable)" OFF)
+# A parent project (add_subdirectory) without a build type compiles without optimisation,
+# which makes the runtime's steps 5-8x slower: the runtime's own objects then get -O3 and
+# NDEBUG (say OFF to follow the parent's flags).  An explicit build type is followed as it
+# is (Debug stays -O0: the configure step says so).
+option(FOPTSMC_OPTIMIZE_UNTYPED "-O3 -DNDEBUG for the runtime when no build type is set" ON)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -61,6 +88,7 @@ set(FOPTSMC_SOURCES
   csrc/fractional.cpp
   csrc/params.cpp
   csrc/controller.cpp
+  csrc/controller_traj.cpp
   csrc/plant.cpp
   csrc/loop.cpp
   csrc/loop_core.cpp
@@ -79,7 +107,27 @@ target_compile_definitions(foptsmc_objects PRIVATE FOPTSMC_VERSION="${PROJECT_VE
 # Inline C++ (Eigen's templates) stays out of the dynamic symbol table.  No visibility
 # preset: a hidden fop_* function could not be exported by the version script below, and
 # the header (whose cffi block is plain C) carries no export macro.
-set_target_properties(foptsmc_objects PROPERTIES VISIBILITY_INLINES_HIDDEN ON)
+# Hidden visibility: only what foptsmc.h marks FOP_API (the fop_* API) is exported, from
+# libfoptsmc.so and from any shared object that links libfoptsmc.a (a plugin); the
+# generated fopgen_* functions, C++ internals and Eigen's instantiations stay inside.
+set_target_properties(foptsmc_objects PROPERTIES VISIBILITY_INLINES_HIDDEN ON
+                      C_VISIBILITY_PRESET hidden CXX_VISIBILITY_PRESET hidden)
+set(_fop_opt_flags "")
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  if(FOPTSMC_OPTIMIZE_UNTYPED)
+    target_compile_options(foptsmc_objects PRIVATE -O3)
+    target_compile_definitions(foptsmc_objects PRIVATE NDEBUG)
+    set(_fop_opt_flags " -O3 -DNDEBUG")
+    message(STATUS "foptsmc: no CMAKE_BUILD_TYPE: the runtime is compiled with -O3 -DNDEBUG "
+                   "(FOPTSMC_OPTIMIZE_UNTYPED=OFF: follow the parent's flags)")
+  else()
+    message(STATUS "foptsmc: no CMAKE_BUILD_TYPE and FOPTSMC_OPTIMIZE_UNTYPED=OFF: the "
+                   "runtime is compiled without optimisation (steps 5-8x slower)")
+  endif()
+elseif(CMAKE_BUILD_TYPE STREQUAL "Debug")
+  message(STATUS "foptsmc: Debug build: the runtime is compiled without optimisation "
+                 "(steps 5-8x slower than Release)")
+endif()
 if(FOPTSMC_NATIVE)
   # Eigen's AVX-512 headers trip -Wmaybe-uninitialized in gcc 12: theirs, not ours.
   target_compile_options(foptsmc_objects PRIVATE -march=native
@@ -89,7 +137,8 @@ else()
   set(_native_flag "")
 endif()
 string(TOUPPER "${CMAKE_BUILD_TYPE}" _bt)
-string(STRIP "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_bt}}${_native_flag}" FOPTSMC_FLAGS)
+string(STRIP "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_bt}}${_fop_opt_flags}${_native_flag}"
+       FOPTSMC_FLAGS)
 configure_file(csrc/build_info.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated_build/foptsmc_build_info.h)
 target_include_directories(foptsmc_objects PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated_build)
 target_compile_options(foptsmc_objects PRIVATE
@@ -116,10 +165,15 @@ add_library(foptsmc SHARED $<TARGET_OBJECTS:foptsmc_objects>)
 add_library(foptsmc_static STATIC $<TARGET_OBJECTS:foptsmc_objects>)
 add_library(foptsmc::foptsmc ALIAS foptsmc)
 add_library(foptsmc::foptsmc_static ALIAS foptsmc_static)
+if(DEFINED SKBUILD)
+  set(_fop_install_include foptsmc/include)  # inside the Python package
+else()
+  set(_fop_install_include ${CMAKE_INSTALL_INCLUDEDIR})
+endif()
 foreach(t foptsmc foptsmc_static)
   target_include_directories(${t} PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/csrc/include>
-    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+    $<INSTALL_INTERFACE:${_fop_install_include}>)
 endforeach()
 set_target_properties(foptsmc_static PROPERTIES OUTPUT_NAME foptsmc)
 
@@ -135,11 +189,23 @@ set(FOPTSMC_CXX_RUNTIME ${_cxx_runtime} CACHE STRING
     "C++ runtime library a C program linking libfoptsmc.a needs (stdc++, c++)")
 mark_as_advanced(FOPTSMC_CXX_RUNTIME)
 target_link_libraries(foptsmc_static INTERFACE ${FOPTSMC_CXX_RUNTIME})
+# A shared object (a plugin) that links libfoptsmc.a exports nothing of it: hidden
+# visibility leaves only the fop_* API and libstdc++'s own template instantiations (its
+# namespace std is declared default-visible), and --exclude-libs keeps those inside too,
+# so that two plugins embedding different foptsmc builds never interpose on each other.
+# (Measured in docs/packaging.md; a plugin that must re-export the C API says OFF.)
+option(FOPTSMC_STATIC_EXCLUDE_LIBS
+       "Shared objects linking foptsmc_static export none of its symbols" ON)
+if(FOPTSMC_STATIC_EXCLUDE_LIBS AND NOT APPLE AND NOT WIN32)
+  target_link_options(foptsmc_static INTERFACE "LINKER:--exclude-libs,libfoptsmc.a")
+  set(FOPTSMC_PC_EXCLUDE_LIBS " -Wl,--exclude-libs,libfoptsmc.a")
+endif()
 target_link_libraries(foptsmc_static PUBLIC m)
 target_link_libraries(foptsmc PUBLIC m)
 
 # Only the public fop_* API leaves the shared library (generated fopgen_*, the C++
-# internals and Eigen's instantiations stay inside); the static library is unaffected.
+# internals and Eigen's instantiations stay inside): hidden visibility above, and this
+# version script besides (it also hides what a static C++ runtime might bring).
 if(NOT APPLE AND NOT WIN32)
   set(_map ${CMAKE_CURRENT_SOURCE_DIR}/cmake/foptsmc.map)
   target_link_options(foptsmc PRIVATE "LINKER:--version-script=${_map}")
@@ -149,15 +215,39 @@ endif()
 if(DEFINED SKBUILD)
   # Inside the Python package: foptsmc/libfoptsmc.so and foptsmc/include/foptsmc.h,
   # found at run time with importlib.resources.  (No SONAME symlinks: wheels copy them.)
-  install(TARGETS foptsmc LIBRARY DESTINATION foptsmc)
+  # SONAME libfoptsmc.so without the version suffix (a C program linked against the
+  # wheel's library records that name and finds it through its rpath).
+  target_link_options(foptsmc PRIVATE "LINKER:-soname,libfoptsmc.so")
+  install(TARGETS foptsmc EXPORT foptsmcTargets LIBRARY DESTINATION foptsmc)
   install(FILES csrc/include/foptsmc.h DESTINATION foptsmc/include)
+  # For C users who install with pip: a CMake package (foptsmc::foptsmc) and a .pc file in
+  # the package (CMAKE_PREFIX_PATH / PKG_CONFIG_PATH from `foptsmc c-config`).
+  include(cmake/foptsmcWheel.cmake)
+  # The out-of-line cffi ABI module (declarations parsed at build time, not at import).
+  find_package(Python COMPONENTS Interpreter REQUIRED)
+  set(_cffi_out ${CMAKE_CURRENT_BINARY_DIR}/_fop_cffi.py)
+  add_custom_command(OUTPUT ${_cffi_out}
+    COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/gen_cffi.py
+            ${CMAKE_CURRENT_SOURCE_DIR}/csrc/include/foptsmc.h ${_cffi_out}
+    DEPENDS csrc/include/foptsmc.h cmake/gen_cffi.py bindings/foptsmc/_cdef.py
+    COMMENT "cffi: out-of-line ABI module from foptsmc.h" VERBATIM)
+  add_custom_target(foptsmc_cffi ALL DEPENDS ${_cffi_out})
+  install(FILES ${_cffi_out} DESTINATION foptsmc)
   # A Python module installed by CMake: importing it is what makes an editable install
   # (editable.rebuild in pyproject.toml) rebuild the library when csrc/ or generated/ changed.
   file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/_build.py
        "\"\"\"Written by CMake: the build the C library came from.\"\"\"\nBUILD_INFO = \"${FOPTSMC_FLAGS}\"\n")
   install(FILES ${CMAKE_CURRENT_BINARY_DIR}/_build.py DESTINATION foptsmc)
 else()
-  set_target_properties(foptsmc PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
+  # ABI policy (docs/packaging.md): 0.x -- a minor release may break the ABI, so the
+  # SONAME carries major.minor (libfoptsmc.so.0.1); from 1.0 on, the major version only.
+  if(PROJECT_VERSION_MAJOR EQUAL 0)
+    set(_fop_soversion 0.${PROJECT_VERSION_MINOR})
+  else()
+    set(_fop_soversion ${PROJECT_VERSION_MAJOR})
+  endif()
+  set_target_properties(foptsmc PROPERTIES VERSION ${PROJECT_VERSION}
+                        SOVERSION ${_fop_soversion})
   if(FOPTSMC_INSTALL)
     include(cmake/foptsmcPackage.cmake)
   endif()

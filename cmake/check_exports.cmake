@@ -1,6 +1,8 @@
-# cmake -DLIB=<libfoptsmc.so> [-DNM=nm] -P check_exports.cmake
+# cmake -DLIB=<libfoptsmc.so> [-DNM=nm] [-DALLOW=<regex>] [-DAPI=NONE] -P check_exports.cmake
 # Fails if the shared library's dynamic symbol table defines anything but the public fop_*
-# API (linker-generated markers such as _init, _fini, _edata, _end, __bss_start excepted).
+# API (linker-generated markers such as _init, _fini, _edata, _end, __bss_start excepted;
+# ALLOW: a regex of the embedding object's own symbols, e.g. a plugin's entry point;
+# API=NONE: not even fop_* may be exported, as for a plugin embedding libfoptsmc.a).
 if(NOT NM)
   set(NM nm)
 endif()
@@ -18,8 +20,10 @@ foreach(line IN LISTS lines)
   endif()
   string(REGEX REPLACE "^.* " "" sym "${line}")
   string(REGEX REPLACE "@.*$" "" sym "${sym}")
-  if(sym MATCHES "^fop_")
+  if(sym MATCHES "^fop_" AND NOT API STREQUAL "NONE")
     math(EXPR api "${api} + 1")
+  elseif(ALLOW AND sym MATCHES "${ALLOW}")
+    list(APPEND own "${sym}")
   elseif(sym MATCHES "^(_init|_fini|_edata|_end|__bss_start|_DYNAMIC|_GLOBAL_OFFSET_TABLE_)$")
   elseif(line MATCHES " A [^ ]+$")
     # absolute symbols: version nodes and linker markers
@@ -32,7 +36,12 @@ if(bad)
   string(REPLACE ";" "\n  " bad "${bad}")
   message(FATAL_ERROR "${LIB} exports ${nbad} symbol(s) outside the fop_* API:\n  ${bad}")
 endif()
-if(api EQUAL 0)
+if(api EQUAL 0 AND NOT API STREQUAL "NONE")
   message(FATAL_ERROR "${LIB} exports no fop_* symbol")
 endif()
-message(STATUS "${LIB}: ${api} exported symbols, all fop_*")
+list(LENGTH own nown)
+if(ALLOW AND nown EQUAL 0)
+  message(FATAL_ERROR "${LIB} does not export its own ${ALLOW}: is the check reading it?")
+endif()
+message(STATUS "${LIB}: ${api} exported fop_* symbols, ${nown} of its own (${own}), "
+               "nothing else")

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import json
+import pathlib
 import re
 import shutil
 import subprocess
@@ -455,9 +456,10 @@ def _fake_setup(tmp_path, uid: int, sudo: str | None):
     return proc, (log.read_text() if log.exists() else "")
 
 
-setup_needs = pytest.mark.skipif(any(shutil.which(t) is None for t in
-                                     ("bash", "dirname", "grep", "env")),
-                                 reason="needs bash, dirname, grep, env")
+setup_needs = pytest.mark.skipif(
+    any(shutil.which(t) is None for t in ("bash", "dirname", "grep", "env"))
+    or not (pathlib.Path(__file__).resolve().parents[1] / "scripts" / "setup.sh").is_file(),
+    reason="needs bash, dirname, grep, env and scripts/setup.sh (not in the sdist)")
 
 
 @setup_needs

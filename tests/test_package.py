@@ -70,8 +70,12 @@ def test_wheel_tag_and_licence():
     assert tags and all(t.startswith("py3-none-") for t in tags), tags
     assert "Root-Is-Purelib: false" in wheel  # a platform wheel: it holds libfoptsmc.so
     meta = dist.metadata
-    assert meta["License-Expression"] == "MIT"
-    assert "LICENSE" in (meta.get_all("License-File") or [])
+    # MIT (the project) and the licences of the shipped URDFs, whose texts are shipped too.
+    assert meta["License-Expression"] == "MIT AND BSD-2-Clause AND Apache-2.0"
+    files = meta.get_all("License-File") or []
+    assert "LICENSE" in files, files
+    assert any(f.endswith("LICENSE-example-robot-data") for f in files), files
+    assert any(f.endswith("LICENSE-franka-description") for f in files), files
     licence = [f for f in dist.files if f.name == "LICENSE" and ".dist-info" in str(f)]
     assert licence, "the wheel's .dist-info has no LICENSE"
     text = licence[0].read_text()

@@ -56,3 +56,15 @@ NULL = ffi.NULL
 def as_ptr(array):
     """double* into a C-contiguous float64 numpy array (no copy)."""
     return ffi.cast("double *", array.ctypes.data)
+
+
+def load_function(path, name: str, ctype: str):
+    """(handle, fn): the C function ``name`` of the shared library at ``path`` as cdata of
+    the function-pointer type ``ctype`` of this ffi (e.g. a generated robot's
+    ``fop_robot_desc_<name>``); keep ``handle`` alive as long as ``fn`` is used.  Works with
+    the out-of-line module, which another FFI cannot include."""
+    import ctypes
+
+    handle = ctypes.CDLL(str(path))
+    address = ctypes.cast(getattr(handle, name), ctypes.c_void_p).value
+    return handle, ffi.cast(ctype, address)

@@ -28,16 +28,12 @@ import time
 
 import numpy as np
 
-from . import bench_fractional, reference
+from . import _extras, bench_fractional
 from ._ffi import ffi, lib
 from .controller import Controller
 from .params import FoPtSMCParams
 from .simulate import simulate
 
-try:
-    from .symbolic import functions as _functions
-except ImportError:  # pragma: no cover
-    from symbolic import functions as _functions
 
 PCTS = {"min": 0, "median": 50, "p90": 90, "p99": 99, "p99.9": 99.9, "max": 100}
 
@@ -51,14 +47,18 @@ def stats(ns) -> dict:
 
 
 def machine_info() -> dict:
-    import casadi
     import cffi
+
+    try:
+        import casadi
+    except ImportError:  # the codegen extra is not installed
+        casadi = None
 
     info = bench_fractional.machine_info()
     info.update({
         "build": ffi.string(lib.fop_build_info()).decode(),
         "foptsmc": ffi.string(lib.fop_version()).decode(),
-        "casadi": casadi.__version__, "cffi": cffi.__version__,
+        "casadi": casadi.__version__ if casadi else None, "cffi": cffi.__version__,
         "platform": platform.platform(),
         "virtual_machine_note": "shared virtual machine, not a real-time kernel",
     })
@@ -131,9 +131,14 @@ def bench_robots(names, n: int, puma_c: dict | None = None, progress: bool = Tru
     (from ``puma_c``, the ``"c"`` section, if given), each with ``controller_step_ratio``:
     its controller-step median over the PUMA 560's."""
     say = print if progress else (lambda *a, **k: None)
-    names = list(dict.fromkeys(["puma560", *names]))
+    names = list(dict.fromkeys(["puma560", *names]))  # names, or Robot objects (--urdf)
     out = {}
     for name in names:
+        if not isinstance(name, str):
+            say(f"  {name.name}: C controller and plant steps over {n:,} closed-loop "
+                "cycles ...")
+            out[name.name] = bench_robot_steps(name, n, breakdown=True)
+            continue
         if name == "puma560" and puma_c is not None:
             out[name] = {"robot": "puma560", "n": 3, "trajectory": "paper",
                          "controller": "foptsmc", "cycles": puma_c["controller_step_ns"]["n"],
@@ -271,12 +276,16 @@ def _time_calls(fn, n: int, warm: int = 500) -> list[int]:
 
 
 def bench_python_paths(n: int) -> dict:
+    from . import reference  # the Python reference and CasADi: the codegen extra
+    _functions = _extras.symbolic("functions", "foptsmc bench (the Python paths)")
     run = simulate(t_final=n * 1e-4)
     qdd = np.array([_functions.get("paper_trajectory")(t)[2] for t in run.t[:n]]).reshape(n, 3)
 
     ctl = Controller()
     cffi_ns = _time_calls(lambda k: ctl.step(run.t[k], run.q[k], run.qd[k], run.q_des[k],
                                              run.qd_des[k], qdd[k]), n)
+    own = Controller()  # the controller's own trajectory: fop_controller_step_traj
+    own_ns = _time_calls(lambda k: own.step(run.t[k], run.q[k], run.qd[k]), n)
     version = lib.fop_version
     bare_ns = _time_calls(lambda k: version(), n)
 
@@ -293,11 +302,15 @@ def bench_python_paths(n: int) -> dict:
     return {
         "cffi_controller_step_ns": stats(cffi_ns),
         "bare_cffi_call_ns": stats(bare_ns),
+        "own_trajectory_step_ns": stats(own_ns),
         "python_reference_step_ns": stats(ref_ns),
         "casadi_function_law_ns": stats(casadi_ns),
         "notes": {
             "cffi_controller_step_ns": "foptsmc.Controller.step from Python (C step + cffi "
                                        "call + numpy conversions)",
+            "own_trajectory_step_ns": "foptsmc.Controller.step(t, q, qd): the desired "
+                                      "values from the controller's trajectory, evaluated "
+                                      "in C inside the step (fop_controller_step_traj)",
             "bare_cffi_call_ns": "lib.fop_version() from Python: a cffi call with no "
                                  "arguments and no work, timed like the step (includes "
                                  "the lambda and timer overhead, as the step does)",
@@ -335,6 +348,7 @@ def bench_realtime(seconds: float) -> dict:
 
 def run(quick: bool = False, realtime: float | None = None, progress: bool = True,
         robots=("puma560",), native_lib=None) -> dict:
+    _extras.require("casadi", "foptsmc bench (its Python paths)")  # before any timing
     n_c = 100_000 if quick else 1_000_000
     n_py = 2_000 if quick else 20_000
     say = print if progress else (lambda *a, **k: None)
@@ -355,6 +369,8 @@ def run(quick: bool = False, realtime: float | None = None, progress: bool = Tru
         "casadi_function_over_c_step": py["casadi_function_law_ns"]["median"] / med,
         "cffi_controller_step_over_bare_cffi_call":
             py["cffi_controller_step_ns"]["median"] / py["bare_cffi_call_ns"]["median"],
+        "own_trajectory_step_over_bare_cffi_call":
+            py["own_trajectory_step_ns"]["median"] / py["bare_cffi_call_ns"]["median"],
     }
     say("fractional engine against history length ...")
     frac = bench_fractional.run(n_steps=100_000 if quick else 1_000_000, progress=progress)
@@ -386,6 +402,9 @@ def to_markdown(r: dict) -> str:
              _row("C plant step (RK4, 4 model evaluations)", r["c"]["plant_rk4_step_ns"]),
              _row("C closed-loop step (controller + plant)", r["c"]["closed_loop_step_ns"]),
              _row("controller step via cffi from Python", r["python"]["cffi_controller_step_ns"]),
+             *([_row("controller step via cffi, own trajectory (t, q, qd)",
+                     r["python"]["own_trajectory_step_ns"])]
+               if "own_trajectory_step_ns" in r["python"] else []),
              *([_row("bare cffi call (fop_version) from Python",
                      r["python"]["bare_cffi_call_ns"])] if "bare_cffi_call_ns" in r["python"]
                else []),

@@ -13,10 +13,8 @@ import statistics
 import time
 
 import numpy as np
-from scipy.signal import fftconvolve
-
+from . import _extras
 from .fractional import FractionalDerivative
-from .reference import gl_weights
 
 METHODS = {
     "gl L=100": dict(method="gl", memory=100),
@@ -37,6 +35,10 @@ def chattering_sign(n: int, seed: int = 0) -> np.ndarray:
 def exact_full_memory(x: np.ndarray, alpha: float, dt: float) -> tuple[np.ndarray, np.ndarray]:
     """Full-memory GL of order alpha and 1 + alpha (by differencing) via FFT convolution
     (agrees with the direct O(n^2) sum to rounding, ~1e-12)."""
+    # The exact sum: scipy's FFT convolution and the reference's weights (codegen extra).
+    fftconvolve = _extras.require("scipy.signal", "the fractional benchmark").fftconvolve
+    from .reference import gl_weights
+
     w = gl_weights(alpha, x.size)
     y = dt ** -alpha * fftconvolve(w, x)[: x.size]
     return y, np.diff(y, prepend=0.0) / dt
@@ -80,7 +82,8 @@ def run(n_steps: int = 1_000_000, alpha: float = 0.01, dt: float = 1e-4, block: 
             "max_abs_error_d_1alpha": float(np.max(np.abs(out_1a - exact_1a))),
         }
         if progress:
-            print(f"  {name:14s} cost(ns/step) {costs}  err D^a "
+            at = ", ".join(f"{v:.1f} @ {int(h):,}" for h, v in costs.items())
+            print(f"  {name:14s} ns/step/channel at history length: {at}; max error D^a "
                   f"{results[name]['max_abs_error_d_alpha']:.2e}")
     return {
         "benchmark": "fractional engine",

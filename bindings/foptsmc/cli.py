@@ -37,6 +37,11 @@ def _fmt(v: float | None, digits: int = 4) -> str:
     return "n/a" if v is None else f"{v:.{digits}g}"
 
 
+def _batches_done(folder: pathlib.Path) -> int:
+    """Finished batches a sweep store (foptsmc.sweep.store) holds in ``folder``."""
+    return len(list((folder / "batches").glob("batch-*.parquet")))
+
+
 def _seconds(v: float | None) -> str:
     """A time in seconds with 4 decimals (``0.5234 s``); None as "n/a"."""
     return "n/a" if v is None else f"{v:.4f} s"
@@ -433,11 +438,10 @@ def _cmd_codegen(args) -> int:
     import foptsmc
     from foptsmc import robot_build, robots
 
-    try:  # installed package
-        from foptsmc.symbolic import puma560 as _puma560, urdf as _urdf
-        from foptsmc.symbolic import package as _package
-    except ImportError:  # pragma: no cover - source tree
-        from symbolic import package as _package, puma560 as _puma560, urdf as _urdf
+    from foptsmc import _extras
+    _package = _extras.symbolic("package", "foptsmc codegen")
+    _puma560 = _extras.symbolic("puma560", "foptsmc codegen")
+    _urdf = _extras.symbolic("urdf", "foptsmc codegen")
 
     if (args.urdf is None) == (args.robot is None):
         raise CLIError("give exactly one of --urdf FILE and --robot NAME")
@@ -482,7 +486,10 @@ def _cmd_codegen(args) -> int:
 
 
 def _cmd_reproduce(args) -> int:
-    from . import reproduce
+    from . import _extras, reproduce
+
+    # Before the simulations: the figures need matplotlib.
+    _extras.require("matplotlib", "foptsmc reproduce (its figures)")
 
     print(f"reproducing the paper's Section 4 ({args.t_final:g} s at 10 kHz, in C)"
           + ("" if args.no_practice else ", then the practice section") + " ...")
@@ -499,15 +506,29 @@ def _cmd_reproduce(args) -> int:
 
 
 def _cmd_montecarlo(args) -> int:
-    from . import montecarlo
+    from . import _extras, montecarlo
+
+    _extras.require("matplotlib", "foptsmc montecarlo (its figures)")
     from .params import predefined_time_bound
 
     bound = sum(predefined_time_bound())
     if args.t_final <= bound:
         raise CLIError(f"--t-final {args.t_final:g} must exceed the predefined-time bound "
                        f"T1 + T2 = {bound:.4f} s")
-    report = montecarlo.run(n=args.n, seed=args.seed, band=args.band, t_final=args.t_final,
-                            progress=_progress(), workers=args.workers)
+    runs = pathlib.Path(args.out) / "runs"  # finished batches: a rerun resumes from them
+    try:
+        report = montecarlo.run(n=args.n, seed=args.seed, band=args.band,
+                                t_final=args.t_final, progress=_progress(),
+                                workers=args.workers, store=runs)
+    except KeyboardInterrupt:
+        print(f"foptsmc montecarlo: interrupted; {_batches_done(runs)} finished batches are "
+              f"kept in {runs}: rerun the same command to resume", file=sys.stderr)
+        return 130
+    if args.json:
+        print(json.dumps({"n": report["n"], "seed": report["seed"], "band_rad": args.band,
+                          "bound": report["bound"], "summary": report["summary"]}))
+        montecarlo.write(report, pathlib.Path(args.out))
+        return 0
     for name, s in report["summary"].items():
         print(f"{name:8s}: {100 * s['fraction_inside_band_after_bound']:.1f}% of {args.n} "
               f"inside |e| < {args.band:g} rad from T1 + T2 = {report['bound']:.4f} s on; "
@@ -519,10 +540,38 @@ def _cmd_montecarlo(args) -> int:
     return 0
 
 
+C_CONFIG = ("cmake-prefix", "pkgconfig-path", "include", "libdir")
+
+
+def c_config() -> dict:
+    """Where this installation keeps the C API: the folder for CMAKE_PREFIX_PATH
+    (find_package(foptsmc CONFIG)), for PKG_CONFIG_PATH, the header's and the library's."""
+    import importlib.resources
+
+    pkg = pathlib.Path(str(importlib.resources.files("foptsmc")))
+    return {"cmake-prefix": str(pkg), "pkgconfig-path": str(pkg / "lib" / "pkgconfig"),
+            "include": str(pkg / "include"), "libdir": str(pkg)}
+
+
+def _cmd_c_config(args) -> int:
+    paths = c_config()
+    if not (pathlib.Path(paths["cmake-prefix"]) / "lib" / "cmake" / "foptsmc").is_dir():
+        raise CLIError("this installation has no CMake package (a source tree or an "
+                       "editable install without it): pip install foptsmc")
+    if args.what:
+        print(paths[args.what])
+    else:
+        print(json.dumps(paths, indent=2))
+    return 0
+
+
 def _cmd_bench(args) -> int:
     from . import bench
 
-    robots = args.robot or ["puma560"]
+    import foptsmc
+
+    robots = list(args.robot or ["puma560"])
+    robots += [foptsmc.Robot.from_urdf(_urdf_file(u)) for u in args.urdf or ()]
     report = bench.run(quick=args.quick, realtime=args.realtime, robots=robots,
                        native_lib=args.native_lib)
     for path in bench.write(report, pathlib.Path(args.out)):
@@ -536,9 +585,14 @@ def _cmd_bench_fractional(args) -> int:
 
     n = 100_000 if args.quick else 1_000_000
     print(f"fractional engine benchmark: {n:,} steps")
-    report = bench_fractional.run(n_steps=n)
-    for path in bench_fractional.write(report, pathlib.Path(args.out)):
-        print(f"wrote {path}")
+    report = bench_fractional.run(n_steps=n, progress=not args.json)
+    paths = bench_fractional.write(report, pathlib.Path(args.out))
+    if args.json:
+        print(json.dumps(report))
+    else:
+        print(bench_fractional.to_markdown(report))
+    for path in paths:
+        print(f"wrote {path}", file=sys.stderr if args.json else sys.stdout)
     return 0
 
 
@@ -639,6 +693,8 @@ def main(argv: list[str] | None = None) -> int:
                     help="output folder")
     mc.add_argument("--workers", type=positive_int, default=None, metavar="N",
                     help="run on a local Dask cluster of N processes (default: in-process)")
+    mc.add_argument("--json", action="store_true",
+                    help="print the summary as one JSON object instead of text")
     mc.set_defaults(func=_cmd_montecarlo)
     from .sweep.cli import add_parser as _add_sweep
     _add_sweep(sub, positive_int, out_dir)
@@ -651,20 +707,33 @@ def main(argv: list[str] | None = None) -> int:
     bb.add_argument("--robot", action="append", choices=ROBOTS, metavar="NAME",
                     help="per-step latencies for this robot too (repeatable; "
                          f"{', '.join(ROBOTS)}); the PUMA 560 is always measured")
+    bb.add_argument("--urdf", action="append", metavar="FILE",
+                    help="per-step latencies for the serial arm of this URDF too "
+                         "(repeatable; built on first use like Robot.from_urdf)")
     bb.add_argument("--native-lib", metavar="PATH",
                     help="libfoptsmc.so of a build with -DFOPTSMC_NATIVE=ON (-march=native): "
                          "its PUMA 560 steps, breakdown and scenario beside the package's")
     bb.set_defaults(func=_cmd_bench)
+    ccfg = sub.add_parser("c-config", help="the C API of this installation: folders for "
+                                            "CMake, pkg-config, the header and the library")
+    ccfg.add_argument("what", nargs="?", choices=C_CONFIG,
+                      help="print only this folder (default: all of them, as JSON)")
+    ccfg.set_defaults(func=_cmd_c_config)
     b = sub.add_parser("bench-fractional", help="fractional engine: cost and accuracy")
     b.add_argument("--out", type=out_dir, default="results", metavar="DIR",
                    help="output folder, default results/")
     b.add_argument("--quick", action="store_true", help="1e5 steps instead of 1e6")
+    b.add_argument("--json", action="store_true",
+                   help="print the report as JSON instead of the table")
     b.set_defaults(func=_cmd_bench_fractional)
     args = ap.parse_args(argv)
     from .errors import FoptsmcError
 
     try:
         return args.func(args)
+    except KeyboardInterrupt:  # commands that keep partial results say so themselves
+        print(f"foptsmc {args.command}: interrupted", file=sys.stderr)
+        return 130
     except (CLIError, ValueError) as exc:
         print(f"foptsmc: error: {exc}", file=sys.stderr)
         return 2

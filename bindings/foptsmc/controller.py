@@ -21,6 +21,7 @@ _SEQUENCES = (list, tuple)
 _SCALARS = (float, int)  # exact types: bool (a subclass of int) is not one of them
 _ISFINITE = math.isfinite
 _STEP = lib.fop_controller_step
+_STEP_TRAJ = lib.fop_controller_step_traj
 _CREATE = {"foptsmc": lib.fop_controller_create_foptsmc_for,
            "baseline": lib.fop_controller_create_baseline_for}
 
@@ -87,6 +88,10 @@ class Controller:
         self.sigma = np.zeros(n)
         self._args = (self._ptr, *(ffi.from_buffer("double[]", b) for b in
                                    (*self._bufs, self._tau, self.sigma)))
+        # The own-trajectory step (fop_controller_step_traj): the trajectory's cdata pointer
+        # is bound on first use and again whenever self.trajectory is replaced.
+        self._traj_bound = None
+        self._traj_args = None
 
     def step(self, t: float, q, qd, q_des=None, qd_des=None, qdd_des=None) -> np.ndarray:
         """Torque (N m) for the state (q, qd) at time t; the controller's trajectory
@@ -100,6 +105,8 @@ class Controller:
         finite real number even when all desired values are given."""
         if type(t) is not float or not _ISFINITE(t):
             t = real_scalar(t, "t")
+        if q_des is None and qd_des is None and qdd_des is None:
+            return self._step_own_trajectory(t, q, qd)
         if q_des is None or qd_des is None or qdd_des is None:
             q_des, qd_des, qdd_des = self._desired(t, q_des, qd_des, qdd_des)
         shape = self._shape
@@ -112,6 +119,31 @@ class Controller:
         status = _STEP(*self._args)
         if status:
             self._raise_step_error(status)
+        return self._tau.copy()
+
+    def _step_own_trajectory(self, t: float, q, qd) -> np.ndarray:
+        """One C call: the trajectory is evaluated inside fop_controller_step_traj."""
+        traj = self.trajectory
+        if traj is None:
+            traj = self.trajectory = self.robot.default_trajectory()
+        if traj is not self._traj_bound:
+            if not isinstance(traj, Trajectory) or traj.n != self.robot.n:
+                raise InvalidInputError("the controller's trajectory must be a "
+                                        f"foptsmc.Trajectory of {self.robot.n} joints")
+            a = self._args
+            self._traj_args = (a[0], traj._ptr, a[1], a[2], a[6], a[7])
+            self._traj_bound = traj
+        shape = self._shape
+        bufs = self._bufs
+        for buf, value, name in ((bufs[0], q, "q"), (bufs[1], qd, "qd")):
+            if type(value) is _NDARRAY and value.dtype is _F64 and value.shape == shape:
+                buf[...] = value
+            else:
+                self._put_checked(buf, value, name)
+        a = self._traj_args
+        status = _STEP_TRAJ(a[0], a[1], t, a[2], a[3], a[4], a[5])
+        if status:
+            self._raise_step_error(status, names=2)
         return self._tau.copy()
 
     def _desired(self, t, q_des, qd_des, qdd_des):
@@ -132,11 +164,11 @@ class Controller:
                 pass
         buf[...] = real_vector(value, name, buf.size)
 
-    def _raise_step_error(self, status) -> None:
+    def _raise_step_error(self, status, names: int = 5) -> None:
         message = ffi.string(lib.fop_controller_error(self._ptr)).decode()
         if status == lib.FOP_ERR_NONFINITE:
             # Name the first input that is not finite, as the Python checks used to.
-            for name, buf in zip(_NAMES, self._bufs):
+            for name, buf in zip(_NAMES[:names], self._bufs[:names]):
                 if not np.all(np.isfinite(buf)):
                     raise InvalidInputError(f"{name} contains NaN or Inf: {buf.tolist()}",
                                             status)

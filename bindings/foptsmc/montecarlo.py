@@ -61,9 +61,12 @@ def spec(n: int = 200, seed: int = 1, band: float = 1e-3, t_final: float = 6.0,
 def run(n: int = 200, seed: int = 1, band: float = 1e-3, t_final: float = 6.0,
         dt: float = 1e-4, params: FoPtSMCParams | None = None,
         baseline: BaselineParams | None = None, progress: bool = True,
-        workers: int | None = None, scheduler: str | None = None) -> dict:
+        workers: int | None = None, scheduler: str | None = None, store=None) -> dict:
     """The study, run as a sweep: in this process (``workers`` None or 0), on a local Dask
-    cluster of ``workers`` processes, or on the cluster at ``scheduler``."""
+    cluster of ``workers`` processes, or on the cluster at ``scheduler``.  ``store``: a
+    folder that keeps every finished batch (Parquet, :mod:`foptsmc.sweep.store`), so that
+    an interrupted study resumes where it stopped when run again with the same arguments
+    (default None: nothing is kept)."""
     from . import sweep
 
     params = params or FoPtSMCParams()
@@ -81,7 +84,7 @@ def run(n: int = 200, seed: int = 1, band: float = 1e-3, t_final: float = 6.0,
     if t_final <= bound:
         raise ValueError(f"t_final = {t_final:g} s must exceed T1 + T2 = {bound:.4f} s")
     study = spec(int(n), int(seed), float(band), float(t_final), float(dt), params, baseline)
-    outcome = sweep.execute(study, workers=0 if workers is None and scheduler is None
+    outcome = sweep.execute(study, out=store, workers=0 if workers is None and scheduler is None
                             else workers, scheduler=scheduler, progress=progress,
                             desc="monte carlo")
     rows = outcome.table.to_pydict()
@@ -119,7 +122,8 @@ def run(n: int = 200, seed: int = 1, band: float = 1e-3, t_final: float = 6.0,
 
 
 def histogram(report: dict, path: pathlib.Path) -> pathlib.Path:
-    import matplotlib
+    from . import _extras
+    matplotlib = _extras.require("matplotlib", "the figures of foptsmc montecarlo")
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 

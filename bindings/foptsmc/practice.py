@@ -297,7 +297,8 @@ def to_markdown(report: dict) -> str:
 
 
 def figures(report: dict, out: pathlib.Path) -> list[pathlib.Path]:
-    import matplotlib
+    from . import _extras
+    matplotlib = _extras.require("matplotlib", "the practice figures")
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     import matplotlib.ticker

@@ -9,12 +9,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from . import _extras
 from .errors import FoptsmcError
 
-try:  # installed package
-    from .symbolic import functions as _functions
-except ImportError:  # pragma: no cover - source tree
-    from symbolic import functions as _functions
+_functions = _extras.symbolic("functions", "the Python reference (backend='python')")
 
 _NUMERIC = 7  # fop_status FOP_ERR_NUMERIC, as the C loop reports these failures
 

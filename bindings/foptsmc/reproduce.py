@@ -118,7 +118,8 @@ def to_markdown(rows: dict, t1: float, t2: float, t_final: float, dt: float) -> 
 
 
 def figures(runs: dict, out: pathlib.Path, t_bound: float) -> list[pathlib.Path]:
-    import matplotlib
+    from . import _extras
+    matplotlib = _extras.require("matplotlib", "the figures of foptsmc reproduce")
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 

@@ -9,11 +9,10 @@ from __future__ import annotations
 import functools
 import pathlib
 
-import cffi
 import numpy as np
 
 from . import robot_build, robots as _robots
-from ._ffi import as_ptr, ffi, lib
+from ._ffi import as_ptr, ffi, lib, load_function
 from .arrays import vector
 from .errors import FoptsmcError, InvalidInputError, check_create
 
@@ -21,11 +20,8 @@ from .errors import FoptsmcError, InvalidInputError, check_create
 def _symbolic(name: str):
     """The module ``symbolic.<name>``, imported on first use: the symbolic core loads CasADi,
     which only the Python reference, code generation and URDF robots need."""
-    import importlib
-    try:  # installed package
-        return importlib.import_module(f"{__package__}.symbolic.{name}")
-    except ImportError:  # pragma: no cover - source tree
-        return importlib.import_module(f"symbolic.{name}")
+    from . import _extras
+    return _extras.symbolic(name, "a URDF robot (the symbolic core, CasADi)")
 
 
 _LOADED: dict[str, "Robot"] = {}
@@ -122,15 +118,12 @@ class Robot:
     def _load(cls, model, key: str) -> "Robot":
         """Generate, compile (or find in the cache) and load the library of ``model``."""
         so = robot_build.library_for(model, key)
-        robot_ffi = cffi.FFI()
-        robot_ffi.include(ffi)
-        getter = f"fop_robot_desc_{model.name}"
-        robot_ffi.cdef(f"const fop_robot_desc *{getter}(void);")
-        handle = robot_ffi.dlopen(str(so))
+        handle, getter = load_function(so, f"fop_robot_desc_{model.name}",
+                                       "const fop_robot_desc *(*)(void)")
         out = ffi.new("fop_robot **")
-        check_create(lib.fop_robot_create(getattr(handle, getter)(), out))
+        check_create(lib.fop_robot_create(getter(), out))
         ptr = ffi.gc(out[0], lib.fop_robot_destroy)
-        robot = cls(model, ptr, keepalive=(robot_ffi, handle), key=key)
+        robot = cls(model, ptr, keepalive=(handle, getter), key=key)
         _LOADED[key] = robot
         return robot
 

@@ -24,11 +24,8 @@ from .errors import FoptsmcError
 
 def _symbolic_package():
     """symbolic.package, imported on first use (it loads CasADi)."""
-    try:  # installed package
-        from .symbolic import package
-    except ImportError:  # pragma: no cover - source tree
-        from symbolic import package
-    return package
+    from . import _extras
+    return _extras.symbolic("package", "building a URDF robot's C code")
 
 
 def cache_root() -> pathlib.Path:
@@ -66,7 +63,8 @@ def _symbolic_digest() -> str:
 
 def cache_key(source: bytes, options: dict) -> str:
     """SHA-256 (first 20 hex digits) of a robot's inputs."""
-    import casadi as ca
+    from . import _extras
+    ca = _extras.require("casadi", "building a URDF robot's C code")
 
     from importlib.metadata import PackageNotFoundError, version
 

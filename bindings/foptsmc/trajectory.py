@@ -23,11 +23,8 @@ from .errors import InvalidInputError, check_create, raise_for_status
 
 def _functions():
     """symbolic.functions, imported on first use (it loads CasADi)."""
-    try:  # installed package
-        from .symbolic import functions
-    except ImportError:  # pragma: no cover - source tree
-        from symbolic import functions
-    return functions
+    from . import _extras
+    return _extras.symbolic("functions", "Trajectory.reference_evaluator (CasADi)")
 
 
 def _row(value, name, n=None) -> np.ndarray:
@@ -131,7 +128,9 @@ class Trajectory:
         for arr, name in ((q, "q"), (derivs[0], "qd"), (derivs[1], "qdd")):
             if arr is not None and not np.all(np.isfinite(arr)):
                 raise InvalidInputError(f"{name} contains NaN or Inf")
-        from scipy.interpolate import CubicSpline
+        from . import _extras
+        CubicSpline = _extras.require("scipy.interpolate",
+                                      "Trajectory.from_samples").CubicSpline
 
         h = float(steps.min())
         uniform = np.allclose(steps, h, rtol=1e-9, atol=0)
@@ -226,7 +225,9 @@ class Trajectory:
             s = x - k
             if s == 0:
                 return d["q"][k].copy(), d["qd"][k].copy(), d["qdd"][k].copy()
-            from scipy.interpolate import CubicHermiteSpline
+            from . import _extras
+            CubicHermiteSpline = _extras.require(
+                "scipy.interpolate", "a sampled trajectory's reference").CubicHermiteSpline
             ts = [0.0, 1.0]
             q = CubicHermiteSpline(ts, d["q"][k:k + 2], d["h"] * d["qd"][k:k + 2])(s)
             qd = CubicHermiteSpline(ts, d["qd"][k:k + 2], d["h"] * d["qdd"][k:k + 2])(s)

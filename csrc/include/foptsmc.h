@@ -31,6 +31,20 @@
 
 #include <stddef.h>
 
+/* Version of this header, the same as the library's fop_version() and the Python package's
+ * (pyproject.toml is the one source: CMake reads it there and refuses to configure when
+ * these lines disagree).  ABI policy (docs/packaging.md): while the major version is 0 a
+ * minor release may change the ABI, and the shared library's SONAME is
+ * libfoptsmc.so.0.<minor>; patch releases keep it. */
+#define FOPTSMC_VERSION_MAJOR 0
+#define FOPTSMC_VERSION_MINOR 1
+#define FOPTSMC_VERSION_PATCH 0
+#define FOPTSMC_VERSION_STRING "0.1.0"
+/* One integer for #if comparisons: FOPTSMC_VERSION_NUMBER >= FOPTSMC_VERSION_AT(0, 2, 0). */
+#define FOPTSMC_VERSION_AT(major, minor, patch) ((major) * 10000 + (minor) * 100 + (patch))
+#define FOPTSMC_VERSION_NUMBER \
+    FOPTSMC_VERSION_AT(FOPTSMC_VERSION_MAJOR, FOPTSMC_VERSION_MINOR, FOPTSMC_VERSION_PATCH)
+
 /* FOP_API marks the public C API: the library is compiled with hidden visibility, so that
  * only these fop_* functions leave libfoptsmc.so or any shared object that embeds
  * libfoptsmc.a (generated fopgen_*, C++ internals and Eigen stay inside).  A program that
@@ -293,6 +307,13 @@ FOP_API const fop_robot *fop_controller_robot(const fop_controller *c);
 FOP_API int fop_controller_step(fop_controller *c, const double *q, const double *qd,
                                 const double *q_des, const double *qd_des, const double *qdd_des,
                                 double *tau, double *sigma);
+/* fop_controller_step with q_des, qd_des, qdd_des = traj at time t (fop_trajectory_eval),
+ * evaluated inside the call: one C call per sample for a controller following its own
+ * trajectory.  FOP_ERR_ROBOT if traj's joint count is not the controller's; trajectory
+ * errors leave the controller's state unchanged, like every failed step. */
+FOP_API int fop_controller_step_traj(fop_controller *c, const fop_trajectory *traj, double t,
+                                     const double *q, const double *qd, double *tau,
+                                     double *sigma);
 FOP_API void fop_controller_reset(fop_controller *c);
 FOP_API void fop_controller_destroy(fop_controller *c);
 FOP_API double fop_controller_dt(const fop_controller *c);

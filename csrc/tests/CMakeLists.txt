@@ -1,4 +1,5 @@
-foreach(name test_model test_fractional test_controller test_robot test_trajectory
+foreach(name test_model test_fractional test_controller test_controller_traj test_robot
+             test_trajectory
              test_generic_loop test_loop_options)
   add_executable(${name} ${name}.c)
   target_link_libraries(${name} PRIVATE foptsmc_static)
@@ -20,12 +21,22 @@ if(NOT FOPTSMC_SANITIZE)
   add_test(NAME test_no_alloc COMMAND test_no_alloc)
 endif()
 
-# libfoptsmc.so exports the fop_* API and nothing else (cmake/foptsmc.map).
+# libfoptsmc.so exports the fop_* API and nothing else (hidden visibility + FOP_API, and
+# cmake/foptsmc.map); a shared plugin that embeds libfoptsmc.a exports its own entry point
+# and nothing of foptsmc (hidden visibility + --exclude-libs from foptsmc_static).
 if(NOT APPLE AND NOT WIN32)
   find_program(FOPTSMC_NM NAMES ${CMAKE_NM} nm)
   if(FOPTSMC_NM)
     add_test(NAME shared_exports_only_api
              COMMAND ${CMAKE_COMMAND} -DLIB=$<TARGET_FILE:foptsmc> -DNM=${FOPTSMC_NM}
                      -P ${PROJECT_SOURCE_DIR}/cmake/check_exports.cmake)
+    if(NOT FOPTSMC_SANITIZE)
+      add_library(test_plugin SHARED test_plugin.c)
+      target_link_libraries(test_plugin PRIVATE foptsmc_static)
+      add_test(NAME plugin_exports_only_api
+               COMMAND ${CMAKE_COMMAND} -DLIB=$<TARGET_FILE:test_plugin> -DNM=${FOPTSMC_NM}
+                       -DALLOW=^test_plugin_step$ -DAPI=NONE
+                       -P ${PROJECT_SOURCE_DIR}/cmake/check_exports.cmake)
+    endif()
   endif()
 endif()

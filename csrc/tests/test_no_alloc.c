@@ -1,5 +1,6 @@
 /* Proof of the real-time contract: no heap allocation in fop_frac_step,
- * fop_controller_step, fop_plant_step, fop_trajectory_eval, fop_loop_run or
+ * fop_controller_step, fop_controller_step_traj, fop_plant_step, fop_trajectory_eval,
+ * fop_loop_run or
  * fop_loop_advance (for the built-in robot, a robot created from a descriptor, every kind of
  * trajectory, and with torque limits, noise, quantisation and decimation switched on).
  *
@@ -116,6 +117,8 @@ static void robot_agnostic_paths(void) {
             eval_bad += fop_trajectory_eval(r ? samp : sin3, k * 1e-4, qs, qds, qdds) != FOP_OK;
             step_bad += fop_controller_step(cf[r], q[r], qd[r], qs, qds, qdds, u, sg) != FOP_OK;
             step_bad += fop_controller_step(cb[r], q[r], qd[r], qs, qds, qdds, u, sg) != FOP_OK;
+            step_bad += fop_controller_step_traj(cf[r], r ? samp : sin3, k * 1e-4, q[r], qd[r],
+                                                 u, sg) != FOP_OK;
             step_bad += fop_plant_step(pl[r], q[r], qd[r], u, 1e-4, 2) != FOP_OK;
         }
     }

@@ -26,8 +26,11 @@ def add_parser(sub, positive_int, out_dir) -> None:
 
 
 def run_command(args) -> int:
-    from . import engine, load, report
+    from .. import _extras
     from ..cli import CLIError, _progress
+
+    _extras.require("matplotlib", "foptsmc sweep (its maps)")  # before any run
+    from . import engine, load, report
 
     if args.scheduler and (args.workers or args.in_process):
         raise CLIError("--scheduler uses the cluster's workers: not with --workers or "

@@ -14,7 +14,9 @@ import logging
 import os
 import time
 
-import pyarrow as pa
+from .. import _extras
+
+pa = _extras.require("pyarrow", "foptsmc sweep")
 
 from .run import run_batch
 from .spec import Plan, Spec, expand
@@ -39,11 +41,8 @@ def _bar(total: int, initial: int, desc: str, progress: bool):
 
 def _client(workers: int | None, scheduler: str | None):
     """(client, cluster or None)."""
-    try:
-        from dask.distributed import Client, LocalCluster
-    except ImportError as exc:  # pragma: no cover - the sweep extra is missing
-        raise SweepError("sweeps on Dask need dask.distributed: pip install "
-                         "'foptsmc[sweep]'") from exc
+    distributed = _extras.require("dask.distributed", "a sweep on Dask")
+    Client, LocalCluster = distributed.Client, distributed.LocalCluster
     if scheduler:
         try:
             client = Client(scheduler, timeout="20s")
@@ -52,9 +51,30 @@ def _client(workers: int | None, scheduler: str | None):
         client.wait_for_workers(1, timeout=60)
         return client, None
     n = workers or os.cpu_count() or 1
-    cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
-                           dashboard_address=None, silence_logs=logging.ERROR)
+    # The worker processes start with SIGINT ignored (inherited through exec): Ctrl-C
+    # reaches this process only, which stops the cluster and reports in one line, instead
+    # of every worker and nanny printing its own KeyboardInterrupt traceback.
+    previous = _ignore_sigint()
+    try:
+        cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
+                               dashboard_address=None, silence_logs=logging.ERROR)
+    finally:
+        _restore_sigint(previous)
     return Client(cluster), cluster
+
+
+def _ignore_sigint():
+    import signal
+    import threading
+    if threading.current_thread() is not threading.main_thread():
+        return None
+    return signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def _restore_sigint(previous) -> None:
+    if previous is not None:
+        import signal
+        signal.signal(signal.SIGINT, previous)
 
 
 def execute(spec: Spec, out=None, workers: int | None = None, scheduler: str | None = None,
@@ -120,6 +140,12 @@ def execute(spec: Spec, out=None, workers: int | None = None, scheduler: str | N
                     nxt = submit()
                     if nxt is not None:
                         pending.add(nxt)
+            except KeyboardInterrupt:
+                # Stopping the cluster mid-task logs errors of cancelled tasks: silence
+                # them; the caller reports the interruption in one line.
+                for name in ("distributed", "tornado", "asyncio"):
+                    logging.getLogger(name).setLevel(logging.CRITICAL + 1)
+                raise
             finally:
                 client.close()
                 if cluster is not None:

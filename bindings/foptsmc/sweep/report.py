@@ -127,7 +127,8 @@ def default_maps(spec) -> list[dict]:
 
 def draw_map(table, spec, m: dict, path: pathlib.Path) -> pathlib.Path | None:
     """One map (see the module doc); None when there is nothing to draw."""
-    import matplotlib
+    from .. import _extras
+    matplotlib = _extras.require("matplotlib", "the maps of foptsmc sweep")
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 

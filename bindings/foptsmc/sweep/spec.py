@@ -66,7 +66,10 @@ import itertools
 import json
 import math
 import pathlib
-import tomllib
+try:
+    import tomllib
+except ModuleNotFoundError:  # Python 3.10: the same parser as the tomli package
+    import tomli as tomllib
 
 import numpy as np
 

@@ -17,8 +17,10 @@ import json
 import os
 import pathlib
 
-import pyarrow as pa
-import pyarrow.parquet as pq
+from .. import _extras
+
+pa = _extras.require("pyarrow", "foptsmc sweep")
+pq = _extras.require("pyarrow.parquet", "foptsmc sweep")
 
 from .spec import Spec
 

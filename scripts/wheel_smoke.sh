@@ -1,0 +1,89 @@
+#!/usr/bin/env bash
+# CI: the wheel as a package index gets it.  Builds the wheel and the sdist, repairs the
+# wheel with auditwheel to a manylinux tag, installs it (base dependencies only) into a
+# fresh virtual environment and runs a smoke test there: import time, a C simulation, the
+# controller's own-trajectory step, a missing extra named in one line, and a C program
+# built against the wheel's CMake package and its pkg-config file.
+# Needs .venv (scripts/setup.sh); writes build/wheelhouse/ and build/wheel-venv/.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+root=$PWD
+out=$root/build/wheelhouse
+rm -rf "$out" build/wheel-dist build/wheel-venv build/wheel-consumer
+mkdir -p "$out" build/wheel-dist
+
+echo "-- wheel and sdist"
+.venv/bin/python -m pip wheel -q --no-deps -w build/wheel-dist .
+.venv/bin/python -m pip install -q "auditwheel==6.8.2" "patchelf>=0.17" "build==1.6.1"
+.venv/bin/python -m build -q --sdist --outdir build/wheel-dist . >/dev/null
+raw=$(ls build/wheel-dist/foptsmc-*.whl)
+echo "   built $(basename "$raw")"
+.venv/bin/auditwheel show "$raw" | tr '\n' ' ' | sed 's/  */ /g'; echo
+PATH="$root/.venv/bin:$PATH" .venv/bin/auditwheel repair -q -w "$out" "$raw"
+wheel=$(ls "$out"/foptsmc-*.whl)
+tag=$(basename "$wheel" | sed -E 's/^foptsmc-[^-]+-(.*)\.whl$/\1/')
+echo "   repaired: $(basename "$wheel")"
+case "$tag" in
+  py3-none-manylinux_*) ;;
+  *) echo "wheel_smoke: the repaired wheel is not a py3 manylinux wheel: $tag" >&2; exit 1 ;;
+esac
+
+echo "-- fresh venv, base install"
+python3 -m venv build/wheel-venv
+build/wheel-venv/bin/python -m pip install -q --upgrade pip
+build/wheel-venv/bin/python -m pip install -q "$wheel"
+venv=$root/build/wheel-venv
+size=$(du -sm "$venv/lib" | cut -f1)
+echo "   installed: $(build/wheel-venv/bin/python -m pip list --format=freeze | tr '\n' ' ')"
+echo "   size of the venv's lib/ (site-packages with pip): ${size} MB"
+cd /tmp  # not the source tree: the installed package only
+"$venv/bin/python" - <<'PY'
+import subprocess, sys, time
+import numpy as np
+t0 = time.perf_counter()
+import foptsmc
+from foptsmc import _ffi
+print(f"   import foptsmc: {1e3 * (time.perf_counter() - t0):.0f} ms "
+      f"(out-of-line cffi module: {not _ffi._INLINE})")
+assert not _ffi._INLINE, "the wheel has no out-of-line cffi module"
+for heavy in ("casadi", "scipy", "matplotlib"):
+    assert heavy not in sys.modules, heavy
+run = foptsmc.simulate(t_final=0.05)
+assert run.t.size == 501 and np.all(np.isfinite(run.tau))
+ctl = foptsmc.Controller()
+tau = ctl.step(0.0, [0.1, 0.2, 0.3], [0.0, 0.0, 0.0])
+assert tau.shape == (3,) and np.all(np.isfinite(tau))
+try:
+    foptsmc.simulate(backend="python", t_final=0.001)
+except foptsmc._extras.MissingExtraError as exc:
+    assert "foptsmc[codegen]" in str(exc), exc
+else:
+    raise AssertionError("backend='python' ran without the codegen extra")
+print(f"   C simulation, Controller.step and the codegen extra's message: ok "
+      f"(foptsmc {foptsmc.__version__})")
+PY
+set +e
+msg=$("$venv/bin/foptsmc" reproduce --t-final 0.01 --out /tmp/foptsmc-wheel-reproduce 2>&1)
+rc=$?
+set -e
+lines=$(printf '%s\n' "$msg" | grep -c . || true)
+if [ "$rc" -ne 1 ] || [ "$lines" -ne 1 ] || \
+   ! printf '%s' "$msg" | grep -q "pip install 'foptsmc\[plots\]'"; then
+  printf 'wheel_smoke: foptsmc reproduce without matplotlib (rc %s):\n%s\n' "$rc" "$msg" >&2
+  exit 1
+fi
+echo "   foptsmc reproduce without matplotlib: $(printf '%s' "$msg" | tail -1)"
+
+echo "-- a C program against the wheel"
+prefix=$("$venv/bin/foptsmc" c-config cmake-prefix)
+cmake -S "$root/tests/consumers/wheel" -B "$root/build/wheel-consumer" \
+      -DCMAKE_PREFIX_PATH="$prefix" >/dev/null
+cmake --build "$root/build/wheel-consumer" >/dev/null
+"$root/build/wheel-consumer/consumer_shared" "wheel, find_package"
+pc=$("$venv/bin/foptsmc" c-config pkgconfig-path)
+if command -v pkg-config >/dev/null; then
+  flags=$(PKG_CONFIG_PATH="$pc" pkg-config --cflags --libs foptsmc)
+  cc "$root/tests/consumers/consumer.c" -o "$root/build/wheel-consumer/consumer_pc" $flags -lm
+  "$root/build/wheel-consumer/consumer_pc" "wheel, pkg-config ($flags)"
+fi
+echo "wheel_smoke: $(basename "$wheel") passed"
