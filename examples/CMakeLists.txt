@@ -10,3 +10,9 @@ add_test(NAME rt_loop_smoke COMMAND rt_loop 0.2)
 add_executable(long_run long_run.c)
 target_link_libraries(long_run PRIVATE foptsmc::foptsmc_static)
 add_test(NAME long_run COMMAND long_run 20)
+
+# The README's C example (tests/test_readme.py checks that the README shows this file).
+add_executable(readme_example readme_example.c)
+target_link_libraries(readme_example PRIVATE foptsmc::foptsmc_static)
+add_test(NAME readme_example COMMAND readme_example)
+set_tests_properties(readme_example PROPERTIES PASS_REGULAR_EXPRESSION "status 0, tau = ")

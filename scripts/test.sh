@@ -1,10 +1,34 @@
 #!/usr/bin/env bash
 # Set-up, then every test: the C tests and the C example program (ctest) and the Python
 # suite (pytest, including the 10 s C-vs-Python comparison, about a minute).
+#
+#   bash scripts/test.sh            everything (CI; 6-13 minutes)
+#   bash scripts/test.sh --quick    the lane to run before committing (under 2 minutes on
+#                                   an idle 2-core machine): no set-up when .venv exists,
+#                                   the C unit tests without the consumer projects and the
+#                                   fuzz driver, pytest -m "not slow" (no 10 s scenario,
+#                                   no Python-reference run of the paper; conftest.py marks
+#                                   tests that use those fixtures slow)
+# Other arguments go to pytest.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/setup.sh
+quick=0
+if [ "${1:-}" = "--quick" ]; then
+  quick=1
+  shift
+fi
+if [ "$quick" -eq 0 ] || [ ! -x .venv/bin/python ]; then
+  bash scripts/setup.sh
+else
+  # The installed package must be this tree's: rebuild it (incremental, no dependencies).
+  .venv/bin/python -m pip install -q --no-deps .
+fi
 cmake -S . -B build/ctest -DCMAKE_BUILD_TYPE=Release -DFOPTSMC_BUILD_TESTS=ON >/dev/null
 cmake --build build/ctest -j"$(nproc)"
-ctest --test-dir build/ctest --output-on-failure
-.venv/bin/python -m pytest "$@"
+if [ "$quick" -eq 1 ]; then
+  ctest --test-dir build/ctest --output-on-failure -LE consumer -E '^fuzz_c_api$'
+  .venv/bin/python -m pytest -q -m "not slow" "$@"
+else
+  ctest --test-dir build/ctest --output-on-failure
+  .venv/bin/python -m pytest "$@"
+fi

@@ -13,13 +13,27 @@ rm -rf "$out" build/wheel-dist build/wheel-venv build/wheel-consumer
 mkdir -p "$out" build/wheel-dist
 
 echo "-- wheel and sdist"
-.venv/bin/python -m pip wheel -q --no-deps -w build/wheel-dist .
-.venv/bin/python -m pip install -q "auditwheel==6.8.2" "patchelf>=0.17" "build==1.6.1"
-.venv/bin/python -m build -q --sdist --outdir build/wheel-dist . >/dev/null
+quiet() { "$@" 2> >(grep -v "^WARNING: Location" >&2); }  # pip's notes on local indexes
+quiet .venv/bin/python -m pip wheel -q --no-deps -w build/wheel-dist .
+quiet .venv/bin/python -m pip install -q "auditwheel==6.8.2" "patchelf>=0.17" "build==1.6.1"
+quiet .venv/bin/python -m build --sdist --outdir build/wheel-dist . >/dev/null
 raw=$(ls build/wheel-dist/foptsmc-*.whl)
 echo "   built $(basename "$raw")"
-.venv/bin/auditwheel show "$raw" | tr '\n' ' ' | sed 's/  */ /g'; echo
-PATH="$root/.venv/bin:$PATH" .venv/bin/auditwheel repair -q -w "$out" "$raw"
+sdist=$(ls build/wheel-dist/foptsmc-*.tar.gz)
+# The sdist: what a source build needs and the tests, not the repository's tooling.
+listing=$(tar tzf "$sdist")
+for f in pyproject.toml CMakeLists.txt csrc/include/foptsmc.h generated/fopgen.c \
+         cmake/gen_cffi.py tests/test_packaging.py bindings/foptsmc/py.typed; do
+  printf '%s\n' "$listing" | grep -q "^foptsmc-[^/]*/$f$" || {
+    echo "wheel_smoke: $f is not in $(basename "$sdist")" >&2; exit 1; }
+done
+if printf '%s\n' "$listing" | grep -q "^foptsmc-[^/]*/scripts/"; then
+  echo "wheel_smoke: the sdist holds scripts/" >&2; exit 1
+fi
+echo "   sdist $(basename "$sdist"): $(printf '%s\n' "$listing" | wc -l) entries, tests/ in, scripts/ out"
+.venv/bin/auditwheel show "$raw" 2>/dev/null | tr '\n' ' ' | sed 's/  */ /g'; echo
+PATH="$root/.venv/bin:$PATH" .venv/bin/auditwheel repair -w "$out" "$raw" 2>&1 \
+  | grep -v "^INFO:" || true
 wheel=$(ls "$out"/foptsmc-*.whl)
 tag=$(basename "$wheel" | sed -E 's/^foptsmc-[^-]+-(.*)\.whl$/\1/')
 echo "   repaired: $(basename "$wheel")"
@@ -30,8 +44,8 @@ esac
 
 echo "-- fresh venv, base install"
 python3 -m venv build/wheel-venv
-build/wheel-venv/bin/python -m pip install -q --upgrade pip
-build/wheel-venv/bin/python -m pip install -q "$wheel"
+quiet build/wheel-venv/bin/python -m pip install -q --upgrade pip
+quiet build/wheel-venv/bin/python -m pip install -q "$wheel"
 venv=$root/build/wheel-venv
 size=$(du -sm "$venv/lib" | cut -f1)
 echo "   installed: $(build/wheel-venv/bin/python -m pip list --format=freeze | tr '\n' ' ')"

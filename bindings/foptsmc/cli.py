@@ -225,6 +225,20 @@ def _urdf_file(path: str) -> pathlib.Path:
 
 
 def _cmd_run(args) -> int:
+    if not args.json:
+        return _cmd_run_text(args)
+    import contextlib
+    import io
+
+    with contextlib.redirect_stdout(io.StringIO()):  # the text summary, not shown
+        rc = _cmd_run_text(args)
+    print(json.dumps(args.summary))
+    return rc
+
+
+def _cmd_run_text(args) -> int:
+    """``foptsmc run``: prints the text summary; leaves the same numbers in
+    ``args.summary`` (what ``--json`` prints)."""
     import foptsmc
     from foptsmc import bench, metrics
 
@@ -281,6 +295,14 @@ def _cmd_run(args) -> int:
                   f"T1 + T2 = {bound:.4f} s"
         settle_txt = f"{settle:.4f} s"
     print(f"  settling time to {band:g} rad: {settle_txt} ({verdict})")
+    args.summary = {
+        "controller": args.controller, "backend": args.backend, "robot": robot.name,
+        "n": robot.n, "joint_names": list(robot.joint_names), "trajectory": trajectory.kind,
+        "dt": args.dt, "t_final": t_final, "samples": n_run, "logged": n_samples,
+        "wall_s": wall, "T1": t1, "T2": t2, "bound": bound, "band_rad": band,
+        "settling_time": settle,
+        "max_abs_error_after_bound": float(e_after) if res.t[-1] >= bound else None,
+        "peak_abs_tau": [float(v) for v in peak]}
     if res.t[-1] >= bound:
         print(f"  max |e| for t >= T1 + T2: {e_after:.3e} rad")
     else:
@@ -306,6 +328,8 @@ def _cmd_run(args) -> int:
                                     controller=args.controller,
                                     warm=min(args.bench_cycles, 2000))
         c, p = b["controller_step_ns"], b["plant_rk4_step_ns"]
+        args.summary.update(bench_cycles=args.bench_cycles, controller_step_ns=c,
+                            plant_rk4_step_ns=p)
         print(f"  C controller step (fop_bench_loop, {args.bench_cycles} cycles): median "
               f"{c['median'] / 1e3:.3f} us, p99 {c['p99'] / 1e3:.3f} us; plant step (RK4) "
               f"median {p['median'] / 1e3:.3f} us")
@@ -584,7 +608,8 @@ def _cmd_bench_fractional(args) -> int:
     from . import bench_fractional
 
     n = 100_000 if args.quick else 1_000_000
-    print(f"fractional engine benchmark: {n:,} steps")
+    print(f"fractional engine benchmark: {n:,} steps",
+          file=sys.stderr if args.json else sys.stdout)
     report = bench_fractional.run(n_steps=n, progress=not args.json)
     paths = bench_fractional.write(report, pathlib.Path(args.out))
     if args.json:
@@ -629,6 +654,8 @@ def main(argv: list[str] | None = None) -> int:
     r.add_argument("--quantization", type=nonnegative_float, metavar="RAD",
                    help="encoder resolution of the measured q (rad)")
     r.add_argument("--seed", type=nonnegative_int, help="noise seed (default: drawn)")
+    r.add_argument("--json", action="store_true",
+                   help="print the summary as one JSON object instead of text")
     r.add_argument("--log-every", type=positive_int, default=1, metavar="K",
                    help="log every K-th sample (default 1)")
     r.set_defaults(func=_cmd_run)
