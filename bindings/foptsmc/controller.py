@@ -123,28 +123,35 @@ class Controller:
 
     def _step_own_trajectory(self, t: float, q, qd) -> np.ndarray:
         """One C call: the trajectory is evaluated inside fop_controller_step_traj."""
-        traj = self.trajectory
-        if traj is None:
-            traj = self.trajectory = self.robot.default_trajectory()
-        if traj is not self._traj_bound:
-            if not isinstance(traj, Trajectory) or traj.n != self.robot.n:
-                raise InvalidInputError("the controller's trajectory must be a "
-                                        f"foptsmc.Trajectory of {self.robot.n} joints")
-            a = self._args
-            self._traj_args = (a[0], traj._ptr, a[1], a[2], a[6], a[7])
-            self._traj_bound = traj
-        shape = self._shape
-        bufs = self._bufs
-        for buf, value, name in ((bufs[0], q, "q"), (bufs[1], qd, "qd")):
-            if type(value) is _NDARRAY and value.dtype is _F64 and value.shape == shape:
-                buf[...] = value
-            else:
-                self._put_checked(buf, value, name)
-        a = self._traj_args
-        status = _STEP_TRAJ(a[0], a[1], t, a[2], a[3], a[4], a[5])
+        if self.trajectory is not self._traj_bound or self._traj_bound is None:
+            self._bind_trajectory()
+        shape, bufs = self._shape, self._bufs
+        # Fast path as in step(): float64 arrays of shape (n,) are copied in directly.
+        if type(q) is _NDARRAY and q.dtype is _F64 and q.shape == shape:
+            bufs[0][...] = q
+        else:
+            self._put_checked(bufs[0], q, "q")
+        if type(qd) is _NDARRAY and qd.dtype is _F64 and qd.shape == shape:
+            bufs[1][...] = qd
+        else:
+            self._put_checked(bufs[1], qd, "qd")
+        ptr, traj, qp, qdp, taup, sigmap = self._traj_args
+        status = _STEP_TRAJ(ptr, traj, t, qp, qdp, taup, sigmap)
         if status:
             self._raise_step_error(status, names=2)
         return self._tau.copy()
+
+    def _bind_trajectory(self) -> None:
+        """Check the controller's trajectory and keep its C pointer for the step."""
+        traj = self.trajectory
+        if traj is None:
+            traj = self.trajectory = self.robot.default_trajectory()
+        if not isinstance(traj, Trajectory) or traj.n != self.robot.n:
+            raise InvalidInputError("the controller's trajectory must be a "
+                                    f"foptsmc.Trajectory of {self.robot.n} joints")
+        a = self._args
+        self._traj_args = (a[0], traj._ptr, a[1], a[2], a[6], a[7])
+        self._traj_bound = traj
 
     def _desired(self, t, q_des, qd_des, qdd_des):
         if self.trajectory is None:
