@@ -1,4 +1,4 @@
-// Fractional-derivative engine (shared/reference/fractional.md; paper Definition 1).
+// Fractional-derivative engine (docs/background.md; paper Definition 1).
 //
 // D^alpha x at sample n is the Gruenwald-Letnikov sum h^-alpha sum_k w_k x_(n-k),
 // w_0 = 1, w_k = w_(k-1) (1 - (alpha+1)/k), with x = 0 before the first sample (the

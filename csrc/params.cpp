@@ -83,7 +83,7 @@ int fop_foptsmc_params_check(const fop_foptsmc_params *p) {
 
 void fop_baseline_params_default(fop_baseline_params *p) {
     if (!p) return;
-    // shared/reference/baseline-controller.md starting values; README "comparison".
+    // the restatement's starting values (docs/background.md); README "comparison".
     p->k1 = 1.0;
     p->k2 = 0.2;
     p->g1 = 1.8;

@@ -3,7 +3,7 @@
 Nojavanzadeh & Badamchizadeh (2016), "Adaptive fractional-order non-singular fast terminal
 sliding mode control for robot manipulators", is what the paper compares against; its
 equations are not available here, so this is the restatement defined in
-``shared/reference/baseline-controller.md`` from that paper's three published ingredients
+``docs/background.md`` from that paper's three published ingredients
 -- a nonsingular fast terminal manifold, a fractional-order switching element and an
 adaptive gain.  It is **not** the original.
 

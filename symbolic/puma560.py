@@ -2,7 +2,7 @@
 
 This is the manipulator of the paper's eq. (3), ``M(x) xdd + C(x, xd) xd + G(x) = v``,
 with the wrist locked (links 4-6 lumped into the constants).  Constants and formulas follow
-``shared/reference/puma560-akb.md``, including its erratum: ``M22`` contains ``I12 c3``
+that paper (``docs/background.md``), with one correction: ``M22`` contains ``I12 c3``
 (every public restatement writes ``I12 c2``, which breaks the skew-symmetry of Mdot - 2C).
 
 C(q, qd) is derived from M(q) by Christoffel symbols, so that ``Mdot - 2C`` is
@@ -18,7 +18,7 @@ from .robot import RobotModel
 
 N_JOINTS = 3
 JOINT_NAMES = ("joint1", "joint2", "joint3")
-#: Maximum joint torques (N m), AKB Table 7, joints 1-3 (shared/reference/practice.md).
+#: Maximum joint torques (N m), AKB Table 7, joints 1-3 (docs/background.md).
 TORQUE_LIMIT = (97.6, 186.4, 89.4)
 
 # Inertial constants (kg m^2), AKB Table.

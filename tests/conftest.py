@@ -17,12 +17,36 @@ def paper_python():
     return foptsmc.simulate(backend="python", t_final=10.0, dt=1e-4)
 
 
-# Tests that need a full 10 s scenario from these fixtures are slow (the quick lane,
-# `scripts/test.sh --quick`, deselects them with -m "not slow").
-_SLOW_FIXTURES = {"paper_c", "paper_python"}
+# The quick lane (`scripts/test.sh --quick`, pytest -m "not slow") leaves out: tests that
+# use the 10 s scenarios of the fixtures above (or a whole `foptsmc reproduce`), and the tests that took 8 s or more on the
+# 2-core machine (measured with --durations, 2026-12-18, docs/packaging.md: together 85 % of
+# the not-slow time; the full suite and CI still run them).
+_SLOW_FIXTURES = {"paper_c", "paper_python", "reproduced"}  # reproduced: test_reproduce.py
+_SLOW_TESTS = {
+    "test_fractional.py::test_soe_matches_direct_full_memory_sum",
+    "test_fuzz_python.py::test_trajectory_from_samples",
+    "test_fuzz_python.py::test_controller_step",
+    "test_fuzz_python.py::test_fractional",
+    "test_fuzz_python.py::test_params",
+    "test_sweep.py::test_sweep_through_a_real_dask_scheduler_and_worker",
+    "test_sweep.py::test_same_rows_with_1_and_2_workers_and_in_process",
+    "test_sweep.py::test_interrupted_cli_sweep_resumes",
+    "test_sweep.py::test_montecarlo_on_workers_equals_in_process",
+    "test_sweep.py::test_cli_sweep_writes_results_summary_and_map",
+    "test_practice.py::test_reproduce_practice_option_leaves_the_paper_outputs_unchanged",
+    "test_practice.py::test_cli_reproduce_no_practice",
+    "test_practice.py::test_files_written_and_table_from_the_json",
+    "test_baseline.py::test_c_loop_matches_python_reference_in_the_smooth_phase",
+    "test_scenario.py::test_variant_inputs_are_checked",
+    "test_scenario.py::test_disturbance_scale_needs_uncertainty_terms_to_scale",
+    "test_scenario.py::test_payload_matches_pinocchio",
+    "test_robots.py::test_cache_is_reused_by_a_new_process",
+    "test_cli_package.py::test_montecarlo_keeps_finished_batches_and_resumes",
+}
 
 
 def pytest_collection_modifyitems(config, items):
     for item in items:
-        if _SLOW_FIXTURES & set(getattr(item, "fixturenames", ())):
+        name = f"{item.path.name}::{getattr(item, 'originalname', item.name)}"
+        if name in _SLOW_TESTS or _SLOW_FIXTURES & set(getattr(item, "fixturenames", ())):
             item.add_marker(pytest.mark.slow)

@@ -1,6 +1,6 @@
 """The fractional-derivative engine (C) through foptsmc.FractionalDerivative.
 
-Analytic Riemann-Liouville values (lower terminal 0) from shared/reference/fractional.md.
+Analytic Riemann-Liouville values (lower terminal 0), see docs/background.md.
 Tolerances come from GL's own first-order error.  Write f = f(0) H + g with g(0) = 0 and
 g smooth; then
 

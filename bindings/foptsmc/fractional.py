@@ -1,7 +1,7 @@
 """Fractional derivatives of sampled signals, computed by the C engine.
 
 Riemann-Liouville derivative with lower terminal 0 (paper Definition 1 with b = 0),
-discretised by Gruenwald-Letnikov (see ``shared/reference/fractional.md``):
+discretised by Gruenwald-Letnikov (see ``docs/background.md``):
 
 * ``method="soe"`` (default): full memory at a fixed cost per sample -- an exact window of
   the last ``memory`` samples (default 8) plus a sum of exponentials designed at creation

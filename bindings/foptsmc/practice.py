@@ -1,5 +1,5 @@
 """The practice section of ``foptsmc reproduce``: where the paper's claims hold on a real
-arm, measured (the review in ``shared/reference/practice.md``, reproduced by this code).
+arm, measured (a practice review's figures, reproduced by this code: ``docs/results.md``).
 
 Two studies, both on the PUMA 560 and the paper's trajectory, in C:
 

@@ -107,7 +107,8 @@ def to_markdown(rows: dict, t1: float, t2: float, t_final: float, dt: float) -> 
             ("peak |tau| (N m)", "peak_abs_tau", ".1f"), ("RMS tau (N m)", "rms_tau", ".2f"),
             ("total variation of tau (N m)", "total_variation_tau", ".3e")]
     for label, key, fmt in spec:
-        lines.append(f"| {label} | " + " | ".join(_fmt(rows[n][key], fmt) for n in names) + " |")
+        cell = label.replace("|", "\\|")  # a literal | inside a Markdown table cell
+        lines.append(f"| {cell} | " + " | ".join(_fmt(rows[n][key], fmt) for n in names) + " |")
     bound = {n: (f"{t1 + t2:.4f}" if n == "foptsmc" else "none (finite-time)") for n in names}
     lines.append("| predefined-time bound T1 + T2 (s) | " + " | ".join(bound[n] for n in names)
                  + " |")

@@ -219,7 +219,8 @@ typedef struct fop_frac_config {
     double tolerance;  /* SOE: target relative accuracy of the kernel. 0: default */
 } fop_frac_config;
 
-/* Defaults: SOE, M0 = 64, horizon 3600 s, tolerance 1e-10 (see docs in fractional.hpp). */
+/* Defaults: SOE, M0 = 8 (kFracDefaultWindow), horizon 3600 s, tolerance 1e-10 (see
+ * fractional.hpp). */
 FOP_API void fop_frac_config_default(fop_frac_config *cfg);
 
 typedef struct fop_frac fop_frac;
@@ -276,7 +277,7 @@ FOP_API int fop_foptsmc_params_check(const fop_foptsmc_params *p);
 
 /* ---------------------------------------------------------------------------------------
  * Comparison controller: a restatement of the paper's ref. 31 (adaptive fractional-order
- * nonsingular fast terminal SMC, shared/reference/baseline-controller.md), not the original.
+ * nonsingular fast terminal SMC, docs/background.md), not the original.
  * Valid ranges: k1, k2, kappa1 > 0; 1 < g2 < 2; g1 > g2; kappa0, rho_a >= 0; 0 < alpha < 1.
  */
 typedef struct fop_baseline_params {

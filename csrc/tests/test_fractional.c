@@ -32,7 +32,7 @@ int main(void) {
     fop_frac_config soe;
     fop_frac_config_default(&soe);
     const double h = 1e-4;
-    /* shared/reference/fractional.md: D^0.01 H(1) = 0.9941622992, D^1.01 t^2 (1) = 2.0084086853.
+    /* docs/background.md: D^0.01 H(1) = 0.9941622992, D^1.01 t^2 (1) = 2.0084086853.
      * GL is first order: relative error ~ C h / t; at h = 1e-4, t = 1 the reference reports
      * ~1e-6 (q = 0.01) and ~1e-4 (q = 1.01); tolerances are 5x those. */
     CHECK_CLOSE(run(0.01, 0, &soe, h, 10000, step_fn), 0.9941622992, 5e-6);

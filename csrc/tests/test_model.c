@@ -1,4 +1,5 @@
-/* Model values of shared/reference/puma560-akb.md through the public API. */
+/* Model values of Armstrong, Khatib & Burdick (1986) (docs/background.md) through the
+ * public API. */
 #include <float.h>
 #include "check.h"
 #include "foptsmc.h"
