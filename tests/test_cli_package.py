@@ -95,3 +95,19 @@ def test_c_config_points_at_the_installed_c_package(capsys):
     assert (pathlib.Path(paths["pkgconfig-path"]) / "foptsmc.pc").is_file()
     rc, out, err = _run(capsys, "c-config", "libdir")
     assert rc == 0 and (pathlib.Path(out.strip()) / "libfoptsmc.so").is_file()
+
+
+def test_sweep_workers_ignore_sigint():
+    """The local cluster's workers run worker_setup (a Dask preload) and ignore Ctrl-C, so
+    that only the sweep's own process reports the interruption (one line)."""
+    import subprocess
+    import sys
+    code = ("import signal\nfrom foptsmc.sweep import worker_setup\n"
+            "assert signal.getsignal(signal.SIGINT) is not signal.SIG_IGN\n"
+            "worker_setup.dask_setup(None)\n"
+            "print(signal.getsignal(signal.SIGINT) is signal.SIG_IGN)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True).stdout
+    assert out.strip() == "True"
+    import inspect
+    assert 'preload=["foptsmc.sweep.worker_setup"]' in inspect.getsource(engine._client)

@@ -51,30 +51,13 @@ def _client(workers: int | None, scheduler: str | None):
         client.wait_for_workers(1, timeout=60)
         return client, None
     n = workers or os.cpu_count() or 1
-    # The worker processes start with SIGINT ignored (inherited through exec): Ctrl-C
-    # reaches this process only, which stops the cluster and reports in one line, instead
-    # of every worker and nanny printing its own KeyboardInterrupt traceback.
-    previous = _ignore_sigint()
-    try:
-        cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
-                               dashboard_address=None, silence_logs=logging.ERROR)
-    finally:
-        _restore_sigint(previous)
+    # The worker processes ignore SIGINT (sweep/worker_setup.py, a Dask preload): Ctrl-C
+    # reaches this process, which stops the cluster and reports in one line, instead of
+    # every worker printing a KeyboardInterrupt traceback.
+    cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
+                           dashboard_address=None, silence_logs=logging.ERROR,
+                           preload=["foptsmc.sweep.worker_setup"])
     return Client(cluster), cluster
-
-
-def _ignore_sigint():
-    import signal
-    import threading
-    if threading.current_thread() is not threading.main_thread():
-        return None
-    return signal.signal(signal.SIGINT, signal.SIG_IGN)
-
-
-def _restore_sigint(previous) -> None:
-    if previous is not None:
-        import signal
-        signal.signal(signal.SIGINT, previous)
 
 
 def execute(spec: Spec, out=None, workers: int | None = None, scheduler: str | None = None,
