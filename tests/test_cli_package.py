@@ -111,3 +111,28 @@ def test_sweep_workers_ignore_sigint():
     assert out.strip() == "True"
     import inspect
     assert 'preload=["foptsmc.sweep.worker_setup"]' in inspect.getsource(engine._client)
+
+
+@pytest.mark.skipif(__import__("shutil").which("cmake") is None, reason="needs cmake")
+def test_generated_project_leaves_a_parents_cache_alone(tmp_path, capsys):
+    """add_subdirectory of a `foptsmc codegen` project from a parent without a build type:
+    the parent's CMAKE_BUILD_TYPE stays empty, and the robot's code is still optimised."""
+    import subprocess
+    project = tmp_path / "puma"
+    assert _run(capsys, "codegen", "--robot", "puma560", "--out", str(project))[0] == 0
+    parent = tmp_path / "parent"
+    parent.mkdir()
+    (parent / "CMakeLists.txt").write_text(
+        "cmake_minimum_required(VERSION 3.18)\nproject(parent C)\n"
+        f"add_subdirectory({project.as_posix()} robot)\n")
+    build = tmp_path / "build"
+    cfg = subprocess.run(["cmake", "-S", str(parent), "-B", str(build),
+                          "-DFOPTSMC_ROBOT_EXAMPLE=OFF"],
+                         capture_output=True, text=True, check=True)
+    assert "foptsmc_robot_puma560: no CMAKE_BUILD_TYPE: compiled with -O3 -DNDEBUG" in cfg.stdout
+    cache = (build / "CMakeCache.txt").read_text()
+    line = next(l for l in cache.splitlines() if l.startswith("CMAKE_BUILD_TYPE:"))
+    assert line.endswith("="), line
+    flags = subprocess.run(["cmake", "--build", str(build), "--", "VERBOSE=1"],
+                           capture_output=True, text=True, check=True).stdout
+    assert "-O3" in flags and "-DNDEBUG" in flags
