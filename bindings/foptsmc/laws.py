@@ -12,10 +12,9 @@ import dataclasses
 import math
 import pathlib
 
-import cffi
 
 from . import robot_build
-from ._ffi import ffi, lib
+from ._ffi import ffi, lib, load_function
 from .errors import InvalidInputError, check_create
 
 
@@ -136,20 +135,18 @@ class Law:
 
     def _compiled(self, robot):
         getter = f"fop_law_desc_{robot.name}_{self.name}"
-        law_ffi = cffi.FFI()
-        law_ffi.include(ffi)
-        law_ffi.cdef(f"const fop_law_desc *{getter}(void);")
+        ctype = "const fop_law_desc *(*)(void)"
         # The robot's own library holds the built-in laws it was generated with (foptsmc).
         own = getattr(robot, "_library", None)
         if own is not None and self.is_builtin:
-            handle = law_ffi.dlopen(str(own))
             try:
-                return getattr(handle, getter)(), (law_ffi, handle)
+                handle, fn = load_function(own, getter, ctype)
+                return fn(), (handle, fn)
             except AttributeError:
                 pass
         so = robot_build.law_library_for(self.spec, robot.model, robot.content_hash)
-        handle = law_ffi.dlopen(str(so))
-        return getattr(handle, getter)(), (law_ffi, handle)
+        handle, fn = load_function(so, getter, ctype)
+        return fn(), (handle, fn)
 
     def table(self, robot=None) -> tuple[ParamRow, ...]:
         """The parameter table (for ``robot``, default the PUMA 560 for built-in laws)."""

@@ -108,9 +108,10 @@ def library_path() -> pathlib.Path:
 def _library():
     global _LIB
     if _LIB is None:
+        # An FFI of its own (the package's is out-of-line and cannot be included): the plant
+        # ops pass to the loop as an address.
         mffi = cffi.FFI()
-        mffi.include(ffi)
-        mffi.cdef(_CDEF)
+        mffi.cdef("typedef struct fop_plant_ops fop_plant_ops;" + _CDEF)
         _LIB = (mffi, mffi.dlopen(str(library_path())))
     return _LIB
 
@@ -158,8 +159,8 @@ class MujocoPlant:
         """(cdata fop_mujoco_plant*, owned by the GC, info dict) for ``robot``'s joints at
         controller period ``dt``; InvalidInputError naming what differs."""
         mffi, mlib = _library()
-        names = [ffi.new("char[]", name.encode()) for name in robot.joint_names]
-        array = ffi.new("const char *[]", names)
+        names = [mffi.new("char[]", name.encode()) for name in robot.joint_names]
+        array = mffi.new("const char *[]", names)
         out = mffi.new("fop_mujoco_plant **")
         err = mffi.new("char[]", 1024)
         status = mlib.fop_mujoco_plant_create(str(self.path).encode(), robot.n, array, dt,
@@ -178,7 +179,8 @@ class MujocoPlant:
     def ops(ptr):
         """The fop_plant_ops* of a created plant (for fop_loop_run_ops)."""
         mffi, mlib = _library()
-        return ffi.cast("const fop_plant_ops *", mlib.fop_mujoco_plant_ops(ptr))
+        address = int(mffi.cast("uintptr_t", mlib.fop_mujoco_plant_ops(ptr)))
+        return ffi.cast("const fop_plant_ops *", address)
 
     @staticmethod
     def bench(ptr, q0, qd0, tau, n: int) -> float:
@@ -186,7 +188,7 @@ class MujocoPlant:
         import numpy as np
         mffi, mlib = _library()
         arrays = [np.ascontiguousarray(v, dtype=float) for v in (q0, qd0, tau)]
-        ptrs = [ffi.cast("double *", a.ctypes.data) for a in arrays]
+        ptrs = [mffi.cast("double *", a.ctypes.data) for a in arrays]
         return float(mlib.fop_mujoco_plant_bench(ptr, *ptrs, int(n)))
 
     def __repr__(self) -> str:

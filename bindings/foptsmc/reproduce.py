@@ -147,7 +147,8 @@ def to_markdown(rows: dict, t1: float, t2: float, t_final: float, dt: float) -> 
             ("peak |tau| (N m)", "peak_abs_tau", ".1f"), ("RMS tau (N m)", "rms_tau", ".2f"),
             ("total variation of tau (N m)", "total_variation_tau", ".3e")]
     for label, key, fmt in spec:
-        lines.append(f"| {label} | " + " | ".join(_fmt(rows[n][key], fmt) for n in names) + " |")
+        cell = label.replace("|", "\\|")  # a literal | inside a Markdown table cell
+        lines.append(f"| {cell} | " + " | ".join(_fmt(rows[n][key], fmt) for n in names) + " |")
     bound = {n: (f"{t1 + t2:.4f}" if n == "foptsmc" else
                  "none (exponential)" if n == "computed_torque" else "none (finite-time)")
              for n in names}
@@ -168,7 +169,8 @@ def to_markdown(rows: dict, t1: float, t2: float, t_final: float, dt: float) -> 
 
 
 def figures(runs: dict, out: pathlib.Path, t_bound: float) -> list[pathlib.Path]:
-    import matplotlib
+    from . import _extras
+    matplotlib = _extras.require("matplotlib", "the figures of foptsmc reproduce")
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 

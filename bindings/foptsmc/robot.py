@@ -13,7 +13,7 @@ import pathlib
 import numpy as np
 
 from . import robot_build, robots as _robots
-from ._ffi import as_ptr, ffi, lib
+from ._ffi import as_ptr, ffi, lib, load_function
 from .arrays import vector
 from .errors import FoptsmcError, InvalidInputError, check_create
 
@@ -21,11 +21,8 @@ from .errors import FoptsmcError, InvalidInputError, check_create
 def _symbolic(name: str):
     """The module ``symbolic.<name>``, imported on first use: the symbolic core loads CasADi,
     which only the Python reference, code generation and URDF robots need."""
-    import importlib
-    try:  # installed package
-        return importlib.import_module(f"{__package__}.symbolic.{name}")
-    except ImportError:  # pragma: no cover - source tree
-        return importlib.import_module(f"symbolic.{name}")
+    from . import _extras
+    return _extras.symbolic(name, "a URDF robot (the symbolic core, CasADi)")
 
 
 _LOADED: dict[str, "Robot"] = {}

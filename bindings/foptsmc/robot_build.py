@@ -36,11 +36,8 @@ from .errors import FoptsmcError
 
 def _symbolic_package():
     """symbolic.package, imported on first use (it loads CasADi)."""
-    try:  # installed package
-        from .symbolic import package
-    except ImportError:  # pragma: no cover - source tree
-        from symbolic import package
-    return package
+    from . import _extras
+    return _extras.symbolic("package", "building a URDF robot's C code")
 
 
 def cache_root() -> pathlib.Path:
@@ -117,7 +114,8 @@ def _header_bytes() -> bytes:
 
 def cache_key(source: bytes, options: dict) -> str:
     """SHA-256 (first 20 hex digits) of a robot's inputs."""
-    import casadi as ca
+    from . import _extras
+    ca = _extras.require("casadi", "building a URDF robot's C code")
 
     # Everything that shapes the library: the inputs, the generators (CasADi, adam and its
     # URDF parser, foptsmc's symbolic sources and templates, the runtime header) and the
@@ -285,7 +283,7 @@ def load(model, key: str):
     FoptsmcError names the library and the loader's error if the rebuilt one fails too."""
     import cffi
 
-    from ._ffi import ffi
+    from ._ffi import ffi, load_function
     getter = f"fop_robot_desc_{model.name}"
     last = None
     for attempt in range(2):
@@ -294,12 +292,9 @@ def load(model, key: str):
         if problem is not None:  # changed between the build and now
             last = problem
             continue
-        robot_ffi = cffi.FFI()
-        robot_ffi.include(ffi)
-        robot_ffi.cdef(f"const fop_robot_desc *{getter}(void);")
-        try:
-            handle = robot_ffi.dlopen(str(lib))
-            desc = getattr(handle, getter)()
+        try:  # ctypes' dlopen: the package's ffi is out-of-line and cannot be included
+            handle, fn = load_function(lib, getter, "const fop_robot_desc *(*)(void)")
+            desc = fn()
         except (OSError, AttributeError) as exc:
             last = f"{lib} cannot be loaded: {exc}"
             continue
@@ -309,7 +304,7 @@ def load(model, key: str):
             last = (f"{lib} exports a descriptor with content hash {got!r}, its build "
                     f"recorded {record.get('content_hash')!r}")
             continue
-        return robot_ffi, handle, desc
+        return fn, handle, desc
     raise FoptsmcError(f"the robot library of {model.name} is unusable after a rebuild: {last}")
 
 
@@ -320,7 +315,8 @@ def law_library_file(robot_name: str, law_name: str) -> str:
 def law_cache_key(robot_hash: str, law_content: str) -> str:
     """SHA-256 (first 20 hex digits) of a law package's inputs: the robot's content hash,
     the law's source, the generators and the runtime header (as :func:`cache_key`)."""
-    import casadi as ca
+    from . import _extras
+    ca = _extras.require("casadi", "building a law's C code")
     h = hashlib.sha256()
     for part in (robot_hash.encode(), law_content.encode(), ca.__version__.encode(),
                  _version().encode(), _symbolic_digest().encode(), header_path().read_bytes(),

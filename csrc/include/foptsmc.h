@@ -31,6 +31,34 @@
 
 #include <stddef.h>
 
+/* Version of this header, the same as the library's fop_version() and the Python package's
+ * (pyproject.toml is the one source: CMake reads it there and refuses to configure when
+ * these lines disagree).  ABI policy (docs/packaging.md): while the major version is 0 a
+ * minor release may change the ABI, and the shared library's SONAME is
+ * libfoptsmc.so.0.<minor>; patch releases keep it. */
+#define FOPTSMC_VERSION_MAJOR 0
+#define FOPTSMC_VERSION_MINOR 1
+#define FOPTSMC_VERSION_PATCH 0
+#define FOPTSMC_VERSION_STRING "0.1.0"
+/* One integer for #if comparisons: FOPTSMC_VERSION_NUMBER >= FOPTSMC_VERSION_AT(0, 2, 0). */
+#define FOPTSMC_VERSION_AT(major, minor, patch) ((major) * 10000 + (minor) * 100 + (patch))
+#define FOPTSMC_VERSION_NUMBER \
+    FOPTSMC_VERSION_AT(FOPTSMC_VERSION_MAJOR, FOPTSMC_VERSION_MINOR, FOPTSMC_VERSION_PATCH)
+
+/* FOP_API marks the public C API: the library is compiled with hidden visibility, so that
+ * only these fop_* functions leave libfoptsmc.so or any shared object that embeds
+ * libfoptsmc.a (generated fopgen_*, C++ internals and Eigen stay inside).  A program that
+ * uses the library needs nothing: FOP_API is empty or the default visibility there. */
+#if defined(_WIN32) && defined(FOPTSMC_SHARED_BUILD)
+#define FOP_API __declspec(dllexport)
+#elif defined(_WIN32) && defined(FOPTSMC_SHARED)
+#define FOP_API __declspec(dllimport)
+#elif defined(__GNUC__) || defined(__clang__)
+#define FOP_API __attribute__((visibility("default")))
+#else
+#define FOP_API
+#endif
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -65,13 +93,13 @@ enum { FOP_ROBOT_ABI_VERSION = 4, FOP_LAW_ABI_VERSION = 1 };
 enum { FOP_MAX_LAW_VALUES = 512 };
 
 /* Library version, e.g. "0.1.0". */
-const char *fop_version(void);
+FOP_API const char *fop_version(void);
 /* CasADi version that produced the generated code, e.g. "3.8.2". */
-const char *fop_generated_casadi_version(void);
+FOP_API const char *fop_generated_casadi_version(void);
 /* Short fixed description of a status code. */
-const char *fop_status_string(int status);
+FOP_API const char *fop_status_string(int status);
 /* Detailed message of the last failed create/validate call in this thread ("" if none). */
-const char *fop_last_error(void);
+FOP_API const char *fop_last_error(void);
 
 /* ---------------------------------------------------------------------------------------
  * Robots.  A generated CasADi function, as the code generator emits it (casadi_real =
@@ -173,52 +201,52 @@ typedef struct fop_law_desc {
 } fop_law_desc;
 
 /* The built-in laws of the PUMA 560 ("foptsmc", "baseline", ...), NULL for another name. */
-const fop_law_desc *fop_law_builtin(const char *name);
+FOP_API const fop_law_desc *fop_law_builtin(const char *name);
 /* Number of built-in laws, and the i-th (NULL out of range). */
-int fop_law_builtin_count(void);
-const fop_law_desc *fop_law_builtin_at(int i);
+FOP_API int fop_law_builtin_count(void);
+FOP_API const fop_law_desc *fop_law_builtin_at(int i);
 /* Check a law descriptor on its own (ABI, sizes, table, functions); FOP_OK or FOP_ERR_ROBOT
  * with fop_last_error() naming the problem.  Controllers check it at create. */
-int fop_law_check(const fop_law_desc *law);
+FOP_API int fop_law_check(const fop_law_desc *law);
 /* Introspection (NULL law or row out of range: 0 / NULL / NaN). */
-const char *fop_law_name(const fop_law_desc *law);
-int fop_law_n_params(const fop_law_desc *law);
-int fop_law_n_values(const fop_law_desc *law);
-int fop_law_param_index(const fop_law_desc *law, const char *name);  /* -1 if none */
-const char *fop_law_param_name(const fop_law_desc *law, int row);
-int fop_law_param_size(const fop_law_desc *law, int row);
-double fop_law_param_default(const fop_law_desc *law, int row);
-int fop_law_param_bounds(const fop_law_desc *law, int row, double *lower, double *upper,
+FOP_API const char *fop_law_name(const fop_law_desc *law);
+FOP_API int fop_law_n_params(const fop_law_desc *law);
+FOP_API int fop_law_n_values(const fop_law_desc *law);
+FOP_API int fop_law_param_index(const fop_law_desc *law, const char *name);  /* -1 if none */
+FOP_API const char *fop_law_param_name(const fop_law_desc *law, int row);
+FOP_API int fop_law_param_size(const fop_law_desc *law, int row);
+FOP_API double fop_law_param_default(const fop_law_desc *law, int row);
+FOP_API int fop_law_param_bounds(const fop_law_desc *law, int row, double *lower, double *upper,
                          int *flags);
-const char *fop_law_param_unit(const fop_law_desc *law, int row);
-const char *fop_law_param_doc(const fop_law_desc *law, int row);
+FOP_API const char *fop_law_param_unit(const fop_law_desc *law, int row);
+FOP_API const char *fop_law_param_doc(const fop_law_desc *law, int row);
 /* The defaults as a vector (out: n_values doubles). */
-int fop_law_defaults(const fop_law_desc *law, double *out, int n_out);
+FOP_API int fop_law_defaults(const fop_law_desc *law, double *out, int n_out);
 /* Validate a parameter vector against the table: FOP_OK, or FOP_ERR_SIZE (n != n_values),
  * FOP_ERR_NONFINITE / FOP_ERR_PARAM with fop_last_error() naming the row (and joint). */
-int fop_law_params_check(const fop_law_desc *law, const double *p, int n);
+FOP_API int fop_law_params_check(const fop_law_desc *law, const double *p, int n);
 
 typedef struct fop_robot fop_robot;
 
 /* Check a descriptor (ABI version, nq, every function's inputs and outputs: counts, sizes,
  * dense) and create the immutable robot that controllers and plants share; it keeps `desc`
  * (which must outlive it).  FOP_ERR_ROBOT with fop_last_error() naming the problem. */
-int fop_robot_create(const fop_robot_desc *desc, fop_robot **out);
-void fop_robot_destroy(fop_robot *r);
+FOP_API int fop_robot_create(const fop_robot_desc *desc, fop_robot **out);
+FOP_API void fop_robot_destroy(fop_robot *r);
 /* The built-in PUMA 560 (paper, AKB), valid for the life of the program; never NULL. */
-const fop_robot *fop_robot_puma560(void);
+FOP_API const fop_robot *fop_robot_puma560(void);
 /* The descriptor of the built-in PUMA 560 (for fop_robot_create or inspection). */
-const fop_robot_desc *fop_robot_desc_puma560(void);
-int fop_robot_nq(const fop_robot *r);
-const char *fop_robot_name(const fop_robot *r);
-const fop_robot_desc *fop_robot_desc_of(const fop_robot *r);
+FOP_API const fop_robot_desc *fop_robot_desc_puma560(void);
+FOP_API int fop_robot_nq(const fop_robot *r);
+FOP_API const char *fop_robot_name(const fop_robot *r);
+FOP_API const fop_robot_desc *fop_robot_desc_of(const fop_robot *r);
 /* Model terms through the generated code (for analysis: these allocate scratch memory;
  * controller and plant steps do not).  m: nq * nq column-major; h, g: nq. */
-int fop_robot_mass(const fop_robot *r, const double *q, double *m);
-int fop_robot_bias(const fop_robot *r, const double *q, const double *qd, double *h);
-int fop_robot_gravity(const fop_robot *r, const double *q, double *g);
+FOP_API int fop_robot_mass(const fop_robot *r, const double *q, double *m);
+FOP_API int fop_robot_bias(const fop_robot *r, const double *q, const double *qd, double *h);
+FOP_API int fop_robot_gravity(const fop_robot *r, const double *q, double *g);
 /* FOP_ERR_CONFIG if the robot has no generated C(q, qd) (URDF robots provide h only). */
-int fop_robot_coriolis(const fop_robot *r, const double *q, const double *qd, double *c);
+FOP_API int fop_robot_coriolis(const fop_robot *r, const double *q, const double *qd, double *c);
 
 /* ---------------------------------------------------------------------------------------
  * Desired trajectories: q_d(t), qd_d(t), qdd_d(t) for nq joints.
@@ -226,20 +254,22 @@ int fop_robot_coriolis(const fop_robot *r, const double *q, const double *qd, do
 typedef struct fop_trajectory fop_trajectory;
 
 /* The paper's x_d(t) (Section 4), 3 joints, built in; never NULL. */
-const fop_trajectory *fop_trajectory_paper(void);
+FOP_API const fop_trajectory *fop_trajectory_paper(void);
 /* q_d,i(t) = center_i + amplitude_i sin(omega_i t + phase_i) (generated; exact derivatives).
  * Arrays of nq; phase may be NULL (zeros).  omega in rad/s. */
-int fop_trajectory_create_sinusoid(int nq, const double *center, const double *amplitude,
-                                   const double *omega, const double *phase,
-                                   fop_trajectory **out);
+FOP_API int fop_trajectory_create_sinusoid(int nq, const double *center,
+                                           const double *amplitude,
+                                           const double *omega, const double *phase,
+                                           fop_trajectory **out);
 /* Samples on a uniform grid t_k = t0 + k h, k = 0..n-1 (n >= 2), row-major [n][nq]; all
  * three arrays are required (foptsmc.Trajectory.from_samples computes missing derivatives)
  * and copied.  A time within 1e-9 h of a grid point gets that sample; between samples:
  * cubic Hermite of q (from q, qd) and of qd (from qd, qdd),
  * linear qdd; more than 1e-9 h before t0 / after the last sample: the first / last pose
  * held at rest (qd = qdd = 0). */
-int fop_trajectory_create_samples(int nq, long long n, double t0, double h, const double *q,
-                                  const double *qd, const double *qdd, fop_trajectory **out);
+FOP_API int fop_trajectory_create_samples(int nq, long long n, double t0, double h,
+                                          const double *q, const double *qd, const double *qdd,
+                                          fop_trajectory **out);
 /* A start that does not slam: the reference leaves the arm's state (q0, qd0; qd0 NULL: at
  * rest) and blends into `task` over `duration` s (> 0):
  *   q_ref(t) = (1 - s) (q0 + qd0 t) + s q_task(t),  s = 10 x^3 - 15 x^4 + 6 x^5,
@@ -247,14 +277,14 @@ int fop_trajectory_create_samples(int nq, long long n, double t0, double h, cons
  * continuous to the acceleration, so e(0) = 0 and edot(0) = 0 for a loop that starts at
  * (q0, qd0); from `duration` on it is `task` exactly.  Copies q0, qd0; keeps `task`, which
  * must outlive it.  nq is task's. */
-int fop_trajectory_create_smooth_start(const fop_trajectory *task, const double *q0,
-                                       const double *qd0, double duration,
-                                       fop_trajectory **out);
-void fop_trajectory_destroy(fop_trajectory *tr);
-int fop_trajectory_nq(const fop_trajectory *tr);
+FOP_API int fop_trajectory_create_smooth_start(const fop_trajectory *task, const double *q0,
+                                               const double *qd0, double duration,
+                                               fop_trajectory **out);
+FOP_API void fop_trajectory_destroy(fop_trajectory *tr);
+FOP_API int fop_trajectory_nq(const fop_trajectory *tr);
 /* Never allocates; FOP_ERR_NONFINITE for a non-finite t or result. */
-int fop_trajectory_eval(const fop_trajectory *tr, double t, double *q_des, double *qd_des,
-                        double *qdd_des);
+FOP_API int fop_trajectory_eval(const fop_trajectory *tr, double t, double *q_des, double *qd_des,
+                                double *qdd_des);
 
 /* ---------------------------------------------------------------------------------------
  * Fractional-derivative engine: D^alpha and D^(1+alpha) of a multichannel sampled signal,
@@ -273,34 +303,35 @@ typedef struct fop_frac_config {
     double tolerance;  /* SOE: target relative accuracy of the kernel. 0: default */
 } fop_frac_config;
 
-/* Defaults: SOE, M0 = 64, horizon 3600 s, tolerance 1e-10 (see docs in fractional.hpp). */
-void fop_frac_config_default(fop_frac_config *cfg);
+/* Defaults: SOE, M0 = 8 (kFracDefaultWindow), horizon 3600 s, tolerance 1e-10 (see
+ * fractional.hpp). */
+FOP_API void fop_frac_config_default(fop_frac_config *cfg);
 
 typedef struct fop_frac fop_frac;
 
 /* alpha in (0, 1), dt > 0, 1 <= channels <= 64.  cfg may be NULL (defaults). */
-int fop_frac_create(double alpha, double dt, int channels, const fop_frac_config *cfg,
-                    fop_frac **out);
+FOP_API int fop_frac_create(double alpha, double dt, int channels, const fop_frac_config *cfg,
+                            fop_frac **out);
 /* Feed one sample x[channels]; write D^alpha and/or D^(1+alpha) at it (either may be NULL). */
-int fop_frac_step(fop_frac *f, const double *x, double *d_alpha, double *d_1alpha);
+FOP_API int fop_frac_step(fop_frac *f, const double *x, double *d_alpha, double *d_1alpha);
 /* Feed n samples x[n][channels] (row-major) in one call; outputs [n][channels] (either may
  * be NULL).  Stops at the first invalid sample and returns its status (the samples before
  * it are consumed; *n_done, if given, receives how many). */
-int fop_frac_run(fop_frac *f, const double *x, long long n, double *d_alpha, double *d_1alpha,
-                 long long *n_done);
-void fop_frac_reset(fop_frac *f);
-void fop_frac_destroy(fop_frac *f);
+FOP_API int fop_frac_run(fop_frac *f, const double *x, long long n, double *d_alpha, double *d_1alpha,
+                         long long *n_done);
+FOP_API void fop_frac_reset(fop_frac *f);
+FOP_API void fop_frac_destroy(fop_frac *f);
 /* Samples consumed since create/reset. */
-long long fop_frac_samples(const fop_frac *f);
+FOP_API long long fop_frac_samples(const fop_frac *f);
 /* Number of exponential terms K (0 for GL) and of exact-window taps. */
-int fop_frac_terms(const fop_frac *f);
-int fop_frac_window(const fop_frac *f);
+FOP_API int fop_frac_terms(const fop_frac *f);
+FOP_API int fop_frac_window(const fop_frac *f);
 /* 1 once samples x dt exceeds the SOE design horizon (cfg horizon, default 3600 s): the
  * tail nodes were designed for runs up to the horizon, so past it the accuracy is no longer
  * the designed tolerance (the engine keeps running; call fop_frac_reset to start over).
  * 0 before that, always 0 for GL (no horizon), and 0 for NULL. */
-int fop_frac_past_horizon(const fop_frac *f);
-const char *fop_frac_error(const fop_frac *f);
+FOP_API int fop_frac_past_horizon(const fop_frac *f);
+FOP_API const char *fop_frac_error(const fop_frac *f);
 
 /* ---------------------------------------------------------------------------------------
  * FoPtSMC parameters (paper Table 1 and the bound rho = phi1 + phi2 |x| + phi3 |xd|^2).
@@ -320,17 +351,17 @@ typedef struct fop_foptsmc_params {
     double boundary_layer, error_layer;
 } fop_foptsmc_params;
 
-void fop_foptsmc_params_default(fop_foptsmc_params *p);
+FOP_API void fop_foptsmc_params_default(fop_foptsmc_params *p);
 /* Predefined-time bounds of eq. (20) (T1, sliding phase) and (28) (T2, reaching phase) for
  * n joints (generated from symbolic/foptsmc_law.py). */
-int fop_foptsmc_predefined_time_bound(const fop_foptsmc_params *p, int n, double *t1,
-                                      double *t2);
+FOP_API int fop_foptsmc_predefined_time_bound(const fop_foptsmc_params *p, int n, double *t1,
+                                              double *t2);
 /* FOP_OK, or FOP_ERR_PARAM / FOP_ERR_NONFINITE with fop_last_error() naming the field. */
-int fop_foptsmc_params_check(const fop_foptsmc_params *p);
+FOP_API int fop_foptsmc_params_check(const fop_foptsmc_params *p);
 
 /* ---------------------------------------------------------------------------------------
  * Comparison controller: a restatement of the paper's ref. 31 (adaptive fractional-order
- * nonsingular fast terminal SMC, shared/reference/baseline-controller.md), not the original.
+ * nonsingular fast terminal SMC, docs/background.md), not the original.
  * Valid ranges: k1, k2, kappa1 > 0; 1 < g2 < 2; g1 > g2; kappa0, rho_a >= 0; 0 < alpha < 1.
  */
 typedef struct fop_baseline_params {
@@ -339,8 +370,8 @@ typedef struct fop_baseline_params {
     double alpha;
 } fop_baseline_params;
 
-void fop_baseline_params_default(fop_baseline_params *p);
-int fop_baseline_params_check(const fop_baseline_params *p);
+FOP_API void fop_baseline_params_default(fop_baseline_params *p);
+FOP_API int fop_baseline_params_check(const fop_baseline_params *p);
 
 /* ---------------------------------------------------------------------------------------
  * Controller: call step once per sample period dt (the fractional memory assumes it).
@@ -356,7 +387,7 @@ typedef enum fop_controller_kind { FOP_CONTROLLER_FOPTSMC = 0, FOP_CONTROLLER_BA
  * vector p of n_params values (NULL: the table's defaults; checked against the table), dt
  * and the fractional configuration (NULL: defaults; unused by a law without channels).
  * Allocates everything the controller will use; the law descriptor must outlive it. */
-int fop_controller_create(const fop_robot *robot, const fop_law_desc *law, const double *p,
+FOP_API int fop_controller_create(const fop_robot *robot, const fop_law_desc *law, const double *p,
                           int n_params, double dt, const fop_frac_config *frac,
                           fop_controller **out);
 /* Replace the whole parameter vector between steps: checked against the table first; a
@@ -364,53 +395,60 @@ int fop_controller_create(const fop_robot *robot, const fop_law_desc *law, const
  * (e.g. the baseline's adaptive gain) are kept: the next step continues the run with the new
  * gains.  The engine's order (the FOP_PARAM_ORDER row) cannot change (the engine's design
  * depends on it): a different value is refused with FOP_ERR_PARAM (create a new controller). */
-int fop_controller_set_params(fop_controller *c, const double *p, int n_params);
+FOP_API int fop_controller_set_params(fop_controller *c, const double *p, int n_params);
 /* One row by name: count = 1 (broadcast to a per-joint row) or the row's size; the same
  * checks and guarantees as fop_controller_set_params (cross-row constraints included). */
-int fop_controller_set_param(fop_controller *c, const char *name, const double *values,
+FOP_API int fop_controller_set_param(fop_controller *c, const char *name, const double *values,
                              int count);
 /* Copy the parameter vector out (n >= fop_law_n_values, else FOP_ERR_SIZE). */
-int fop_controller_get_params(const fop_controller *c, double *p, int n);
-const fop_law_desc *fop_controller_law(const fop_controller *c);
+FOP_API int fop_controller_get_params(const fop_controller *c, double *p, int n);
+FOP_API const fop_law_desc *fop_controller_law(const fop_controller *c);
 /* The law state (n values, n >= the law's n_state; FOP_ERR_SIZE otherwise). */
-int fop_controller_state(const fop_controller *c, double *x, int n);
+FOP_API int fop_controller_state(const fop_controller *c, double *x, int n);
 /* Tell the controller the torque the actuators applied for its last step (nq values, e.g.
  * its command after torque limits).  For a law with FOP_LAW_APPLIED_TORQUE (time-delay
  * estimation) this replaces the previous torque in its state; for other laws it does
  * nothing.  Never allocates; FOP_ERR_NULL / FOP_ERR_NONFINITE change nothing.  The closed
  * loops call it at every sample whose command was clipped. */
-int fop_controller_set_applied_torque(fop_controller *c, const double *tau);
+FOP_API int fop_controller_set_applied_torque(fop_controller *c, const double *tau);
 
 /* The compatible API: the typed structs of the two original laws (the same rows as their
  * tables, in order).  For the built-in PUMA 560.  p and frac may be NULL (defaults). */
-int fop_controller_create_foptsmc(const fop_foptsmc_params *p, double dt,
+FOP_API int fop_controller_create_foptsmc(const fop_foptsmc_params *p, double dt,
                                   const fop_frac_config *frac, fop_controller **out);
-int fop_controller_create_baseline(const fop_baseline_params *p, double dt,
+FOP_API int fop_controller_create_baseline(const fop_baseline_params *p, double dt,
                                    const fop_frac_config *frac, fop_controller **out);
 /* For a robot with a built-in law of that name (the PUMA 560; NULL: the PUMA 560); for
  * another robot FOP_ERR_ROBOT: use fop_controller_create with the law generated for it. */
-int fop_controller_create_foptsmc_for(const fop_robot *robot, const fop_foptsmc_params *p,
+FOP_API int fop_controller_create_foptsmc_for(const fop_robot *robot, const fop_foptsmc_params *p,
                                       double dt, const fop_frac_config *frac,
                                       fop_controller **out);
-int fop_controller_create_baseline_for(const fop_robot *robot, const fop_baseline_params *p,
+FOP_API int fop_controller_create_baseline_for(const fop_robot *robot, const fop_baseline_params *p,
                                        double dt, const fop_frac_config *frac,
                                        fop_controller **out);
 /* FOP_CONTROLLER_FOPTSMC / _BASELINE for the laws of those names, _OTHER for any other. */
-int fop_controller_kind_of(const fop_controller *c);
-const fop_robot *fop_controller_robot(const fop_controller *c);
+FOP_API int fop_controller_kind_of(const fop_controller *c);
+FOP_API const fop_robot *fop_controller_robot(const fop_controller *c);
 /* All arrays hold nq values; tau is required, sigma may be NULL and must not overlap tau
  * (FOP_ERR_CONFIG).  sigma receives the controller's sliding variable: sigma of eq. (6) for
  * FoPtSMC, s for the baseline. */
-int fop_controller_step(fop_controller *c, const double *q, const double *qd,
-                        const double *q_des, const double *qd_des, const double *qdd_des,
-                        double *tau, double *sigma);
-void fop_controller_reset(fop_controller *c);
-void fop_controller_destroy(fop_controller *c);
-double fop_controller_dt(const fop_controller *c);
-const char *fop_controller_error(const fop_controller *c);
+FOP_API int fop_controller_step(fop_controller *c, const double *q, const double *qd,
+                                const double *q_des, const double *qd_des, const double *qdd_des,
+                                double *tau, double *sigma);
+/* fop_controller_step with q_des, qd_des, qdd_des = traj at time t (fop_trajectory_eval),
+ * evaluated inside the call: one C call per sample for a controller following its own
+ * trajectory.  FOP_ERR_ROBOT if traj's joint count is not the controller's; trajectory
+ * errors leave the controller's state unchanged, like every failed step. */
+FOP_API int fop_controller_step_traj(fop_controller *c, const fop_trajectory *traj, double t,
+                                     const double *q, const double *qd, double *tau,
+                                     double *sigma);
+FOP_API void fop_controller_reset(fop_controller *c);
+FOP_API void fop_controller_destroy(fop_controller *c);
+FOP_API double fop_controller_dt(const fop_controller *c);
+FOP_API const char *fop_controller_error(const fop_controller *c);
 
 /* The paper's desired trajectory (Section 4) and its derivatives at time t (3 joints). */
-int fop_paper_trajectory(double t, double *q_des, double *qd_des, double *qdd_des);
+FOP_API int fop_paper_trajectory(double t, double *q_des, double *qd_des, double *qdd_des);
 
 /* ---------------------------------------------------------------------------------------
  * Plant: M qdd + h = tau + s v (paper eq. 3; v: the robot's generated uncertainty, for the
@@ -421,22 +459,22 @@ int fop_paper_trajectory(double t, double *q_des, double *qd_des, double *qdd_de
 typedef struct fop_plant fop_plant;
 
 /* For the built-in PUMA 560. */
-int fop_plant_create(fop_plant **out);
+FOP_API int fop_plant_create(fop_plant **out);
 /* For any robot (NULL: the PUMA 560). */
-int fop_plant_create_for(const fop_robot *robot, fop_plant **out);
+FOP_API int fop_plant_create_for(const fop_robot *robot, fop_plant **out);
 /* Advance (q, qd) in place by dt, in `substeps` RK4 steps of dt/substeps. */
-int fop_plant_step(fop_plant *p, double *q, double *qd, const double *tau, double dt,
-                   int substeps);
+FOP_API int fop_plant_step(fop_plant *p, double *q, double *qd, const double *tau, double dt,
+                           int substeps);
 /* qdd = M^-1 (tau + s v - h) at one state, at the plant's clock. */
-int fop_plant_acceleration(fop_plant *p, const double *q, const double *qd,
-                           const double *tau, double *qdd);
-void fop_plant_set_time(fop_plant *p, double t);
-double fop_plant_time(const fop_plant *p);
+FOP_API int fop_plant_acceleration(fop_plant *p, const double *q, const double *qd,
+                                   const double *tau, double *qdd);
+FOP_API void fop_plant_set_time(fop_plant *p, double t);
+FOP_API double fop_plant_time(const fop_plant *p);
 /* Scale of the robot's uncertainty terms (finite; 0 switches them off). */
-int fop_plant_set_disturbance_scale(fop_plant *p, double scale);
-const fop_robot *fop_plant_robot(const fop_plant *p);
-void fop_plant_destroy(fop_plant *p);
-const char *fop_plant_error(const fop_plant *p);
+FOP_API int fop_plant_set_disturbance_scale(fop_plant *p, double scale);
+FOP_API const fop_robot *fop_plant_robot(const fop_plant *p);
+FOP_API void fop_plant_destroy(fop_plant *p);
+FOP_API const char *fop_plant_error(const fop_plant *p);
 
 /* ---------------------------------------------------------------------------------------
  * How the controller meets the arm in the closed loops (fop_loop_*, fop_rt_run): limits on
@@ -497,7 +535,7 @@ typedef struct fop_monitor {
     double peak_speed[FOP_MAX_JOINTS];       /* max |qd_i| */
     double q_min[FOP_MAX_JOINTS], q_max[FOP_MAX_JOINTS];
 } fop_monitor;
-void fop_monitor_init(fop_monitor *m, double t_band, double t_sigma, double sigma_layer,
+FOP_API void fop_monitor_init(fop_monitor *m, double t_band, double t_sigma, double sigma_layer,
                       double band);
 
 typedef struct fop_log {
@@ -513,20 +551,20 @@ typedef struct fop_log {
 
 /* The paper's: 10 s, 1 substep, x(0) = (-0.2, -0.2, -0.2) rad, xd(0) = 0, its trajectory,
  * every sample logged, no torque limit, exact measurements. */
-void fop_loop_config_default(fop_loop_config *cfg);
+FOP_API void fop_loop_config_default(fop_loop_config *cfg);
 /* Number of samples a run of cfg at controller period dt logs (all n_steps + 1 of them for
  * log_every = 1), or -1 if t_final, dt or log_every is invalid. */
-long long fop_loop_samples(const fop_loop_config *cfg, double dt);
+FOP_API long long fop_loop_samples(const fop_loop_config *cfg, double dt);
 /* Number of samples the run has (n_steps + 1, whatever log_every), or -1. */
-long long fop_loop_steps(const fop_loop_config *cfg, double dt);
+FOP_API long long fop_loop_steps(const fop_loop_config *cfg, double dt);
 /* Resets the controller (a fresh run from t = 0 with zero fractional history) and the
  * plant's clock, then runs; controller, plant and trajectory must have the same nq (they
  * may be different robots of that size: a plant that differs from the controller's model
  * is how model error is studied).
  * *n_written receives the number of samples logged (also on error: the log is valid up to
  * there).  On error the message is in fop_last_error(). */
-int fop_loop_run(fop_controller *c, fop_plant *p, const fop_loop_config *cfg, fop_log *log,
-                 long long *n_written);
+FOP_API int fop_loop_run(fop_controller *c, fop_plant *p, const fop_loop_config *cfg, fop_log *log,
+                         long long *n_written);
 
 /* The same run advanced in chunks, for long runs in bounded memory: create resets the
  * controller and the plant's clock and sets the state to cfg's q0, qd0 (it copies cfg and
@@ -535,8 +573,8 @@ int fop_loop_run(fop_controller *c, fop_plant *p, const fop_loop_config *cfg, fo
  * adds to nothing else; a run advanced in chunks gives the same samples, bit for bit, as
  * fop_loop_run.  Only create allocates.  Do not step c or p yourself between advances. */
 typedef struct fop_loop fop_loop;
-int fop_loop_create(fop_controller *c, fop_plant *p, const fop_loop_config *cfg,
-                    fop_loop **out);
+FOP_API int fop_loop_create(fop_controller *c, fop_plant *p, const fop_loop_config *cfg,
+                            fop_loop **out);
 /* Process up to max_samples samples (fewer at the end of the run; 0 once it is done).
  * log may be NULL; its capacity must hold the samples due in the chunk (at most
  * ceil(max_samples / log_every)).  *n_done (optional): samples processed; *n_written:
@@ -545,18 +583,18 @@ int fop_loop_create(fop_controller *c, fop_plant *p, const fop_loop_config *cfg,
  * the chunk: FOP_ERR_SIZE) processes nothing and leaves the loop usable; a failure inside
  * the run (a non-finite state or torque) stops the loop for good (every later call returns
  * FOP_ERR_CONFIG).  Message in fop_loop_error(). */
-int fop_loop_advance(fop_loop *l, long long max_samples, fop_log *log, long long *n_done,
-                     long long *n_written);
+FOP_API int fop_loop_advance(fop_loop *l, long long max_samples, fop_log *log, long long *n_done,
+                             long long *n_written);
 /* Samples processed so far, and samples the run has in all. */
-long long fop_loop_position(const fop_loop *l);
-long long fop_loop_length(const fop_loop *l);
+FOP_API long long fop_loop_position(const fop_loop *l);
+FOP_API long long fop_loop_length(const fop_loop *l);
 /* State at the next sample to process (t = position x dt), or at the last sample once the
  * run is done; q and qd hold nq values (either may be NULL). */
-int fop_loop_state(const fop_loop *l, double *t, double *q, double *qd);
+FOP_API int fop_loop_state(const fop_loop *l, double *t, double *q, double *qd);
 /* 1 once a failure inside the run has stopped the loop (0 otherwise, and for NULL). */
-int fop_loop_failed(const fop_loop *l);
-void fop_loop_destroy(fop_loop *l);
-const char *fop_loop_error(const fop_loop *l);
+FOP_API int fop_loop_failed(const fop_loop *l);
+FOP_API void fop_loop_destroy(fop_loop *l);
+FOP_API const char *fop_loop_error(const fop_loop *l);
 
 /* ---------------------------------------------------------------------------------------
  * External plants: the same loops (fop_loop_run, fop_loop_create/advance: torque limits,
@@ -576,33 +614,33 @@ typedef struct fop_plant_ops {
     int (*advance)(void *ctx, double t, double dt, const double *tau, double *q, double *qd);
     const char *(*error)(void *ctx);
 } fop_plant_ops;
-int fop_loop_run_ops(fop_controller *c, const fop_plant_ops *plant, const fop_loop_config *cfg,
+FOP_API int fop_loop_run_ops(fop_controller *c, const fop_plant_ops *plant, const fop_loop_config *cfg,
                      fop_log *log, long long *n_written);
-int fop_loop_create_ops(fop_controller *c, const fop_plant_ops *plant,
+FOP_API int fop_loop_create_ops(fop_controller *c, const fop_plant_ops *plant,
                         const fop_loop_config *cfg, fop_loop **out);
 
 /* ---------------------------------------------------------------------------------------
  * Model (generated code) of the built-in PUMA 560: M(q), C(q, qd), G(q) (3 joints).
  */
-int fop_model_mass(const double *q, double *m);
-int fop_model_coriolis(const double *q, const double *qd, double *c);
-int fop_model_gravity(const double *q, double *g);
+FOP_API int fop_model_mass(const double *q, double *m);
+FOP_API int fop_model_coriolis(const double *q, const double *qd, double *c);
+FOP_API int fop_model_gravity(const double *q, double *g);
 
 /* ---------------------------------------------------------------------------------------
  * Timing (benchmarks; not for use inside a control loop).
  */
 
 /* Compiler, flags, Eigen version and build type this library was built with. */
-const char *fop_build_info(void);
+FOP_API const char *fop_build_info(void);
 /* Median cost (ns) of one clock_gettime(CLOCK_MONOTONIC) pair, over n calls (capped at 10^7;
  * -1 if the buffer cannot be allocated). */
-double fop_bench_timer_overhead(long long n);
+FOP_API double fop_bench_timer_overhead(long long n);
 /* Closed loop on cfg's trajectory for n cycles from cfg's initial state, through the loop
  * core of fop_loop_run (cfg->io: torque limits, noise, quantisation), timing every
  * controller step and every plant step (RK4, cfg->substeps) separately with
  * CLOCK_MONOTONIC; ctl_ns and plant_ns receive n values each (either may be NULL). */
-int fop_bench_loop(fop_controller *c, fop_plant *p, const fop_loop_config *cfg, long long n,
-                   long long *ctl_ns, long long *plant_ns);
+FOP_API int fop_bench_loop(fop_controller *c, fop_plant *p, const fop_loop_config *cfg, long long n,
+                           long long *ctl_ns, long long *plant_ns);
 /* Where a step's time goes: the closed loop of fop_bench_loop is run for n cycles and
  * recorded (allocates), then each part is replayed alone, `passes` times, over blocks of
  * 1024 recorded cycles (10 times each), timed in groups of 16 cycles; out[FOP_BENCH_PARTS]
@@ -622,8 +660,8 @@ enum {
     FOP_BENCH_PLANT_TERMS = 4, FOP_BENCH_PLANT_SOLVE = 5, FOP_BENCH_PLANT_STEP = 6,
     FOP_BENCH_PARTS = 7
 };
-int fop_bench_breakdown(fop_controller *c, fop_plant *p, const fop_loop_config *cfg,
-                        long long n, int passes, double *out);
+FOP_API int fop_bench_breakdown(fop_controller *c, fop_plant *p, const fop_loop_config *cfg,
+                                long long n, int passes, double *out);
 
 /* ---------------------------------------------------------------------------------------
  * Wall-clock real-time loop: the controller against the simulated plant at a fixed period,
@@ -652,12 +690,12 @@ typedef struct fop_rt_result {
 } fop_rt_result;
 
 /* 10 kHz, 1e5 cycles, SCHED_FIFO 80 and mlockall requested, the paper's x(0) and x_d. */
-void fop_rt_config_default(fop_rt_config *cfg);
+FOP_API void fop_rt_config_default(fop_rt_config *cfg);
 /* wake_ns[k]: wake-up latency of cycle k (actual wake-up minus its deadline);
  * compute_ns[k]: controller + plant time of cycle k.  Both hold cfg->cycles values and may
  * be NULL.  The controller is reset first; the plant starts at cfg's q0, qd0. */
-int fop_rt_run(fop_controller *c, fop_plant *p, const fop_rt_config *cfg, fop_rt_result *out,
-               long long *wake_ns, long long *compute_ns);
+FOP_API int fop_rt_run(fop_controller *c, fop_plant *p, const fop_rt_config *cfg, fop_rt_result *out,
+                       long long *wake_ns, long long *compute_ns);
 
 /* --- cffi-end --- */
 
