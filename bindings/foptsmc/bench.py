@@ -129,6 +129,30 @@ def bench_robot_steps(robot, n: int, dt: float = 1e-4, controller: str = "foptsm
     return out
 
 
+def bench_laws(robots=("puma560", "panda"), laws=None, n: int = 50_000,
+               rounds: int = 5) -> dict:
+    """Controller step latency (ns) of each law on each robot (``fop_bench_loop`` on the
+    robot's default trajectory), the laws alternated over ``rounds`` rounds in one run;
+    per law the median over rounds of each round's median, and its ratio to ``foptsmc``'s
+    on the same robot (the comparison the issue asks for: a law's cost in one run)."""
+    from .laws import laws as _laws
+
+    names = tuple(laws) if laws else tuple(_laws())
+    out = {}
+    for robot in robots:
+        medians = {name: [] for name in names}
+        for _ in range(rounds):
+            for name in names:
+                r = bench_robot_steps(robot, n, controller=name, warm=5000)
+                medians[name].append(r["controller_step_ns"]["median"])
+        rows = {name: float(np.median(v)) for name, v in medians.items()}
+        ref = rows.get("foptsmc")
+        out[str(robot)] = {name: {"controller_step_ns_median": v, "rounds": medians[name],
+                                  "ratio_to_foptsmc": (v / ref) if ref else None}
+                           for name, v in rows.items()}
+    return out
+
+
 def bench_robots(names, n: int, puma_c: dict | None = None, progress: bool = True) -> dict:
     """``{name: bench_robot_steps(...)}`` for each robot, the PUMA 560 always included
     (from ``puma_c``, the ``"c"`` section, if given), each with ``controller_step_ratio``:
