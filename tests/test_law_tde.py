@@ -78,8 +78,8 @@ def test_applied_torque_enters_the_estimate():
 # smooth start (1 s) from 0.2 rad off the task's start.
 
 ARMS = {  # MJCF, effort limits (N m), payload position in the last link, task amplitude
-    "panda": ("tests/data/mjcf/panda.xml", [87.0] * 4 + [12.0] * 3, (0.0, 0.0, 0.107), 0.3),
-    "ur5": ("tests/data/mjcf/ur5e.xml", [150.0] * 3 + [28.0] * 3, (0.0, 0.1, 0.0), 0.2),
+    "panda": ("panda", [87.0] * 4 + [12.0] * 3, (0.0, 0.0, 0.107), 0.3),
+    "ur5": ("ur5e", [150.0] * 3 + [28.0] * 3, (0.0, 0.1, 0.0), 0.2),
 }
 BLEND = 1.0
 
@@ -90,7 +90,8 @@ def mujoco_runs(tmp_path_factory):
     from foptsmc.mujoco_variant import write_variant
 
     out = {}
-    for arm, (path, limit, payload_pos, amplitude) in ARMS.items():
+    for arm, (mjcf, limit, payload_pos, amplitude) in ARMS.items():
+        path = foptsmc.robots.mjcf_path(mjcf)
         urdf = Robot.builtin(arm)
         own = Robot.from_mjcf(path)
         folder = tmp_path_factory.mktemp(arm)

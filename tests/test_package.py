@@ -143,23 +143,6 @@ def test_step_returns_a_new_array_and_names_nonfinite():
         ctl.step(0.0, [0.1, 0.2, 0.3], [0, 0, 0], [0, 0, 0], [np.nan, 0, 0], [0, 0, 0])
 
 
-def test_step_cost_against_bare_cffi_call():
-    """The Python step is a small multiple of the cheapest cffi call (target 25x; asserted
-    loosely, 60x, since shared machines are noisy)."""
-    import time
-
-    from foptsmc._ffi import lib
-    ctl = foptsmc.Controller()
-    q, z = np.array([0.1, 0.2, 0.3]), np.zeros(3)
-
-    def best(fn, n=2000, repeat=7):
-        out = []
-        for _ in range(repeat):
-            t0 = time.perf_counter_ns()
-            for _ in range(n):
-                fn()
-            out.append((time.perf_counter_ns() - t0) / n)
-        return min(out)
-    step = best(lambda: ctl.step(0.0, q, z, q, z, z))
-    bare = best(lambda: lib.fop_version())
-    assert step / bare < 60, (step, bare)
+# The cost of Controller.step against a bare cffi call is measured by a benchmark, not
+# asserted here (a timing on a shared machine is not a correctness check):
+# scripts/bench_step.py writes build/bench_step.json; docs/packaging.md has its figures.
