@@ -11,7 +11,9 @@ endforeach()
 add_executable(fuzz_c_api fuzz_c_api.c)
 target_link_libraries(fuzz_c_api PRIVATE foptsmc_static)
 add_test(NAME fuzz_c_api COMMAND fuzz_c_api)
-set_tests_properties(fuzz_c_api PROPERTIES TIMEOUT 120)
+# The limit is a watchdog against a hang, not a timing: under ASan + UBSan on a busy 2-core
+# machine the 10^4 cases took 292 s (2026-12-18), so it is generous.
+set_tests_properties(fuzz_c_api PROPERTIES TIMEOUT 900)
 
 # The allocation counter interposes malloc; sanitizers interpose it too, so it is built
 # only in the plain configuration.
