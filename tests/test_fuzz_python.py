@@ -498,10 +498,13 @@ def test_sweep_load(key, value):
     if wrong_type:
         return refused(_sweep.load, raw, allowed=allowed)
     CALLS[0] += 1
+    a, b = OUTCOMES.get("load", (0, 0))
     try:
         spec = _sweep.load(raw)
     except allowed:
+        OUTCOMES["load"] = a, b + 1
         return
+    OUTCOMES["load"] = a + 1, b
     plan = _sweep.expand(spec)
     assert plan.runs <= _sweep.spec.MAX_RUNS
     assert plan.runs == _sweep.spec.count_runs(spec.data["controllers"], spec.data["axes"],

@@ -237,3 +237,18 @@ def test_version_with_extra_arguments_is_an_error(capsys):
     with pytest.raises(SystemExit) as exc:
         cli.main(["--version"])
     assert exc.value.code == 0
+
+
+def test_batch_with_a_bad_byte_in_its_schema_says_to_delete_it(tmp_path):
+    """Found by the fuzz of issue 21 (scale 10): a batch file with byte 0x80 written at
+    offset 259 (a column name in the footer) made pyarrow raise UnicodeDecodeError, not a
+    SweepError."""
+    s = sweep.load(_spec(t_final=[0.01]))
+    store = Store(tmp_path / "out", s).open()
+    store.batch_dir.mkdir(parents=True, exist_ok=True)
+    store.write(0, {"run": np.arange(3, dtype=np.int64), "value": np.array([0.1, 0.2, 0.3])})
+    data = bytearray(store.path(0).read_bytes())
+    data[259:260] = b"\x80"
+    store.path(0).write_bytes(bytes(data))
+    with pytest.raises(SweepError, match="delete it"):
+        store.done()

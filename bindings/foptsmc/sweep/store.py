@@ -100,7 +100,7 @@ class Store:
                 continue
             try:
                 pq.read_metadata(p)
-            except (OSError, pa.ArrowException) as exc:
+            except Exception as exc:  # Arrow, OS, and UnicodeDecodeError (found by fuzzing)
                 raise _corrupt(p, exc) from None
             out.add(b)
         return out
@@ -121,7 +121,7 @@ class Store:
         for b in range(batches):
             try:
                 tables.append(pq.read_table(self.path(b)))
-            except (OSError, pa.ArrowException) as exc:
+            except Exception as exc:  # whatever a damaged file makes the reader raise
                 raise _corrupt(self.path(b), exc) from None
         return pa.concat_tables(tables).sort_by("run")
 
