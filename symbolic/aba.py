@@ -17,8 +17,9 @@ transforms are written with the joint's 3 x 3 rotation R and offset r, so that t
 a joint's rotation (a handful of terms in cos q, sin q) and of the constant offsets are
 folded away, where a dense 6 x 6 transform would multiply them.
 
-For node i (link i and the joint j from its parent p; S = [z; 0] for a revolute joint of
-axis z, nothing for a fixed joint; ``X`` the motion transform from p to i)::
+Links welded by fixed joints are merged, as constants, into the body of their moving parent
+(:func:`_bodies`).  For body i (the joint j from its parent body p, S = [z; 0] for its
+revolute axis z; ``X`` the motion transform from p to i)::
 
     pass 1 (root to tips)   v_i = X v_p + S qd_j,   c_i = v_i x S qd_j,
                             I^A_i = I_i,            p^A_i = v_i x* I_i v_i
