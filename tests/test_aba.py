@@ -180,6 +180,7 @@ def test_c_plant_acceleration_is_the_forward_dynamics():
         assert _rel(qdd, solve(q, qd, tau)) <= TOL
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", ["ur5", "panda"])
 def test_closed_loop_against_todays_plant(name):
     """The C loop with the forward-dynamics plant against the Python reference whose plant
