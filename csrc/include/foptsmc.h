@@ -485,6 +485,7 @@ typedef struct fop_monitor {
     double abs_e0[FOP_MAX_JOINTS];           /* |e_i| at the first sample */
     double peak_speed[FOP_MAX_JOINTS];       /* max |qd_i| */
     double q_min[FOP_MAX_JOINTS], q_max[FOP_MAX_JOINTS];
+    int reached;         /* out: joints whose sigma has reached its layer */
 } fop_monitor;
 void fop_monitor_init(fop_monitor *m, double t_band, double t_sigma, double sigma_layer,
                       double band);
