@@ -71,7 +71,8 @@ def test_wheel_tag_and_licence():
     assert "Root-Is-Purelib: false" in wheel  # a platform wheel: it holds libfoptsmc.so
     meta = dist.metadata
     # MIT (the project) and the licences of the shipped URDFs, whose texts are shipped too.
-    assert meta["License-Expression"] == "MIT AND BSD-2-Clause AND Apache-2.0"
+    # The shipped MJCF arms added the UR5e model's BSD-3-Clause.
+    assert meta["License-Expression"] == "MIT AND BSD-2-Clause AND BSD-3-Clause AND Apache-2.0"
     files = meta.get_all("License-File") or []
     assert "LICENSE" in files, files
     assert any(f.endswith("LICENSE-example-robot-data") for f in files), files
