@@ -242,23 +242,21 @@ def test_failed_runs_are_rows_not_crashes():
 
 
 def test_future_options_are_passed_through(monkeypatch):
-    """With a simulate() that has the options of issue 9, every axis reaches it as its
-    keyword (checked with a stand-in that records them and runs the real one)."""
+    """Every option axis reaches simulate() in the run's foptsmc.LoopOptions (checked with a
+    stand-in that records them and runs the real one)."""
     seen = []
     real = foptsmc.simulate
 
-    def newer(controller="foptsmc", backend="c", t_final=10.0, dt=1e-4, q0=None, qd0=None,
-              params=None, substeps=1, fractional=None, progress=False, robot=None,
-              trajectory=None, torque_limit=None, disturbance_scale=1.0, noise_std=0.0,
-              quantization=None, seed=None, log_every=1):
-        seen.append({"torque_limit": torque_limit, "disturbance_scale": disturbance_scale,
-                     "noise_std": noise_std, "seed": seed})
-        return real(controller, backend, t_final, dt, q0, qd0, params, substeps, fractional,
-                    progress, robot, trajectory)
+    def newer(controller="foptsmc", q0=None, qd0=None, params=None, robot=None,
+              trajectory=None, options=None):
+        assert isinstance(options, foptsmc.LoopOptions)
+        seen.append({"torque_limit": options.torque_limit,
+                     "disturbance_scale": options.disturbance_scale,
+                     "noise_std": options.noise_std, "seed": options.seed})
+        return real(controller, q0=q0, qd0=qd0, params=params, robot=robot,
+                    trajectory=trajectory, t_final=options.t_final, dt=options.dt)
 
     monkeypatch.setattr(sweep_run, "simulate", newer)
-    monkeypatch.setattr(sweep_spec, "simulate_options",
-                        lambda: set(inspect.signature(newer).parameters))
     spec = small(run={"t_final": 0.2, "dt": 1e-4, "torque_limit": "robot"},
                  axes={"torque_limit_scale": [0.5, 1.0], "disturbance_scale": [2.0],
                        "noise_std": [[1e-4, 1e-3]]})

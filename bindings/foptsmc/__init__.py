@@ -8,6 +8,8 @@ Public API:
 * :class:`Trajectory` -- desired trajectories: the paper's, sinusoids, sampled;
 * :class:`Controller` -- the controller step, in C;
 * :func:`simulate` -- a closed loop (default: the paper's), in C or in the Python reference;
+  :class:`Loop` -- the same run advanced in chunks; :class:`LoopOptions` -- their loop
+  options (dt, torque limits, noise, plant, ...) in one object;
 * :func:`predefined_time_bound` -- (T1, T2) of eq. (20) and (28);
   :func:`gains_for_settling_time` -- the inverse: gains for a chosen (T1, T2);
 * :class:`BaselineParams` -- the comparison controller (a restatement of ref. 31);
@@ -28,6 +30,7 @@ from .errors import FoptsmcError, InvalidInputError
 from .fractional import FractionalDerivative
 from .laws import Law, laws
 from .loop import Loop
+from .loop_options import LoopOptions
 from .mujoco_plant import MujocoPlant
 from .params import BaselineParams, FoPtSMCParams, gains_for_settling_time, predefined_time_bound
 from .robot import Robot
@@ -54,7 +57,7 @@ __all__ = [
     "MujocoPlant",
     "Law", "laws",
     "BaselineParams", "Controller", "FoPtSMCParams", "gains_for_settling_time", "FoptsmcError", "FractionalDerivative",
-    "InvalidInputError", "Loop", "Robot", "SimulationResult", "Trajectory", "model",
+    "InvalidInputError", "Loop", "LoopOptions", "Robot", "SimulationResult", "Trajectory", "model",
     "predefined_time_bound", "simulate",
     "__version__",
 ]

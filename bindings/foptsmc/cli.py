@@ -321,8 +321,6 @@ def _cmd_run_text(args) -> int:
     paper = robot.key == "builtin"  # the PUMA 560 on the paper's trajectory
     params = foptsmc.FoPtSMCParams()
     scenario = _scenario_options(args, robot)
-    if mujoco_plant is not None:
-        scenario["plant"] = mujoco_plant
     law_obj, law_params = _law_args(args)
     if args.controller == "foptsmc" and (args.boundary_layer or args.error_layer):
         params = params.replace(boundary_layer=args.boundary_layer,
@@ -337,11 +335,13 @@ def _cmd_run_text(args) -> int:
     if t_final is None:
         t_final = 10.0 if paper else max(5.0, 1.5 * bound)
     trajectory = robot.default_trajectory()
+    options = foptsmc.LoopOptions(dt=args.dt, t_final=t_final, plant=mujoco_plant,
+                                  **scenario)
     t0 = time.perf_counter()
-    res = foptsmc.simulate(controller=law_obj, backend=args.backend, t_final=t_final,
-                           dt=args.dt, robot=robot, trajectory=trajectory,
+    res = foptsmc.simulate(controller=law_obj, backend=args.backend, robot=robot,
+                           trajectory=trajectory,
                            params=params if args.controller == "foptsmc" else (law_params or None),
-                           progress=args.backend == "python" and _progress(), **scenario)
+                           progress=args.backend == "python" and _progress(), options=options)
     wall = time.perf_counter() - t0
     n_samples = len(res.t)
     if res.log_every > 1:  # the run's samples, of which n_samples were logged
@@ -392,7 +392,7 @@ def _cmd_run_text(args) -> int:
     else:
         print(f"  max |e| for t >= T1 + T2: n/a (t_final < T1 + T2)")
     print("  peak |tau| (N m): " + "  ".join(f"{v:.1f}" for v in peak))
-    _print_scenario(res, {k: v for k, v in scenario.items() if k != "plant"}, params)
+    _print_scenario(res, scenario, params)
     user_limit = res.options.get("torque_limit")
     limits = user_limit if user_limit is not None else robot.torque_limit
     for i, (jn, v) in enumerate(zip(robot.joint_names, peak)):
@@ -438,11 +438,14 @@ def _cmd_run_text(args) -> int:
     return 0
 
 
-def _torque_limit(values, robot):
-    """--torque-limit: None, 'robot' (the robot's URDF / AKB limits) or 1 or n numbers."""
+def _torque_limit(values, robot, keep_robot: bool = False):
+    """--torque-limit: None, 'robot' (the robot's URDF / AKB limits; kept as the word with
+    ``keep_robot``, for :class:`foptsmc.LoopOptions` to resolve) or 1 or n numbers."""
     if values is None:
         return None
     if len(values) == 1 and values[0].lower() == "robot":
+        if keep_robot:  # resolved by LoopOptions, once
+            return "robot"
         if robot.torque_limit is None:
             raise CLIError(f"--torque-limit robot: robot {robot.name} has no torque limits")
         return np.array(robot.torque_limit, dtype=float)
@@ -458,9 +461,10 @@ def _torque_limit(values, robot):
 
 
 def _scenario_options(args, robot) -> dict:
-    """simulate()'s real-arm options from run's flags (only those given)."""
+    """The real-arm loop options (:class:`foptsmc.LoopOptions` fields) of run's flags,
+    only those given."""
     opts = {}
-    lim = _torque_limit(args.torque_limit, robot)
+    lim = _torque_limit(args.torque_limit, robot, keep_robot=True)
     if lim is not None:
         opts["torque_limit"] = lim
     if args.disturbance_scale != 1.0:
@@ -485,9 +489,9 @@ def _print_scenario(res, scenario, params) -> None:
                              or getattr(params, "error_layer", 0)):
         return
     parts = []
-    if "torque_limit" in scenario:
-        parts.append("torque limit " + " / ".join(_fmt(v) for v in scenario["torque_limit"])
-                     + " N m")
+    if "torque_limit" in scenario:  # as resolved for the run (numbers, or the robot's)
+        parts.append("torque limit " + " / ".join(
+            _fmt(v) for v in res.loop_options.torque_limit) + " N m")
     if getattr(params, "boundary_layer", 0) or getattr(params, "error_layer", 0):
         parts.append(f"boundary layer {params.boundary_layer:g}, error layer "
                      f"{params.error_layer:g}")

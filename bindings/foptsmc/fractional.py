@@ -119,8 +119,6 @@ class FractionalDerivative:
     def past_horizon(self) -> bool:
         """True once the SOE engine has run past the horizon it was designed for (its
         kernel accuracy is no longer guaranteed); always False for GL."""
-        if not hasattr(lib, "fop_frac_past_horizon"):  # a C library without the query
-            return False
         return bool(lib.fop_frac_past_horizon(self._ptr))
 
     @property

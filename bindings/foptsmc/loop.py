@@ -8,13 +8,15 @@ from ._ffi import as_ptr, ffi, lib
 from .arrays import check_memory, integer
 from .controller import create_c_controller
 from .errors import FoptsmcError, check_create, raise_for_status
+from .loop_options import UNSET, LoopOptions
 from .simulate import (LOGGED, SimulationResult, _is_mujoco, create_c_plant, log_bytes,
-                       prepare)
+                       scenario)
 
 
 class Loop:
-    """One run of :func:`foptsmc.simulate`'s scenario (same arguments, C backend), advanced
-    chunk by chunk::
+    """One run of :func:`foptsmc.simulate`'s scenario (same arguments, C backend; the loop
+    options as keywords or ``options=``, see :class:`foptsmc.LoopOptions`), advanced chunk
+    by chunk::
 
         loop = foptsmc.Loop(t_final=1000.0, log_every=100, torque_limit=...)
         while not loop.done:
@@ -26,17 +28,23 @@ class Loop:
     state at the next sample.  Memory is the chunk's, whatever the run's length.
     """
 
-    def __init__(self, controller: str = "foptsmc", t_final: float = 10.0, dt: float = 1e-4,
-                 q0=None, qd0=None, params=None, substeps: int = 1,
-                 fractional: dict | None = None, robot=None, trajectory=None, *,
-                 torque_limit=None, disturbance_scale: float = 1.0, noise_std=0.0,
-                 quantization=None, seed=None, log_every: int = 1, plant=None):
-        self._sc = sc = prepare(dt, t_final, q0, qd0, substeps, robot, trajectory,
-                                torque_limit, disturbance_scale, noise_std, quantization,
-                                seed, log_every, plant)
+    def __init__(self, controller: str = "foptsmc", t_final: float = UNSET,
+                 dt: float = UNSET, q0=None, qd0=None, params=None, substeps: int = UNSET,
+                 fractional: dict | None = UNSET, robot=None, trajectory=None, *,
+                 torque_limit=UNSET, disturbance_scale: float = UNSET, noise_std=UNSET,
+                 quantization=UNSET, seed=UNSET, log_every: int = UNSET, plant=UNSET,
+                 options: LoopOptions | None = None):
+        options = LoopOptions.merge(options, "Loop()", t_final=t_final, dt=dt,
+                                    substeps=substeps, fractional=fractional,
+                                    torque_limit=torque_limit,
+                                    disturbance_scale=disturbance_scale,
+                                    noise_std=noise_std, quantization=quantization,
+                                    seed=seed, log_every=log_every, plant=plant)
+        self._sc = sc = scenario(robot, trajectory, q0, qd0, options)
+        self.options = options
         self.controller = controller
-        self._ctl, self.params = create_c_controller(controller, params, sc.dt, fractional,
-                                                     sc.robot)
+        self._ctl, self.params = create_c_controller(controller, params, sc.dt,
+                                                     sc.fractional, sc.robot)
         cfg, self._keep = sc.c_config()
         out = ffi.new("fop_loop **")
         self._mujoco = None
@@ -118,7 +126,7 @@ class Loop:
                                 log_every=every, plant=sc.plant.name,
                                 options=dict(sc.options(), **({"mujoco": self._mujoco}
                                                               if self._mujoco else {})),
-                                guarantee=self.guarantee,
+                                guarantee=self.guarantee, loop_options=sc.loop,
                                 **{k: out[k] for k in LOGGED})
 
     @property

@@ -35,13 +35,36 @@ def draw_initial_conditions(n: int, seed: int, q_spread: float = Q_SPREAD,
     return q0, qd0
 
 
-def spec(n: int = 200, seed: int = 1, band: float = 1e-3, t_final: float = 6.0,
-         dt: float = 1e-4, params: FoPtSMCParams | None = None,
-         baseline: BaselineParams | None = None, batch_size: int = 8) -> dict:
+T_FINAL, DT = 6.0, 1e-4
+
+
+def _loop(t_final, dt, options):
+    """The study's loop options: ``options`` (a :class:`foptsmc.LoopOptions`) or
+    t_final / dt (default 6 s at 1e-4 s) -- not both."""
+    from .loop_options import LoopOptions
+    if options is None:
+        return LoopOptions(t_final=T_FINAL if t_final is None else t_final,
+                           dt=DT if dt is None else dt)
+    if t_final is not None or dt is not None:
+        raise ValueError("give t_final / dt or options=LoopOptions(...), not both")
+    if not isinstance(options, LoopOptions):
+        raise ValueError(f"options must be a foptsmc.LoopOptions, got "
+                         f"{type(options).__name__}")
+    return options
+
+
+def spec(n: int = 200, seed: int = 1, band: float = 1e-3, t_final: float | None = None,
+         dt: float | None = None, params: FoPtSMCParams | None = None,
+         baseline: BaselineParams | None = None, batch_size: int = 8,
+         options=None) -> dict:
     """The Monte Carlo study as a sweep spec (:mod:`foptsmc.sweep.spec`): the PUMA 560 on
     the paper's trajectory, both controllers, ``n`` random draws of q(0) - x_d(0) in
     [-1.5, 1.5]^3 rad and qd(0) in [-2, 2]^3 rad/s (in this order, from
-    ``default_rng(seed)``)."""
+    ``default_rng(seed)``).  The runs' loop: ``t_final`` (default 6 s) and ``dt`` (default
+    1e-4 s), or ``options``, a :class:`foptsmc.LoopOptions` (its fields a sweep's ``[run]``
+    holds: :func:`foptsmc.sweep.spec.run_table`)."""
+    from .sweep.spec import run_table
+    run_options = run_table(_loop(t_final, dt, options))
     params = params or FoPtSMCParams()
     baseline = baseline or BaselineParams()
     return {
@@ -49,7 +72,7 @@ def spec(n: int = 200, seed: int = 1, band: float = 1e-3, t_final: float = 6.0,
                   "batch_size": batch_size, "band": band},
         "robot": {"name": "puma560"},
         "trajectory": {"kind": "paper"},
-        "run": {"t_final": t_final, "dt": dt},
+        "run": run_options,
         "controllers": [
             {"label": "foptsmc", "kind": "foptsmc", "params": dataclasses.asdict(params)},
             {"label": "baseline", "kind": "baseline", "params": dataclasses.asdict(baseline)}],
@@ -58,15 +81,17 @@ def spec(n: int = 200, seed: int = 1, band: float = 1e-3, t_final: float = 6.0,
     }
 
 
-def run(n: int = 200, seed: int = 1, band: float = 1e-3, t_final: float = 6.0,
-        dt: float = 1e-4, params: FoPtSMCParams | None = None,
+def run(n: int = 200, seed: int = 1, band: float = 1e-3, t_final: float | None = None,
+        dt: float | None = None, params: FoPtSMCParams | None = None,
         baseline: BaselineParams | None = None, progress: bool = True,
-        workers: int | None = None, scheduler: str | None = None, store=None) -> dict:
+        workers: int | None = None, scheduler: str | None = None, store=None,
+        options=None) -> dict:
     """The study, run as a sweep: in this process (``workers`` None or 0), on a local Dask
     cluster of ``workers`` processes, or on the cluster at ``scheduler``.  ``store``: a
     folder that keeps every finished batch (Parquet, :mod:`foptsmc.sweep.store`), so that
     an interrupted study resumes where it stopped when run again with the same arguments
-    (default None: nothing is kept)."""
+    (default None: nothing is kept).  The loop: ``t_final`` (default 6 s) and ``dt``
+    (default 1e-4 s), or ``options=LoopOptions(...)`` (see :func:`spec`)."""
     from . import sweep
 
     params = params or FoPtSMCParams()
@@ -77,13 +102,18 @@ def run(n: int = 200, seed: int = 1, band: float = 1e-3, t_final: float = 6.0,
         raise ValueError(f"n = {n!r} must be a positive integer")
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
         raise ValueError(f"seed = {seed!r} must be an integer >= 0")
-    for name, value in (("band", band), ("t_final", t_final), ("dt", dt)):
+    checks = [("band", band)] + ([("t_final", T_FINAL if t_final is None else t_final),
+                                  ("dt", DT if dt is None else dt)] if options is None else [])
+    for name, value in checks:
         if not (isinstance(value, (int, float, np.floating)) and math.isfinite(value)
                 and value > 0):
             raise ValueError(f"{name} = {value!r} must be a positive finite number")
+    loop = _loop(t_final, dt, options)
+    t_final, dt = loop.t_final, loop.dt
     if t_final <= bound:
         raise ValueError(f"t_final = {t_final:g} s must exceed T1 + T2 = {bound:.4f} s")
-    study = spec(int(n), int(seed), float(band), float(t_final), float(dt), params, baseline)
+    study = spec(int(n), int(seed), float(band), params=params, baseline=baseline,
+                 options=loop)
     outcome = sweep.execute(study, out=store, workers=0 if workers is None and scheduler is None
                             else workers, scheduler=scheduler, progress=progress,
                             desc="monte carlo")

@@ -13,6 +13,7 @@ from .arrays import check_memory, integer, positive_dt, real_scalar, show, vecto
 from .controller import checked_params, create_c_controller
 from .errors import InvalidInputError, check_create
 from .loop_io import LoopIO
+from .loop_options import UNSET, LoopOptions, ResolvedLoopOptions
 from . import _layout
 from .robot import resolve as resolve_robot
 from .trajectory import Trajectory
@@ -58,6 +59,9 @@ class SimulationResult:
     #: FoPtSMC runs: did the predefined-time guarantee hold (foptsmc.guarantee.Guarantee:
     #: ``held`` and per-joint fields); None for the comparison controller.
     guarantee: object = None
+    #: The run's :class:`foptsmc.loop_options.ResolvedLoopOptions` (the loop options as
+    #: given, ``.options``, and as resolved against the robot: limits, plant, seed).
+    loop_options: object = None
 
     def max_abs_error_after(self, t0: float) -> float:
         """max |e_i(t)| over joints and t >= t0 (rad); NaN if no sample has t >= t0.
@@ -136,7 +140,9 @@ def _plant_robot(plant, robot):
 
 @dataclasses.dataclass
 class Scenario:
-    """The checked inputs of one closed-loop run (see :func:`simulate`)."""
+    """The checked inputs of one closed-loop run (see :func:`simulate`): the task (robot,
+    trajectory, initial state) and the loop options resolved against the robot
+    (``loop``, a :class:`foptsmc.loop_options.ResolvedLoopOptions`)."""
 
     dt: float
     t_final: float
@@ -151,6 +157,11 @@ class Scenario:
     io: LoopIO
     steps: int      # samples of the run
     samples: int    # samples logged
+    loop: ResolvedLoopOptions | None = None
+
+    @property
+    def fractional(self) -> dict | None:
+        return None if self.loop is None else self.loop.fractional
 
     def options(self) -> dict:
         io = self.io
@@ -173,13 +184,13 @@ class Scenario:
         return cfg, keep
 
 
-def prepare(dt, t_final, q0, qd0, substeps, robot, trajectory, torque_limit=None,
-            disturbance_scale=1.0, noise_std=0.0, quantization=None, seed=None,
-            log_every=1, plant=None) -> Scenario:
-    """Check and complete the inputs of a run (defaults: the paper's scenario)."""
-    dt = positive_dt(dt)
+def scenario(robot, trajectory, q0, qd0, options: LoopOptions) -> Scenario:
+    """Check and complete the task of a run (robot, trajectory: default the robot's, q0,
+    qd0: see :func:`initial_state`) and resolve ``options`` against the robot, once."""
+    if not isinstance(options, LoopOptions):
+        raise InvalidInputError(f"options must be a foptsmc.LoopOptions, got "
+                                f"{type(options).__name__}")
     robot = resolve_robot(robot)
-    plant_robot = _plant_robot(plant, robot)
     if trajectory is None:
         trajectory = robot.default_trajectory()
     if not isinstance(trajectory, Trajectory):
@@ -189,67 +200,45 @@ def prepare(dt, t_final, q0, qd0, substeps, robot, trajectory, torque_limit=None
         raise InvalidInputError(f"the trajectory has {trajectory.n} joints, the robot "
                                 f"{robot.name} {robot.n}")
     q0, qd0 = initial_state(robot, trajectory, q0, qd0)
-    if isinstance(substeps, (bool, np.bool_)) or not isinstance(substeps, (int, np.integer)) \
-            or not 1 <= substeps <= MAX_SUBSTEPS:
-        raise InvalidInputError(f"substeps = {show(substeps)} must be an integer in "
-                                f"[1, {MAX_SUBSTEPS}] (FOP_MAX_SUBSTEPS)")
-    substeps = integer(substeps, "substeps", 1, MAX_SUBSTEPS)
-    log_every = integer(log_every, "log_every", 1, 2**62)
-    scale = real_scalar(disturbance_scale, "disturbance_scale")
-    if scale != 1.0 and not plant_robot.has_uncertainty:
-        raise InvalidInputError(
-            f"disturbance_scale = {scale:g} would change nothing: the plant {plant_robot.name} "
-            "has no uncertainty terms (URDF robots have none); give the plant a disturbance "
-            "with Robot.variant(disturbance=...)")
-    if isinstance(torque_limit, str):
-        if torque_limit != "robot":
-            raise InvalidInputError(f"torque_limit = {torque_limit!r}: give 'robot', None or "
-                                    "numbers (N m)")
-        if robot.torque_limit is None:
-            raise InvalidInputError(f"torque_limit = 'robot': {robot.name} has no torque "
-                                    "limits")
-        torque_limit = robot.torque_limit
-    io = LoopIO.from_options(robot.n, torque_limit, noise_std, quantization, seed)
-    steps, n = _samples(t_final, dt, log_every)
-    return Scenario(dt=dt, t_final=float(t_final), robot=robot, plant=plant_robot,
-                    trajectory=trajectory, q0=q0, qd0=qd0, substeps=substeps,
-                    log_every=log_every, disturbance_scale=scale, io=io, steps=steps,
-                    samples=n)
+    loop = options.resolve(robot)
+    return Scenario(dt=options.dt, t_final=options.t_final, robot=robot, plant=loop.plant,
+                    trajectory=trajectory, q0=q0, qd0=qd0, substeps=options.substeps,
+                    log_every=options.log_every,
+                    disturbance_scale=options.disturbance_scale, io=loop.io,
+                    steps=loop.steps, samples=loop.samples, loop=loop)
 
 
-def simulate(controller: str = "foptsmc", backend: str = "c", t_final: float = 10.0,
-             dt: float = 1e-4, q0=None, qd0=None, params=None,
-             substeps: int = 1, fractional: dict | None = None,
+def prepare(dt, t_final, q0, qd0, substeps, robot, trajectory, torque_limit=None,
+            disturbance_scale=1.0, noise_std=0.0, quantization=None, seed=None,
+            log_every=1, plant=None) -> Scenario:
+    """:func:`scenario` with the loop options as arguments (defaults: the paper's)."""
+    return scenario(robot, trajectory, q0, qd0, LoopOptions(
+        dt=dt, t_final=t_final, substeps=substeps, log_every=log_every,
+        torque_limit=torque_limit, disturbance_scale=disturbance_scale, noise_std=noise_std,
+        quantization=quantization, seed=seed, plant=plant))
+
+
+def simulate(controller: str = "foptsmc", backend: str = "c", t_final: float = UNSET,
+             dt: float = UNSET, q0=None, qd0=None, params=None,
+             substeps: int = UNSET, fractional: dict | None = UNSET,
              progress: bool = False, robot=None, trajectory=None, *,
-             torque_limit=None, disturbance_scale: float = 1.0, noise_std=0.0,
-             quantization=None, seed=None, log_every: int = 1, plant=None
-             ) -> SimulationResult:
+             torque_limit=UNSET, disturbance_scale: float = UNSET, noise_std=UNSET,
+             quantization=UNSET, seed=UNSET, log_every: int = UNSET, plant=UNSET,
+             options: LoopOptions | None = None) -> SimulationResult:
     """Run one closed loop and return the logged time series.
 
     Defaults are the paper's scenario (Section 4): the PUMA 560, the paper's trajectory,
-    x(0) = (-0.2, -0.2, -0.2) rad, xd(0) = 0.  ``robot``: a :class:`Robot` or a built-in name
-    (``"puma560"``, ``"ur5"``, ``"panda"``); ``trajectory``: a :class:`Trajectory` (default:
-    the robot's, :meth:`Robot.default_trajectory`); ``q0`` default: 0.2 rad below the
-    trajectory's start.
+    x(0) = (-0.2, -0.2, -0.2) rad, xd(0) = 0, 10 s at dt = 1e-4.  ``controller``: a law's
+    name (``foptsmc.laws()``) or a :class:`foptsmc.Law`; ``params``: its parameters;
+    ``robot``: a :class:`Robot` or a built-in name (``"puma560"``, ``"ur5"``, ``"panda"``);
+    ``trajectory``: a :class:`Trajectory` (default: the robot's,
+    :meth:`Robot.default_trajectory`); ``q0`` default: 0.2 rad below the trajectory's start.
 
-    A real arm's scenario (every option's default is the paper's loop, bit for bit):
-
-    * ``torque_limit``: None, or limits (N m; a number or n values, inf = unlimited joint;
-      ``Robot.puma560().torque_limit`` is AKB Table 7): the plant receives the clipped
-      torque; ``run.tau`` is what it received, ``run.tau_command`` the command,
-      ``run.saturation`` the fraction of samples each joint was saturated;
-    * ``disturbance_scale``: factor on the plant's uncertainty terms (the PUMA's v_u + v_d
-      of Section 4; 0 switches them off) -- no regeneration;
-    * ``plant``: a different :class:`Robot` of the same size to simulate (model error: the
-      controller keeps ``robot``'s model), e.g. ``robot.variant(payload=...)``;
-    * ``noise_std``: Gaussian noise on the measured q and qd the controller sees (a number,
-      n values, or a pair (std_q, std_qd) of those; the plant's state stays exact),
-      ``quantization``: encoder resolution of the measured q (rad), ``seed``: noise seed
-      (None: drawn, and kept in ``run.seed``); same seed, same run, bit for bit;
-    * ``log_every``: log every k-th sample only, k = 0, log_every, 2 log_every, ... (long
-      runs in bounded memory; the last sample is logged only if log_every divides the
-      number of steps; the saturation fractions still count every sample, metrics computed
-      from the log see the logged samples only).
+    The loop options -- ``t_final``, ``dt``, ``substeps``, ``fractional``,
+    ``torque_limit``, ``disturbance_scale``, ``noise_std``, ``quantization``, ``seed``,
+    ``log_every``, ``plant`` -- are documented once, in :class:`foptsmc.LoopOptions`: give
+    them as keywords or as one ``options=LoopOptions(...)`` (not both for the same option);
+    every default is the paper's loop, bit for bit.
 
     ``backend="c"``: the whole run is one call into the C loop (``fop_loop_run``); it is
     not interruptible -- Ctrl-C takes effect when the call returns.  Its cost is bounded
@@ -262,8 +251,14 @@ def simulate(controller: str = "foptsmc", backend: str = "c", t_final: float = 1
     """
     if backend not in ("c", "python"):
         raise InvalidInputError(f"backend = {show(backend)} must be 'c' or 'python'")
-    sc = prepare(dt, t_final, q0, qd0, substeps, robot, trajectory, torque_limit,
-                 disturbance_scale, noise_std, quantization, seed, log_every, plant)
+    options = LoopOptions.merge(options, "simulate()", t_final=t_final, dt=dt,
+                                substeps=substeps, fractional=fractional,
+                                torque_limit=torque_limit,
+                                disturbance_scale=disturbance_scale, noise_std=noise_std,
+                                quantization=quantization, seed=seed, log_every=log_every,
+                                plant=plant)
+    sc = scenario(robot, trajectory, q0, qd0, options)
+    t_final, fractional = sc.t_final, sc.fractional
     dt, robot, plant_robot, trajectory = sc.dt, sc.robot, sc.plant, sc.trajectory
     q0, qd0, substeps, log_every, scale, io = (sc.q0, sc.qd0, sc.substeps, sc.log_every,
                                                sc.disturbance_scale, sc.io)
@@ -342,7 +337,7 @@ def simulate(controller: str = "foptsmc", backend: str = "c", t_final: float = 1
                             params=params, robot=robot.name, trajectory=trajectory.kind,
                             saturation=saturated / steps, seed=io.seed, log_every=log_every,
                             plant=plant_robot.name, options=options, guarantee=verdict,
-                            **{k: out[k] for k in LOGGED})
+                            loop_options=sc.loop, **{k: out[k] for k in LOGGED})
 
 
 @dataclasses.dataclass

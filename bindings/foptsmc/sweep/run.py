@@ -8,7 +8,6 @@ kept in a per-process cache with the trajectory.
 """
 from __future__ import annotations
 
-import inspect
 import json
 import math
 import time
@@ -16,6 +15,7 @@ import time
 import numpy as np
 
 from ..errors import FoptsmcError
+from ..loop_options import LoopOptions
 from ..metrics import settling_time
 from ..params import predefined_time_bound
 from ..robot import Robot
@@ -91,7 +91,7 @@ def _metrics(res, band: float, bound: float) -> dict:
     finite = bool(np.isfinite(e).all() and np.isfinite(tau).all())
     ts = settling_time(t, e, band) if finite else None
     after = t >= bound if math.isfinite(bound) else np.zeros(t.size, bool)
-    sat = getattr(res, "saturation", None)
+    sat = res.saturation
     n = tau.shape[1]
     return {
         "settling_time": math.nan if ts is None else ts,
@@ -104,8 +104,7 @@ def _metrics(res, band: float, bound: float) -> dict:
         "saturation_j": _saturation(sat, n),
         "diverged": not finite,
         # the monitor's verdict (foptsmc.guarantee; FoPtSMC runs only, else None)
-        "guarantee_held": None if getattr(res, "guarantee", None) is None
-        else bool(res.guarantee.held),
+        "guarantee_held": None if res.guarantee is None else bool(res.guarantee.held),
     }
 
 
@@ -115,7 +114,6 @@ def run_batch(data: dict, cols: dict) -> dict:
     robot = load_robot(data["robot"])
     traj = load_trajectory(data["trajectory"], robot)
     n = robot.n
-    have = set(inspect.signature(simulate).parameters)
     band = data["sweep"]["band"]
     q_des0 = traj.evaluate(0.0)[0]
     default_q0, default_qd0 = initial_state(robot, traj, None, None)
@@ -138,7 +136,7 @@ def run_batch(data: dict, cols: dict) -> dict:
         speed, qd = _value(cols, "speed", i), _value(cols, "qd0", i)
         qd0 = speed * speed_dir if speed is not None else (qd if qd is not None
                                                            else default_qd0)
-        # --- simulate() options ------------------------------------------------------
+        # --- the loop options (foptsmc.LoopOptions) ----------------------------------
         for name in ("dt", "t_final", "disturbance_scale", "quantization", "torque_limit"):
             v = _value(cols, name, i)
             if v is not None:
@@ -146,17 +144,16 @@ def run_batch(data: dict, cols: dict) -> dict:
         noise = _value(cols, "noise_std", i)
         if noise is not None:
             opts["noise_std"] = tuple(noise) if noise[0] != noise[1] else float(noise[0])
-        limit = opts.get("torque_limit")
-        if isinstance(limit, str):  # "robot"
-            limit = robot.torque_limit
+        seed = run_seed(data["sweep"]["seed"], int(runs[i]))
+        options = LoopOptions(**opts, seed=seed)
+        # torque_limit_scale: a factor on the spec's limits, by default the robot's own
         scale = _value(cols, "torque_limit_scale", i)
         if scale is not None:
-            limit = scale * np.asarray(limit if limit is not None else robot.torque_limit)
-        if limit is not None:
-            opts["torque_limit"] = np.asarray(limit, dtype=float)
-        seed = run_seed(data["sweep"]["seed"], int(runs[i]))
-        if "seed" in have:
-            opts["seed"] = seed
+            base = options if options.torque_limit is not None else options.replace(
+                torque_limit="robot")
+            options = options.replace(torque_limit=scale * base.torque_limit_for(robot))
+        elif isinstance(options.torque_limit, str):  # "robot": the numbers, for the row
+            options = options.replace(torque_limit=options.torque_limit_for(robot))
         # --- controller parameters ---------------------------------------------------
         overrides = {name[7:]: float(cols[name][i]) for name in cols
                      if name.startswith("params.") and not math.isnan(cols[name][i])}
@@ -176,7 +173,7 @@ def run_batch(data: dict, cols: dict) -> dict:
         if params is not None:
             try:
                 res = simulate(c["kind"], q0=q0, qd0=qd0, params=params, robot=robot,
-                               trajectory=traj, **opts)
+                               trajectory=traj, options=options)
             except FoptsmcError as exc:
                 error = str(exc) or type(exc).__name__
         m = _metrics(res, band, bound) if res is not None else None
@@ -189,9 +186,9 @@ def run_batch(data: dict, cols: dict) -> dict:
         for name, value in (("q0", q0), ("qd0", qd0)):
             for j in range(n):
                 put(f"{name}_{j}", float(value[j]))
-        put("dt", float(opts["dt"]))
-        put("t_final", float(opts["t_final"]))
-        tl = opts.get("torque_limit")
+        put("dt", options.dt)
+        put("t_final", options.t_final)
+        tl = options.torque_limit_for(robot)
         for j in range(n):
             put(f"torque_limit_{j}", math.nan if tl is None else float(tl[j]))
         for name in ("error_size", "speed", "disturbance_scale", "quantization",

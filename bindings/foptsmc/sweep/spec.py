@@ -53,15 +53,15 @@ Axes (:data:`AXES`): ``error_size``, ``speed`` (scalars along the directions abo
 controller parameters applies only to the controllers whose parameters have that field;
 it is not crossed with the others (their rows hold NaN in its column).
 
-A spec that uses an option the installed :func:`foptsmc.simulate` (or its parameter
-classes) lacks is refused: "option X needs a foptsmc with ...".
+The ``[run]`` options and the option axes are loop options (:class:`foptsmc.LoopOptions`,
+where they are documented); each run's options are one ``LoopOptions`` passed to
+:func:`foptsmc.simulate` as ``options=``.
 """
 from __future__ import annotations
 
 import copy
 import dataclasses
 import hashlib
-import inspect
 import itertools
 import json
 import math
@@ -88,7 +88,8 @@ MAP_KEYS = {"x", "y", "value", "name"}
 GRID = ("values", "linspace", "geomspace")
 RANDOM = ("uniform", "loguniform", "choice")
 
-#: simulate() keywords a spec may set, and what they are: "scalar" or "vector" (n numbers).
+#: Loop options (foptsmc.LoopOptions fields) a spec may set, and what they are: "scalar",
+#: "vector" (n numbers), "noise" (a number or [std_q, std_qd]) or "int".
 SIMULATE_OPTIONS = {"dt": "scalar", "t_final": "scalar", "disturbance_scale": "scalar",
                     "noise_std": "noise", "quantization": "scalar", "torque_limit": "vector",
                     "log_every": "int", "substeps": "int"}
@@ -101,15 +102,6 @@ AXES = tuple(OWN_AXES) + tuple(k for k in SIMULATE_OPTIONS if k not in ("log_eve
 #: Metric a map may show.
 MAP_VALUES = ("settling_time", "max_abs_e_after_bound", "peak_abs_tau", "rms_tau",
               "saturation", "total_variation_tau", "final_abs_e")
-#: Options the simulate() of issue 9 adds, and what to say when this build lacks one.
-NEEDS = {"torque_limit": "simulate(torque_limit=...) (the options of issue 9)",
-         "torque_limit_scale": "simulate(torque_limit=...) (the options of issue 9)",
-         "disturbance_scale": "simulate(disturbance_scale=...) (the options of issue 9)",
-         "noise_std": "simulate(noise_std=..., seed=...) (the options of issue 9)",
-         "quantization": "simulate(quantization=...) (the options of issue 9)",
-         "log_every": "simulate(log_every=...) (the options of issue 9)"}
-
-
 #: Caps, checked before anything is allocated (issue 21: one TOML line with a 10^9-point
 #: axis made ``load`` allocate 7.45 GiB).  A sweep of more runs is several sweeps.
 MAX_AXIS_POINTS = 100_000   # values of one grid axis (values, linspace, geomspace, choice)
@@ -187,12 +179,6 @@ def _vector(value, key, n, nonneg=False, positive=False) -> list[float]:
     return [_real(value, key, nonneg=nonneg, positive=positive)] * n
 
 
-def simulate_options() -> set[str]:
-    """Keywords of the installed :func:`foptsmc.simulate`."""
-    from ..simulate import simulate
-    return set(inspect.signature(simulate).parameters)
-
-
 def param_fields(kind: str) -> set[str]:
     """The parameters of law ``kind``: the typed class's fields (foptsmc, baseline), else the
     law's table rows."""
@@ -200,16 +186,6 @@ def param_fields(kind: str) -> set[str]:
         return {f.name for f in dataclasses.fields(PARAMS_FOR[kind])}
     from ..laws import laws
     return {r.name for r in laws()[kind]["params"]}
-
-
-def _require(option: str, key: str):
-    have = simulate_options()
-    need = {"torque_limit_scale": "torque_limit", "noise_std": "noise_std"}.get(option, option)
-    missing = [k for k in ((need, "seed") if option == "noise_std" else (need,)) if k not in have]
-    if missing:
-        raise SpecError(f"sweep spec: {key}: option {option} needs a foptsmc with "
-                        f"{NEEDS.get(option, f'simulate({need}=...)')}; this build's "
-                        f"simulate() has no {missing[0]!r}")
 
 
 # --- the value of one option (fixed or one axis value) ----------------------------------
@@ -456,8 +432,6 @@ def load(source, base: pathlib.Path | None = None) -> Spec:
         if k not in axes_given:
             run.setdefault(k, default)
     for k in list(run):
-        if k not in ("t_final", "dt", "substeps"):
-            _require(k, f"run.{k}")
         run[k] = _option_value(k, SIMULATE_OPTIONS[k], run[k], f"run.{k}", n)
 
     ctrls = raw.get("controllers")
@@ -514,8 +488,6 @@ def load(source, base: pathlib.Path | None = None) -> Spec:
         if name in seen:
             _fail(key, "given twice")
         seen.add(name)
-        if name in NEEDS:
-            _require(name, key)
         if name in run:
             _fail(key, "also set in [run]; give it in one place")
         checked.append(_axis(name, table, key, n, controllers, sweep["mode"]))
@@ -528,6 +500,7 @@ def load(source, base: pathlib.Path | None = None) -> Spec:
         for c in controllers:
             if c["T1"] is not None:
                 _fail("axes.T1_T2", f"controller {c['label']!r} fixes T1/T2 already")
+    _check_robot_limits(robot, run, checked)
     if sweep["mode"] == "random" and not any(a["how"] in RANDOM for a in checked):
         _fail("sweep.mode", "random mode needs at least one random axis "
                             "(uniform, loguniform or choice)")
@@ -569,6 +542,64 @@ def load(source, base: pathlib.Path | None = None) -> Spec:
     _check_params(data)
     text = json.dumps(data, sort_keys=True, separators=(",", ":"))
     return Spec(data=json.loads(text), digest=hashlib.sha256(text.encode()).hexdigest())
+
+
+def _check_robot_limits(robot: dict, run: dict, axes: list[dict]) -> None:
+    """``torque_limit = "robot"`` (or ``torque_limit_scale`` without limits, a factor on
+    the robot's) needs a robot that has limits: refused here, not in a worker."""
+    names = {a["name"]: a for a in axes}
+    key = None
+    if run.get("torque_limit") == "robot":
+        key = "run.torque_limit"
+    elif "torque_limit" in names and "robot" in names["torque_limit"].get("values", []):
+        key = "axes.torque_limit"
+    elif "torque_limit_scale" in names and "torque_limit" not in run \
+            and "torque_limit" not in names:
+        key = "axes.torque_limit_scale"
+    if key is None:
+        return
+    from .run import load_robot
+    r = load_robot(robot)
+    if r.torque_limit is None:
+        _fail(key, f"needs the robot's own torque limits, and {r.name} has none; give "
+                   "torque_limit as numbers (N m)")
+
+
+def run_table(options) -> dict:
+    """The ``[run]`` table of a :class:`foptsmc.LoopOptions`: its options a spec can hold
+    (dt, t_final, substeps, torque_limit, disturbance_scale, noise_std, quantization); the
+    others are refused with the reason (a sweep draws each run's seed from
+    ``[sweep] seed``, computes metrics from every sample, and names its robot itself)."""
+    from ..loop_options import LoopOptions
+    if not isinstance(options, LoopOptions):
+        raise SpecError(f"sweep spec: run: options must be a foptsmc.LoopOptions, got "
+                        f"{type(options).__name__}")
+    default = LoopOptions()
+    for name, why in (("seed", "each run's seed comes from [sweep] seed"),
+                      ("log_every", "every run's metrics are computed from all samples"),
+                      ("plant", "not a [run] option of a sweep"),
+                      ("fractional", "not a [run] option of a sweep")):
+        if getattr(options, name) is not getattr(default, name) and \
+                getattr(options, name) != getattr(default, name):
+            _fail(f"run.{name}", f"cannot come from LoopOptions: {why}")
+    table = {"t_final": options.t_final, "dt": options.dt}
+    if options.substeps != 1:
+        table["substeps"] = options.substeps
+    if options.disturbance_scale != 1.0:
+        table["disturbance_scale"] = options.disturbance_scale
+    for name in ("torque_limit", "quantization"):
+        v = getattr(options, name)
+        if v is not None:
+            table[name] = v if isinstance(v, str) else np.asarray(v, float).tolist()
+    noise = options.noise_std
+    if isinstance(noise, tuple) and len(noise) == 2:
+        table["noise_std"] = [float(noise[0]), float(noise[1])]
+    elif np.ndim(noise) != 0:
+        _fail("run.noise_std", "a sweep takes a number or [std_q, std_qd], not per-joint "
+                               "noise")
+    elif float(noise) != 0.0:
+        table["noise_std"] = float(noise)
+    return table
 
 
 def count_runs(controllers: list[dict], axes: list[dict], sweep: dict) -> int:
