@@ -6,18 +6,22 @@ What acados does per model, for a :class:`~symbolic.robot.RobotModel`:
   emitted by CasADi under the prefix ``fopgen_<name>_`` (helpers included), so several
   robots link into one program without clashes;
 * ``<name>_robot.c/.h`` -- its descriptor, ``const fop_robot_desc *fop_robot_desc_<name>(void)``
-  (:mod:`.descriptor`), and the descriptors of the laws written with it (default the paper's
-  ``foptsmc``), ``const fop_law_desc *fop_law_desc_<name>_<law>(void)``
-  (:mod:`.law_descriptor`; their functions in ``fopgen_<name>_law_<law>.c/.h``), the only
-  symbols the shared library exports;
+  (:mod:`.descriptor`), and the descriptors of the laws written with it (``laws``: default
+  the paper's ``foptsmc``; none for the arm alone),
+  ``const fop_law_desc *fop_law_desc_<name>_<law>(void)`` (:mod:`.law_descriptor`; their
+  functions in ``fopgen_<name>_law_<law>.c/.h``), the only symbols the shared library
+  exports;
 * ``include/foptsmc.h`` -- the runtime's public header (the descriptor's type);
-* ``CMakeLists.txt`` -- shared and static library, and ``<name>_loop``, a complete closed
-  loop in C linked with the foptsmc runtime when it is found;
+* ``CMakeLists.txt`` -- shared and static library, and ``<name>_loop`` (written when
+  ``foptsmc`` is among the laws), a complete closed loop in C linked with the foptsmc runtime
+  when it is found;
 * ``manifest.json`` -- sizes, names, limits, the content hash and the versions.
 
 A law for a robot can also be a package of its own (:func:`write_law`: the law's files and
-a CMakeLists.txt), which is how ``foptsmc.Law`` compiles a law for a URDF robot, built in or a
-user's, through the same per-user cache as robots (:mod:`foptsmc.robot_build`).
+a CMakeLists.txt), which is how ``foptsmc.Law`` compiles every law for a URDF robot, built in
+or a user's, the paper's ``foptsmc`` included, through the same per-user cache as robots
+(:mod:`foptsmc.robot_build`): the cached robot library is the arm only (``laws=()``), so a
+plant variant or a new law never recompiles the other.
 
 Generation is deterministic: the same model, foptsmc and CasADi give the same bytes.
 """
@@ -115,8 +119,10 @@ def write(robot: RobotModel, out_dir: pathlib.Path, *, header: pathlib.Path, ver
 
     ``header``: the runtime's ``foptsmc.h`` to copy; ``version``: foptsmc's version;
     ``key``: the cache key of the inputs (recorded); ``laws``: the laws generated with the
-    robot (built-in names or :class:`~symbolic.law.Law` values; ``foptsmc``, which the
-    example program runs, is always among them).  ``runtime_hint`` is ignored (kept for
+    robot (built-in names or :class:`~symbolic.law.Law` values, each once; default the
+    paper's ``foptsmc``; ``()``: the arm only).  The example program ``<name>_loop.c``
+    runs ``foptsmc`` and is written only when it is among them.  ``runtime_hint`` is
+    ignored (kept for
     callers): the project holds no machine path; the example finds the runtime through
     ``-DFOPTSMC_ROOT``, the environment variable ``FOPTSMC_ROOT`` or a CMake package.
 
@@ -125,8 +131,14 @@ def write(robot: RobotModel, out_dir: pathlib.Path, *, header: pathlib.Path, ver
     """
     del runtime_hint
     laws = tuple(laws)
-    if not any((law if isinstance(law, str) else law.name) == "foptsmc" for law in laws):
-        laws = ("foptsmc",) + laws
+    law_names = [law if isinstance(law, str) else getattr(law, "name", None) for law in laws]
+    for i, law_name in enumerate(law_names):
+        if not isinstance(law_name, str) or not _NAME.match(law_name):
+            raise ValueError(f"laws[{i}]: {law_name!r} is not a law name (a lower-case C "
+                             "identifier) or a symbolic Law")
+        if law_name in law_names[:i]:
+            raise ValueError(f"laws: {law_name!r} is given twice")
+    example = "foptsmc" in law_names
     out_dir = pathlib.Path(out_dir)
     name = robot.name
     if not isinstance(name, str) or not _NAME.match(name):
@@ -168,7 +180,8 @@ def write(robot: RobotModel, out_dir: pathlib.Path, *, header: pathlib.Path, ver
     cmake = out_dir / "CMakeLists.txt"
     cmake.write_text(_fill("CMakeLists.txt.in", **values))
     loop = out_dir / f"{name}_loop.c"
-    loop.write_text(_fill("robot_loop.c.in", **values))
+    if example:
+        loop.write_text(_fill("robot_loop.c.in", **values))
     manifest = out_dir / "manifest.json"
     def finite_or_none(values):
         """JSON has no infinity: an unbounded limit (continuous joint) is null."""
@@ -189,4 +202,5 @@ def write(robot: RobotModel, out_dir: pathlib.Path, *, header: pathlib.Path, ver
         "content_hash": digest, "key": key, "abi_version": descriptor.ABI_VERSION,
         "foptsmc_version": version, "casadi_version": ca.__version__,
     }))
-    return paths + law_paths + [robot_c, robot_h, inc / "foptsmc.h", cmake, loop, manifest]
+    return paths + law_paths + [robot_c, robot_h, inc / "foptsmc.h", cmake] + \
+        ([loop] if example else []) + [manifest]

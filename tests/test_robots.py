@@ -274,9 +274,10 @@ def test_any_number_of_joints(n):
 
 
 def test_robot_library_exports_only_its_descriptor():
-    """A generated robot's shared library exports its descriptor, fop_robot_desc_<name>, and
-    those of the laws generated with it (fop_law_desc_<name>_foptsmc): its CasADi functions
-    and helpers are internal (no clash between robots or with user code)."""
+    """A generated robot's shared library is the arm: it exports its descriptor,
+    fop_robot_desc_<name>, and nothing else; each law (foptsmc included) is a cached law
+    library exporting its descriptor fop_law_desc_<name>_<law> only.  CasADi functions and
+    helpers are internal (no clash between robots or with user code)."""
     import shutil
 
     from foptsmc import robot_build
@@ -284,15 +285,21 @@ def test_robot_library_exports_only_its_descriptor():
     nm = shutil.which("nm")
     if nm is None:
         pytest.skip("nm (binutils) not installed")
+
+    def exported(path):
+        out = subprocess.run([nm, "-D", "--defined-only", str(path)], capture_output=True,
+                             text=True, check=True).stdout
+        names = {line.split()[-1] for line in out.splitlines() if line.strip()}
+        return names - {"_init", "_fini", "__bss_start", "_edata", "_end"}
+
     robot = foptsmc.Robot.ur5()
     lib = robot_build.cache_root() / "robots" / f"ur5-{robot.key}" / "build" / \
         robot_build.library_file("ur5")
-    out = subprocess.run([nm, "-D", "--defined-only", str(lib)], capture_output=True,
-                         text=True, check=True).stdout
-    names = {line.split()[-1] for line in out.splitlines() if line.strip()}
-    names -= {"_init", "_fini", "__bss_start", "_edata", "_end"}
-    # The robot's descriptor and those of the laws generated with it (foptsmc), nothing else.
-    assert names == {"fop_robot_desc_ur5", "fop_law_desc_ur5_foptsmc"}, sorted(names)[:20]
+    # The robot's descriptor, nothing else (no law).
+    assert exported(lib) == {"fop_robot_desc_ur5"}, sorted(exported(lib))[:20]
+    law = foptsmc.Law.builtin("foptsmc")
+    so = robot_build.law_library_for(law.spec, robot.model, robot.content_hash)
+    assert exported(so) == {"fop_law_desc_ur5_foptsmc"}, sorted(exported(so))[:20]
 
 
 def test_unevenly_spaced_samples_keep_the_last_one():

@@ -335,6 +335,11 @@ def _cmd_run_text(args) -> int:
     if t_final is None:
         t_final = 10.0 if paper else max(5.0, 1.5 * bound)
     trajectory = robot.default_trajectory()
+    if args.smooth_start is not None:  # the reference starts where the arm is
+        from .simulate import initial_state
+
+        q_start, qd_start = initial_state(robot, trajectory, None, None)
+        trajectory = trajectory.smooth_start(q_start, args.smooth_start, qd_start)
     options = foptsmc.LoopOptions(dt=args.dt, t_final=t_final, plant=mujoco_plant,
                                   **scenario)
     t0 = time.perf_counter()
@@ -358,6 +363,9 @@ def _cmd_run_text(args) -> int:
     if paper:
         print(f"{law}, PUMA 560 (3 joints), paper Section 4 / Table 1; backend: "
               f"{args.backend}")
+    if args.smooth_start is not None:
+        print(f"  smooth start: the reference starts at the arm's state and blends into "
+              f"the task trajectory over {args.smooth_start:g} s (quintic; e(0) = 0)")
     else:
         print(f"{law}, robot {robot.name} ({robot.n} joints), trajectory: "
               f"{trajectory.kind} around home; backend: {args.backend}")
@@ -382,7 +390,8 @@ def _cmd_run_text(args) -> int:
     args.summary = {
         "controller": args.controller, "backend": args.backend, "robot": robot.name,
         "n": robot.n, "joint_names": list(robot.joint_names), "trajectory": trajectory.kind,
-        "dt": args.dt, "t_final": t_final, "samples": n_run, "logged": n_samples,
+        "dt": args.dt, "t_final": t_final, "smooth_start": args.smooth_start,
+        "samples": n_run, "logged": n_samples,
         "wall_s": wall, "T1": t1, "T2": t2, "bound": bound, "band_rad": band,
         "settling_time": settle,
         "max_abs_error_after_bound": float(e_after) if res.t[-1] >= bound else None,
@@ -398,7 +407,8 @@ def _cmd_run_text(args) -> int:
     for i, (jn, v) in enumerate(zip(robot.joint_names, peak)):
         lim = "" if limits is None else f"   (limit {_fmt(limits[i])}, {100 * v / limits[i]:.0f}%)"
         print(f"    {jn:24s} {v:10.2f}{lim}")
-    if paper and not (getattr(params, "error_layer", 0.0) or user_limit is not None):
+    if paper and args.smooth_start is None and not (getattr(params, "error_layer", 0.0)
+                                                    or user_limit is not None):
         print("  (peaks come from the start-up transient and the D^(1+alpha) sign(e) "
               "impulses of the printed law; see README)")
     if res.log_every > 1:
@@ -420,8 +430,9 @@ def _cmd_run_text(args) -> int:
     if args.out:
         out = pathlib.Path(args.out)
         out.mkdir(parents=True, exist_ok=True)
-        stem = "paper" if paper and args.controller == "foptsmc" else \
-            f"{robot.name}_{law_obj.name}"
+        stem = "paper" if paper and args.controller == "foptsmc" and \
+            args.smooth_start is None else f"{robot.name}_{law_obj.name}" + (
+                "" if args.smooth_start is None else "_smooth_start")
         path = out / f"{stem}_{args.backend}.npz"
         np.savez(path, t=res.t, q=res.q, qd=res.qd, q_des=res.q_des, qd_des=res.qd_des,
                  e=res.e, tau=res.tau, sigma=res.sigma, tau_command=res.tau_command,
@@ -596,21 +607,45 @@ def _cmd_codegen(args) -> int:
             key = robot_build.cache_key(pathlib.Path(src_path).read_bytes(), options)
     except _urdf.URDFError as exc:
         raise CLIError(f"URDF: {exc}") from None
+    laws = _codegen_laws(args.laws)
     try:
         paths = _package.write(model, out, header=robot_build.header_path(),
-                               version=foptsmc.__version__, key=key)
+                               version=foptsmc.__version__, key=key,
+                               laws=[law.spec for law in laws])
     except ValueError as exc:  # a name the generated code cannot hold (e.g. a NUL)
         raise CLIError(f"URDF: {exc}") from None
-    print(f"robot {model.name} ({model.n} joints: {_names(model.joint_names)}): "
-          f"{len(paths)} files written to {out}")
+    print(f"robot {model.name} ({model.n} joints: {_names(model.joint_names)}), laws "
+          f"{', '.join(law.name for law in laws)}: {len(paths)} files written to {out}")
     for path in paths:
         print(f"  {path}")
     print("build and run the example closed loop (the project names no folder of this "
           "machine: FOPTSMC_ROOT says where the runtime is):")
     print(f"  export FOPTSMC_ROOT={shlex.quote(str(robot_build.runtime_dir()))}")
     print(f"  cmake -S {out} -B {out / 'build'} && cmake --build {out / 'build'}")
-    print(f"  {out / 'build' / (model.name + '_loop')}")
+    if any(law.name == "foptsmc" for law in laws):
+        print(f"  {out / 'build' / (model.name + '_loop')}")
+    else:
+        print(f"  (no example loop: it runs the foptsmc law; add --law foptsmc)")
     return 0
+
+
+def _codegen_laws(names):
+    """The laws of ``codegen --law`` (repeatable; default the paper's foptsmc): built-in
+    names or law files (.py), as ``run --law`` takes them, each once."""
+    from .controller import resolve_law
+    from .errors import InvalidInputError
+    from .laws import Law
+
+    laws = []
+    for name in names or ["foptsmc"]:
+        try:
+            law = Law.from_file(name) if name.endswith(".py") else resolve_law(name)
+        except InvalidInputError as exc:
+            raise CLIError(f"--law {name}: {exc}") from None
+        if any(other.name == law.name for other in laws):
+            raise CLIError(f"--law {name}: law {law.name!r} is given twice")
+        laws.append(law)
+    return laws
 
 
 def _cmd_reproduce(args) -> int:
@@ -648,7 +683,8 @@ def _cmd_montecarlo(args) -> int:
     try:
         report = montecarlo.run(n=args.n, seed=args.seed, band=args.band,
                                 t_final=args.t_final, progress=_progress(),
-                                workers=args.workers, store=runs)
+                                workers=args.workers, store=runs,
+                                smooth_start=args.smooth_start)
     except KeyboardInterrupt:
         print(f"foptsmc montecarlo: interrupted; {_batches_done(runs)} finished batches are "
               f"kept in {runs}: rerun the same command to resume", file=sys.stderr)
@@ -799,6 +835,10 @@ def main(argv: list[str] | None = None) -> int:
                    help="print the summary as one JSON object instead of text")
     r.add_argument("--log-every", type=positive_int, default=1, metavar="K",
                    help="log every K-th sample (default 1)")
+    r.add_argument("--smooth-start", type=positive_float, default=None, metavar="SECONDS",
+                   help="start the reference where the arm is (e(0) = 0) and blend into "
+                        "the task trajectory over SECONDS (quintic, Trajectory."
+                        "smooth_start); default off: the paper's start, 0.2 rad off")
     r.set_defaults(func=_cmd_run)
     lw = sub.add_parser("laws", help="list the built-in control laws and their parameters")
     lw.set_defaults(func=_cmd_laws)
@@ -841,6 +881,10 @@ def main(argv: list[str] | None = None) -> int:
     cg.add_argument("--out", type=out_dir, required=True, metavar="DIR",
                     help="output folder (not inside the installed package)")
     cg.add_argument("--force", action="store_true", help="write into a non-empty folder")
+    cg.add_argument("--law", action="append", dest="laws", metavar="LAW",
+                    help="a law to generate with the robot (repeatable): a built-in one "
+                         "(`foptsmc laws`) or a law file (.py defining LAW); default the "
+                         "paper's foptsmc, which the example loop runs")
     cg.set_defaults(func=_cmd_codegen)
     rp = sub.add_parser("reproduce", help="the paper's figures 2-4 and a metrics table")
     rp.add_argument("--out", type=out_dir, default="results/reproduce", metavar="DIR",
@@ -864,6 +908,9 @@ def main(argv: list[str] | None = None) -> int:
                     help="duration (s), default 6; must exceed T1 + T2")
     mc.add_argument("--out", type=out_dir, default="results/montecarlo", metavar="DIR",
                     help="output folder")
+    mc.add_argument("--smooth-start", type=positive_float, default=None, metavar="SECONDS",
+                    help="each run's reference starts at its drawn state and blends into "
+                         "the paper's trajectory over SECONDS (default off)")
     mc.add_argument("--workers", type=positive_int, default=None, metavar="N",
                     help="run on a local Dask cluster of N processes (default: in-process)")
     mc.add_argument("--json", action="store_true",

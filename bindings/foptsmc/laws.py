@@ -136,14 +136,9 @@ class Law:
     def _compiled(self, robot):
         getter = f"fop_law_desc_{robot.name}_{self.name}"
         ctype = "const fop_law_desc *(*)(void)"
-        # The robot's own library holds the built-in laws it was generated with (foptsmc).
-        own = getattr(robot, "_library", None)
-        if own is not None and self.is_builtin:
-            try:
-                handle, fn = load_function(own, getter, ctype)
-                return fn(), (handle, fn)
-            except AttributeError:
-                pass
+        # Every law of a generated robot, foptsmc included, is its own cached package
+        # (the robot's library is the arm only), keyed by the robot's content hash and the
+        # law's source.
         so = robot_build.law_library_for(self.spec, robot.model, robot.content_hash)
         handle, fn = load_function(so, getter, ctype)
         return fn(), (handle, fn)

@@ -214,8 +214,9 @@ def _build(model, key: str, root: pathlib.Path) -> pathlib.Path:
     tmp = pathlib.Path(tempfile.mkdtemp(prefix=f".{model.name}-", dir=root))
     try:
         src = tmp / "src"
+        # The arm only: every law comes from the law cache (law_library_for).
         _symbolic_package().write(model, src, header=header_path(), version=_version(),
-                                  key=key)
+                                  key=key, laws=())
         cmake = _cmake()
         _run([cmake, "-S", str(src), "-B", str(tmp / "build"), "-DCMAKE_BUILD_TYPE=Release",
               "-DFOPTSMC_ROBOT_EXAMPLE=OFF"], tmp, f"configuring robot {model.name}")
