@@ -56,13 +56,15 @@ def _loop(t_final, dt, options):
 def spec(n: int = 200, seed: int = 1, band: float = 1e-3, t_final: float | None = None,
          dt: float | None = None, params: FoPtSMCParams | None = None,
          baseline: BaselineParams | None = None, batch_size: int = 8,
-         options=None) -> dict:
+         options=None, smooth_start: float | None = None) -> dict:
     """The Monte Carlo study as a sweep spec (:mod:`foptsmc.sweep.spec`): the PUMA 560 on
     the paper's trajectory, both controllers, ``n`` random draws of q(0) - x_d(0) in
     [-1.5, 1.5]^3 rad and qd(0) in [-2, 2]^3 rad/s (in this order, from
     ``default_rng(seed)``).  The runs' loop: ``t_final`` (default 6 s) and ``dt`` (default
     1e-4 s), or ``options``, a :class:`foptsmc.LoopOptions` (its fields a sweep's ``[run]``
-    holds: :func:`foptsmc.sweep.spec.run_table`)."""
+    holds: :func:`foptsmc.sweep.spec.run_table`).  ``smooth_start`` (s): each run's
+    reference starts at its drawn state and blends into the paper's trajectory
+    (:meth:`foptsmc.Trajectory.smooth_start`; default None: the paper's start)."""
     from .sweep.spec import run_table
     run_options = run_table(_loop(t_final, dt, options))
     params = params or FoPtSMCParams()
@@ -71,7 +73,8 @@ def spec(n: int = 200, seed: int = 1, band: float = 1e-3, t_final: float | None 
         "sweep": {"name": "montecarlo", "mode": "random", "samples": n, "seed": seed,
                   "batch_size": batch_size, "band": band},
         "robot": {"name": "puma560"},
-        "trajectory": {"kind": "paper"},
+        "trajectory": {"kind": "paper", **({} if smooth_start is None
+                                           else {"smooth_start": smooth_start})},
         "run": run_options,
         "controllers": [
             {"label": "foptsmc", "kind": "foptsmc", "params": dataclasses.asdict(params)},
@@ -85,7 +88,7 @@ def run(n: int = 200, seed: int = 1, band: float = 1e-3, t_final: float | None =
         dt: float | None = None, params: FoPtSMCParams | None = None,
         baseline: BaselineParams | None = None, progress: bool = True,
         workers: int | None = None, scheduler: str | None = None, store=None,
-        options=None) -> dict:
+        options=None, smooth_start: float | None = None) -> dict:
     """The study, run as a sweep: in this process (``workers`` None or 0), on a local Dask
     cluster of ``workers`` processes, or on the cluster at ``scheduler``.  ``store``: a
     folder that keeps every finished batch (Parquet, :mod:`foptsmc.sweep.store`), so that
@@ -113,7 +116,7 @@ def run(n: int = 200, seed: int = 1, band: float = 1e-3, t_final: float | None =
     if t_final <= bound:
         raise ValueError(f"t_final = {t_final:g} s must exceed T1 + T2 = {bound:.4f} s")
     study = spec(int(n), int(seed), float(band), params=params, baseline=baseline,
-                 options=loop)
+                 options=loop, smooth_start=smooth_start)
     outcome = sweep.execute(study, out=store, workers=0 if workers is None and scheduler is None
                             else workers, scheduler=scheduler, progress=progress,
                             desc="monte carlo")
@@ -145,6 +148,7 @@ def run(n: int = 200, seed: int = 1, band: float = 1e-3, t_final: float | None =
             "failed_runs": len(d["failed"]),
         }
     return {"n": n, "seed": seed, "band_rad": band, "t_final": t_final, "dt": dt,
+            **({} if smooth_start is None else {"smooth_start": smooth_start}),
             "T1": t1, "T2": t2, "bound": bound,
             "initial_conditions": {"q0": q0s.tolist(), "qd0": qd0s.tolist(),
                                    "q_spread_rad": Q_SPREAD, "qd_spread_rad_s": QD_SPREAD},

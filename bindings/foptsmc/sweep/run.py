@@ -40,7 +40,10 @@ def load_robot(robot: dict) -> Robot:
 
 
 def load_trajectory(traj: dict, robot: Robot) -> Trajectory:
-    """The :class:`Trajectory` of a spec's ``trajectory`` table (cached per process)."""
+    """The task :class:`Trajectory` of a spec's ``trajectory`` table (cached per process;
+    its ``smooth_start`` is applied per run, from the run's initial state:
+    :func:`run_trajectory`)."""
+    traj = {k: v for k, v in traj.items() if k != "smooth_start"}
     key = ("trajectory", json.dumps(traj, sort_keys=True), robot.content_hash)
     if key not in _CACHE:
         kind = traj["kind"]
@@ -55,6 +58,14 @@ def load_trajectory(traj: dict, robot: Robot) -> Trajectory:
                                     traj.get("phase"))
         _CACHE[key] = t
     return _CACHE[key]
+
+
+def run_trajectory(traj: dict, task: Trajectory, q0, qd0) -> Trajectory:
+    """The reference of one run: the task, or with ``smooth_start`` (s) the task entered
+    from the run's own start (q0, qd0), so that e(0) = 0."""
+    if "smooth_start" not in traj:
+        return task
+    return task.smooth_start(q0, traj["smooth_start"], qd0)
 
 
 def run_seed(seed: int, run: int) -> int:
@@ -173,7 +184,8 @@ def run_batch(data: dict, cols: dict) -> dict:
         if params is not None:
             try:
                 res = simulate(c["kind"], q0=q0, qd0=qd0, params=params, robot=robot,
-                               trajectory=traj, options=options)
+                               trajectory=run_trajectory(data["trajectory"], traj, q0, qd0),
+                               options=options)
             except FoptsmcError as exc:
                 error = str(exc) or type(exc).__name__
         m = _metrics(res, band, bound) if res is not None else None

@@ -22,6 +22,8 @@ Layout (every section but ``[[controllers]]`` optional)::
 
     [trajectory]             # kind = "default" (the robot's) | "paper" | "around"
     kind = "default"         #   (amplitude) | "sinusoid" (center, amplitude, omega, phase)
+    smooth_start = 1.0       # optional (s): each run's reference starts at its q(0), qd(0)
+                             #   and blends into the trajectory (Trajectory.smooth_start)
 
     [initial]                # directions of the scalar axes error_size and speed
     error_direction = -1.0   #   e(0) = error_size * error_direction (number or n numbers)
@@ -81,7 +83,7 @@ TOP = {"sweep", "robot", "trajectory", "initial", "run", "controllers", "axes", 
 SWEEP_KEYS = {"name": "", "mode": "product", "samples": 0, "seed": 0, "batch_size": 16,
               "band": 1e-3}
 ROBOT_KEYS = {"name", "urdf", "joints", "root", "tip", "urdf_name"}
-TRAJECTORY_KEYS = {"kind", "amplitude", "center", "omega", "phase"}
+TRAJECTORY_KEYS = {"kind", "amplitude", "center", "omega", "phase", "smooth_start"}
 INITIAL_KEYS = {"error_direction", "speed_direction"}
 CONTROLLER_KEYS = {"label", "kind", "T1", "T2", "params"}
 MAP_KEYS = {"x", "y", "value", "name"}
@@ -396,7 +398,10 @@ def load(source, base: pathlib.Path | None = None) -> Spec:
                "sinusoid": {"center", "amplitude", "omega", "phase"}}
     if not isinstance(kind, str) or kind not in allowed:
         _fail("trajectory.kind", f"must be one of {', '.join(allowed)}, got {kind!r}")
-    extra = sorted(set(traj) - {"kind"} - allowed[kind])
+    if "smooth_start" in traj:
+        traj["smooth_start"] = _real(traj["smooth_start"], "trajectory.smooth_start",
+                                     positive=True)
+    extra = sorted(set(traj) - {"kind", "smooth_start"} - allowed[kind])
     if extra:
         _fail(f"trajectory.{extra[0]}", f"not a key of kind {kind!r}")
     if kind == "paper" and n != 3:
