@@ -435,8 +435,12 @@ def test_published_studies_are_valid_specs(path):
         with pytest.raises(sweep.SpecError, match="option torque_limit needs a foptsmc with"):
             sweep.load(path)
         return
+    if "[plant]" in path.read_text():  # a MuJoCo plant: needs the mujoco extra
+        pytest.importorskip("mujoco", reason="the MuJoCo plant needs the mujoco extra")
     plan = sweep.expand(sweep.load(path))
-    assert plan.runs >= 100
+    # The PUMA maps have >= 100 runs; the MuJoCo robustness map is the 4 x 4 friction x
+    # payload grid of issue 20 for two laws (32 runs), all of it.
+    assert plan.runs >= {"panda_mujoco_robustness_map": 32}.get(path.stem, 100)
 
 
 def test_saturation_from_a_result_that_reports_it():

@@ -70,6 +70,10 @@ def write_variant(path, out_dir, *, frictionloss=None, payload: float = 0.0,
         body = parent.add_body(name="foptsmc_payload", pos=pos.tolist())
         body.mass = payload
         body.inertia = [1e-4, 1e-4, 1e-4]
+        # The inertial's frame must be set: a new body's ipos is NaN, and MjSpec.to_xml
+        # then leaves the whole <inertial> out -- the payload silently massless.
+        body.ipos = [0.0, 0.0, 0.0]
+        body.iquat = [1.0, 0.0, 0.0, 0.0]
         body.explicitinertial = True
     text = spec.to_xml()
     out_dir = pathlib.Path(out_dir)
@@ -77,4 +81,12 @@ def write_variant(path, out_dir, *, frictionloss=None, payload: float = 0.0,
     digest = hashlib.sha256(text.encode()).hexdigest()[:12]
     out = out_dir / f"{path.stem}-variant-{digest}.xml"
     out.write_text(text)
+    if payload > 0:  # what is written is what was asked (see above)
+        written = mujoco.MjModel.from_xml_path(str(out))
+        got = float(written.body_mass[mujoco.mj_name2id(written, mujoco.mjtObj.mjOBJ_BODY,
+                                                         "foptsmc_payload")])
+        if got != payload:
+            raise FoptsmcError(f"the variant of {path.name} was written with a payload of "
+                               f"{got!r} kg, not {payload!r} kg (MuJoCo "
+                               f"{mujoco.__version__}'s MjSpec.to_xml)")
     return out

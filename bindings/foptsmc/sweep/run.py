@@ -8,8 +8,12 @@ kept in a per-process cache with the trajectory.
 """
 from __future__ import annotations
 
+import atexit
 import json
 import math
+import pathlib
+import shutil
+import tempfile
 import time
 
 import numpy as np
@@ -21,7 +25,7 @@ from ..params import predefined_time_bound
 from ..robot import Robot
 from ..simulate import initial_state, simulate
 from ..trajectory import Trajectory
-from .spec import controller_params
+from .spec import controller_params, mjcf_file
 
 _CACHE: dict = {}
 
@@ -32,6 +36,8 @@ def load_robot(robot: dict) -> Robot:
     if key not in _CACHE:
         if "name" in robot:
             _CACHE[key] = Robot.builtin(robot["name"])
+        elif "mjcf" in robot:
+            _CACHE[key] = Robot.from_mjcf(mjcf_file(robot), joints=robot.get("joints"))
         else:
             _CACHE[key] = Robot.from_urdf(robot["urdf"], joints=robot.get("joints"),
                                           root=robot.get("root"), tip=robot.get("tip"),
@@ -66,6 +72,34 @@ def run_trajectory(traj: dict, task: Trajectory, q0, qd0) -> Trajectory:
     if "smooth_start" not in traj:
         return task
     return task.smooth_start(q0, traj["smooth_start"], qd0)
+
+
+def _plant_folder() -> pathlib.Path:
+    """This process's folder for the MuJoCo variants it writes (removed at exit)."""
+    if "plant_folder" not in _CACHE:
+        folder = pathlib.Path(tempfile.mkdtemp(prefix="foptsmc-sweep-plants-"))
+        atexit.register(shutil.rmtree, folder, True)
+        _CACHE["plant_folder"] = folder
+    return _CACHE["plant_folder"]
+
+
+def run_plant(plant: dict, robot: Robot, frictionloss: float, payload: float):
+    """The :class:`~foptsmc.MujocoPlant` of one run: the [plant]'s MJCF with
+    ``frictionloss`` and ``payload`` (:func:`foptsmc.mujoco_variant.write_variant`, joints
+    renamed to the controller robot's), written once per process per value pair."""
+    from ..mujoco_plant import MujocoPlant
+    from ..mujoco_variant import write_variant
+
+    key = ("plant", json.dumps(plant, sort_keys=True), frictionloss, payload,
+           robot.joint_names)
+    if key not in _CACHE:
+        path = write_variant(mjcf_file({"mjcf": plant["mujoco"]}), _plant_folder(),
+                             frictionloss=frictionloss, payload=payload,
+                             payload_pos=plant["payload_pos"],
+                             payload_body=plant["payload_body"],
+                             joint_names=robot.joint_names)
+        _CACHE[key] = MujocoPlant(path, timestep=plant["timestep"])
+    return _CACHE[key]
 
 
 def run_seed(seed: int, run: int) -> int:
@@ -165,6 +199,12 @@ def run_batch(data: dict, cols: dict) -> dict:
             options = options.replace(torque_limit=scale * base.torque_limit_for(robot))
         elif isinstance(options.torque_limit, str):  # "robot": the numbers, for the row
             options = options.replace(torque_limit=options.torque_limit_for(robot))
+        plant = data.get("plant")
+        if plant is not None:  # MuJoCo, with this run's friction and payload
+            friction = _value(cols, "frictionloss", i)
+            payload = _value(cols, "payload", i)
+            friction = plant["frictionloss"] if friction is None else friction
+            payload = plant["payload"] if payload is None else payload
         # --- controller parameters ---------------------------------------------------
         overrides = {name[7:]: float(cols[name][i]) for name in cols
                      if name.startswith("params.") and not math.isnan(cols[name][i])}
@@ -181,6 +221,11 @@ def run_batch(data: dict, cols: dict) -> dict:
         bound = t1 + t2
         t0, c0 = time.perf_counter(), time.process_time()
         res = None
+        if params is not None and plant is not None:
+            try:
+                options = options.replace(plant=run_plant(plant, robot, friction, payload))
+            except FoptsmcError as exc:
+                params, error = None, str(exc)
         if params is not None:
             try:
                 res = simulate(c["kind"], q0=q0, qd0=qd0, params=params, robot=robot,
@@ -207,6 +252,9 @@ def run_batch(data: dict, cols: dict) -> dict:
                      "torque_limit_scale"):
             if name in cols:
                 put(name, float(cols[name][i]))
+        if plant is not None:  # the MuJoCo plant's variant of this run
+            put("frictionloss", float(friction))
+            put("payload", float(payload))
         if "noise_std" in cols:
             put("noise_std_q", float(cols["noise_std"][i][0]))
             put("noise_std_qd", float(cols["noise_std"][i][1]))
@@ -216,6 +264,15 @@ def run_batch(data: dict, cols: dict) -> dict:
         put("T1", t1)
         put("T2", t2)
         put("bound", bound)
+        if "check_after" in data["sweep"] or "smooth_start" in data["trajectory"]:
+            # max |e| from [sweep] check_after on (the same time for every controller), by
+            # default after the blend and then T1 + T2 (the smooth start's own bound)
+            check = data["sweep"]["check_after"] if "check_after" in data["sweep"] else \
+                data["trajectory"]["smooth_start"] + bound
+            after = None if res is None or not math.isfinite(check) else res.t >= check
+            put("check_from", check)
+            put("max_abs_e_after_check", float(np.max(np.abs(res.e[after])))
+                if after is not None and after.any() else math.nan)
         put("error", error)
         put("diverged", bool(m is None or m["diverged"]))
         for key in ("settling_time", "max_abs_e_after_bound", "final_abs_e"):

@@ -16,9 +16,20 @@ Layout (every section but ``[[controllers]]`` optional)::
     seed = 1                 # random mode draws, and the per-run seeds of noisy runs
     batch_size = 16          # runs per task
     band = 1e-3              # error band of the settling time (rad)
+    check_after = 4.0        # optional (s): rows get max_abs_e_after_check, max |e| from
+                             #   then on, the same time for every controller (default with
+                             #   [trajectory] smooth_start: smooth_start + the run's T1 + T2)
 
     [robot]                  # name = "puma560" | "ur5" | "panda", or urdf = "arm.urdf"
-    name = "puma560"         #   (with joints / root / tip / urdf_name; relative to the spec)
+    name = "puma560"         #   (with joints / root / tip / urdf_name; relative to the spec),
+                             #   or mjcf = "panda" | "ur5e" | "arm.xml" (Robot.from_mjcf)
+
+    [plant]                  # optional: MuJoCo as the plant (needs the mujoco extra), a
+    mujoco = "panda"         #   variant of a shipped MJCF arm or a file, unknown to the
+    frictionloss = 0.5       #   controller: frictionloss (N m, every joint), a point
+    payload = 1.0            #   payload (kg) at payload_pos (m) in payload_body (default
+    payload_pos = [0, 0, 0.1]#   the last body); timestep (s, default the file's).  The
+                             #   axes frictionloss and payload vary it.
 
     [trajectory]             # kind = "default" (the robot's) | "paper" | "around"
     kind = "default"         #   (amplitude) | "sinusoid" (center, amplitude, omega, phase)
@@ -38,7 +49,8 @@ Layout (every section but ``[[controllers]]`` optional)::
     kind = "foptsmc"         # "foptsmc" | "baseline"
     T1 = 1.0                 # optional, foptsmc: gains_for_settling_time(T1, T2, ...)
     T2 = 2.0
-    params = { a3 = 10.0 }   # other parameters (with T1/T2: not a1, a2, b1, b2)
+    params = { a3 = 10.0 }   # other parameters (with T1/T2: not a1, a2, b1, b2); a law's
+                             #   per-joint row may be a list (e.g. m_bar = [...])
 
     [axes.error_size]        # one of: values = [...], linspace = [a, b, n],
     linspace = [0.1, 1.5, 8] #   geomspace = [a, b, n]  (grid);  uniform = [lo, hi],
@@ -46,6 +58,7 @@ Layout (every section but ``[[controllers]]`` optional)::
 
 Axes (:data:`AXES`): ``error_size``, ``speed`` (scalars along the directions above),
 ``q0_offset`` (q(0) - q_d(0), n numbers) and ``qd0`` (n numbers) -- the initial state;
+``frictionloss`` and ``payload`` (the [plant]'s MuJoCo variant, N m and kg);
 ``dt``, ``t_final``, ``disturbance_scale``, ``noise_std``, ``quantization``,
 ``torque_limit`` (n numbers, or "robot": the robot's own limits) and ``torque_limit_scale``
 (a factor on ``torque_limit``, default the robot's) -- keywords of :func:`foptsmc.simulate`;
@@ -79,10 +92,14 @@ from ..params import PARAMS_FOR
 
 FORMAT = 1  # bump when the meaning of a spec changes
 
-TOP = {"sweep", "robot", "trajectory", "initial", "run", "controllers", "axes", "maps"}
+TOP = {"sweep", "robot", "trajectory", "initial", "run", "controllers", "axes", "maps",
+       "plant"}
 SWEEP_KEYS = {"name": "", "mode": "product", "samples": 0, "seed": 0, "batch_size": 16,
               "band": 1e-3}
-ROBOT_KEYS = {"name", "urdf", "joints", "root", "tip", "urdf_name"}
+ROBOT_KEYS = {"name", "urdf", "mjcf", "joints", "root", "tip", "urdf_name"}
+#: [plant]: MuJoCo as every run's plant (foptsmc.MujocoPlant of a variant written by
+#: foptsmc.mujoco_variant.write_variant); frictionloss and payload can be axes instead.
+PLANT_KEYS = {"mujoco", "frictionloss", "payload", "payload_pos", "payload_body", "timestep"}
 TRAJECTORY_KEYS = {"kind", "amplitude", "center", "omega", "phase", "smooth_start"}
 INITIAL_KEYS = {"error_direction", "speed_direction"}
 CONTROLLER_KEYS = {"label", "kind", "T1", "T2", "params"}
@@ -97,13 +114,17 @@ SIMULATE_OPTIONS = {"dt": "scalar", "t_final": "scalar", "disturbance_scale": "s
                     "log_every": "int", "substeps": "int"}
 #: Axes that are not simulate() keywords, and their kinds.
 OWN_AXES = {"error_size": "scalar", "speed": "scalar", "q0_offset": "vector",
-            "qd0": "vector", "torque_limit_scale": "scalar", "T1_T2": "pair"}
+            "qd0": "vector", "torque_limit_scale": "scalar", "T1_T2": "pair",
+            "frictionloss": "scalar", "payload": "scalar"}
+#: Axes that need a [plant] table (they change the MuJoCo plant).
+PLANT_AXES = ("frictionloss", "payload")
 ALIASES = {"boundary_layer": "params.boundary_layer", "error_layer": "params.error_layer"}
 AXES = tuple(OWN_AXES) + tuple(k for k in SIMULATE_OPTIONS if k not in ("log_every", "substeps")) \
     + ("params.<field>",) + tuple(ALIASES)
 #: Metric a map may show.
 MAP_VALUES = ("settling_time", "max_abs_e_after_bound", "peak_abs_tau", "rms_tau",
-              "saturation", "total_variation_tau", "final_abs_e")
+              "saturation", "total_variation_tau", "final_abs_e",
+              "max_abs_e_after_check")  # the last: with check_after or smooth_start only
 #: Caps, checked before anything is allocated (issue 21: one TOML line with a 10^9-point
 #: axis made ``load`` allocate 7.45 GiB).  A sweep of more runs is several sweeps.
 MAX_AXIS_POINTS = 100_000   # values of one grid axis (values, linspace, geomspace, choice)
@@ -213,7 +234,8 @@ def _option_value(name: str, kind: str, value, key: str, n: int):
         return _int(value, key, low=1)
     positive = name in ("dt", "t_final", "torque_limit_scale", "quantization")
     return _real(value, key, positive=positive,
-                 nonneg=name in ("disturbance_scale", "error_size", "speed"))
+                 nonneg=name in ("disturbance_scale", "error_size", "speed",
+                                 "frictionloss", "payload"))
 
 
 def _axis_kind(name: str, key: str) -> str:
@@ -347,8 +369,11 @@ def load(source, base: pathlib.Path | None = None) -> Spec:
 
     sweep = dict(SWEEP_KEYS)
     given = _table(raw.get("sweep", {}), "sweep")
-    _unknown(given, SWEEP_KEYS, "sweep")
+    _unknown(given, set(SWEEP_KEYS) | {"check_after"}, "sweep")
     sweep.update(given)
+    if "check_after" in sweep:  # only when given: other specs' digests stay as they were
+        sweep["check_after"] = _real(sweep["check_after"], "sweep.check_after",
+                                     positive=True)
     if not isinstance(sweep["name"], str):
         _fail("sweep.name", f"must be a string, got {_show(sweep['name'])}")
     if not isinstance(sweep["mode"], str):
@@ -368,8 +393,9 @@ def load(source, base: pathlib.Path | None = None) -> Spec:
     robot = _table(raw.get("robot", {"name": "puma560"}), "robot")
     _unknown(robot, ROBOT_KEYS, "robot")
     robot = dict(robot)
-    if ("name" in robot) == ("urdf" in robot):
-        _fail("robot", "give exactly one of name (a built-in robot) and urdf (a file)")
+    if sum(k in robot for k in ("name", "urdf", "mjcf")) != 1:
+        _fail("robot", "give exactly one of name (a built-in robot), urdf (a file) and "
+                       "mjcf (a shipped MJCF arm or a file: Robot.from_mjcf)")
     if "name" in robot:
         from .. import robots as _robots
         names = ("puma560",) + tuple(_robots.names())
@@ -378,6 +404,14 @@ def load(source, base: pathlib.Path | None = None) -> Spec:
         extra = sorted(set(robot) - {"name"})
         if extra:
             _fail(f"robot.{extra[0]}", "only with robot.urdf")
+    elif "mjcf" in robot:
+        extra = sorted(set(robot) - {"mjcf", "joints"})
+        if extra:
+            _fail(f"robot.{extra[0]}", "not with robot.mjcf (joints only)")
+        robot.update(_mjcf_source(robot["mjcf"], "robot.mjcf", base))
+        if "joints" in robot and not (isinstance(robot["joints"], list) and all(
+                isinstance(j, str) for j in robot["joints"])):
+            _fail("robot.joints", "must be a list of joint names")
     else:
         p = pathlib.Path(_str(robot["urdf"], "robot.urdf"))
         p = p if p.is_absolute() else (base / p)
@@ -389,6 +423,16 @@ def load(source, base: pathlib.Path | None = None) -> Spec:
                 isinstance(j, str) for j in robot["joints"])):
             _fail("robot.joints", "must be a list of joint names")
     n = _robot_n(robot)
+
+    plant = _plant(raw.get("plant"), base, n)
+    if plant is not None:
+        from ..mujoco_plant import MujocoPlant
+        try:
+            mj = MujocoPlant(mjcf_file({"mjcf": plant["mujoco"]}))
+        except Exception as exc:  # noqa: BLE001 - mujoco missing, a file it cannot load
+            _fail("plant.mujoco", str(exc))
+        if mj.n != n:
+            _fail("plant.mujoco", f"{mj.name} has {mj.n} degrees of freedom, the robot {n}")
 
     traj = dict(_table(raw.get("trajectory", {"kind": "default"}), "trajectory"))
     _unknown(traj, TRAJECTORY_KEYS, "trajectory")
@@ -467,7 +511,9 @@ def load(source, base: pathlib.Path | None = None) -> Spec:
                                 f"{kind}; option {k} needs a foptsmc whose "
                                 f"{holder} has it{hint}. Parameters: "
                                 f"{', '.join(sorted(fields))}")
-            params[k] = _real(v, f"{key}.params.{k}")
+            # a number, or one per joint (a per-joint row of a law's table, e.g. m_bar)
+            params[k] = [_real(x, f"{key}.params.{k}[{j}]") for j, x in enumerate(v)] \
+                if isinstance(v, list) else _real(v, f"{key}.params.{k}")
         entry = {"label": label, "kind": kind, "params": params, "T1": None, "T2": None}
         if ("T1" in c) != ("T2" in c):
             _fail(f"{key}.{'T2' if 'T1' in c else 'T1'}", "T1 and T2 go together")
@@ -495,6 +541,12 @@ def load(source, base: pathlib.Path | None = None) -> Spec:
         seen.add(name)
         if name in run:
             _fail(key, "also set in [run]; give it in one place")
+        if name in PLANT_AXES:
+            if plant is None:
+                _fail(key, f"{name} changes the MuJoCo plant: it needs a [plant] table "
+                           "(mujoco = \"panda\" or a file)")
+            if name in plant["given"]:
+                _fail(key, f"also set in [plant]; give it in one place")
         checked.append(_axis(name, table, key, n, controllers, sweep["mode"]))
     names = {a["name"] for a in checked}
     if {"error_size", "q0_offset"} <= names:
@@ -533,6 +585,10 @@ def load(source, base: pathlib.Path | None = None) -> Spec:
         m.setdefault("value", "settling_time")
         if not isinstance(m["value"], str) or m["value"] not in MAP_VALUES:
             _fail(f"{key}.value", f"must be one of {', '.join(MAP_VALUES)}")
+        if m["value"] == "max_abs_e_after_check" and "smooth_start" not in traj \
+                and "check_after" not in sweep:
+            _fail(f"{key}.value", "max_abs_e_after_check needs [sweep] check_after or "
+                                  "[trajectory] smooth_start")
         m.setdefault("name", f"map_{m['value']}_{m['x']}_{m['y']}")
         _str(m["name"], f"{key}.name")
         checked_maps.append({k: m[k] for k in ("name", "x", "y", "value")})
@@ -544,9 +600,63 @@ def load(source, base: pathlib.Path | None = None) -> Spec:
     data = {"format": FORMAT, "sweep": sweep, "robot": robot, "n": n, "trajectory": traj,
             "initial": initial, "run": run, "controllers": controllers, "axes": checked,
             "maps": checked_maps}
+    if plant is not None:  # only then: the digest of every other spec is unchanged
+        plant.pop("given")
+        data["plant"] = plant
     _check_params(data)
     text = json.dumps(data, sort_keys=True, separators=(",", ":"))
     return Spec(data=json.loads(text), digest=hashlib.sha256(text.encode()).hexdigest())
+
+
+def _mjcf_source(value, key: str, base: pathlib.Path) -> dict:
+    """A shipped MJCF arm's name (``foptsmc.robots.MJCF``), kept as the name, or a file
+    path, made absolute, with its SHA-256 (so that the digest follows the file)."""
+    from .. import robots as _robots
+    if isinstance(value, str) and value in _robots.MJCF:
+        return {"mjcf": value}
+    p = pathlib.Path(_str(value, key))
+    p = p if p.is_absolute() else (base / p)
+    if not p.is_file():
+        _fail(key, f"neither a shipped MJCF arm ({', '.join(sorted(_robots.MJCF))}) nor an "
+                   f"existing file: {str(p)!r}")
+    return {"mjcf": str(p.resolve()), "mjcf_sha256": hashlib.sha256(p.read_bytes()).hexdigest()}
+
+
+def mjcf_file(source: dict) -> pathlib.Path:
+    """The file of a normalised ``{"mjcf": ...}`` (a shipped arm's name or a path)."""
+    from .. import robots as _robots
+    name = source["mjcf"]
+    return _robots.mjcf_path(name) if name in _robots.MJCF else pathlib.Path(name)
+
+
+def _plant(table, base: pathlib.Path, n: int) -> dict | None:
+    """The normalised [plant] table (None without one): MuJoCo as every run's plant, a
+    variant of ``mujoco`` (a shipped MJCF arm or a file) with ``frictionloss`` (N m, every
+    joint; default 0) and a point ``payload`` (kg, default 0) at ``payload_pos`` (m, in
+    ``payload_body``'s frame, default the last body) -- :func:`foptsmc.mujoco_variant.
+    write_variant` -- integrated at ``timestep`` (s; default the file's).  The controller
+    never knows the variant."""
+    if table is None:
+        return None
+    table = dict(_table(table, "plant"))
+    _unknown(table, PLANT_KEYS, "plant")
+    if "mujoco" not in table:
+        _fail("plant.mujoco", "missing: a shipped MJCF arm (e.g. \"panda\") or a file")
+    out = _mjcf_source(table["mujoco"], "plant.mujoco", base)
+    out = {"mujoco": out["mjcf"], **({"mujoco_sha256": out["mjcf_sha256"]}
+                                    if "mjcf_sha256" in out else {})}
+    out["given"] = sorted(k for k in ("frictionloss", "payload") if k in table)
+    for k in ("frictionloss", "payload"):
+        out[k] = _real(table.get(k, 0.0), f"plant.{k}", nonneg=True)
+    pos = table.get("payload_pos", [0.0, 0.0, 0.0])
+    if not (isinstance(pos, list) and len(pos) == 3):
+        _fail("plant.payload_pos", f"needs [x, y, z] (m), got {_show(pos)}")
+    out["payload_pos"] = [_real(v, f"plant.payload_pos[{i}]") for i, v in enumerate(pos)]
+    out["payload_body"] = None if "payload_body" not in table else _str(
+        table["payload_body"], "plant.payload_body")
+    out["timestep"] = None if "timestep" not in table else _real(
+        table["timestep"], "plant.timestep", positive=True)
+    return out
 
 
 def _check_robot_limits(robot: dict, run: dict, axes: list[dict]) -> None:
