@@ -137,3 +137,25 @@ def test_sweep_run_table_and_montecarlo_take_the_object():
     a = montecarlo.run(n=2, seed=4, options=LoopOptions(t_final=3.0), progress=False)
     b = montecarlo.run(n=2, seed=4, t_final=3.0, progress=False)
     assert a["runs"] == b["runs"] and a["t_final"] == 3.0
+
+
+def test_sweep_refuses_robot_limits_of_a_robot_without_any(monkeypatch):
+    """torque_limit = "robot" (or torque_limit_scale alone) on a robot without limits is a
+    spec error at load, naming the key -- not silently unlimited runs in the workers."""
+    from foptsmc import sweep
+    from foptsmc.sweep import run as sweep_run
+
+    bare = types.SimpleNamespace(name="bare_arm", n=3, torque_limit=None)
+    monkeypatch.setattr(sweep_run, "load_robot", lambda robot: bare)
+    base = {"run": {"t_final": 0.1}, "controllers": [{"kind": "foptsmc"}]}
+    for extra, key in (({"run": {"t_final": 0.1, "torque_limit": "robot"}},
+                        "run.torque_limit"),
+                       ({"axes": {"torque_limit": [[1.0, 1.0, 1.0], "robot"]}},
+                        "axes.torque_limit"),
+                       ({"axes": {"torque_limit_scale": [0.5]}}, "axes.torque_limit_scale")):
+        with pytest.raises(SpecError, match=f"{key}: needs the robot's own torque limits, "
+                                            "and bare_arm has none"):
+            sweep.load({**base, **extra})
+    # numbers, or a scale of given numbers, need nothing of the robot
+    assert sweep.load({**base, "run": {"t_final": 0.1, "torque_limit": 50.0},
+                       "axes": {"torque_limit_scale": [0.5]}}).digest

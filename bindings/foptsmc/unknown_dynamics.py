@@ -81,7 +81,7 @@ class _Arm:
                                t_final=t_check + 0.5, torque_limit=self.limit,
                                noise_std=noise or 0.0, seed=1 if noise else None)
         peak = np.abs(run.tau_command).max(axis=0) / np.array(self.limit)
-        g = getattr(run, "guarantee", None)
+        g = run.guarantee
         return {"max_abs_e_after": run.max_abs_error_after(t_check),
                 "peak_command_over_limit": float(peak.max()),
                 "saturated_fraction": float(np.max(run.saturation)),
