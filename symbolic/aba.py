@@ -31,6 +31,9 @@ revolute axis z; ``X`` the motion transform from p to i)::
 with a_root = [0; -g].  Joint terms: a joint's armature (rotor inertia reflected through
 the gear) adds to D, a joint torque that depends on (q, qd) only (viscous damping,
 friction) adds to tau_j -- the ``armature`` and ``joint_torque`` arguments.
+
+The joints' sin q and cos q are :func:`symbolic.trig.sincos` (arithmetic within 1 ulp of
+the C library's, no call: measured 8 % of an evaluation for the Panda).
 """
 from __future__ import annotations
 
@@ -39,6 +42,7 @@ from typing import Optional, Sequence
 import casadi as ca
 import numpy as np
 
+from . import trig
 from .rnea import _const, _cross, _joint_rotation, node_constants
 
 
@@ -164,7 +168,8 @@ def forward_dynamics(kin_dyn, gravity, q: ca.SX, qd: ca.SX, tau: ca.SX,
             w[i] = v[i] = cw[i] = cv[i] = zero
             continue
         p = body.parent
-        rot[i] = ca.mtimes(_mat(body.origin), _joint_rotation(body.axis, q[body.joint]))
+        rot[i] = ca.mtimes(_mat(body.origin),
+                           _joint_rotation(body.axis, q[body.joint], trig.sincos))
         rt = rot[i].T
         w_in = ca.mtimes(rt, w[p])
         v_in = ca.mtimes(rt, v[p] + _cross(w[p], _mat(body.offset)))

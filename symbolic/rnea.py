@@ -56,10 +56,14 @@ def _cross(a, b) -> ca.SX:
                       a[0] * b[1] - a[1] * b[0])
 
 
-def _joint_rotation(axis: np.ndarray, q: ca.SX) -> ca.SX:
+def _joint_rotation(axis: np.ndarray, q: ca.SX, sincos=None) -> ca.SX:
     """Rotation by q about the unit ``axis``: exact terms (c, +-s) for a coordinate axis,
-    Rodrigues' formula I + s K + (1 - c) K^2 (adam's) otherwise."""
-    c, s = ca.cos(q), ca.sin(q)
+    Rodrigues' formula I + s K + (1 - c) K^2 (adam's) otherwise.  ``sincos`` (q -> (sin q,
+    cos q); default CasADi's sin and cos) e.g. :func:`symbolic.trig.sincos`."""
+    if sincos is None:
+        c, s = ca.cos(q), ca.sin(q)
+    else:
+        s, c = sincos(q)
     nonzero = np.flatnonzero(axis)
     if nonzero.size == 1 and abs(axis[nonzero[0]]) == 1.0:
         k = int(nonzero[0])
