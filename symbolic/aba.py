@@ -80,15 +80,63 @@ def _coordinate_axis(axis: np.ndarray) -> Optional[int]:
     return None
 
 
-def _to_parent(rot: ca.SX, r: np.ndarray, a: ca.SX, b: ca.SX, c: ca.SX):
+class _Turn:
+    """R = O G: the rotation of a body's frame in its parent's, O the joint origin's
+    (constant) and G the joint's rotation by q about its axis.  ``congruence(x)`` is
+    R x R^T of a 3 x 3 block.  For an axis +-e_k (every joint of the shipped arms), G only
+    turns the plane (u, v) of the other two axes, and R x R^T is written out: the plane's
+    2 x 2 block by the double angle (cos 2q, sin 2q: a symmetric block's three entries in 12
+    operations, where the product G x G^T takes 21), the column and row k as 2-vectors turned
+    by q, entry kk unchanged; then O x' O^T, which for the right-angle origins of a URDF
+    (signed permutations, made exact by :mod:`symbolic.urdf`) is only a relabelling.  Other
+    axes: the dense product."""
+
+    def __init__(self, origin: np.ndarray, axis: np.ndarray, cos_q, sin_q):
+        self.origin = origin
+        self.matrix = ca.mtimes(_mat(origin), _joint_rotation(axis, None, lambda _: (sin_q, cos_q)))
+        self.k = _coordinate_axis(axis)
+        if self.k is not None:
+            self.c = cos_q
+            self.s = float(axis[self.k]) * sin_q  # s' = sign sin q: G[v, u]
+            self.c2 = self.c * self.c - self.s * self.s
+            self.s2 = 2.0 * (self.c * self.s)
+
+    def congruence(self, x: ca.SX, symmetric: bool) -> ca.SX:
+        if self.k is None:
+            out = ca.mtimes(ca.mtimes(self.matrix, x), self.matrix.T)
+            return _symmetric(out) if symmetric else out
+        k, c, s, c2, s2 = self.k, self.c, self.s, self.c2, self.s2
+        u, v = ((1, 2), (2, 0), (0, 1))[k]
+        out = ca.SX(x)
+        if symmetric:
+            m = x[u, v]
+            anti = None
+        else:
+            m, anti = 0.5 * (x[u, v] + x[v, u]), 0.5 * (x[u, v] - x[v, u])
+        mean, half = 0.5 * (x[u, u] + x[v, v]), 0.5 * (x[u, u] - x[v, v])
+        t = half * c2 - m * s2
+        out[u, u], out[v, v] = mean + t, mean - t
+        uv = half * s2 + m * c2
+        out[u, v], out[v, u] = (uv, uv) if symmetric else (uv + anti, uv - anti)
+        out[u, k], out[v, k] = c * x[u, k] - s * x[v, k], s * x[u, k] + c * x[v, k]
+        if symmetric:
+            out[k, u], out[k, v] = out[u, k], out[v, k]
+        else:
+            out[k, u], out[k, v] = c * x[k, u] - s * x[k, v], s * x[k, u] + c * x[k, v]
+        o = _mat(self.origin)
+        out = ca.mtimes(ca.mtimes(o, out), o.T)
+        return _symmetric(out) if symmetric else out
+
+
+def _to_parent(turn: _Turn, r: np.ndarray, a: ca.SX, b: ca.SX, c: ca.SX):
     """X^T [[a, b], [b^T, c]] X: an articulated inertia of frame i in its parent's frame
-    (X: the motion transform from the parent, rotation ``rot`` of frame i in the parent,
-    offset ``r`` of its origin).  Rotated first, A' = R a R^T, B' = R b R^T, C' = R c R^T,
-    then moved to the parent's origin: A' - B' r^ - (B' r^)^T - r^ C' r^, B' + r^ C', C'."""
-    rt = rot.T
-    a1 = _symmetric(ca.mtimes(ca.mtimes(rot, a), rt))
-    b1 = ca.mtimes(ca.mtimes(rot, b), rt)
-    c1 = _symmetric(ca.mtimes(ca.mtimes(rot, c), rt))
+    (X: the motion transform from the parent, rotation R = ``turn`` of frame i in the
+    parent, offset ``r`` of its origin).  Rotated first, A' = R a R^T, B' = R b R^T,
+    C' = R c R^T, then moved to the parent's origin: A' - B' r^ - (B' r^)^T - r^ C' r^,
+    B' + r^ C', C'."""
+    a1 = turn.congruence(a, True)
+    b1 = turn.congruence(b, False)
+    c1 = turn.congruence(c, True)
     if not np.any(r):
         return a1, b1, c1
     rx = _mat(_skew(r))
@@ -156,7 +204,7 @@ def forward_dynamics(kin_dyn, gravity, q: ca.SX, qd: ca.SX, tau: ca.SX,
     n = kin_dyn.rbdalgos.NDoF
     count = len(bodies)
     zero = ca.SX.zeros(3)
-    rot = [None] * count
+    rot, turn = [None] * count, [None] * count
     w, v, cw, cv = ([None] * count for _ in range(4))
     ia, ib, ic, pw, pv = ([None] * count for _ in range(5))
     g_lin = _const(gravity).ravel()[:3]
@@ -168,8 +216,9 @@ def forward_dynamics(kin_dyn, gravity, q: ca.SX, qd: ca.SX, tau: ca.SX,
             w[i] = v[i] = cw[i] = cv[i] = zero
             continue
         p = body.parent
-        rot[i] = ca.mtimes(_mat(body.origin),
-                           _joint_rotation(body.axis, q[body.joint], trig.sincos))
+        sin_q, cos_q = trig.sincos(q[body.joint])
+        turn[i] = _Turn(body.origin, body.axis, cos_q, sin_q)
+        rot[i] = turn[i].matrix
         rt = rot[i].T
         w_in = ca.mtimes(rt, w[p])
         v_in = ca.mtimes(rt, v[p] + _cross(w[p], _mat(body.offset)))
@@ -220,7 +269,7 @@ def forward_dynamics(kin_dyn, gravity, q: ca.SX, qd: ca.SX, tau: ca.SX,
             for m_ in range(3):
                 a_[k, m_] = a_[m_, k] = b_[k, m_] = 0.0
             pa_w[k] = float(body.axis[k]) * tau_total[j]
-        a_p, b_p, c_p = _to_parent(rot[i], body.offset, a_, b_, c_)
+        a_p, b_p, c_p = _to_parent(turn[i], body.offset, a_, b_, c_)
         f_up = ca.mtimes(rot[i], pa_v)
         n_up = ca.mtimes(rot[i], pa_w) + _cross(_mat(body.offset), f_up)
         ia[p], ib[p], ic[p] = ia[p] + a_p, ib[p] + b_p, ic[p] + c_p
