@@ -7,7 +7,10 @@
 # bindings/foptsmc/pinocchio_bench (this tree's; no Pinocchio) linked with that library.
 # The sides then run alternately ROUNDS times (default 5) on the same random states;
 # every line and the medians are printed.  Everything goes under build/ab-robot/.
-# "." is the working tree.  Needs .venv (CasADi, adam) as made by scripts/setup.sh, and
+# "." is the working tree.  BEFORE_PKG_CMAKE / AFTER_PKG_CMAKE: extra arguments for the
+# side's robot-package configure (e.g. AFTER_PKG_CMAKE=-DFOPTSMC_ROBOT_CLONES=OFF: the
+# after side without the instruction-set clones).  Needs .venv (CasADi, adam) as made by
+# scripts/setup.sh, and
 # revisions whose robot descriptor has inverse_dynamics (ABI 4).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -43,8 +46,10 @@ m = urdf.load(pathlib.Path('bindings/foptsmc/robots/$robot.urdf'), name='$robot'
 package.write(m, pathlib.Path(sys.argv[1]), header=pathlib.Path('csrc/include/foptsmc.h'),
               version='0.0.0')
 " "$pkg")
+        local extra_var=${name^^}_PKG_CMAKE
+        # shellcheck disable=SC2086  # word-split on purpose: several arguments
         cmake -S "$pkg" -B "$pkg/build" -DCMAKE_BUILD_TYPE=Release -DFOPTSMC_ROBOT_EXAMPLE=OFF \
-            > "$pkg/cmake.log"
+            ${!extra_var:-} > "$pkg/cmake.log"
         cmake --build "$pkg/build" -j2 --target "foptsmc_robot_$robot" > "$pkg/build.log"
     done
     cmake -S "$root/bindings/foptsmc/pinocchio_bench" -B "$out/bench-$name" \
