@@ -33,7 +33,7 @@ the gear) adds to D, a joint torque that depends on (q, qd) only (viscous dampin
 friction) adds to tau_j -- the ``armature`` and ``joint_torque`` arguments.
 
 The joints' sin q and cos q are :func:`symbolic.trig.sincos` (arithmetic within 1 ulp of
-the C library's, no call: measured 8 % of an evaluation for the Panda).
+the C library's, no call; docs/dynamics-vs-pinocchio.md has the measurements).
 """
 from __future__ import annotations
 
