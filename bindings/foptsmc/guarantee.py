@@ -21,6 +21,27 @@ joint): per joint, when |sigma| first reached its layer, max |e| after T1 + T2, 
 ``held`` = every joint's sigma reached its layer, its band held and it did not diverge.
 Limits are reported beside it, not in it: the guarantee is about the error, a violated
 limit is about the arm.
+
+**Which laws** (:data:`MONITORED`, :func:`monitored`, :func:`reason_none`):
+
+* ``foptsmc``: the paper's law; the lumped uncertainty is what its model M(q), h(q, qd)
+  does not describe.
+* ``foptsmc_tde`` and ``foptsmc_tde_hybrid``: the same surface (eq. 6) and the same
+  reaching law (the bracket of eq. 10), so the same argument and the same T1 (eq. 20) and
+  T2 (eq. 28) from the same gains; the lumped uncertainty is the estimation error of the
+  time-delay estimate (M_bar u + H_hat against the true M(q) qdd + H, or the hybrid's model
+  plus residual against the plant), which the argument needs inside rho = phi1 + phi2 |q| +
+  phi3 |qd|^2.  The monitor checks exactly the same things as for ``foptsmc``.  With the
+  limit options on (``tau_max``: the reaching terms scaled by lambda < 1 while a bound
+  binds; ``v_max``: the acceleration clamped at a velocity limit) the argument is
+  suspended while they act and T2 stretches by about 1 / lambda
+  (``symbolic/actuator_limits.py``): the monitor still checks the unstretched T1 + T2,
+  so "not held" there says the limits cost the predefined time (and ``diverged`` whether
+  the error was at least contracting).
+* Every other law: ``run.guarantee`` is None and ``run.guarantee_reason`` says why
+  (:func:`reason_none`): the comparison law ``baseline``, ``computed_torque`` and
+  ``super_twisting`` converge without the paper's predefined-time bound, and a user's law
+  declares none.
 """
 from __future__ import annotations
 
@@ -88,9 +109,65 @@ class Guarantee:
         return out
 
 
+#: The laws whose runs the monitor reports (see the module docstring).
+MONITORED = ("foptsmc", "foptsmc_tde", "foptsmc_tde_hybrid")
+
+#: Why a built-in law has no monitor (``run.guarantee_reason``).
+REASONS = {
+    "baseline": "the comparison law (ref. 31 restated) has its own surface and no "
+                "predefined-time bound T1 + T2 to check",
+    "computed_torque": "computed torque has no sliding surface and no predefined-time "
+                       "bound (exponential convergence set by kp, kd)",
+    "super_twisting": "super-twisting converges in finite time on the paper's surface, but "
+                      "its time depends on sigma(0) and the gains: no predefined bound",
+}
+
+
+def _law_name(controller):
+    """(name, built in?) of a law given by name or as a foptsmc.Law."""
+    if isinstance(controller, str):
+        return controller, True
+    return getattr(controller, "name", None), bool(getattr(controller, "is_builtin", False))
+
+
+def monitored(controller) -> bool:
+    """Whether runs of ``controller`` (a built-in name or a foptsmc.Law) get a monitor."""
+    name, builtin = _law_name(controller)
+    return builtin and name in MONITORED
+
+
+def reason_none(controller) -> str | None:
+    """None for a monitored law; else why its runs have no guarantee to report."""
+    if monitored(controller):
+        return None
+    name, builtin = _law_name(controller)
+    if not builtin:
+        return (f"a user's law ({name}) declares no predefined-time bound; the monitor "
+                "checks the FoPtSMC laws' T1 + T2 only")
+    return REASONS.get(name, f"law {name} declares no predefined-time bound")
+
+
+def surface_params(params):
+    """The FoPtSMCParams of the surface and reaching law inside ``params``: itself for
+    FoPtSMCParams; the paper's rows (a1 ... error_layer) of a TDE law's parameters (a typed
+    class or a LawParams; rows not given: the law table's defaults)."""
+    from .params import FoPtSMCParams
+    if isinstance(params, FoPtSMCParams):
+        return params
+    names = [f.name for f in dataclasses.fields(FoPtSMCParams)]
+    values = getattr(params, "values", None)
+    law = getattr(params, "law", None)
+    if isinstance(values, dict) and law is not None:  # a LawParams
+        defaults = {r.name: r.default for r in law.table()}
+        return FoPtSMCParams(**{k: values.get(k, defaults[k]) for k in names})
+    return FoPtSMCParams(**{k: getattr(params, k) for k in names})
+
+
 def settings(params, robot, dt: float, band: float = BAND) -> tuple[float, float, float, float]:
-    """(t_band, t_sigma, sigma_layer, band) of a FoPtSMC run."""
+    """(t_band, t_sigma, sigma_layer, band) of a FoPtSMC run (or a TDE law's: the same
+    surface and gains, :func:`surface_params`)."""
     from .params import predefined_time_bound
+    params = surface_params(params)
     t1, t2 = predefined_time_bound(params, n=robot.n)
     layer = params.boundary_layer if params.boundary_layer > 0 else \
         SIGN_LAYER_PERIODS * params.phi1 * dt
@@ -98,7 +175,7 @@ def settings(params, robot, dt: float, band: float = BAND) -> tuple[float, float
 
 
 def new_monitor(params, robot, dt: float):
-    """A fop_monitor (cdata) initialised for a FoPtSMC run."""
+    """A fop_monitor (cdata) initialised for a run of a monitored law (:data:`MONITORED`)."""
     monitor = ffi.new("fop_monitor *")
     lib.fop_monitor_init(monitor, *settings(params, robot, dt))
     return monitor
@@ -173,7 +250,7 @@ def realised_uncertainty(run, robot) -> dict:
     the phi1 that would have covered every sample with phi2, phi3 unchanged."""
     if run.log_every != 1:
         raise ValueError("realised_uncertainty needs every sample (log_every = 1)")
-    p = run.params
+    p = surface_params(run.params)
     dt = run.dt
     idx = np.arange(1, len(run.t) - 1)
     qdd = (run.qd[idx + 1] - run.qd[idx - 1]) / (2 * dt)
@@ -194,4 +271,5 @@ def realised_uncertainty(run, robot) -> dict:
             "phi1_needed": float(max(need.max(), 0.0))}
 
 
-__all__ = ["BAND", "Guarantee", "from_log", "from_monitor", "realised_uncertainty"]
+__all__ = ["BAND", "Guarantee", "MONITORED", "from_log", "from_monitor", "monitored",
+           "realised_uncertainty", "reason_none", "surface_params"]

@@ -49,10 +49,11 @@ class Loop:
             check_create(lib.fop_loop_create(self._ctl, self._plant, cfg, out))
         self._ptr = ffi.gc(out[0], lib.fop_loop_destroy)
         self.seed = sc.io.seed
-        # The guarantee monitor accumulates over the chunks (FoPtSMC runs).
+        # The guarantee monitor accumulates over the chunks (the FoPtSMC laws).
+        from . import guarantee
         self._monitor = None
-        if controller == "foptsmc":
-            from . import guarantee
+        self.guarantee_reason = guarantee.reason_none(controller)
+        if guarantee.monitored(controller):
             self._monitor = guarantee.new_monitor(self.params, sc.robot, sc.dt)
 
     @property
@@ -119,12 +120,14 @@ class Loop:
                                 options=dict(sc.options(), **({"mujoco": self._mujoco}
                                                               if self._mujoco else {})),
                                 guarantee=self.guarantee,
+                                guarantee_reason=self.guarantee_reason,
                                 **{k: out[k] for k in LOGGED})
 
     @property
     def guarantee(self):
-        """The monitor's verdict over the samples processed so far (FoPtSMC; else None):
-        ``held`` needs the run to have reached T1 + T2."""
+        """The monitor's verdict over the samples processed so far (the FoPtSMC laws of
+        :data:`foptsmc.guarantee.MONITORED`; else None, and :attr:`guarantee_reason` says
+        why): ``held`` needs the run to have reached T1 + T2."""
         if self._monitor is None or self.position == 0:
             return None
         from . import guarantee

@@ -13,7 +13,7 @@ from .arrays import check_memory, integer, positive_dt, real_scalar, show, vecto
 from .controller import checked_params, create_c_controller
 from .errors import InvalidInputError, check_create
 from .loop_io import LoopIO
-from . import _layout
+from . import _layout, guarantee as _guarantee
 from .robot import resolve as resolve_robot
 from .trajectory import Trajectory
 
@@ -55,9 +55,11 @@ class SimulationResult:
     log_every: int = 1
     plant: str | None = None
     options: dict = dataclasses.field(default_factory=dict)
-    #: FoPtSMC runs: did the predefined-time guarantee hold (foptsmc.guarantee.Guarantee:
-    #: ``held`` and per-joint fields); None for the comparison controller.
+    #: FoPtSMC runs (foptsmc, foptsmc_tde, foptsmc_tde_hybrid): did the predefined-time
+    #: guarantee hold (foptsmc.guarantee.Guarantee: ``held`` and per-joint fields); None for
+    #: the other laws, and then ``guarantee_reason`` says why (guarantee.reason_none).
     guarantee: object = None
+    guarantee_reason: str | None = None
 
     def max_abs_error_after(self, t0: float) -> float:
         """max |e_i(t)| over joints and t >= t0 (rad); NaN if no sample has t >= t0.
@@ -293,8 +295,7 @@ def simulate(controller: str = "foptsmc", backend: str = "c", t_final: float = 1
         for name in LOGGED:
             setattr(log, name, as_ptr(out[name]))
         monitor = None
-        if controller == "foptsmc":  # the guarantee monitor, updated inside the C loop
-            from . import guarantee as _guarantee
+        if _guarantee.monitored(controller):  # the monitor, updated inside the C loop
             monitor = _guarantee.new_monitor(params, robot, dt)
             log.monitor = monitor
         written = ffi.new("long long *")
@@ -332,8 +333,7 @@ def simulate(controller: str = "foptsmc", backend: str = "c", t_final: float = 1
         t = out.pop("t")
         saturated = out.pop("saturated")
         verdict = None
-        if controller == "foptsmc":
-            from . import guarantee as _guarantee
+        if _guarantee.monitored(controller):
             verdict = _guarantee.from_log(_LogView(t, dt, out), robot, params)
     else:
         raise InvalidInputError(f"backend = {show(backend)} must be 'c' or 'python'")
@@ -342,6 +342,7 @@ def simulate(controller: str = "foptsmc", backend: str = "c", t_final: float = 1
                             params=params, robot=robot.name, trajectory=trajectory.kind,
                             saturation=saturated / steps, seed=io.seed, log_every=log_every,
                             plant=plant_robot.name, options=options, guarantee=verdict,
+                            guarantee_reason=_guarantee.reason_none(controller),
                             **{k: out[k] for k in LOGGED})
 
 
