@@ -11,7 +11,7 @@
 
 ``path(name)`` gives the file's location through :mod:`importlib.resources`, so it works
 from a source tree and from an installed wheel alike.  The files are dynamics-only
-versions of those in ``example-robot-data`` 6.0.0; see ``README.md`` here for origin,
+versions of those in ``example-robot-data`` 6.0.0 (UR5, Panda, xArm7); see ``README.md`` here for origin,
 changes and licences.
 """
 from __future__ import annotations
@@ -31,6 +31,12 @@ BUILTIN: dict[str, dict] = {
         "n": 7,
         "home": (0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785),
         "torque_limit": (87.0, 87.0, 87.0, 87.0, 12.0, 12.0, 12.0),
+    },
+    "xarm7": {  # home: the middle of each joint's range (0 for the +-2 pi joints)
+        "file": "xarm7.urdf",
+        "n": 7,
+        "home": (0.0, 0.0177, 0.0, 1.86751, 0.0, 0.72431, 0.0),
+        "torque_limit": (50.0, 50.0, 30.0, 30.0, 30.0, 20.0, 20.0),
     },
 }
 
