@@ -30,6 +30,8 @@ from .laws import Law, laws
 from .loop import Loop
 from .mujoco_plant import MujocoPlant
 from .params import BaselineParams, FoPtSMCParams, gains_for_settling_time, predefined_time_bound
+from .law_params import (ComputedTorqueParams, FoPtSMCTDEHybridParams, FoPtSMCTDEParams,
+                         SuperTwistingParams)
 from .robot import Robot
 from .simulate import SimulationResult, simulate
 from .trajectory import Trajectory
@@ -53,7 +55,8 @@ def __getattr__(name: str):
 __all__ = [
     "MujocoPlant",
     "Law", "laws",
-    "BaselineParams", "Controller", "FoPtSMCParams", "gains_for_settling_time", "FoptsmcError", "FractionalDerivative",
+    "BaselineParams", "ComputedTorqueParams", "FoPtSMCTDEParams", "FoPtSMCTDEHybridParams",
+    "SuperTwistingParams", "Controller", "FoPtSMCParams", "gains_for_settling_time", "FoptsmcError", "FractionalDerivative",
     "InvalidInputError", "Loop", "Robot", "SimulationResult", "Trajectory", "model",
     "predefined_time_bound", "simulate",
     "__version__",

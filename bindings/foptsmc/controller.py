@@ -11,6 +11,7 @@ from .arrays import positive_dt, real_scalar, real_vector, show, vector
 from .errors import InvalidInputError, check_create, raise_for_status
 from .fractional import frac_config_from
 from .laws import Law, laws as laws_table
+from .law_params import TableParams
 from .params import PARAMS_FOR
 from .robot import resolve as resolve_robot
 from .trajectory import Trajectory
@@ -77,7 +78,8 @@ def resolve_law(controller) -> Law:
 
 def checked_params(controller, params):
     """The parameter object for ``controller`` (defaults if None; a dict is converted),
-    type-checked: the typed class of FoPtSMC and the baseline, :class:`LawParams` else."""
+    type-checked: the built-in law's typed class (:data:`foptsmc.params.PARAMS_FOR`),
+    :class:`LawParams` for a user's law."""
     law = resolve_law(controller)
     cls = PARAMS_FOR.get(law.name) if law.is_builtin else None
     if cls is not None:
@@ -104,7 +106,7 @@ def checked_params(controller, params):
 
 def param_vector(params, robot) -> list[float]:
     """The law's parameter vector of a parameter object for ``robot``."""
-    if isinstance(params, LawParams):
+    if isinstance(params, (LawParams, TableParams)):
         return params.vector(robot)
     return [float(v) for v in params.law_vector()]
 

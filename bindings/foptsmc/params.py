@@ -126,7 +126,11 @@ class BaselineParams(_CParams):
     alpha: float = _B.alpha
 
 
+#: Built-in law -> its typed parameter class: the two with C structs here, the others made
+#: from their law tables at import (:mod:`foptsmc.law_params`).
 PARAMS_FOR = {"foptsmc": FoPtSMCParams, "baseline": BaselineParams}
+from .law_params import CLASSES as _TABLE_CLASSES  # noqa: E402  (needs nothing from here)
+PARAMS_FOR.update(_TABLE_CLASSES)
 
 
 def predefined_time_bound(params: FoPtSMCParams | None = None, n: int = 3
