@@ -22,6 +22,15 @@ What is measured (all medians and percentiles, after warm-up):
   (:mod:`.bench_pinocchio`; skipped with a one-line message without the ``pin`` wheel);
 * the fractional engine's cost per step against history length (``bench_fractional``);
 * optionally the wall-clock real-time loop (``fop_rt_run``).
+
+**Per law** (``run(law=...)``, ``foptsmc bench --law NAME``; default ``foptsmc``): the C
+steps, the per-robot steps and their replayed parts (``fop_bench_breakdown`` takes any
+controller), the 10 s scenario, the cffi and Python-reference steps and the CasADi
+breakdown are the named law's.  The CasADi breakdown's stages are the law's own functions
+(``symbolic/law.py``: ``signal`` when it has fractional channels, ``surface`` when it has a
+sliding surface, ``torque``), each timed alone (:func:`law_stages`), not a per-kind list.
+The builds' comparison (``builds``) and the real-time loop stay the paper's law: they
+compare builds of the C library and the machine, not laws.
 """
 from __future__ import annotations
 
@@ -77,9 +86,10 @@ def _new_c(dt: float):
     return (ffi.gc(ctl[0], lib.fop_controller_destroy), ffi.gc(plant[0], lib.fop_plant_destroy))
 
 
-def bench_c_steps(n: int, dt: float = 1e-4) -> dict:
-    """The paper's PUMA 560 loop (:func:`bench_robot_steps`) and the timer pair's cost."""
-    r = bench_robot_steps("puma560", n, dt)
+def bench_c_steps(n: int, dt: float = 1e-4, law: str = "foptsmc") -> dict:
+    """The paper's PUMA 560 loop (:func:`bench_robot_steps`) of ``law`` and the timer pair's
+    cost."""
+    r = bench_robot_steps("puma560", n, dt, controller=law)
     return {"controller_step_ns": r["controller_step_ns"],
             "plant_rk4_step_ns": r["plant_rk4_step_ns"],
             "closed_loop_step_ns": r["closed_loop_step_ns"],
@@ -153,10 +163,11 @@ def bench_laws(robots=("puma560", "panda"), laws=None, n: int = 50_000,
     return out
 
 
-def bench_robots(names, n: int, puma_c: dict | None = None, progress: bool = True) -> dict:
-    """``{name: bench_robot_steps(...)}`` for each robot, the PUMA 560 always included
-    (from ``puma_c``, the ``"c"`` section, if given), each with ``controller_step_ratio``:
-    its controller-step median over the PUMA 560's."""
+def bench_robots(names, n: int, puma_c: dict | None = None, progress: bool = True,
+                 law: str = "foptsmc") -> dict:
+    """``{name: bench_robot_steps(...)}`` of ``law`` for each robot, the PUMA 560 always
+    included (from ``puma_c``, the ``"c"`` section of the same law, if given), each with
+    ``controller_step_ratio``: its controller-step median over the PUMA 560's."""
     say = print if progress else (lambda *a, **k: None)
     names = list(dict.fromkeys(["puma560", *names]))  # names, or Robot objects (--urdf)
     out = {}
@@ -164,17 +175,19 @@ def bench_robots(names, n: int, puma_c: dict | None = None, progress: bool = Tru
         if not isinstance(name, str):
             say(f"  {name.name}: C controller and plant steps over {n:,} closed-loop "
                 "cycles ...")
-            out[name.name] = bench_robot_steps(name, n, breakdown=True)
+            out[name.name] = bench_robot_steps(name, n, controller=law, breakdown=True)
             continue
         if name == "puma560" and puma_c is not None:
             out[name] = {"robot": "puma560", "n": 3, "trajectory": "paper",
-                         "controller": "foptsmc", "cycles": puma_c["controller_step_ns"]["n"],
+                         "controller": law, "cycles": puma_c["controller_step_ns"]["n"],
                          **{k: puma_c[k] for k in ("controller_step_ns", "plant_rk4_step_ns",
                                                    "closed_loop_step_ns")},
-                         "breakdown": bench_breakdown()}
+                         "breakdown": bench_breakdown() if law == "foptsmc" else
+                         bench_robot_steps("puma560", 1, controller=law, warm=0,
+                                           breakdown=True)["breakdown"]}
             continue
         say(f"  {name}: C controller and plant steps over {n:,} closed-loop cycles ...")
-        out[name] = bench_robot_steps(name, n, breakdown=True)
+        out[name] = bench_robot_steps(name, n, controller=law, breakdown=True)
     ref = out["puma560"]["controller_step_ns"]["median"]
     for entry in out.values():
         entry["controller_step_ratio"] = entry["controller_step_ns"]["median"] / ref
@@ -280,15 +293,16 @@ def bench_builds(native_lib=None, n: int = 200_000) -> dict:
     return out
 
 
-def bench_scenario(repeats: int = 5) -> dict:
-    simulate(t_final=1.0)  # warm-up
+def bench_scenario(repeats: int = 5, law: str = "foptsmc") -> dict:
+    simulate(controller=law, t_final=1.0)  # warm-up
     walls = []
     for _ in range(repeats):
         t0 = time.perf_counter()
-        simulate(t_final=10.0)
+        simulate(controller=law, t_final=10.0)
         walls.append(time.perf_counter() - t0)
-    return {"wall_s": stats(walls), "what": "foptsmc.simulate(t_final=10): 100 001 samples, "
-            "one fop_loop_run call, including array allocation"}
+    return {"wall_s": stats(walls), "law": law,
+            "what": f"foptsmc.simulate(controller={law!r}, t_final=10): 100 001 samples, "
+                    "one fop_loop_run call, including array allocation"}
 
 
 def _time_calls(fn, n: int, warm: int = 500) -> list[int]:
@@ -307,42 +321,80 @@ def reference_law(name: str):
     return resolve_law(name)
 
 
-def bench_python_paths(n: int) -> dict:
+#: The stages of a law's step, in the order the C controller calls them (symbolic/law.py).
+STAGES = ("signal", "surface", "torque")
+
+
+def law_stages(law, law_fns, run, qdd, n: int) -> dict:
+    """ns per call of each of the law's CasADi stage functions (:data:`STAGES` the law has),
+    from Python with numpy inputs, on the first ``n`` samples of ``run`` (the PUMA 560),
+    and of the step's law part as the C step calls it (``surface`` then ``torque``, or
+    ``torque`` alone): ``{"stages": {name: stats}, "law": stats}``."""
+    from .controller import checked_params, param_vector
+    from .robot import Robot
+    spec = law.spec
+    nq = 3
+    p = np.asarray(param_vector(checked_params(law, None), Robot.puma560()), dtype=float)
+    x = np.full(spec.state * nq, float(spec.state_init))
+    ch = spec.channels(nq) if spec.order is not None else 0
+    da = np.ones(ch)
+    have = [k for k in STAGES if law_fns.get(k) is not None]
+
+    def base(k):
+        return (run.q[k], run.qd[k], run.q_des[k], run.qd_des[k], qdd[k])
+
+    def stage(k):
+        return base(k) + (da, da, x, p, 1e-4)
+
+    surface = law_fns.get("surface")
+    sigma0, aux0 = surface(*stage(0)) if surface is not None else (np.zeros(nq), np.zeros(0))
+    calls = {
+        "signal": lambda k: law_fns["signal"](*base(k), x, p),
+        "surface": lambda k: surface(*stage(k)),
+        "torque": lambda k: law_fns["torque"](*stage(k), sigma0, aux0),
+    }
+
+    def whole(k):  # the law part of the step, as the C step calls it
+        if surface is None:
+            return law_fns["torque"](*stage(k), np.zeros(nq), np.zeros(0))
+        sigma, aux = surface(*stage(k))
+        return law_fns["torque"](*stage(k), sigma, aux)
+    return {"stages": {k: stats(_time_calls(calls[k], n)) for k in have},
+            "law": stats(_time_calls(whole, n))}
+
+
+def bench_python_paths(n: int, law: str = "foptsmc") -> dict:
+    """The Python-side paths of ``law`` on the PUMA 560 (module docstring)."""
     from . import reference  # the Python reference and CasADi: the codegen extra
+    from .controller import checked_params, param_vector
+    from .robot import Robot
     _functions = _extras.symbolic("functions", "foptsmc bench (the Python paths)")
-    run = simulate(t_final=n * 1e-4)
+    run = simulate(controller=law, t_final=n * 1e-4)
     qdd = np.array([_functions.get("paper_trajectory")(t)[2] for t in run.t[:n]]).reshape(n, 3)
 
-    ctl = Controller()
+    ctl = Controller(law=law)
     cffi_ns = _time_calls(lambda k: ctl.step(run.t[k], run.q[k], run.qd[k], run.q_des[k],
                                              run.qd_des[k], qdd[k]), n)
-    own = Controller()  # the controller's own trajectory: fop_controller_step_traj
+    own = Controller(law=law)  # the controller's own trajectory: fop_controller_step_traj
     own_ns = _time_calls(lambda k: own.step(run.t[k], run.q[k], run.qd[k]), n)
     version = lib.fop_version
     bare_ns = _time_calls(lambda k: version(), n)
 
-    spec, law_fns = reference.law_functions(reference_law("foptsmc"), None)
-    ref_ctl = reference.LawReference(spec, FoPtSMCParams().law_vector(), 1e-4, n + 600,
-                                     law_fns, 3)
+    the_law = reference_law(law)
+    spec, law_fns = reference.law_functions(the_law, None)
+    vec = param_vector(checked_params(the_law, None), Robot.puma560())
+    ref_ctl = reference.LawReference(spec, vec, 1e-4, n + 600, law_fns, 3)
     ref_ns = _time_calls(lambda k: ref_ctl.step(run.q[k], run.qd[k], run.q_des[k],
                                                 run.qd_des[k], qdd[k]), n)
-
-    surface, torque = law_fns["surface"], law_fns["torque"]
-    p = FoPtSMCParams().law_vector()
-    da, none = np.ones(3), np.zeros(0)
-
-    def casadi_law(k):  # the law's two CasADi functions, as the C step calls them
-        stage = (run.q[k], run.qd[k], run.q_des[k], run.qd_des[k], qdd[k], da, da, none, p,
-                 1e-4)
-        sigma, aux = surface(*stage)
-        return torque(*stage, sigma, aux)
-    casadi_ns = _time_calls(casadi_law, n)
+    parts = law_stages(the_law, law_fns, run, qdd, n)
     return {
+        "law": law,
         "cffi_controller_step_ns": stats(cffi_ns),
         "bare_cffi_call_ns": stats(bare_ns),
         "own_trajectory_step_ns": stats(own_ns),
         "python_reference_step_ns": stats(ref_ns),
-        "casadi_function_law_ns": stats(casadi_ns),
+        "casadi_function_law_ns": parts["law"],
+        "casadi_stage_ns": parts["stages"],
         "notes": {
             "cffi_controller_step_ns": "foptsmc.Controller.step from Python (C step + cffi "
                                        "call + numpy conversions)",
@@ -352,11 +404,14 @@ def bench_python_paths(n: int) -> dict:
             "bare_cffi_call_ns": "lib.fop_version() from Python: a cffi call with no "
                                  "arguments and no work, timed like the step (includes "
                                  "the lambda and timer overhead, as the step does)",
-            "python_reference_step_ns": f"reference.FoPtSMCReference.step with a history of "
+            "python_reference_step_ns": f"reference.LawReference.step with a history of "
                                         f"<= {n + 500} samples (its full-memory sum grows "
                                         "with the run)",
-            "casadi_function_law_ns": "the law's casadi.Function called from Python with "
-                                      "numpy inputs (fractional terms given)",
+            "casadi_function_law_ns": "the law's casadi.Functions (surface then torque, or "
+                                      "torque alone) called from Python with numpy inputs "
+                                      "(fractional terms given)",
+            "casadi_stage_ns": "each of the law's stage functions alone (signal, surface, "
+                               "torque: those the law has), from Python",
         },
     }
 
@@ -385,21 +440,24 @@ def bench_realtime(seconds: float) -> dict:
 
 
 def run(quick: bool = False, realtime: float | None = None, progress: bool = True,
-        robots=("puma560",), native_lib=None, pinocchio: bool | None = None) -> dict:
+        robots=("puma560",), native_lib=None, pinocchio: bool | None = None,
+        law: str = "foptsmc") -> dict:
     _extras.require("casadi", "foptsmc bench (its Python paths)")  # before any timing
     n_c = 100_000 if quick else 1_000_000
     n_py = 2_000 if quick else 20_000
     say = print if progress else (lambda *a, **k: None)
-    say(f"C controller and plant steps over {n_c:,} closed-loop cycles ...")
-    c = bench_c_steps(n_c)
-    robots_r = bench_robots(robots, n_c, puma_c=c, progress=progress)
+    from .controller import resolve_law
+    law = resolve_law(law).name  # an unknown name is refused before any timing
+    say(f"C controller ({law}) and plant steps over {n_c:,} closed-loop cycles ...")
+    c = bench_c_steps(n_c, law=law)
+    robots_r = bench_robots(robots, n_c, puma_c=c, progress=progress, law=law)
     say("whole 10 s scenario ...")
-    scen = bench_scenario(2 if quick else 5)
+    scen = bench_scenario(2 if quick else 5, law=law)
     say("builds: step breakdown" + (" and the -march=native build" if native_lib else "")
         + " ...")
     builds = bench_builds(native_lib, 20_000 if quick else 200_000)
     say(f"Python-side paths over {n_py:,} calls each ...")
-    py = bench_python_paths(n_py)
+    py = bench_python_paths(n_py, law=law)
     med = c["controller_step_ns"]["median"]
     ratios = {
         "cffi_call_over_c_step": py["cffi_controller_step_ns"]["median"] / med,
@@ -418,7 +476,7 @@ def run(quick: bool = False, realtime: float | None = None, progress: bool = Tru
            {"skipped": "not run in --quick runs (its first build takes minutes)"})
     if not pinocchio:
         say(f"Pinocchio side by side: skipped ({pin['skipped']})")
-    report = {"benchmark": "foptsmc", "machine": machine_info(), "quick": quick,
+    report = {"benchmark": "foptsmc", "law": law, "machine": machine_info(), "quick": quick,
               "c": c, "scenario_10s": scen, "python": py, "ratios_median": ratios,
               "fractional": frac, "robots": robots_r, "builds": builds,
               "ratios_robot_over_puma560_controller_step_median":
@@ -466,6 +524,11 @@ def to_markdown(r: dict) -> str:
              _row("Python reference controller step", r["python"]["python_reference_step_ns"]),
              _row("CasADi Function of the law, from Python",
                   r["python"]["casadi_function_law_ns"]),
+             *[_row(f"CasADi stage {k}, from Python", v)
+               for k, v in r["python"].get("casadi_stage_ns", {}).items()],
+             "",
+             f"Law: {r.get('law', 'foptsmc')} (the C, cffi, reference and CasADi rows, the "
+             "scenario and the per-robot steps; the builds' comparison is the paper's law).",
              "",
              f"Timer overhead (one clock_gettime pair, included above): "
              f"{r['c']['timer_overhead_ns']:.0f} ns. Samples: "

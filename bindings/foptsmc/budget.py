@@ -28,6 +28,14 @@ uniform sample inside) at the samples of the run (period dt), not for every poin
 box, and not beyond t_final.  The bisection assumes that the peak grows as T shrinks and
 as the box grows (true of every run measured here, not a theorem); the result keeps the
 neighbouring design that fails, as evidence of the bracket.
+
+**Which law** (``law=``, ``foptsmc budget --law``): any law with a predefined time T1 + T2 --
+the laws of :data:`PREDEFINED_TIME_LAWS`: ``foptsmc`` and the TDE laws ``foptsmc_tde`` and
+``foptsmc_tde_hybrid``, which share its surface (eq. 6), reaching law (eq. 10) and bounds
+(eq. 20, 28); their other rows (M_bar, the filter) are kept from ``params``, and their
+limit options must be off (``tau_max`` scales the reaching terms, so the run would not be
+the unclipped closed loop the guarantee is about).  The other laws have no predefined time
+to design and are refused with a message naming why (:func:`foptsmc.guarantee.reason_none`).
 """
 from __future__ import annotations
 
@@ -41,7 +49,7 @@ import numpy as np
 from .arrays import integer, positive_dt, real_scalar, real_vector, show
 from .errors import FoptsmcError, InvalidInputError
 from .loop import Loop
-from .params import FoPtSMCParams, gains_for_settling_time, predefined_time_bound
+from .params import PARAMS_FOR, FoPtSMCParams, gains_for_settling_time, predefined_time_bound
 from .robot import resolve as resolve_robot
 
 #: Smallest ``rtol`` the bisections accept: a few float spacings (below it, 1 + rtol cannot
@@ -55,6 +63,10 @@ _MIN_RUN_SAMPLES = 10
 
 #: Fields of FoPtSMCParams set by the (T1, T2) design; the others are kept from ``params``.
 _DESIGNED = ("a1", "a2", "b1", "b2")
+#: The laws a budget can design (the same T1 + T2 from the same gains; module docstring).
+PREDEFINED_TIME_LAWS = ("foptsmc", "foptsmc_tde", "foptsmc_tde_hybrid")
+#: Limit options of the TDE laws that must be off in a budget design (0).
+_LIMIT_ROWS = ("tau_max", "v_max")
 
 GUARANTEE = (
     "A design passes when max_t |tau_command_i| <= L_i on every joint over every run of "
@@ -79,7 +91,8 @@ class BudgetResult:
     ``band`` (None: not settled by ``t_final`` or diverged); ``failed``: messages of runs
     that diverged (index -> message); ``neighbour``: the nearest failing design of the
     bisection ({"T1", "T2", "scale", "worst_ratio"}, None if none was tried);
-    ``evaluations``: every design tried, in order.
+    ``evaluations``: every design tried, in order; ``law``: the law designed
+    (:data:`PREDEFINED_TIME_LAWS`; ``params`` is its parameter class).
     """
 
     kind: str
@@ -87,7 +100,7 @@ class BudgetResult:
     torque_limit: np.ndarray
     T1: float
     T2: float
-    params: FoPtSMCParams
+    params: object  # the law's parameter class (FoPtSMCParams for foptsmc)
     scale: float
     error: np.ndarray
     speed: np.ndarray
@@ -104,6 +117,7 @@ class BudgetResult:
     band: float
     speed_about: str = "rest"
     guarantee: str = GUARANTEE
+    law: str = "foptsmc"
 
     @property
     def bound(self) -> float:
@@ -125,7 +139,7 @@ class BudgetResult:
             return None if x is None or not math.isfinite(x) else float(x)
 
         return {
-            "kind": self.kind, "robot": self.robot,
+            "kind": self.kind, "law": self.law, "robot": self.robot,
             "torque_limit": [f(v) for v in self.torque_limit],
             "T1": self.T1, "T2": self.T2, "bound": self.bound, "feasible": self.feasible,
             "params": dataclasses.asdict(self.params), "scale": self.scale,
@@ -149,7 +163,7 @@ class BudgetResult:
         lim = " / ".join("inf" if not math.isfinite(v) else f"{v:g}" for v in self.torque_limit)
         what = ("shortest predefined time for the budget" if self.kind == "shortest_time"
                 else "largest box for the budget")
-        lines = [f"{what}: robot {self.robot}, torque limit {lim} N m"]
+        lines = [f"{what}: law {self.law}, robot {self.robot}, torque limit {lim} N m"]
         if not self.feasible and self.kind == "shortest_time":
             lines.append("  NO design in the searched range keeps the command within the "
                          "budget; the longest one tried:")
@@ -260,11 +274,34 @@ def _ratio(n: int, ratio) -> float:
     return _positive_scalar(ratio, "ratio (T1 / T2)")
 
 
-def _base_params(params) -> dict:
+def _law(law) -> str:
+    """The law's name, checked: a law with a predefined time (module docstring)."""
+    from .guarantee import reason_none
+    name = getattr(law, "name", law)
+    builtin = isinstance(law, str) or bool(getattr(law, "is_builtin", False))
+    if not isinstance(name, str) or not builtin or name not in PREDEFINED_TIME_LAWS:
+        why = reason_none(law) if isinstance(name, str) else "it is not a law name"
+        raise InvalidInputError(
+            f"law = {show(law)}: a torque budget designs the predefined time T1 + T2 of "
+            f"{', '.join(PREDEFINED_TIME_LAWS)}; this law has none ({why})")
+    return name
+
+
+def _base_params(params, law: str = "foptsmc") -> dict:
+    """The kept (non-designed) parameters of ``params`` (the law's class, or None)."""
     if params is None:
         return {}
-    if not isinstance(params, FoPtSMCParams):
-        raise InvalidInputError(f"params must be FoPtSMCParams, got {type(params).__name__}")
+    cls = PARAMS_FOR[law]
+    if not isinstance(params, cls):
+        raise InvalidInputError(f"params must be {cls.__name__} for law {law}, got "
+                                f"{type(params).__name__}")
+    if law != "foptsmc":
+        on = [k for k in _LIMIT_ROWS if np.any(np.asarray(getattr(params, k)) != 0)]
+        if on:
+            raise InvalidInputError(
+                f"params has {', '.join(on)} on: a torque budget is designed for the "
+                "unclipped closed loop (the limit options scale the reaching terms, and T2 "
+                "stretches); set them to 0")
     if params.boundary_layer or params.error_layer:
         # The budget's guarantee is the paper's argument for an unclipped run, which needs
         # sign(): with a layer the error only reaches a band, so "settles within T1 + T2"
@@ -275,6 +312,22 @@ def _base_params(params) -> dict:
             "(sign(); the predefined-time guarantee does not hold inside a layer); use 0")
     d = dataclasses.asdict(params)
     return {k: v for k, v in d.items() if k not in _DESIGNED}
+
+
+def _designer(law: str, n: int, base: dict):
+    """design(t1, t2) -> the law's parameters with a1 = a2, b1 = b2 for (T1, T2)
+    (:func:`gains_for_settling_time`) and every other row kept from ``base``."""
+    paper = {f.name for f in dataclasses.fields(FoPtSMCParams)}
+    own = {k: v for k, v in base.items() if k in paper}
+    extra = {k: v for k, v in base.items() if k not in paper}
+    eta, mu = own.pop("eta", FoPtSMCParams().eta), own.pop("mu", FoPtSMCParams().mu)
+
+    def design(t1, t2):
+        p = gains_for_settling_time(t1, t2, eta=eta, mu=mu, n=n, **own)
+        if law == "foptsmc":
+            return p
+        return PARAMS_FOR[law](**dataclasses.asdict(p), **extra)
+    return design
 
 
 def initial_conditions(n: int, error, speed, *, samples: int = 16, max_corners: int = 64,
@@ -312,14 +365,15 @@ def initial_conditions(n: int, error, speed, *, samples: int = 16, max_corners: 
 
 
 # --- one design ----------------------------------------------------------------------------
-def _run_point(params, robot, trajectory, q0, qd0, dt, t_final, limit, band, stop_above):
+def _run_point(params, robot, trajectory, q0, qd0, dt, t_final, limit, band, stop_above,
+               law="foptsmc"):
     """(peak ratio per joint, settling time or None, failure message or None).
 
     The run is advanced in chunks; with ``stop_above`` it stops as soon as a ratio exceeds
     it (the design has failed; the ratio so far is a lower bound of the run's)."""
     n = robot.n
-    loop = Loop(params=params, robot=robot, trajectory=trajectory, q0=q0, qd0=qd0, dt=dt,
-                t_final=t_final)
+    loop = Loop(controller=law, params=params, robot=robot, trajectory=trajectory, q0=q0,
+                qd0=qd0, dt=dt, t_final=t_final)
     peak = np.zeros(n)
     total = loop.length
     first_in = 0.0        # time after the last sample outside the band
@@ -348,7 +402,7 @@ def _run_point(params, robot, trajectory, q0, qd0, dt, t_final, limit, band, sto
 
 
 def check_design(params, robot, trajectory, e0, qd0, dt, t_final, limit, band,
-                 stop_early=True, order=None, workers=1, speed_about="rest"):
+                 stop_early=True, order=None, workers=1, speed_about="rest", law="foptsmc"):
     """Run the test set for one design.  Returns (ratios (m, n), settling times, failed,
     worst ratio).  With ``stop_early``, no run starts once one is above the budget (the
     rows of runs not made are NaN, and the worst ratio is then a lower bound); ``order``
@@ -367,7 +421,7 @@ def check_design(params, robot, trajectory, e0, qd0, dt, t_final, limit, band,
             return
         r, s, msg = _run_point(params, robot, trajectory, q_des0 + e0[i], qd_base + qd0[i],
                                dt, t_final,
-                               limit, band, 1.0 if stop_early else None)
+                               limit, band, 1.0 if stop_early else None, law)
         ratios[i], settle[i] = r, s
         if msg is not None:
             failed[int(i)] = msg
@@ -390,7 +444,8 @@ class _Search:
     """Shared state of one bisection: robot, set, budget and the cache of evaluations."""
 
     def __init__(self, robot, trajectory, torque_limit, error, speed, dt, band, samples,
-                 max_corners, seed, t_final, workers=1, speed_about="rest"):
+                 max_corners, seed, t_final, workers=1, speed_about="rest", law="foptsmc"):
+        self.law = _law(law)
         self.workers = integer(workers, "workers", 1, 64)
         if speed_about not in ("rest", "trajectory"):
             raise InvalidInputError(f"speed_about = {show(speed_about)} must be 'rest' "
@@ -435,7 +490,7 @@ class _Search:
         tf = self.t_final(t1 + t2)
         ratios, settle, failed, worst = check_design(
             params, self.robot, self.trajectory, e0, qd0, self.dt, tf, self.limit, self.band,
-            stop_early, self.order, self.workers, self.speed_about)
+            stop_early, self.order, self.workers, self.speed_about, self.law)
         ok = bool(worst <= 1.0)
         if ok or not stop_early:
             # worst first next time: the design that fails fails on its first run
@@ -462,7 +517,7 @@ class _Search:
                 "worst_ratio": None if not math.isfinite(neighbour["worst"])
                 else neighbour["worst"]},
             evaluations=self.evaluations, dt=self.dt, t_final=best["t_final"], band=self.band,
-            speed_about=self.speed_about)
+            speed_about=self.speed_about, law=self.law)
 
 
 def shortest_time_for_budget(robot=None, torque_limit=None, error=0.5, speed=0.0, *,
@@ -471,7 +526,7 @@ def shortest_time_for_budget(robot=None, torque_limit=None, error=0.5, speed=0.0
                              start: float | None = None, band: float = 1e-3,
                              samples: int = 16, max_corners: int = 64, seed: int = 0,
                              t_final: float | None = None, workers: int = 2,
-                             speed_about: str = "rest") -> BudgetResult:
+                             speed_about: str = "rest", law="foptsmc") -> BudgetResult:
     """The shortest predefined time T = T1 + T2 (T1 / T2 = ``ratio``, default the paper's
     1.8187 / 1.0617) whose design keeps the command within ``torque_limit`` from the box
     ``q0 - q_des(0) in [-error, error]^n, qd0 in [-speed, speed]^n``.
@@ -483,7 +538,9 @@ def shortest_time_for_budget(robot=None, torque_limit=None, error=0.5, speed=0.0
     an arm starting at rest; on the paper's trajectory qd_des(0) = (1.05, 0.42, 0) rad/s,
     so even the box's centre starts with a velocity error) or "trajectory"
     (qd0 - qd_des(0) in [-V, V]^n); ``params``: the other gains (a3, alpha, phi,
-    eta, mu, layers) to keep -- a1 = a2, b1 = b2 come from :func:`gains_for_settling_time`.
+    eta, mu, layers) to keep -- a1 = a2, b1 = b2 come from :func:`gains_for_settling_time`;
+    ``law``: ``foptsmc`` (default), ``foptsmc_tde`` or ``foptsmc_tde_hybrid``, with
+    ``params`` of its class (module docstring).
 
     Each design runs the test set (:func:`initial_conditions`: corners, centre, ``samples`` seeded
     points) in the C loop without torque limit for ``t_final`` (default 1.25 T + 0.25 s);
@@ -496,11 +553,10 @@ def shortest_time_for_budget(robot=None, torque_limit=None, error=0.5, speed=0.0
     depend on it).  See the module docstring for what is guaranteed.
     """
     s = _Search(robot, trajectory, torque_limit, error, speed, dt, band, samples,
-                max_corners, seed, t_final, workers, speed_about)
+                max_corners, seed, t_final, workers, speed_about, law)
     n = s.robot.n
     r = _ratio(n, ratio)
-    base = _base_params(params)
-    eta, mu = base.pop("eta", FoPtSMCParams().eta), base.pop("mu", FoPtSMCParams().mu)
+    make = _designer(s.law, n, _base_params(params, s.law))
     t_min = _positive_scalar(t_min, "t_min")
     t_max = _positive_scalar(t_max, "t_max")
     rtol = _rtol(rtol)
@@ -512,8 +568,7 @@ def shortest_time_for_budget(robot=None, torque_limit=None, error=0.5, speed=0.0
 
     def design(total):
         t1, t2 = total * r / (1 + r), total / (1 + r)
-        p = gains_for_settling_time(t1, t2, eta=eta, mu=mu, n=n, **base)
-        return s.evaluate(p, t1, t2, 1.0)
+        return s.evaluate(make(t1, t2), t1, t2, 1.0)
 
     ok, ev = design(t)
     good = bad = None
@@ -549,7 +604,7 @@ def largest_box_for_budget(T1: float, T2: float, robot=None, torque_limit=None, 
                            s_max: float = 1e3, s_min: float = 1e-3, rtol: float = 0.01,
                            band: float = 1e-3, samples: int = 16, max_corners: int = 64,
                            seed: int = 0, t_final: float | None = None, workers: int = 2,
-                           speed_about: str = "rest") -> BudgetResult:
+                           speed_about: str = "rest", law="foptsmc") -> BudgetResult:
     """The largest scale s such that the design for (T1, T2) (:func:`gains_for_settling_time`)
     keeps the command within ``torque_limit`` from the box (s error, s speed) -- ``error``
     and ``speed`` give the box's shape (E and V scale together).
@@ -558,16 +613,15 @@ def largest_box_for_budget(T1: float, T2: float, robot=None, torque_limit=None, 
     1 by factors of 2 inside [s_min, s_max], then bisected in log s to ``rtol``.  The
     result's ``error`` and ``speed`` are the largest box (``scale`` s);
     ``feasible`` is False if even s_min fails (the trajectory alone needs more than the
-    budget), and True with scale s_max if s_max passes.
+    budget), and True with scale s_max if s_max passes.  ``law``: as for
+    :func:`shortest_time_for_budget`.
     """
     s = _Search(robot, trajectory, torque_limit, error, speed, dt, band, samples,
-                max_corners, seed, t_final, workers, speed_about)
+                max_corners, seed, t_final, workers, speed_about, law)
     n = s.robot.n
     if not (np.any(s.error > 0) or np.any(s.speed > 0)):
         raise InvalidInputError("error and speed are all 0: the box has no size to scale")
-    base = _base_params(params)
-    eta, mu = base.pop("eta", FoPtSMCParams().eta), base.pop("mu", FoPtSMCParams().mu)
-    p = gains_for_settling_time(T1, T2, eta=eta, mu=mu, n=n, **base)
+    p = _designer(s.law, n, _base_params(params, s.law))(T1, T2)
     t1, t2 = float(T1), float(T2)
     s_min = _positive_scalar(s_min, "s_min")
     s_max = _positive_scalar(s_max, "s_max")

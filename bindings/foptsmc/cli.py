@@ -526,7 +526,7 @@ def _cmd_budget(args) -> int:
     speed = args.speed[0] if len(args.speed) == 1 else args.speed
     common = dict(robot=robot, torque_limit=lim, error=error, speed=speed, dt=args.dt,
                   samples=args.samples, seed=args.seed, band=args.band, rtol=args.rtol,
-                  workers=args.workers, speed_about=args.speed_about)
+                  workers=args.workers, speed_about=args.speed_about, law=args.law)
     t0 = time.perf_counter()
     if args.T1 is None:
         print("searching the shortest predefined time for the torque budget ...")
@@ -698,7 +698,7 @@ def _cmd_bench(args) -> int:
     robots = list(args.robot or ["puma560"])
     robots += [foptsmc.Robot.from_urdf(_urdf_file(u)) for u in args.urdf or ()]
     report = bench.run(quick=args.quick, realtime=args.realtime, robots=robots,
-                       native_lib=args.native_lib)
+                       native_lib=args.native_lib, law=args.law)
     for path in bench.write(report, pathlib.Path(args.out)):
         print(f"wrote {path}")
     print(bench.to_markdown(report))
@@ -830,6 +830,9 @@ def main(argv: list[str] | None = None) -> int:
     bg.add_argument("--workers", type=positive_int, default=2,
                     help="threads running a design's runs (default 2; the answer does not "
                          "depend on it)")
+    bg.add_argument("--law", default="foptsmc",
+                    help="the law to design: foptsmc (default), foptsmc_tde or "
+                         "foptsmc_tde_hybrid (the laws with a predefined time T1 + T2)")
     bg.add_argument("--out", type=out_dir, metavar="DIR", help="write budget.json there")
     bg.set_defaults(func=_cmd_budget)
     cg = sub.add_parser("codegen", help="write a robot's C project (library + example loop)")
@@ -871,6 +874,9 @@ def main(argv: list[str] | None = None) -> int:
     bb.add_argument("--out", type=out_dir, default="results/bench", metavar="DIR",
                     help="output folder")
     bb.add_argument("--quick", action="store_true", help="short smoke run (CI)")
+    bb.add_argument("--law", default="foptsmc",
+                    help="the law whose steps, scenario and Python paths are timed (default "
+                         "foptsmc; any built-in law, see foptsmc laws)")
     bb.add_argument("--realtime", type=positive_float, metavar="SECONDS",
                     help="also run the wall-clock 10 kHz loop for SECONDS")
     bb.add_argument("--robot", action="append", choices=ROBOTS, metavar="NAME",
