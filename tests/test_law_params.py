@@ -90,3 +90,11 @@ def test_the_monitor_reads_the_surface_from_the_typed_class():
     assert s == foptsmc.FoPtSMCParams(a1=2.0, b1=3.0)
     run = foptsmc.simulate(controller="foptsmc_tde_hybrid", params=p, t_final=0.05)
     assert run.guarantee.t_band == pytest.approx(sum(foptsmc.predefined_time_bound(s)))
+
+
+def test_every_built_in_law_has_a_typed_class():
+    assert set(PARAMS_FOR) == set(foptsmc.laws())
+    for law in law_params.HAND_WRITTEN:
+        assert law not in law_params.CLASSES
+    assert law_params.class_name("my_new_law") == "MyNewLawParams"
+    assert law_params.class_name("foptsmc_tde") == "FoPtSMCTDEParams"

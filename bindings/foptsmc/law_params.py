@@ -22,7 +22,10 @@ import numpy as np
 
 from .errors import InvalidInputError
 
-#: Class names of the built-in laws' parameter classes made here.
+#: The built-in laws with hand-written classes (and C structs) in :mod:`foptsmc.params`.
+HAND_WRITTEN = ("foptsmc", "baseline")
+#: Class names of the built-in laws' parameter classes made here; a built-in law added
+#: later gets one too, named from its law name (``my_law`` -> ``MyLawParams``).
 CLASS_NAMES = {
     "computed_torque": "ComputedTorqueParams",
     "super_twisting": "SuperTwistingParams",
@@ -111,19 +114,21 @@ def make_class(law_name: str, class_name: str, title: str, rows: tuple):
     return cls
 
 
+def class_name(law_name: str) -> str:
+    """The class name of a built-in law's parameters (:data:`CLASS_NAMES`, or CamelCase)."""
+    return CLASS_NAMES.get(law_name) or \
+        "".join(part.capitalize() for part in law_name.split("_")) + "Params"
+
+
 def _build() -> dict:
     from .laws import laws
     table = laws()
-    out = {}
-    for name, class_name in CLASS_NAMES.items():
-        if name in table:
-            out[name] = make_class(name, class_name, table[name]["title"],
-                                   table[name]["params"])
-    return out
+    return {name: make_class(name, class_name(name), info["title"], info["params"])
+            for name, info in table.items() if name not in HAND_WRITTEN}
 
 
 #: law name -> its class (made at import from the C descriptors' tables).
 CLASSES = _build()
 globals().update({cls.__name__: cls for cls in CLASSES.values()})
 
-__all__ = ["CLASSES", "TableParams", "make_class", *(c.__name__ for c in CLASSES.values())]
+__all__ = ["CLASSES", "TableParams", "class_name", "make_class", *(c.__name__ for c in CLASSES.values())]
