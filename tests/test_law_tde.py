@@ -132,3 +132,13 @@ def test_the_paper_law_misses_the_same_runs_and_the_monitor_says_so(mujoco_runs,
     run, t_check, _ = mujoco_runs[arm, "foptsmc"]
     assert run.max_abs_error_after(t_check) > 1e-3
     assert run.guarantee is not None and not run.guarantee.held
+
+
+@pytest.mark.parametrize("arm", ARMS)
+@pytest.mark.parametrize("law", TDE)
+def test_the_monitor_reports_the_tde_runs_as_held(mujoco_runs, arm, law):
+    """The TDE laws share the paper's surface and reaching law: the monitor reports them
+    (issue 20) and, on the runs that meet the target, says held."""
+    run, _, _ = mujoco_runs[arm, law]
+    assert run.guarantee is not None and run.guarantee_reason is None
+    assert run.guarantee.held and all(run.guarantee.band_held)
