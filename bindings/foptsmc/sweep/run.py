@@ -8,20 +8,24 @@ kept in a per-process cache with the trajectory.
 """
 from __future__ import annotations
 
-import inspect
+import atexit
 import json
 import math
+import pathlib
+import shutil
+import tempfile
 import time
 
 import numpy as np
 
 from ..errors import FoptsmcError
+from ..loop_options import LoopOptions
 from ..metrics import settling_time
 from ..params import predefined_time_bound
 from ..robot import Robot
 from ..simulate import initial_state, simulate
 from ..trajectory import Trajectory
-from .spec import controller_params
+from .spec import controller_params, mjcf_file
 
 _CACHE: dict = {}
 
@@ -32,6 +36,8 @@ def load_robot(robot: dict) -> Robot:
     if key not in _CACHE:
         if "name" in robot:
             _CACHE[key] = Robot.builtin(robot["name"])
+        elif "mjcf" in robot:
+            _CACHE[key] = Robot.from_mjcf(mjcf_file(robot), joints=robot.get("joints"))
         else:
             _CACHE[key] = Robot.from_urdf(robot["urdf"], joints=robot.get("joints"),
                                           root=robot.get("root"), tip=robot.get("tip"),
@@ -40,7 +46,10 @@ def load_robot(robot: dict) -> Robot:
 
 
 def load_trajectory(traj: dict, robot: Robot) -> Trajectory:
-    """The :class:`Trajectory` of a spec's ``trajectory`` table (cached per process)."""
+    """The task :class:`Trajectory` of a spec's ``trajectory`` table (cached per process;
+    its ``smooth_start`` is applied per run, from the run's initial state:
+    :func:`run_trajectory`)."""
+    traj = {k: v for k, v in traj.items() if k != "smooth_start"}
     key = ("trajectory", json.dumps(traj, sort_keys=True), robot.content_hash)
     if key not in _CACHE:
         kind = traj["kind"]
@@ -54,6 +63,42 @@ def load_trajectory(traj: dict, robot: Robot) -> Trajectory:
             t = Trajectory.sinusoid(traj["center"], traj["amplitude"], traj["omega"],
                                     traj.get("phase"))
         _CACHE[key] = t
+    return _CACHE[key]
+
+
+def run_trajectory(traj: dict, task: Trajectory, q0, qd0) -> Trajectory:
+    """The reference of one run: the task, or with ``smooth_start`` (s) the task entered
+    from the run's own start (q0, qd0), so that e(0) = 0."""
+    if "smooth_start" not in traj:
+        return task
+    return task.smooth_start(q0, traj["smooth_start"], qd0)
+
+
+def _plant_folder() -> pathlib.Path:
+    """This process's folder for the MuJoCo variants it writes (removed at exit)."""
+    if "plant_folder" not in _CACHE:
+        folder = pathlib.Path(tempfile.mkdtemp(prefix="foptsmc-sweep-plants-"))
+        atexit.register(shutil.rmtree, folder, True)
+        _CACHE["plant_folder"] = folder
+    return _CACHE["plant_folder"]
+
+
+def run_plant(plant: dict, robot: Robot, frictionloss: float, payload: float):
+    """The :class:`~foptsmc.MujocoPlant` of one run: the [plant]'s MJCF with
+    ``frictionloss`` and ``payload`` (:func:`foptsmc.mujoco_variant.write_variant`, joints
+    renamed to the controller robot's), written once per process per value pair."""
+    from ..mujoco_plant import MujocoPlant
+    from ..mujoco_variant import write_variant
+
+    key = ("plant", json.dumps(plant, sort_keys=True), frictionloss, payload,
+           robot.joint_names)
+    if key not in _CACHE:
+        path = write_variant(mjcf_file({"mjcf": plant["mujoco"]}), _plant_folder(),
+                             frictionloss=frictionloss, payload=payload,
+                             payload_pos=plant["payload_pos"],
+                             payload_body=plant["payload_body"],
+                             joint_names=robot.joint_names)
+        _CACHE[key] = MujocoPlant(path, timestep=plant["timestep"])
     return _CACHE[key]
 
 
@@ -91,7 +136,7 @@ def _metrics(res, band: float, bound: float) -> dict:
     finite = bool(np.isfinite(e).all() and np.isfinite(tau).all())
     ts = settling_time(t, e, band) if finite else None
     after = t >= bound if math.isfinite(bound) else np.zeros(t.size, bool)
-    sat = getattr(res, "saturation", None)
+    sat = res.saturation
     n = tau.shape[1]
     return {
         "settling_time": math.nan if ts is None else ts,
@@ -104,8 +149,7 @@ def _metrics(res, band: float, bound: float) -> dict:
         "saturation_j": _saturation(sat, n),
         "diverged": not finite,
         # the monitor's verdict (foptsmc.guarantee; FoPtSMC runs only, else None)
-        "guarantee_held": None if getattr(res, "guarantee", None) is None
-        else bool(res.guarantee.held),
+        "guarantee_held": None if res.guarantee is None else bool(res.guarantee.held),
     }
 
 
@@ -115,7 +159,6 @@ def run_batch(data: dict, cols: dict) -> dict:
     robot = load_robot(data["robot"])
     traj = load_trajectory(data["trajectory"], robot)
     n = robot.n
-    have = set(inspect.signature(simulate).parameters)
     band = data["sweep"]["band"]
     q_des0 = traj.evaluate(0.0)[0]
     default_q0, default_qd0 = initial_state(robot, traj, None, None)
@@ -138,7 +181,7 @@ def run_batch(data: dict, cols: dict) -> dict:
         speed, qd = _value(cols, "speed", i), _value(cols, "qd0", i)
         qd0 = speed * speed_dir if speed is not None else (qd if qd is not None
                                                            else default_qd0)
-        # --- simulate() options ------------------------------------------------------
+        # --- the loop options (foptsmc.LoopOptions) ----------------------------------
         for name in ("dt", "t_final", "disturbance_scale", "quantization", "torque_limit"):
             v = _value(cols, name, i)
             if v is not None:
@@ -146,17 +189,22 @@ def run_batch(data: dict, cols: dict) -> dict:
         noise = _value(cols, "noise_std", i)
         if noise is not None:
             opts["noise_std"] = tuple(noise) if noise[0] != noise[1] else float(noise[0])
-        limit = opts.get("torque_limit")
-        if isinstance(limit, str):  # "robot"
-            limit = robot.torque_limit
+        seed = run_seed(data["sweep"]["seed"], int(runs[i]))
+        options = LoopOptions(**opts, seed=seed)
+        # torque_limit_scale: a factor on the spec's limits, by default the robot's own
         scale = _value(cols, "torque_limit_scale", i)
         if scale is not None:
-            limit = scale * np.asarray(limit if limit is not None else robot.torque_limit)
-        if limit is not None:
-            opts["torque_limit"] = np.asarray(limit, dtype=float)
-        seed = run_seed(data["sweep"]["seed"], int(runs[i]))
-        if "seed" in have:
-            opts["seed"] = seed
+            base = options if options.torque_limit is not None else options.replace(
+                torque_limit="robot")
+            options = options.replace(torque_limit=scale * base.torque_limit_for(robot))
+        elif isinstance(options.torque_limit, str):  # "robot": the numbers, for the row
+            options = options.replace(torque_limit=options.torque_limit_for(robot))
+        plant = data.get("plant")
+        if plant is not None:  # MuJoCo, with this run's friction and payload
+            friction = _value(cols, "frictionloss", i)
+            payload = _value(cols, "payload", i)
+            friction = plant["frictionloss"] if friction is None else friction
+            payload = plant["payload"] if payload is None else payload
         # --- controller parameters ---------------------------------------------------
         overrides = {name[7:]: float(cols[name][i]) for name in cols
                      if name.startswith("params.") and not math.isnan(cols[name][i])}
@@ -173,10 +221,16 @@ def run_batch(data: dict, cols: dict) -> dict:
         bound = t1 + t2
         t0, c0 = time.perf_counter(), time.process_time()
         res = None
+        if params is not None and plant is not None:
+            try:
+                options = options.replace(plant=run_plant(plant, robot, friction, payload))
+            except FoptsmcError as exc:
+                params, error = None, str(exc)
         if params is not None:
             try:
                 res = simulate(c["kind"], q0=q0, qd0=qd0, params=params, robot=robot,
-                               trajectory=traj, **opts)
+                               trajectory=run_trajectory(data["trajectory"], traj, q0, qd0),
+                               options=options)
             except FoptsmcError as exc:
                 error = str(exc) or type(exc).__name__
         m = _metrics(res, band, bound) if res is not None else None
@@ -189,15 +243,18 @@ def run_batch(data: dict, cols: dict) -> dict:
         for name, value in (("q0", q0), ("qd0", qd0)):
             for j in range(n):
                 put(f"{name}_{j}", float(value[j]))
-        put("dt", float(opts["dt"]))
-        put("t_final", float(opts["t_final"]))
-        tl = opts.get("torque_limit")
+        put("dt", options.dt)
+        put("t_final", options.t_final)
+        tl = options.torque_limit_for(robot)
         for j in range(n):
             put(f"torque_limit_{j}", math.nan if tl is None else float(tl[j]))
         for name in ("error_size", "speed", "disturbance_scale", "quantization",
                      "torque_limit_scale"):
             if name in cols:
                 put(name, float(cols[name][i]))
+        if plant is not None:  # the MuJoCo plant's variant of this run
+            put("frictionloss", float(friction))
+            put("payload", float(payload))
         if "noise_std" in cols:
             put("noise_std_q", float(cols["noise_std"][i][0]))
             put("noise_std_qd", float(cols["noise_std"][i][1]))
@@ -207,6 +264,15 @@ def run_batch(data: dict, cols: dict) -> dict:
         put("T1", t1)
         put("T2", t2)
         put("bound", bound)
+        if "check_after" in data["sweep"] or "smooth_start" in data["trajectory"]:
+            # max |e| from [sweep] check_after on (the same time for every controller), by
+            # default after the blend and then T1 + T2 (the smooth start's own bound)
+            check = data["sweep"]["check_after"] if "check_after" in data["sweep"] else \
+                data["trajectory"]["smooth_start"] + bound
+            after = None if res is None or not math.isfinite(check) else res.t >= check
+            put("check_from", check)
+            put("max_abs_e_after_check", float(np.max(np.abs(res.e[after])))
+                if after is not None and after.any() else math.nan)
         put("error", error)
         put("diverged", bool(m is None or m["diverged"]))
         for key in ("settling_time", "max_abs_e_after_bound", "final_abs_e"):
