@@ -27,8 +27,9 @@ on the arm's default task (:meth:`Trajectory.around`), 10 kHz, 10 s, on the proj
 
 Reported per run: max |q|, max |qd| / velocity limit, final |e| (max over joints over the
 last second), the peak commanded |tau| / limit, the saturated share of samples, the
-settling time to 1e-3 rad, and the guarantee monitor's verdict (``run.guarantee``, with the
-joints it flags).  ``python -m foptsmc.arms_under_limits [OUT.json]`` prints the table of
+settling time to 1e-3 rad -- these from the logged samples (every 10th, 1 ms apart) -- and
+the guarantee monitor's verdict (``run.guarantee``, which sees every sample, with the joints
+it flags).  ``python -m foptsmc.arms_under_limits [OUT.json]`` prints the table of
 ``docs/unknown-dynamics.md``.
 """
 from __future__ import annotations
