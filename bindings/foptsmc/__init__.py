@@ -33,6 +33,8 @@ from .loop import Loop
 from .loop_options import LoopOptions
 from .mujoco_plant import MujocoPlant
 from .params import BaselineParams, FoPtSMCParams, gains_for_settling_time, predefined_time_bound
+from .law_params import (ComputedTorqueParams, FoPtSMCTDEHybridParams, FoPtSMCTDEParams,
+                         SuperTwistingParams)
 from .robot import Robot
 from .simulate import SimulationResult, simulate
 from .trajectory import Trajectory
@@ -56,7 +58,8 @@ def __getattr__(name: str):
 __all__ = [
     "MujocoPlant",
     "Law", "laws",
-    "BaselineParams", "Controller", "FoPtSMCParams", "gains_for_settling_time", "FoptsmcError", "FractionalDerivative",
+    "BaselineParams", "ComputedTorqueParams", "FoPtSMCTDEParams", "FoPtSMCTDEHybridParams",
+    "SuperTwistingParams", "Controller", "FoPtSMCParams", "gains_for_settling_time", "FoptsmcError", "FractionalDerivative",
     "InvalidInputError", "Loop", "LoopOptions", "Robot", "SimulationResult", "Trajectory", "model",
     "predefined_time_bound", "simulate",
     "__version__",
