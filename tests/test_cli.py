@@ -499,3 +499,13 @@ def test_setup_as_root_or_passwordless_sudo_installs(tmp_path, uid, sudo, prefix
     assert "apt-get update -qq" in lines
     if prefix:
         assert f"sudo apt-get update -qq" in lines
+
+
+def test_run_accepts_every_shipped_robot(capsys):
+    """--robot offers every shipped arm (the list comes from foptsmc.robots, not a copy):
+    the xArm7, shipped later than the others, runs by name."""
+    from foptsmc import robots
+    assert set(robots.names()) <= set(cli.ROBOTS) and "puma560" in cli.ROBOTS
+    rc, out, _ = _run(capsys, "run", "--robot", "xarm7", "--t-final", "0.05")
+    assert "robot xarm7, n = 7" in out
+    assert rc in (0, 1)  # 1: the monitor's "not held" on a run shorter than T1 + T2

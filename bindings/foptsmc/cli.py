@@ -24,8 +24,11 @@ import time
 
 import numpy as np
 
+from . import robots as _shipped_robots
 
-ROBOTS = ("puma560", "ur5", "panda")
+
+#: The built-in robots: the PUMA 560 (compiled in) and the shipped URDF arms.
+ROBOTS = ("puma560",) + tuple(n for n in _shipped_robots.names() if n != "puma560")
 
 
 class CLIError(Exception):
