@@ -39,7 +39,7 @@ def write(results: pathlib.Path, out: pathlib.Path) -> list[pathlib.Path]:
     check = rows["check_from"][0]
     lines = [f"max |e| (rad) from t = {check:g} s (1 s smooth start + T1 + T2) to the end, "
              "MuJoCo Panda with frictionloss and a payload the controller does not know; "
-             "in brackets the guarantee monitor's verdict (FoPtSMC only).", ""]
+             "in brackets the guarantee monitor's verdict.", ""]
     frictions = sorted(set(rows["frictionloss"]))
     payloads = sorted(set(rows["payload"]))
     for law in dict.fromkeys(rows["controller"]):
