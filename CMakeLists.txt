@@ -97,9 +97,27 @@ set(FOPTSMC_SOURCES
   csrc/realtime.cpp
   csrc/law.cpp)
 # generated/: the PUMA 560's robot functions and descriptor, and each built-in law's
-# functions and descriptor (symbolic/codegen.py; a new law adds files here, no CMake edit).
+# functions and descriptor (symbolic/codegen.py; a new law adds files here, no CMake edit);
+# the built-in URDF arms (symbolic/arms.py: UR5, Panda) with every built-in law for each.
 file(GLOB FOPTSMC_GENERATED_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/generated/fopgen*.c)
+# The arms add about 450 kB of code to the library and 8 s of compiler time at -O3
+# (docs/packaging.md); OFF leaves them out (fop_robot_ur5() / fop_robot_panda() then return
+# NULL, and Python builds them on first use as any URDF arm).
+option(FOPTSMC_BUILTIN_ARMS "Compile the shipped UR5 and Panda (and their laws) into the library" ON)
+if(NOT FOPTSMC_BUILTIN_ARMS)
+  set(_fop_arm_names "")
+  file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/generated/fopgen_arms.c _fop_arm_lines
+       REGEX "^    fop_robot_desc_[a-z0-9_]+,$")
+  foreach(_line ${_fop_arm_lines})
+    string(REGEX REPLACE "^    fop_robot_desc_([a-z0-9_]+),$" "\\1" _arm "${_line}")
+    list(FILTER FOPTSMC_GENERATED_SOURCES EXCLUDE REGEX "/generated/fopgen_(robot_)?${_arm}(_law_[a-z0-9_]+)?\\.c$")
+    list(APPEND _fop_arm_names ${_arm})
+  endforeach()
+  list(FILTER FOPTSMC_GENERATED_SOURCES EXCLUDE REGEX "/generated/fopgen_arms\\.c$")
+  list(APPEND FOPTSMC_SOURCES csrc/builtin_arms_off.c)
+  message(STATUS "foptsmc: FOPTSMC_BUILTIN_ARMS=OFF: the library leaves out ${_fop_arm_names}")
+endif()
 list(APPEND FOPTSMC_SOURCES ${FOPTSMC_GENERATED_SOURCES})
 
 add_library(foptsmc_objects OBJECT ${FOPTSMC_SOURCES})

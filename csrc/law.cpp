@@ -1,5 +1,6 @@
 // Law descriptors (fop_law_desc): validation, the parameter table (range and cross-row
-// checks, introspection) and the built-in laws of the PUMA 560 (generated/fopgen_laws.c).
+// checks, introspection) and the built-in laws of the PUMA 560 (generated/fopgen_laws.c)
+// and of the built-in URDF arms (generated/fopgen_arms.c).
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -13,9 +14,12 @@ static_assert(FOP_LAW_ABI_VERSION == FOPGEN_LAW_ABI_VERSION,
               "(symbolic/law_descriptor.py): regenerate generated/");
 
 extern "C" {
-// generated/fopgen_laws.c
+// generated/fopgen_laws.c: the PUMA 560's built-in laws
 extern const fop_law_desc *(*const fopgen_builtin_laws[])(void);
 extern const int fopgen_n_builtin_laws;
+// generated/fopgen_arms.c: every built-in law for each built-in URDF arm (UR5, Panda)
+extern const fop_law_desc *(*const fopgen_arm_laws[])(void);
+extern const int fopgen_n_arm_laws;
 }
 
 namespace {
@@ -223,11 +227,16 @@ int law_check(const fop_law_desc *d) {
 }
 
 const fop_law_desc *builtin_law_for(const fop_robot *robot, const char *name) {
+    // A law descriptor belongs to the robot whose content hash it records (any robot made
+    // from the same descriptor has it).
+    const char *hash = robot->desc->content_hash;
     for (int i = 0; i < fopgen_n_builtin_laws; ++i) {
         const fop_law_desc *d = fopgen_builtin_laws[i]();
-        if (std::strcmp(d->name, name) == 0 &&
-            std::strcmp(d->robot_hash, robot->desc->content_hash) == 0)
-            return d;
+        if (std::strcmp(d->name, name) == 0 && std::strcmp(d->robot_hash, hash) == 0) return d;
+    }
+    for (int i = 0; i < fopgen_n_arm_laws; ++i) {
+        const fop_law_desc *d = fopgen_arm_laws[i]();
+        if (std::strcmp(d->name, name) == 0 && std::strcmp(d->robot_hash, hash) == 0) return d;
     }
     return nullptr;
 }
@@ -249,6 +258,11 @@ const fop_law_desc *fop_law_builtin(const char *name) {
         if (std::strcmp(d->name, name) == 0) return d;
     }
     return nullptr;
+}
+
+const fop_law_desc *fop_law_builtin_for(const fop_robot *robot, const char *name) {
+    if (!robot || !name) return nullptr;
+    return fop::builtin_law_for(robot, name);
 }
 
 int fop_law_builtin_count(void) { return fopgen_n_builtin_laws; }

@@ -88,8 +88,9 @@ int create_typed(const char *fn, const char *law, const fop_robot *robot, const 
     if (!d)
         return fop::fail(FOP_ERR_ROBOT,
                          "%s: no built-in law %s for robot %s (the library's laws are generated "
-                         "for the PUMA 560): generate the law for this robot and create the "
-                         "controller with fop_controller_create (foptsmc.Controller does)", fn,
+                         "for its built-in robots: puma560, ur5, panda): generate the law for "
+                         "this robot and create the controller with fop_controller_create "
+                         "(foptsmc.Controller does)", fn,
                          law, robot->desc->name);
     double v[sizeof(P) / sizeof(double)];
     if (params) fop::pack_params(*params, v);

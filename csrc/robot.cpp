@@ -1,10 +1,11 @@
-// Robot descriptors: validation into an immutable fop_robot, the built-in PUMA 560, and
-// model evaluation (M, h, G, C) through the generated code.
+// Robot descriptors: validation into an immutable fop_robot, the built-in PUMA 560 and
+// URDF arms (UR5, Panda: generated/fopgen_arms.c), and model evaluation (M, h, G, C) through the generated code.
 #include "robot.hpp"
 
 #include <cmath>
 #include <cstddef>
 #include <cstdlib>
+#include <cstring>
 #include <new>
 #include <vector>
 
@@ -15,6 +16,12 @@
 static_assert(FOP_ROBOT_ABI_VERSION == FOPGEN_ROBOT_ABI_VERSION,
               "foptsmc.h's FOP_ROBOT_ABI_VERSION differs from the generated code's "
               "(symbolic/descriptor.py): regenerate generated/");
+
+extern "C" {
+// generated/fopgen_arms.c (csrc/builtin_arms_off.c: empty, -DFOPTSMC_BUILTIN_ARMS=OFF)
+extern const fop_robot_desc *(*const fopgen_builtin_arms[])(void);
+extern const int fopgen_n_builtin_arms;
+}
 
 namespace {
 
@@ -210,6 +217,43 @@ const fop_robot *fop_robot_puma560(void) {
         return r;
     }();
     return &builtin;
+}
+
+const fop_robot *fop_robot_ur5(void) { return fop_robot_builtin("ur5"); }
+
+const fop_robot *fop_robot_panda(void) { return fop_robot_builtin("panda"); }
+
+const fop_robot *fop_robot_builtin(const char *name) {
+    fop::clear_last_error();
+    if (!name) {
+        fop::fail(FOP_ERR_NULL, "fop_robot_builtin: name is NULL");
+        return nullptr;
+    }
+    if (std::strcmp(name, "puma560") == 0) return fop_robot_puma560();
+    // The arms of the table, validated once, thread-safely (like the PUMA 560).
+    enum { kMaxArms = 8 };
+    struct Arms {
+        fop_robot robot[kMaxArms];
+        int n;
+    };
+    static const Arms arms = [] {
+        Arms a{};
+        a.n = fopgen_n_builtin_arms;
+        if (a.n < 0 || a.n > kMaxArms) std::abort();  // generated/fopgen_arms.c: 2 arms
+        for (int i = 0; i < a.n; ++i)
+            if (validate(fopgen_builtin_arms[i](), &a.robot[i]) != FOP_OK) std::abort();
+        return a;
+    }();
+    for (int i = 0; i < arms.n; ++i)
+        if (std::strcmp(arms.robot[i].desc->name, name) == 0) return &arms.robot[i];
+    if (std::strcmp(name, "ur5") == 0 || std::strcmp(name, "panda") == 0)
+        fop::fail(FOP_ERR_CONFIG, "robot %s is not built into this library (configured with "
+                  "-DFOPTSMC_BUILTIN_ARMS=OFF): generate it with `foptsmc codegen --robot %s`",
+                  name, name);
+    else
+        fop::fail(FOP_ERR_CONFIG, "no built-in robot %.64s: the built-in robots are puma560, "
+                  "ur5, panda", name);
+    return nullptr;
 }
 
 int fop_robot_nq(const fop_robot *r) { return r ? r->nq : 0; }

@@ -11,8 +11,9 @@
  * checked once by fop_robot_create into an immutable fop_robot that any number of
  * controllers and plants share read-only.  The PUMA 560 of the paper (AKB 1986, first three
  * joints) is built in (fop_robot_puma560()) and is the robot of every function that does
- * not take one; other arms come from `foptsmc codegen --urdf` (a generated C file with a
- * fop_robot_desc_<name>() function).
+ * not take one; the shipped UR5 and Panda are built in too (fop_robot_ur5(),
+ * fop_robot_panda(), with every built-in law: fop_law_builtin_for); other arms come from
+ * `foptsmc codegen --urdf` (a generated C file with a fop_robot_desc_<name>() function).
  *
  * Real-time contract: every *_create function allocates all the memory the object will
  * ever use; *_step, *_reset and fop_loop_run never allocate, lock, print or do I/O.
@@ -237,6 +238,23 @@ FOP_API void fop_robot_destroy(fop_robot *r);
 FOP_API const fop_robot *fop_robot_puma560(void);
 /* The descriptor of the built-in PUMA 560 (for fop_robot_create or inspection). */
 FOP_API const fop_robot_desc *fop_robot_desc_puma560(void);
+/* The built-in Universal Robots UR5 (6 joints) and Franka Emika Panda (7 joints, no
+ * fingers): generated from the URDFs the Python package ships (foptsmc/robots/), compiled
+ * into the library with every built-in law, valid for the life of the program.  NULL only
+ * from a library configured with -DFOPTSMC_BUILTIN_ARMS=OFF (fop_last_error() says so). */
+FOP_API const fop_robot *fop_robot_ur5(void);
+FOP_API const fop_robot *fop_robot_panda(void);
+/* Their descriptors (NULL as above). */
+FOP_API const fop_robot_desc *fop_robot_desc_ur5(void);
+FOP_API const fop_robot_desc *fop_robot_desc_panda(void);
+/* A built-in robot by name: "puma560", "ur5", "panda"; NULL (fop_last_error() naming the
+ * built-in ones) for another name, NULL, or an arm left out of the build. */
+FOP_API const fop_robot *fop_robot_builtin(const char *name);
+/* The built-in law `name` generated for `robot`: for the PUMA 560 fop_law_builtin(name); for
+ * the built-in UR5 and Panda (fop_robot_ur5(), fop_robot_panda(), or a robot created from
+ * their descriptors) their own.  NULL for another robot (a URDF arm of your own: generate
+ * the law with it), an unknown name or a NULL argument. */
+FOP_API const fop_law_desc *fop_law_builtin_for(const fop_robot *robot, const char *name);
 FOP_API int fop_robot_nq(const fop_robot *r);
 FOP_API const char *fop_robot_name(const fop_robot *r);
 FOP_API const fop_robot_desc *fop_robot_desc_of(const fop_robot *r);
@@ -418,7 +436,7 @@ FOP_API int fop_controller_create_foptsmc(const fop_foptsmc_params *p, double dt
                                   const fop_frac_config *frac, fop_controller **out);
 FOP_API int fop_controller_create_baseline(const fop_baseline_params *p, double dt,
                                    const fop_frac_config *frac, fop_controller **out);
-/* For a robot with a built-in law of that name (the PUMA 560; NULL: the PUMA 560); for
+/* For a robot with a built-in law of that name (the PUMA 560, UR5, Panda; NULL: the PUMA 560); for
  * another robot FOP_ERR_ROBOT: use fop_controller_create with the law generated for it. */
 FOP_API int fop_controller_create_foptsmc_for(const fop_robot *robot, const fop_foptsmc_params *p,
                                       double dt, const fop_frac_config *frac,

@@ -1,10 +1,16 @@
 foreach(name test_model test_fractional test_controller test_controller_traj test_robot
              test_trajectory test_law
-             test_generic_loop test_loop_options)
+             test_generic_loop test_loop_options test_builtin_arms)
   add_executable(${name} ${name}.c)
   target_link_libraries(${name} PRIVATE foptsmc_static)
   add_test(NAME ${name} COMMAND ${name})
 endforeach()
+# With or without the built-in UR5 and Panda (FOPTSMC_BUILTIN_ARMS).
+if(FOPTSMC_BUILTIN_ARMS)
+  target_compile_definitions(test_builtin_arms PRIVATE FOPTSMC_TEST_ARMS=1)
+else()
+  target_compile_definitions(test_builtin_arms PRIVATE FOPTSMC_TEST_ARMS=0)
+endif()
 
 # Seeded random fuzz driver of the whole C API (default seed, 10^4 cases; also under the
 # sanitizers).  `fuzz_c_api SEED CASES` for other runs.
