@@ -55,7 +55,10 @@ def test_cli_names_the_missing_extra_in_one_line(tmp_path, blocked, argv, extra)
 
 @pytest.mark.parametrize("code, extra", [
     ("foptsmc.simulate(backend='python', t_final=0.001)", "codegen"),
-    ("foptsmc.Robot.ur5()", "codegen"),
+    # A URDF arm of one's own needs the code generator (the shipped UR5 and Panda are built
+    # in: tests/test_builtin_arms.py runs them without CasADi); so does a plant variant.
+    ("foptsmc.Robot.from_urdf(foptsmc.robots.path('ur5'))", "codegen"),
+    ("foptsmc.Robot.ur5().variant(mass_scale=2.0)", "codegen"),
     ("foptsmc.Trajectory.from_samples([0, 1, 2], [[0], [1], [0]])", "codegen"),
 ])
 def test_api_raises_missing_extra_error(tmp_path, code, extra):

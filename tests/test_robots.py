@@ -284,7 +284,9 @@ def test_robot_library_exports_only_its_descriptor():
     nm = shutil.which("nm")
     if nm is None:
         pytest.skip("nm (binutils) not installed")
-    robot = foptsmc.Robot.ur5()
+    # The shipped UR5 built through the cache (Robot.ur5() itself is built into the library).
+    robot = foptsmc.Robot.from_urdf(foptsmc.robots.path("ur5"), name="ur5",
+                                    home=foptsmc.robots.BUILTIN["ur5"]["home"])
     lib = robot_build.cache_root() / "robots" / f"ur5-{robot.key}" / "build" / \
         robot_build.library_file("ur5")
     out = subprocess.run([nm, "-D", "--defined-only", str(lib)], capture_output=True,

@@ -3,8 +3,8 @@
 Public API:
 
 * :class:`FoPtSMCParams` -- Table 1 gains and the disturbance bound, validated;
-* :class:`Robot` -- the arm: the paper's PUMA 560 (default), the shipped UR5 and Panda, or
-  any URDF (generated to C and compiled on first use);
+* :class:`Robot` -- the arm: the paper's PUMA 560 (default), the shipped UR5 and Panda (all
+  three built into the library), or any URDF (generated to C and compiled on first use);
 * :class:`Trajectory` -- desired trajectories: the paper's, sinusoids, sampled;
 * :class:`Controller` -- the controller step, in C;
 * :func:`simulate` -- a closed loop (default: the paper's), in C or in the Python reference;

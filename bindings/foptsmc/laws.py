@@ -1,7 +1,8 @@
 """Control laws: the built-in ones (``symbolic/laws/``) and a user's own (:meth:`Law.from_file`).
 
-A law reaches C as a law descriptor generated for one robot (``fop_law_desc``): the PUMA 560's
-built-in laws are in the library; for another robot the law is generated and compiled once
+A law reaches C as a law descriptor generated for one robot (``fop_law_desc``): the built-in
+laws of the built-in robots (PUMA 560, UR5, Panda) are in the library (``fop_law_builtin_for``);
+for another robot the law is generated and compiled once
 into the per-user cache (:func:`foptsmc.robot_build.law_library_for`), the same way as a URDF
 robot.  :func:`laws` lists the built-in laws with their parameter tables (read from the C
 descriptors, no CasADi needed).
@@ -81,7 +82,7 @@ class Law:
     """A control law by name (built in) or from a user's file (:meth:`from_file`).
 
     ``descriptor(robot)`` gives its C descriptor for a :class:`Robot` (compiled and cached
-    on first use for robots other than the PUMA 560)."""
+    on first use for robots other than the built-in PUMA 560, UR5 and Panda)."""
 
     def __init__(self, name: str, spec=None):
         if spec is None and name not in _builtin_names():
@@ -124,9 +125,9 @@ class Law:
         if robot.key in self._descs:
             return self._descs[robot.key][0]
         desc, keep = None, ()
-        if self.is_builtin:
-            d = lib.fop_law_builtin(self.name.encode())
-            if d != ffi.NULL and ffi.string(d.robot_hash).decode() == robot.content_hash:
+        if self.is_builtin:  # in the library for the PUMA 560, the UR5 and the Panda
+            d = lib.fop_law_builtin_for(robot._ptr, self.name.encode())
+            if d != ffi.NULL:
                 desc = d
         if desc is None:
             desc, keep = self._compiled(robot)

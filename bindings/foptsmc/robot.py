@@ -72,12 +72,14 @@ class Robot:
 
     @classmethod
     def ur5(cls) -> "Robot":
-        """Universal Robots UR5 (6 joints), shipped URDF (generated on first use)."""
+        """Universal Robots UR5 (6 joints), from the shipped URDF: built into the library
+        with every built-in law (no CasADi, no compiler)."""
         return cls.builtin("ur5")
 
     @classmethod
     def panda(cls) -> "Robot":
-        """Franka Emika Panda arm (7 joints, fingers removed), shipped URDF."""
+        """Franka Emika Panda arm (7 joints, fingers removed), from the shipped URDF: built
+        into the library like :meth:`ur5`."""
         return cls.builtin("panda")
 
     @classmethod
@@ -91,7 +93,21 @@ class Robot:
             raise InvalidInputError(f"unknown robot {name!r}; built in: "
                                     f"{', '.join(('puma560',) + _robots.names())}")
         entry = _robots.BUILTIN[name]
-        return cls.from_urdf(_robots.path(name), name=name, home=entry["home"])
+        key = f"builtin-{name}"
+        if key in _LOADED:
+            return _LOADED[key]
+        ptr = lib.fop_robot_builtin(name.encode())
+        if ptr == ffi.NULL:  # a library configured with -DFOPTSMC_BUILTIN_ARMS=OFF
+            return cls.from_urdf(_robots.path(name), name=name, home=entry["home"])
+        # Compiled into the library by symbolic/codegen.py from the shipped URDF: the model
+        # of Robot.from_urdf(path, name=name, home=home) (symbolic/arms.py), loaded only
+        # when asked (Python reference, variants).
+        robot = cls(None, ptr, key=key)
+        robot._origin = (_robots.path(name).read_bytes(),
+                         {"joints": None, "root": None, "tip": None, "name": name,
+                          "home": tuple(entry["home"])})
+        _LOADED[key] = robot
+        return robot
 
     @classmethod
     def from_urdf(cls, path, joints=None, root=None, tip=None, name=None,
@@ -328,8 +344,11 @@ class Robot:
     @property
     def model(self):
         """The symbolic :class:`RobotModel` the robot's C code was generated from."""
-        if self._model is None:  # the built-in PUMA 560
+        if self._model is None and self.key == "builtin":  # the built-in PUMA 560
             self._model = _symbolic("puma560").model()
+        elif self._model is None:  # a built-in URDF arm: what it was generated from
+            self._model = _symbolic("arms").model(self.name, _robots.path(self.name),
+                                                  _robots.BUILTIN[self.name]["home"])
         return self._model
 
     @functools.cached_property

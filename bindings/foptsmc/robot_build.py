@@ -18,6 +18,11 @@ garbage or foreign one fail obscurely), then that the descriptor it exports is t
 recorded.  A library that fails either check is moved aside and rebuilt once (atomically,
 as a first build); if the rebuilt one fails too, :class:`~foptsmc.FoptsmcError` names the
 library's path and the loader's error.
+
+A build says so: one line on stderr when it starts (``foptsmc: compiling robot X (first use,
+cached in ...)``) and one when it is done, with the time it took; ``FOPTSMC_QUIET=1`` in the
+environment silences both.  (The built-in PUMA 560, UR5 and Panda are compiled into the
+library and never built here.)
 """
 from __future__ import annotations
 
@@ -29,7 +34,9 @@ import os
 import pathlib
 import shutil
 import subprocess
+import sys
 import tempfile
+import time
 
 from .errors import FoptsmcError
 
@@ -195,6 +202,33 @@ def verify(folder: pathlib.Path, name: str, key: str) -> str | None:
     return None
 
 
+def quiet() -> bool:
+    """Whether builds are silent: ``FOPTSMC_QUIET`` set to anything but ``""`` or ``0``."""
+    return os.environ.get("FOPTSMC_QUIET", "") not in ("", "0")
+
+
+class _Progress:
+    """The two lines a first-use build prints on stderr (unless :func:`quiet`): what is
+    compiled and where it is cached, then the time it took (or that it failed)."""
+
+    def __init__(self, what: str, root: pathlib.Path):
+        self.what, self.root = what, root
+
+    def __enter__(self):
+        self.t0 = time.perf_counter()
+        if not quiet():
+            print(f"foptsmc: compiling {self.what} (first use, cached in {self.root}) ...",
+                  file=sys.stderr, flush=True)
+        return self
+
+    def __exit__(self, exc_type, exc, tb):
+        if not quiet():
+            took = time.perf_counter() - self.t0
+            done = "compiled" if exc_type is None else "failed to compile"
+            print(f"foptsmc: {done} {self.what} in {took:.1f} s", file=sys.stderr, flush=True)
+        return False
+
+
 def _writable(root: pathlib.Path) -> None:
     """Make ``root`` (the robots folder), or raise FoptsmcError if it cannot be written."""
     try:
@@ -213,15 +247,17 @@ def _build(model, key: str, root: pathlib.Path) -> pathlib.Path:
     _writable(root)
     tmp = pathlib.Path(tempfile.mkdtemp(prefix=f".{model.name}-", dir=root))
     try:
-        src = tmp / "src"
-        _symbolic_package().write(model, src, header=header_path(), version=_version(),
-                                  key=key)
-        cmake = _cmake()
-        _run([cmake, "-S", str(src), "-B", str(tmp / "build"), "-DCMAKE_BUILD_TYPE=Release",
-              "-DFOPTSMC_ROBOT_EXAMPLE=OFF"], tmp, f"configuring robot {model.name}")
-        _run([cmake, "--build", str(tmp / "build"), "--target", f"foptsmc_robot_{model.name}"],
-             tmp, f"compiling robot {model.name}")
-        _record(tmp, model.name, key)
+        with _Progress(f"robot {model.name}", root):
+            src = tmp / "src"
+            _symbolic_package().write(model, src, header=header_path(), version=_version(),
+                                      key=key)
+            cmake = _cmake()
+            _run([cmake, "-S", str(src), "-B", str(tmp / "build"),
+                  "-DCMAKE_BUILD_TYPE=Release", "-DFOPTSMC_ROBOT_EXAMPLE=OFF"], tmp,
+                 f"configuring robot {model.name}")
+            _run([cmake, "--build", str(tmp / "build"), "--target",
+                  f"foptsmc_robot_{model.name}"], tmp, f"compiling robot {model.name}")
+            _record(tmp, model.name, key)
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
         raise
@@ -339,14 +375,16 @@ def law_library_for(law, model, robot_hash: str) -> pathlib.Path:
     tmp = pathlib.Path(tempfile.mkdtemp(prefix=f".{model.name}-{law.name}-", dir=root))
     target = f"foptsmc_law_{model.name}_{law.name}"
     try:
-        src = tmp / "src"
-        _symbolic_package().write_law(law, model, src, header=header_path(),
-                                      version=_version(), robot_hash=robot_hash)
-        cmake = _cmake()
-        _run([cmake, "-S", str(src), "-B", str(tmp / "build"), "-DCMAKE_BUILD_TYPE=Release"],
-             tmp, f"configuring law {law.name} for robot {model.name}")
-        _run([cmake, "--build", str(tmp / "build"), "--target", target], tmp,
-             f"compiling law {law.name} for robot {model.name}")
+        with _Progress(f"law {law.name} for robot {model.name}", root):
+            src = tmp / "src"
+            _symbolic_package().write_law(law, model, src, header=header_path(),
+                                          version=_version(), robot_hash=robot_hash)
+            cmake = _cmake()
+            _run([cmake, "-S", str(src), "-B", str(tmp / "build"),
+                  "-DCMAKE_BUILD_TYPE=Release"], tmp,
+                 f"configuring law {law.name} for robot {model.name}")
+            _run([cmake, "--build", str(tmp / "build"), "--target", target], tmp,
+                 f"compiling law {law.name} for robot {model.name}")
         try:
             os.rename(tmp, final)
         except OSError:
