@@ -114,7 +114,10 @@ def run_robot(exe: pathlib.Path, pinocchio, name: str, states: int = 1024,
     from .robot import Robot
 
     robot = Robot.builtin(name)
-    so = robot_build.library_for(robot.model, robot.key)
+    if robot.key == f"builtin-{robot.name}":  # the UR5 and the Panda: in the runtime library
+        so = robot_build.runtime_dir() / "libfoptsmc.so"
+    else:
+        so = robot_build.library_for(robot.model, robot.key)
     with tempfile.TemporaryDirectory() as tmp:
         tmp = pathlib.Path(tmp)
         write_states(tmp / "states.bin", robot, states, seed)
