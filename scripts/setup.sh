@@ -59,5 +59,8 @@ if [ ! -x .venv/bin/python ]; then
   python3 -m venv .venv
 fi
 .venv/bin/python -m pip install -q --upgrade pip
-.venv/bin/python -m pip install -q ".[test]"
+# Built without build isolation (scripts/build_env.sh: later builds are then incremental).
+. scripts/build_env.sh
+fop_build_requires
+fop_pip install -q ".[test]"
 echo "setup: foptsmc $(.venv/bin/python -c 'import foptsmc; print(foptsmc.__version__)') installed in .venv"

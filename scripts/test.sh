@@ -20,8 +20,11 @@ fi
 if [ "$quick" -eq 0 ] || [ ! -x .venv/bin/python ]; then
   bash scripts/setup.sh
 else
-  # The installed package must be this tree's: rebuild it (incremental, no dependencies).
-  .venv/bin/python -m pip install -q --no-deps .
+  # The installed package must be this tree's: rebuild it (incremental without build
+  # isolation, scripts/build_env.sh; no dependencies).
+  . scripts/build_env.sh
+  fop_build_requires
+  fop_pip install -q --no-deps .
 fi
 cmake -S . -B build/ctest -DCMAKE_BUILD_TYPE=Release -DFOPTSMC_BUILD_TESTS=ON >/dev/null
 cmake --build build/ctest -j"$(nproc)"

@@ -14,7 +14,10 @@ mkdir -p "$out" build/wheel-dist
 
 echo "-- wheel and sdist"
 quiet() { "$@" 2> >(grep -v "^WARNING: Location" >&2); }  # pip's notes on local indexes
-quiet .venv/bin/python -m pip wheel -q --no-deps -w build/wheel-dist .
+# Incremental: the same CMake build folder as scripts/setup.sh's install (build_env.sh).
+. scripts/build_env.sh
+quiet fop_build_requires
+quiet fop_pip wheel -q --no-deps -w build/wheel-dist .
 quiet .venv/bin/python -m pip install -q "auditwheel==6.8.2" "patchelf>=0.17" "build==1.6.1"
 quiet .venv/bin/python -m build --sdist --outdir build/wheel-dist . >/dev/null
 raw=$(ls build/wheel-dist/foptsmc-*.whl)

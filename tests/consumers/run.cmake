@@ -100,8 +100,16 @@ elseif(STEP STREQUAL "subdirectory")
   if(EIGEN_DIR)
     list(APPEND extra -DEigen3_DIR=${EIGEN_DIR})
   endif()
-  # No CMAKE_BUILD_TYPE: foptsmc must not write one into its parent's cache.
-  build_project(${HERE}/subdirectory subdirectory -DFOPTSMC_SOURCE_DIR=${SOURCE_DIR} ${extra})
+  # No CMAKE_BUILD_TYPE: foptsmc must not write one into its parent's cache.  Without the
+  # built-in UR5 and Panda (FOPTSMC_BUILTIN_ARMS=OFF): this build compiles the whole runtime
+  # again, and the arms would add 8 s of compiler time to every ctest run; it also shows
+  # that a parent can leave them out.
+  build_project(${HERE}/subdirectory subdirectory -DFOPTSMC_SOURCE_DIR=${SOURCE_DIR} ${extra}
+                -DFOPTSMC_BUILTIN_ARMS=OFF)
+  file(STRINGS ${WORK_DIR}/subdirectory/CMakeCache.txt arms REGEX "^FOPTSMC_BUILTIN_ARMS:")
+  if(NOT arms MATCHES "=OFF$")
+    message(FATAL_ERROR "FOPTSMC_BUILTIN_ARMS did not reach the subproject: ${arms}")
+  endif()
   file(STRINGS ${WORK_DIR}/subdirectory/CMakeCache.txt bt REGEX "^CMAKE_BUILD_TYPE:")
   if(NOT bt MATCHES "=$")
     message(FATAL_ERROR "foptsmc set the parent's build type: ${bt}")
