@@ -2,8 +2,9 @@
 # CI: the wheel as a package index gets it.  Builds the wheel and the sdist, repairs the
 # wheel with auditwheel to a manylinux tag, installs it (base dependencies only) into a
 # fresh virtual environment and runs a smoke test there: import time, a C simulation, the
-# controller's own-trajectory step, a missing extra named in one line, and a C program
-# built against the wheel's CMake package and its pkg-config file.
+# controller's own-trajectory step, the built-in UR5 and Panda with no compiler on PATH
+# (and no robot cache written), a missing extra named in one line, and a C program built
+# against the wheel's CMake package and its pkg-config file.
 # Needs .venv (scripts/setup.sh); writes build/wheelhouse/ and build/wheel-venv/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -79,6 +80,31 @@ else:
 print(f"   C simulation, Controller.step and the codegen extra's message: ok "
       f"(foptsmc {foptsmc.__version__})")
 PY
+# The shipped UR5 and Panda are built into the library: they simulate with no compiler and
+# no CMake on PATH (CC=false besides), in a fresh robot cache that stays unwritten.
+nobin=$(mktemp -d)
+cache=$(mktemp -d)/cache
+env -i PATH="$nobin" HOME="$nobin" CC=false CXX=false FOPTSMC_CACHE_DIR="$cache" \
+  "$venv/bin/python" - <<'PY'
+import shutil, sys
+import numpy as np
+import foptsmc
+assert all(shutil.which(tool) is None for tool in ("cc", "gcc", "c++", "cmake")), "a compiler is on PATH"
+for name, n in (("ur5", 6), ("panda", 7)):
+    robot = getattr(foptsmc.Robot, name)()
+    run = foptsmc.simulate(robot=robot, t_final=0.05)
+    assert robot.n == n and run.tau.shape == (501, n) and np.all(np.isfinite(run.tau))
+    for law in foptsmc.laws():
+        foptsmc.Controller(robot=robot, law=law)
+assert "casadi" not in sys.modules
+print(f"   Robot.ur5() and Robot.panda() simulated, every built-in law created for them: "
+      f"no compiler on PATH, no CasADi")
+PY
+if [ -e "$cache" ]; then
+  echo "wheel_smoke: the built-in arms wrote the robot cache $cache" >&2; exit 1
+fi
+rm -rf "$nobin" "$(dirname "$cache")"
+echo "   the robot cache was not written"
 set +e
 msg=$("$venv/bin/foptsmc" reproduce --t-final 0.01 --out /tmp/foptsmc-wheel-reproduce 2>&1)
 rc=$?
