@@ -4,7 +4,7 @@ plant and closed-loop step medians of fop_bench_loop, the two alternated over se
 in one process (docs/packaging.md).  Writes JSON; prints a Markdown table.
 
     .venv/bin/python scripts/bench_builtin_arms.py [--rounds 7] [--cycles 20000] \
-        [--out build/bench-builtin-arms.json]
+        [--cache-first] [--out build/bench-builtin-arms.json]
 """
 from __future__ import annotations
 
@@ -23,10 +23,12 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--rounds", type=int, default=7)
     ap.add_argument("--cycles", type=int, default=20000)
+    ap.add_argument("--cache-first", action="store_true",
+                    help="time the cache's build first in each round (order check)")
     ap.add_argument("--out", type=pathlib.Path,
                     default=pathlib.Path("build/bench-builtin-arms.json"))
     args = ap.parse_args()
-    out = {"machine": platform.processor() or platform.machine(),
+    out = {"machine": platform.processor() or platform.machine(), "cache_first": args.cache_first,
            "date": time.strftime("%Y-%m-%d %H:%M:%S UTC", time.gmtime()),
            "cycles": args.cycles, "rounds": args.rounds, "arms": {}}
     for name in ("ur5", "panda"):
@@ -34,6 +36,8 @@ def main() -> int:
         pair = {"builtin": foptsmc.Robot.builtin(name),
                 "cache": foptsmc.Robot.from_urdf(robots.path(name), name=name,
                                                  home=entry["home"])}
+        if args.cache_first:
+            pair = {"cache": pair["cache"], "builtin": pair["builtin"]}
         rows = {k: {"controller": [], "plant": [], "loop": []} for k in pair}
         for _ in range(args.rounds):
             for kind, robot in pair.items():
