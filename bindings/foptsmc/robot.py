@@ -117,7 +117,10 @@ class Robot:
         The chain: ``joints`` (names, root to tip), or the movable joints between links
         ``root`` and ``tip``, or -- if the file has one chain -- all of them; other movable
         joints are locked at 0.  The first call generates and compiles the robot's C code
-        (a few seconds); the library is cached (see :mod:`foptsmc.robot_build`).
+        (a few seconds; one line on stderr when it starts and one when it is done,
+        ``FOPTSMC_QUIET=1`` silences them); the library is cached (see
+        :mod:`foptsmc.robot_build`).  The shipped UR5 and Panda need none of this through
+        :meth:`ur5` / :meth:`panda` (built into the library).
 
         Joint terms (in M and h of the law and of the plant; see ``symbolic.robot``): the
         file's ``<dynamics damping friction>``, replaced by ``armature`` (kg m^2),
