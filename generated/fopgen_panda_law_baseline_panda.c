@@ -20,7 +20,7 @@ static const fop_law_param rows[8] = {
 
 static const fop_law_desc desc = {
     1, 7, "baseline", "adaptive fractional-order NFTSMC (restated ref. 31)",
-    "584dcab5409ec931", "a9ebb01957422d1e", "3.8.2",
+    "d62183c43090bcae", "13763f84c7de3c81", "3.8.2",
     8, rows, 8,
     7, 7, 0,
     7, 0.0, "the adaptive gain", 0,

@@ -14,7 +14,7 @@ static const fop_law_param rows[2] = {
 
 static const fop_law_desc desc = {
     1, 7, "computed_torque", "computed torque (inverse-dynamics PD)",
-    "584dcab5409ec931", "b158f789e8136213", "3.8.2",
+    "d62183c43090bcae", "d0eb3fb30f8515cd", "3.8.2",
     2, rows, 14,
     0, -1, 0,
     0, 0.0, "the law state", 0,

@@ -26,7 +26,7 @@ static const fop_law_param rows[14] = {
 
 static const fop_law_desc desc = {
     1, 7, "foptsmc", "predefined-time fractional-order terminal SMC (the paper)",
-    "584dcab5409ec931", "2c754fdc707f052b", "3.8.2",
+    "d62183c43090bcae", "c71ca1b46ddf5c0b", "3.8.2",
     14, rows, 14,
     7, 7, 1,
     0, 0.0, "the law state", 28,

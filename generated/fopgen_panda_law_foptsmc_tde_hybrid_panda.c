@@ -30,7 +30,7 @@ static const fop_law_param rows[18] = {
 
 static const fop_law_desc desc = {
     1, 7, "foptsmc_tde_hybrid", "FoPtSMC on the model plus a time-delay estimate of its residual",
-    "584dcab5409ec931", "daccff27ad6cea89", "3.8.2",
+    "d62183c43090bcae", "cd9764093143086b", "3.8.2",
     18, rows, 30,
     7, 7, 3,
     35, 0.0, "tau(k-1), q(k-1), qd(k-1), filtered qdd_hat, started", 28,

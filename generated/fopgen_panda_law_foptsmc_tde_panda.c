@@ -32,7 +32,7 @@ static const fop_law_param rows[20] = {
 
 static const fop_law_desc desc = {
     1, 7, "foptsmc_tde", "FoPtSMC with time-delay estimation (no model at run time)",
-    "584dcab5409ec931", "2b52952844c569cb", "3.8.2",
+    "d62183c43090bcae", "233a3534b607541a", "3.8.2",
     20, rows, 38,
     7, 7, 3,
     28, 0.0, "tau(k-1), qd(k-1), filtered qdd_hat, started", 28,

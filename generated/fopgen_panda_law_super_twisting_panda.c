@@ -21,7 +21,7 @@ static const fop_law_param rows[9] = {
 
 static const fop_law_desc desc = {
     1, 7, "super_twisting", "super-twisting on the fractional surface (eq. 6)",
-    "584dcab5409ec931", "a3a4e2f2629d2316", "3.8.2",
+    "d62183c43090bcae", "4fb3207df7c5e5ff", "3.8.2",
     9, rows, 9,
     7, 4, 1,
     7, 0.0, "the super-twisting integral v", 0,

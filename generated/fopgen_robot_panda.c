@@ -17,7 +17,7 @@ static const double home[7] = {0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785};
 static const fop_robot_desc desc = {
     4, 7, "panda", joint_names,
     torque_limit, position_lower, position_upper, velocity_limit, home,
-    "584dcab5409ec931", "3.8.2",
+    "d62183c43090bcae", "3.8.2",
     FOP_FUNCTION(fopgen_panda_mass),
     FOP_FUNCTION(fopgen_panda_bias),
     FOP_FUNCTION(fopgen_panda_gravity),

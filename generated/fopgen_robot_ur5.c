@@ -17,7 +17,7 @@ static const double home[6] = {0.0, -1.57, 1.57, -1.57, -1.57, 0.0};
 static const fop_robot_desc desc = {
     4, 6, "ur5", joint_names,
     torque_limit, position_lower, position_upper, velocity_limit, home,
-    "2796fa0aaf0b76f3", "3.8.2",
+    "089d23d4d44c88b8", "3.8.2",
     FOP_FUNCTION(fopgen_ur5_mass),
     FOP_FUNCTION(fopgen_ur5_bias),
     FOP_FUNCTION(fopgen_ur5_gravity),

@@ -20,7 +20,7 @@ static const fop_law_param rows[8] = {
 
 static const fop_law_desc desc = {
     1, 6, "baseline", "adaptive fractional-order NFTSMC (restated ref. 31)",
-    "2796fa0aaf0b76f3", "9dd7656ea2a45d3e", "3.8.2",
+    "089d23d4d44c88b8", "a7da249218009994", "3.8.2",
     8, rows, 8,
     6, 7, 0,
     6, 0.0, "the adaptive gain", 0,

@@ -14,7 +14,7 @@ static const fop_law_param rows[2] = {
 
 static const fop_law_desc desc = {
     1, 6, "computed_torque", "computed torque (inverse-dynamics PD)",
-    "2796fa0aaf0b76f3", "68b60c3139ce8172", "3.8.2",
+    "089d23d4d44c88b8", "30a6e07d18ece262", "3.8.2",
     2, rows, 12,
     0, -1, 0,
     0, 0.0, "the law state", 0,

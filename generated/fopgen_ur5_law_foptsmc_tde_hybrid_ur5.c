@@ -30,7 +30,7 @@ static const fop_law_param rows[18] = {
 
 static const fop_law_desc desc = {
     1, 6, "foptsmc_tde_hybrid", "FoPtSMC on the model plus a time-delay estimate of its residual",
-    "2796fa0aaf0b76f3", "15941889000e55d4", "3.8.2",
+    "089d23d4d44c88b8", "7649fd5754f273ed", "3.8.2",
     18, rows, 28,
     6, 7, 3,
     30, 0.0, "tau(k-1), q(k-1), qd(k-1), filtered qdd_hat, started", 24,

@@ -32,7 +32,7 @@ static const fop_law_param rows[20] = {
 
 static const fop_law_desc desc = {
     1, 6, "foptsmc_tde", "FoPtSMC with time-delay estimation (no model at run time)",
-    "2796fa0aaf0b76f3", "e74cc582ad1378a3", "3.8.2",
+    "089d23d4d44c88b8", "9f28f6cc32985478", "3.8.2",
     20, rows, 35,
     6, 7, 3,
     24, 0.0, "tau(k-1), qd(k-1), filtered qdd_hat, started", 24,

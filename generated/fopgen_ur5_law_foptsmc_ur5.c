@@ -26,7 +26,7 @@ static const fop_law_param rows[14] = {
 
 static const fop_law_desc desc = {
     1, 6, "foptsmc", "predefined-time fractional-order terminal SMC (the paper)",
-    "2796fa0aaf0b76f3", "3ceaa2d5b0d4a214", "3.8.2",
+    "089d23d4d44c88b8", "f68eb3751f859ebe", "3.8.2",
     14, rows, 14,
     6, 7, 1,
     0, 0.0, "the law state", 24,

@@ -21,7 +21,7 @@ static const fop_law_param rows[9] = {
 
 static const fop_law_desc desc = {
     1, 6, "super_twisting", "super-twisting on the fractional surface (eq. 6)",
-    "2796fa0aaf0b76f3", "4fe5472223eb08c0", "3.8.2",
+    "089d23d4d44c88b8", "b6df34c91becb0c8", "3.8.2",
     9, rows, 9,
     6, 4, 1,
     6, 0.0, "the super-twisting integral v", 0,
