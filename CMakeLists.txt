@@ -183,6 +183,45 @@ else()
   set_source_files_properties(${FOPTSMC_GENERATED_SOURCES} PROPERTIES COMPILE_OPTIONS "-w")
 endif()
 
+# The built-in arms' generated functions are compiled twice, for AVX and for the baseline,
+# and the loader picks the one this CPU runs (GCC/Clang target_clones on x86-64 ELF), as a
+# URDF robot package's are (symbolic/templates/CMakeLists.txt.in, which explains why the
+# results are the same bits: AVX without FMA contracts and reorders nothing).  Without it
+# the built-in Panda's plant step is about 1.1x slower than the cached build of the same
+# URDF (docs/dynamics-vs-pinocchio.md).  The dispatch symbols stay inside: the version
+# script below (shared library) and --exclude-libs (plugins linking the static one).  The
+# PUMA 560's files are not cloned (its reproduction is built as it always was); nor under
+# the sanitizers (an ifunc resolver runs before their run time is set up).
+option(FOPTSMC_ARM_CLONES "Compile the built-in arms' generated functions for AVX and the baseline" ON)
+if(FOPTSMC_BUILTIN_ARMS AND FOPTSMC_ARM_CLONES AND NOT FOPTSMC_SANITIZE AND NOT APPLE AND NOT WIN32)
+  set(_fop_clones "__attribute__((target_clones(\"avx\", \"default\"), flatten))")
+  include(CheckCSourceCompiles)
+  check_c_source_compiles("
+#if !defined(__x86_64__) || !defined(__ELF__)
+#error not x86-64 ELF
+#endif
+${_fop_clones} int fop_twice(int x) { return 2 * x; }
+int main(void) { return fop_twice(1) == 2 ? 0 : 1; }" FOPTSMC_HAVE_TARGET_CLONES)
+  if(FOPTSMC_HAVE_TARGET_CLONES)
+    set(_fop_clones_h ${CMAKE_CURRENT_BINARY_DIR}/fopgen_arms_clones.h)
+    file(WRITE ${_fop_clones_h}
+         "/* Written by CMakeLists.txt: CasADi's export macro clones each function. */\n#define CASADI_SYMBOL_EXPORT ${_fop_clones}\n")
+    file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/generated/fopgen_arms.c _fop_arm_lines
+         REGEX "^    fop_robot_desc_[a-z0-9_]+,$")
+    set(_fop_arm_sources "")
+    foreach(_line ${_fop_arm_lines})
+      string(REGEX REPLACE "^    fop_robot_desc_([a-z0-9_]+),$" "\\1" _arm "${_line}")
+      set(_these ${FOPTSMC_GENERATED_SOURCES})
+      list(FILTER _these INCLUDE REGEX "/generated/fopgen_${_arm}(_law_[a-z0-9_]+)?\\.c$")
+      list(APPEND _fop_arm_sources ${_these})
+    endforeach()
+    set_property(SOURCE ${_fop_arm_sources} APPEND PROPERTY COMPILE_OPTIONS
+                 "-include" "${_fop_clones_h}")
+    list(LENGTH _fop_arm_sources _fop_n_cloned)
+    message(STATUS "foptsmc: built-in arms cloned for AVX and the baseline (${_fop_n_cloned} files)")
+  endif()
+endif()
+
 add_library(foptsmc SHARED $<TARGET_OBJECTS:foptsmc_objects>)
 add_library(foptsmc_static STATIC $<TARGET_OBJECTS:foptsmc_objects>)
 add_library(foptsmc::foptsmc ALIAS foptsmc)
