@@ -18,9 +18,10 @@ def paper_python():
 
 
 # The quick lane (`scripts/test.sh --quick`, pytest -m "not slow") leaves out: tests that
-# use the 10 s scenarios of the fixtures above (or a whole `foptsmc reproduce`), and the tests that took 8 s or more on the
-# 2-core machine (measured with --durations, 2026-12-18, docs/packaging.md: together 85 % of
-# the not-slow time; the full suite and CI still run them).
+# use the 10 s scenarios of the fixtures above (or a whole `foptsmc reproduce`), the tests
+# that took 8 s or more on the 2-core machine (measured with --durations, 2026-12-18,
+# docs/packaging.md: together 85 % of the not-slow time), and, since the suite runs on
+# both cores, those that took 2.3 s or more there.  The full suite and CI still run them.
 _SLOW_FIXTURES = {"paper_c", "paper_python", "reproduced"}  # reproduced: test_reproduce.py
 _SLOW_TESTS = {
     "test_fractional.py::test_soe_matches_direct_full_memory_sum",
@@ -42,6 +43,15 @@ _SLOW_TESTS = {
     "test_scenario.py::test_payload_matches_pinocchio",
     "test_robots.py::test_cache_is_reused_by_a_new_process",
     "test_cli_package.py::test_montecarlo_keeps_finished_batches_and_resumes",
+    # 2.3-6.3 s each with `pytest -n 2` (2026-12-18, after the suite went parallel): the
+    # MuJoCo monitor run, compilers run by the test (cache rebuilds, first-use builds,
+    # instruction-set clones), a Python-reference loop with joint terms.
+    "test_mujoco_plant.py::test_monitor_reports_the_guarantee_on_mujoco",
+    "test_joint_terms.py::test_c_loop_matches_the_python_reference_with_joint_terms",
+    "test_security.py::test_bad_cached_library_is_rebuilt",
+    "test_builtin_arms.py::test_first_use_build_prints_two_lines_then_nothing",
+    "test_builtin_arms.py::test_first_use_build_is_silenced_by_foptsmc_quiet",
+    "test_isa_clones.py::test_avx_and_baseline_builds_agree_bit_for_bit",
 }
 
 
