@@ -28,15 +28,15 @@ else
 fi
 cmake -S . -B build/ctest -DCMAKE_BUILD_TYPE=Release -DFOPTSMC_BUILD_TESTS=ON >/dev/null
 cmake --build build/ctest -j"$(nproc)"
-# pytest on every core (pytest-xdist, from the test extra): one worker per core, each test
-# file on one worker (--dist loadfile: a file's session fixtures, such as the 10 s Python
-# reference of test_c_vs_python.py, are computed once).  FOPTSMC_TEST_WORKERS=0 runs in
-# one process.
+# pytest on every core (pytest-xdist, from the test extra): one worker per core; the files
+# with expensive fixtures (the 10 s Python reference of test_c_vs_python.py, ...) stay on
+# one worker each (--dist loadgroup, tests/conftest.py), the other tests go where a worker
+# is free.  FOPTSMC_TEST_WORKERS=0 runs in one process.
 workers=${FOPTSMC_TEST_WORKERS:-$(nproc)}
 xdist=()
 if [ "$workers" != 0 ]; then
   if .venv/bin/python -c "import xdist" 2>/dev/null; then
-    xdist=(-n "$workers" --dist loadfile)
+    xdist=(-n "$workers" --dist loadgroup)
   else
     echo "test.sh: pytest-xdist is not installed in .venv (run bash scripts/setup.sh): one process" >&2
   fi

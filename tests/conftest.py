@@ -55,8 +55,19 @@ _SLOW_TESTS = {
 }
 
 
+# Under pytest-xdist (scripts/test.sh: -n, --dist loadgroup) the tests of these files stay
+# on one worker, so that their expensive session and module fixtures are computed once (the
+# 10 s Python reference, a whole `foptsmc reproduce`, the practice study, the MuJoCo runs);
+# every other test goes to whichever worker is free.
+_ONE_WORKER_FILES = {"test_c_vs_python.py", "test_reproduce.py", "test_practice.py",
+                     "test_law_tde.py"}
+
+
+@pytest.hookimpl(tryfirst=True)  # before xdist reads the groups
 def pytest_collection_modifyitems(config, items):
     for item in items:
         name = f"{item.path.name}::{getattr(item, 'originalname', item.name)}"
         if name in _SLOW_TESTS or _SLOW_FIXTURES & set(getattr(item, "fixturenames", ())):
             item.add_marker(pytest.mark.slow)
+        if item.path.name in _ONE_WORKER_FILES:
+            item.add_marker(pytest.mark.xdist_group(item.path.name))

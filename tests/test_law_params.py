@@ -98,3 +98,19 @@ def test_every_built_in_law_has_a_typed_class():
         assert law not in law_params.CLASSES
     assert law_params.class_name("my_new_law") == "MyNewLawParams"
     assert law_params.class_name("foptsmc_tde") == "FoPtSMCTDEParams"
+
+
+@pytest.mark.parametrize("law, cls", [("foptsmc", foptsmc.FoPtSMCParams),
+                                      ("baseline", foptsmc.BaselineParams)])
+def test_hand_written_classes_are_the_tables_rows(law, cls):
+    # FoPtSMCParams and BaselineParams are written out (static fields for type checkers and
+    # the API reference, their C structs the compatible API); they cannot drift from the
+    # one source: the same rows, in the table's order, with the table's defaults, and the
+    # same C check as the law's table.
+    from symbolic import laws as symbolic_laws
+    table = symbolic_laws.get(law).params
+    assert PARAMS_FOR[law] is cls
+    assert [f.name for f in dataclasses.fields(cls)] == [p.name for p in table]
+    default = cls()
+    assert [getattr(default, p.name) for p in table] == [p.default for p in table]
+    assert list(default.law_vector()) == [p.default for p in table]
