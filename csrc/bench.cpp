@@ -210,13 +210,13 @@ int fop_bench_breakdown(fop_controller *c, fop_plant *p, const fop_loop_config *
                 s = c->ws.in(at(k, Sq), at(k, Sqd), at(k, Sqdes), at(k, Sqddes), at(k, Sqdddes),
                              da_at(k), d1_at(k), x_at(k), c->p, dtp, sig, aux)
                         .out(tau, static_cast<double *>(nullptr), xn)
-                        .eval(d->torque);
+                        .eval(*c->torque);
         } else {
             s = c->ws.in(at(k, Sq), at(k, Sqd), at(k, Sqdes), at(k, Sqddes), at(k, Sqdddes),
                          da_at(k), d1_at(k), x_at(k), c->p, dtp,
                          static_cast<const double *>(nullptr), static_cast<const double *>(nullptr))
                     .out(tau, sig, xn)
-                    .eval(d->torque);
+                    .eval(*c->torque);
         }
         if (s != FOP_OK) fail_status = s;
         sink += tau[0];

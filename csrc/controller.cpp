@@ -38,6 +38,19 @@ int check_order(const fop_controller *c, const double *p) {
     return FOP_OK;
 }
 
+// The torque stage for the parameters c->p: torque_plain while the rows that select it are
+// all zero (FOP_PARAM_PLAIN_ZERO), else torque.  No allocation; called at create and after
+// every accepted parameter change, so a step only follows the pointer.
+void choose_torque(fop_controller *c) {
+    const fop_law_desc *d = c->law;
+    bool plain = d->torque_plain.eval != nullptr;
+    for (int j = 0; plain && j < d->n_rows; ++j)
+        if (d->rows[j].flags & FOP_PARAM_PLAIN_ZERO)
+            for (int i = 0; i < d->rows[j].size; ++i)
+                plain = plain && c->p[d->rows[j].offset + i] == 0.0;
+    c->torque = plain ? &d->torque_plain : &d->torque;
+}
+
 }  // namespace
 
 extern "C" {
@@ -60,7 +73,7 @@ int fop_controller_create(const fop_robot *robot, const fop_law_desc *law, const
     if (!std::isfinite(dt) || !(dt > 0.0))
         return fop::fail(FOP_ERR_DT, "time step dt = %g must be positive and finite", dt);
     fop::WorkSizes sizes = robot->sizes;
-    for (const fop_function *f : {&law->signal, &law->surface, &law->torque})
+    for (const fop_function *f : {&law->signal, &law->surface, &law->torque, &law->torque_plain})
         if (f->eval && (status = sizes.add(*f)) != FOP_OK) return status;
     void *mem = std::calloc(1, sizeof(fop_controller));
     if (!mem) return fop::fail(FOP_ERR_NOMEM, "cannot allocate the controller");
@@ -106,6 +119,7 @@ int fop_controller_create(const fop_robot *robot, const fop_law_desc *law, const
     else
         fop_law_defaults(law, c->p, c->np);
     for (int i = 0; i < c->n_state; ++i) c->x[i] = law->state_init;
+    choose_torque(c);
     std::snprintf(c->msg_signal, sizeof c->msg_signal,
                   "fop_controller_step: generated %s signal failed", law->name);
     std::snprintf(c->msg_surface, sizeof c->msg_surface,
@@ -161,6 +175,7 @@ int fop_controller_set_params(fop_controller *c, const double *p, int n_params) 
     if (s == FOP_OK) s = check_order(c, p);
     if (s != FOP_OK) return s;
     std::memcpy(c->p, p, sizeof(double) * c->np);
+    choose_torque(c);
     return FOP_OK;
 }
 
@@ -190,6 +205,7 @@ int fop_controller_set_param(fop_controller *c, const char *name, const double *
     if (s == FOP_OK) s = check_order(c, c->p_next);
     if (s != FOP_OK) return s;
     std::memcpy(c->p, c->p_next, sizeof(double) * c->np);
+    choose_torque(c);
     return FOP_OK;
 }
 
@@ -302,7 +318,7 @@ int fop_controller_step(fop_controller *c, const double *q, const double *qd,
         c->error = c->msg_surface;
         return FOP_ERR_GENERATED;
     }
-    if (d->torque.eval(c->args + 2 * c->n_arg, c->ress + 2 * c->n_res, iw, w, 0) != 0) {
+    if (c->torque->eval(c->args + 2 * c->n_arg, c->ress + 2 * c->n_res, iw, w, 0) != 0) {
         c->error = c->msg_torque;
         return FOP_ERR_GENERATED;
     }

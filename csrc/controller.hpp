@@ -17,6 +17,9 @@ struct fop_controller {
     int np = 0, n_state = 0, n_aux = 0, channels = 0;
     bool uses_d1alpha = false;
     bool applied_torque = false;  // FOP_LAW_APPLIED_TORQUE: x[0..nq) is the previous torque
+    // The torque stage a step runs: the law's torque_plain while every FOP_PARAM_PLAIN_ZERO
+    // row's values are 0, else torque (set at create and by each accepted parameter change).
+    const fop_function *torque = nullptr;
     // One block allocated at create: p (np), p_next (np, set_param's scratch), x, x_next
     // (n_state), u, d_alpha, d_1alpha (channels), tau_new, sigma_new (nq), aux (n_aux).
     double *block = nullptr;

@@ -43,6 +43,9 @@ const Spec kSpecs[] = {
     {"torque", &fop_law_desc::torque,
      {kVec, kVec, kVec, kVec, kVec, kChannels, kChannels, kState, kParams, kScalar, kVec, kAux},
      {kVec, kVec, kState}},
+    {"torque_plain", &fop_law_desc::torque_plain,
+     {kVec, kVec, kVec, kVec, kVec, kChannels, kChannels, kState, kParams, kScalar, kVec, kAux},
+     {kVec, kVec, kState}},
 };
 
 long long rows_of(Shape s, const fop_law_desc *d) {
@@ -209,6 +212,13 @@ int law_check(const fop_law_desc *d) {
     if (!d->torque.eval) return fail(FOP_ERR_ROBOT, "law %s: function torque is missing", name);
     if (d->n_aux > 0 && !d->surface.eval)
         return fail(FOP_ERR_ROBOT, "law %s: aux values need a surface function", name);
+    bool plain_rows = false;
+    for (int j = 0; j < d->n_rows; ++j) plain_rows |= (d->rows[j].flags & FOP_PARAM_PLAIN_ZERO) != 0;
+    if (plain_rows != (d->torque_plain.eval != nullptr))
+        return fail(FOP_ERR_ROBOT, "law %s: a torque_plain function and PLAIN_ZERO rows go "
+                    "together (%s without %s)", name,
+                    plain_rows ? "PLAIN_ZERO rows" : "torque_plain",
+                    plain_rows ? "torque_plain" : "PLAIN_ZERO rows");
     for (const Spec &s : kSpecs) {
         if (!((d->*(s.fn)).eval)) continue;
         int st = check_function(d, s);

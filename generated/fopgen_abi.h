@@ -5,6 +5,6 @@
 #define FOPGEN_ABI_H
 
 #define FOPGEN_ROBOT_ABI_VERSION 4
-#define FOPGEN_LAW_ABI_VERSION 1
+#define FOPGEN_LAW_ABI_VERSION 2
 
 #endif /* FOPGEN_ABI_H */

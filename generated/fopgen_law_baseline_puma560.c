@@ -19,14 +19,15 @@ static const fop_law_param rows[8] = {
 };
 
 static const fop_law_desc desc = {
-    1, 3, "baseline", "adaptive fractional-order NFTSMC (restated ref. 31)",
+    2, 3, "baseline", "adaptive fractional-order NFTSMC (restated ref. 31)",
     "11fb6957d273ee63", "3c69a96704ac32ee", "3.8.2",
     8, rows, 8,
     3, 7, 0,
     3, 0.0, "the adaptive gain", 0,
     FOP_FUNCTION(fopgen_baseline_signal),
     FOP_FUNCTION_NONE,
-    FOP_FUNCTION(fopgen_baseline_torque)
+    FOP_FUNCTION(fopgen_baseline_torque),
+    FOP_FUNCTION_NONE
 };
 
 FOPGEN_EXPORT const fop_law_desc *fop_law_desc_puma560_baseline(void) { return &desc; }

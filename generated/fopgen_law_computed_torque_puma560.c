@@ -13,14 +13,15 @@ static const fop_law_param rows[2] = {
 };
 
 static const fop_law_desc desc = {
-    1, 3, "computed_torque", "computed torque (inverse-dynamics PD)",
+    2, 3, "computed_torque", "computed torque (inverse-dynamics PD)",
     "11fb6957d273ee63", "89d3494d39d5290f", "3.8.2",
     2, rows, 6,
     0, -1, 0,
     0, 0.0, "the law state", 0,
     FOP_FUNCTION_NONE,
     FOP_FUNCTION_NONE,
-    FOP_FUNCTION(fopgen_computed_torque_torque)
+    FOP_FUNCTION(fopgen_computed_torque_torque),
+    FOP_FUNCTION_NONE
 };
 
 FOPGEN_EXPORT const fop_law_desc *fop_law_desc_puma560_computed_torque(void) { return &desc; }

@@ -25,14 +25,15 @@ static const fop_law_param rows[14] = {
 };
 
 static const fop_law_desc desc = {
-    1, 3, "foptsmc", "predefined-time fractional-order terminal SMC (the paper)",
+    2, 3, "foptsmc", "predefined-time fractional-order terminal SMC (the paper)",
     "11fb6957d273ee63", "999b98eb0a47eacc", "3.8.2",
     14, rows, 14,
     3, 7, 1,
     0, 0.0, "the law state", 12,
     FOP_FUNCTION(fopgen_foptsmc_signal),
     FOP_FUNCTION(fopgen_foptsmc_surface),
-    FOP_FUNCTION(fopgen_foptsmc_torque)
+    FOP_FUNCTION(fopgen_foptsmc_torque),
+    FOP_FUNCTION_NONE
 };
 
 FOPGEN_EXPORT const fop_law_desc *fop_law_desc_puma560_foptsmc(void) { return &desc; }

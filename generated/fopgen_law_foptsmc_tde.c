@@ -32,6 +32,7 @@ extern "C" {
 #define casadi_f0 CASADI_PREFIX(f0)
 #define casadi_f1 CASADI_PREFIX(f1)
 #define casadi_f2 CASADI_PREFIX(f2)
+#define casadi_f3 CASADI_PREFIX(f3)
 #define casadi_fabs CASADI_PREFIX(fabs)
 #define casadi_s0 CASADI_PREFIX(s0)
 #define casadi_s1 CASADI_PREFIX(s1)
@@ -1146,6 +1147,382 @@ CASADI_SYMBOL_EXPORT int fopgen_foptsmc_tde_torque_work(casadi_int *sz_arg, casa
 }
 
 CASADI_SYMBOL_EXPORT int fopgen_foptsmc_tde_torque_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 12*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 3*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* fopgen_foptsmc_tde_torque_plain:(q[3],qd[3],q_des[3],qd_des[3],qdd_des[3],d_alpha[3],d_1alpha[3],x[12],p[26],dt,sigma_in[3],aux[12])->(tau[3],sigma[3],x_next[12]) */
+static int casadi_f3(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
+  casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
+  casadi_real a24, a25, a26, a27, a28, a29, a30, a31;
+  a00=0.;
+  a01=arg[8]? arg[8][14] : 0;
+  a02=(a00<a01);
+  a01=(a02?a01:0);
+  a02=(!a02);
+  a03=3.9279999999999999e+00;
+  a04=arg[8]? arg[8][17] : 0;
+  a03=(a03*a04);
+  a02=(a02?a03:0);
+  a01=(a01+a02);
+  a02=arg[4]? arg[4][0] : 0;
+  a03=arg[8]? arg[8][0] : 0;
+  a05=1.;
+  a06=arg[8]? arg[8][5] : 0;
+  a07=2.;
+  a06=(a06/a07);
+  a07=(a05+a06);
+  a03=(a03*a07);
+  a07=arg[11]? arg[11][0] : 0;
+  a07=(a03*a07);
+  a08=arg[1]? arg[1][0] : 0;
+  a09=arg[3]? arg[3][0] : 0;
+  a09=(a08-a09);
+  a07=(a07*a09);
+  a02=(a02-a07);
+  a07=arg[8]? arg[8][1] : 0;
+  a06=(a05-a06);
+  a07=(a07*a06);
+  a06=arg[11]? arg[11][3] : 0;
+  a06=(a07*a06);
+  a06=(a06*a09);
+  a02=(a02-a06);
+  a06=arg[8]? arg[8][2] : 0;
+  a09=arg[6]? arg[6][0] : 0;
+  a09=(a06*a09);
+  a02=(a02-a09);
+  a09=arg[8]? arg[8][8] : 0;
+  a10=arg[8]? arg[8][9] : 0;
+  a11=arg[0]? arg[0][0] : 0;
+  a11=casadi_sq(a11);
+  a12=arg[0]? arg[0][1] : 0;
+  a12=casadi_sq(a12);
+  a11=(a11+a12);
+  a12=arg[0]? arg[0][2] : 0;
+  a12=casadi_sq(a12);
+  a11=(a11+a12);
+  a11=sqrt(a11);
+  a10=(a10*a11);
+  a09=(a09+a10);
+  a10=arg[8]? arg[8][10] : 0;
+  a11=casadi_sq(a08);
+  a12=arg[1]? arg[1][1] : 0;
+  a13=casadi_sq(a12);
+  a11=(a11+a13);
+  a13=arg[1]? arg[1][2] : 0;
+  a14=casadi_sq(a13);
+  a11=(a11+a14);
+  a10=(a10*a11);
+  a09=(a09+a10);
+  a10=arg[8]? arg[8][12] : 0;
+  a11=(a00<a10);
+  a14=arg[10]? arg[10][0] : 0;
+  a10=(a11?a10:0);
+  a15=(!a11);
+  a16=(a15?a05:0);
+  a10=(a10+a16);
+  a16=(a14/a10);
+  a17=(a05<a16);
+  a18=(a17?a05:0);
+  a17=(!a17);
+  a19=-1.;
+  a20=(a16<a19);
+  a21=(a20?a19:0);
+  a20=(!a20);
+  a20=(a20?a16:0);
+  a21=(a21+a20);
+  a17=(a17?a21:0);
+  a18=(a18+a17);
+  a18=(a11?a18:0);
+  a17=casadi_sign(a14);
+  a21=(a15?a17:0);
+  a18=(a18+a21);
+  a18=(a09*a18);
+  a02=(a02-a18);
+  a18=arg[8]? arg[8][3] : 0;
+  a21=arg[11]? arg[11][6] : 0;
+  a21=(a21*a17);
+  a21=(a18*a21);
+  a02=(a02-a21);
+  a21=arg[8]? arg[8][4] : 0;
+  a20=arg[11]? arg[11][9] : 0;
+  a20=(a20*a17);
+  a20=(a21*a20);
+  a02=(a02-a20);
+  a02=(a01*a02);
+  a20=arg[7]? arg[7][9] : 0;
+  a20=(a00<a20);
+  a17=arg[7]? arg[7][0] : 0;
+  a16=arg[8]? arg[8][18] : 0;
+  a22=(a00<a16);
+  a23=arg[7]? arg[7][6] : 0;
+  a24=arg[9]? arg[9][0] : 0;
+  a16=(a16+a24);
+  a16=(a24/a16);
+  a25=arg[7]? arg[7][3] : 0;
+  a25=(a08-a25);
+  a25=(a25/a24);
+  a26=(a25-a23);
+  a26=(a16*a26);
+  a23=(a23+a26);
+  a23=(a22?a23:0);
+  a26=(!a22);
+  a25=(a26?a25:0);
+  a23=(a23+a25);
+  a01=(a01*a23);
+  a17=(a17-a01);
+  a17=(a20?a17:0);
+  a02=(a02+a17);
+  if (res[0]!=0) res[0][0]=a02;
+  a17=arg[8]? arg[8][15] : 0;
+  a01=(a00<a17);
+  a17=(a01?a17:0);
+  a01=(!a01);
+  a25=6.7735000000000003e+00;
+  a25=(a25*a04);
+  a01=(a01?a25:0);
+  a17=(a17+a01);
+  a01=arg[4]? arg[4][1] : 0;
+  a25=arg[11]? arg[11][1] : 0;
+  a25=(a03*a25);
+  a27=arg[3]? arg[3][1] : 0;
+  a27=(a12-a27);
+  a25=(a25*a27);
+  a01=(a01-a25);
+  a25=arg[11]? arg[11][4] : 0;
+  a25=(a07*a25);
+  a25=(a25*a27);
+  a01=(a01-a25);
+  a25=arg[6]? arg[6][1] : 0;
+  a25=(a06*a25);
+  a01=(a01-a25);
+  a25=arg[10]? arg[10][1] : 0;
+  a27=(a25/a10);
+  a28=(a05<a27);
+  a29=(a28?a05:0);
+  a28=(!a28);
+  a30=(a27<a19);
+  a31=(a30?a19:0);
+  a30=(!a30);
+  a30=(a30?a27:0);
+  a31=(a31+a30);
+  a28=(a28?a31:0);
+  a29=(a29+a28);
+  a29=(a11?a29:0);
+  a28=casadi_sign(a25);
+  a31=(a15?a28:0);
+  a29=(a29+a31);
+  a29=(a09*a29);
+  a01=(a01-a29);
+  a29=arg[11]? arg[11][7] : 0;
+  a29=(a29*a28);
+  a29=(a18*a29);
+  a01=(a01-a29);
+  a29=arg[11]? arg[11][10] : 0;
+  a29=(a29*a28);
+  a29=(a21*a29);
+  a01=(a01-a29);
+  a01=(a17*a01);
+  a29=arg[7]? arg[7][10] : 0;
+  a29=(a00<a29);
+  a28=arg[7]? arg[7][1] : 0;
+  a31=arg[7]? arg[7][7] : 0;
+  a30=arg[7]? arg[7][4] : 0;
+  a30=(a12-a30);
+  a30=(a30/a24);
+  a27=(a30-a31);
+  a27=(a16*a27);
+  a31=(a31+a27);
+  a31=(a22?a31:0);
+  a30=(a26?a30:0);
+  a31=(a31+a30);
+  a17=(a17*a31);
+  a28=(a28-a17);
+  a28=(a29?a28:0);
+  a01=(a01+a28);
+  if (res[0]!=0) res[0][1]=a01;
+  a28=arg[8]? arg[8][16] : 0;
+  a17=(a00<a28);
+  a28=(a17?a28:0);
+  a17=(!a17);
+  a30=1.1624999999999999e+00;
+  a30=(a30*a04);
+  a17=(a17?a30:0);
+  a28=(a28+a17);
+  a17=arg[4]? arg[4][2] : 0;
+  a30=arg[11]? arg[11][2] : 0;
+  a03=(a03*a30);
+  a30=arg[3]? arg[3][2] : 0;
+  a30=(a13-a30);
+  a03=(a03*a30);
+  a17=(a17-a03);
+  a03=arg[11]? arg[11][5] : 0;
+  a07=(a07*a03);
+  a07=(a07*a30);
+  a17=(a17-a07);
+  a07=arg[6]? arg[6][2] : 0;
+  a06=(a06*a07);
+  a17=(a17-a06);
+  a06=arg[10]? arg[10][2] : 0;
+  a10=(a06/a10);
+  a07=(a05<a10);
+  a30=(a07?a05:0);
+  a07=(!a07);
+  a03=(a10<a19);
+  a19=(a03?a19:0);
+  a03=(!a03);
+  a03=(a03?a10:0);
+  a19=(a19+a03);
+  a07=(a07?a19:0);
+  a30=(a30+a07);
+  a11=(a11?a30:0);
+  a30=casadi_sign(a06);
+  a15=(a15?a30:0);
+  a11=(a11+a15);
+  a09=(a09*a11);
+  a17=(a17-a09);
+  a09=arg[11]? arg[11][8] : 0;
+  a09=(a09*a30);
+  a18=(a18*a09);
+  a17=(a17-a18);
+  a18=arg[11]? arg[11][11] : 0;
+  a18=(a18*a30);
+  a21=(a21*a18);
+  a17=(a17-a21);
+  a17=(a28*a17);
+  a21=arg[7]? arg[7][11] : 0;
+  a00=(a00<a21);
+  a21=arg[7]? arg[7][2] : 0;
+  a18=arg[7]? arg[7][8] : 0;
+  a30=arg[7]? arg[7][5] : 0;
+  a30=(a13-a30);
+  a30=(a30/a24);
+  a24=(a30-a18);
+  a16=(a16*a24);
+  a18=(a18+a16);
+  a22=(a22?a18:0);
+  a26=(a26?a30:0);
+  a22=(a22+a26);
+  a28=(a28*a22);
+  a21=(a21-a28);
+  a21=(a00?a21:0);
+  a17=(a17+a21);
+  if (res[0]!=0) res[0][2]=a17;
+  if (res[1]!=0) res[1][0]=a14;
+  if (res[1]!=0) res[1][1]=a25;
+  if (res[1]!=0) res[1][2]=a06;
+  if (res[2]!=0) res[2][0]=a02;
+  if (res[2]!=0) res[2][1]=a01;
+  if (res[2]!=0) res[2][2]=a17;
+  if (res[2]!=0) res[2][3]=a08;
+  if (res[2]!=0) res[2][4]=a12;
+  if (res[2]!=0) res[2][5]=a13;
+  a20=(a20?a23:0);
+  if (res[2]!=0) res[2][6]=a20;
+  a29=(a29?a31:0);
+  if (res[2]!=0) res[2][7]=a29;
+  a00=(a00?a22:0);
+  if (res[2]!=0) res[2][8]=a00;
+  if (res[2]!=0) res[2][9]=a05;
+  if (res[2]!=0) res[2][10]=a05;
+  if (res[2]!=0) res[2][11]=a05;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int fopgen_foptsmc_tde_torque_plain(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f3(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int fopgen_foptsmc_tde_torque_plain_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void fopgen_foptsmc_tde_torque_plain_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void fopgen_foptsmc_tde_torque_plain_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void fopgen_foptsmc_tde_torque_plain_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int fopgen_foptsmc_tde_torque_plain_n_in(void) { return 12;}
+
+CASADI_SYMBOL_EXPORT casadi_int fopgen_foptsmc_tde_torque_plain_n_out(void) { return 3;}
+
+CASADI_SYMBOL_EXPORT casadi_real fopgen_foptsmc_tde_torque_plain_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* fopgen_foptsmc_tde_torque_plain_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "q";
+    case 1: return "qd";
+    case 2: return "q_des";
+    case 3: return "qd_des";
+    case 4: return "qdd_des";
+    case 5: return "d_alpha";
+    case 6: return "d_1alpha";
+    case 7: return "x";
+    case 8: return "p";
+    case 9: return "dt";
+    case 10: return "sigma_in";
+    case 11: return "aux";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* fopgen_foptsmc_tde_torque_plain_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "tau";
+    case 1: return "sigma";
+    case 2: return "x_next";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* fopgen_foptsmc_tde_torque_plain_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s0;
+    case 2: return casadi_s0;
+    case 3: return casadi_s0;
+    case 4: return casadi_s0;
+    case 5: return casadi_s0;
+    case 6: return casadi_s0;
+    case 7: return casadi_s1;
+    case 8: return casadi_s2;
+    case 9: return casadi_s3;
+    case 10: return casadi_s0;
+    case 11: return casadi_s1;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* fopgen_foptsmc_tde_torque_plain_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s0;
+    case 2: return casadi_s1;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int fopgen_foptsmc_tde_torque_plain_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 12;
+  if (sz_res) *sz_res = 3;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int fopgen_foptsmc_tde_torque_plain_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
   if (sz_arg) *sz_arg = 12*sizeof(const casadi_real*);
   if (sz_res) *sz_res = 3*sizeof(casadi_real*);
   if (sz_iw) *sz_iw = 0*sizeof(casadi_int);

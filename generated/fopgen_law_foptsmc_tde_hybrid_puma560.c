@@ -23,20 +23,21 @@ static const fop_law_param rows[18] = {
     {"boundary_layer", 1, 12, 0.0, 0.0, HUGE_VAL, 1, -1, "", "phi > 0: sat(sigma / phi) for sign(sigma) in rho sign(sigma)"},
     {"error_layer", 1, 13, 0.0, 0.0, HUGE_VAL, 1, -1, "rad", "eps > 0: sat(e / eps) for sign(e), the engine's input"},
     {"accel_filter", 1, 14, 0.0, 0.0, HUGE_VAL, 1, -1, "s", "time constant of the low-pass on qdd_hat (0: none)"},
-    {"tau_max", 3, 15, 0.0, 0.0, HUGE_VAL, 5, -1, "N m", "bounded reaching: |tau| <= tau_max by scaling the reaching terms (0: off)"},
-    {"v_max", 3, 18, 0.0, 0.0, HUGE_VAL, 5, -1, "rad/s", "speed protection: acceleration clamped to keep |qd| <= v_max (0: off)"},
+    {"tau_max", 3, 15, 0.0, 0.0, HUGE_VAL, 21, -1, "N m", "bounded reaching: |tau| <= tau_max by scaling the reaching terms (0: off)"},
+    {"v_max", 3, 18, 0.0, 0.0, HUGE_VAL, 21, -1, "rad/s", "speed protection: acceleration clamped to keep |qd| <= v_max (0: off)"},
     {"v_horizon", 1, 21, 0.05, 0.0, HUGE_VAL, 0, -1, "s", "speed protection's horizon"},
 };
 
 static const fop_law_desc desc = {
-    1, 3, "foptsmc_tde_hybrid", "FoPtSMC on the model plus a time-delay estimate of its residual",
-    "11fb6957d273ee63", "6c704e54eae056d3", "3.8.2",
+    2, 3, "foptsmc_tde_hybrid", "FoPtSMC on the model plus a time-delay estimate of its residual",
+    "11fb6957d273ee63", "cd8fc8933434bd49", "3.8.2",
     18, rows, 22,
     3, 7, 3,
     15, 0.0, "tau(k-1), q(k-1), qd(k-1), filtered qdd_hat, started", 12,
     FOP_FUNCTION(fopgen_foptsmc_tde_hybrid_signal),
     FOP_FUNCTION(fopgen_foptsmc_tde_hybrid_surface),
-    FOP_FUNCTION(fopgen_foptsmc_tde_hybrid_torque)
+    FOP_FUNCTION(fopgen_foptsmc_tde_hybrid_torque),
+    FOP_FUNCTION(fopgen_foptsmc_tde_hybrid_torque_plain)
 };
 
 FOPGEN_EXPORT const fop_law_desc *fop_law_desc_puma560_foptsmc_tde_hybrid(void) { return &desc; }

@@ -20,14 +20,15 @@ static const fop_law_param rows[9] = {
 };
 
 static const fop_law_desc desc = {
-    1, 3, "super_twisting", "super-twisting on the fractional surface (eq. 6)",
+    2, 3, "super_twisting", "super-twisting on the fractional surface (eq. 6)",
     "11fb6957d273ee63", "8bb94f7f0766a8d5", "3.8.2",
     9, rows, 9,
     3, 4, 1,
     3, 0.0, "the super-twisting integral v", 0,
     FOP_FUNCTION(fopgen_super_twisting_signal),
     FOP_FUNCTION_NONE,
-    FOP_FUNCTION(fopgen_super_twisting_torque)
+    FOP_FUNCTION(fopgen_super_twisting_torque),
+    FOP_FUNCTION_NONE
 };
 
 FOPGEN_EXPORT const fop_law_desc *fop_law_desc_puma560_super_twisting(void) { return &desc; }

@@ -19,14 +19,15 @@ static const fop_law_param rows[8] = {
 };
 
 static const fop_law_desc desc = {
-    1, 7, "baseline", "adaptive fractional-order NFTSMC (restated ref. 31)",
+    2, 7, "baseline", "adaptive fractional-order NFTSMC (restated ref. 31)",
     "d62183c43090bcae", "13763f84c7de3c81", "3.8.2",
     8, rows, 8,
     7, 7, 0,
     7, 0.0, "the adaptive gain", 0,
     FOP_FUNCTION(fopgen_panda_baseline_signal),
     FOP_FUNCTION_NONE,
-    FOP_FUNCTION(fopgen_panda_baseline_torque)
+    FOP_FUNCTION(fopgen_panda_baseline_torque),
+    FOP_FUNCTION_NONE
 };
 
 FOPGEN_EXPORT const fop_law_desc *fop_law_desc_panda_baseline(void) { return &desc; }

@@ -13,14 +13,15 @@ static const fop_law_param rows[2] = {
 };
 
 static const fop_law_desc desc = {
-    1, 7, "computed_torque", "computed torque (inverse-dynamics PD)",
+    2, 7, "computed_torque", "computed torque (inverse-dynamics PD)",
     "d62183c43090bcae", "d0eb3fb30f8515cd", "3.8.2",
     2, rows, 14,
     0, -1, 0,
     0, 0.0, "the law state", 0,
     FOP_FUNCTION_NONE,
     FOP_FUNCTION_NONE,
-    FOP_FUNCTION(fopgen_panda_computed_torque_torque)
+    FOP_FUNCTION(fopgen_panda_computed_torque_torque),
+    FOP_FUNCTION_NONE
 };
 
 FOPGEN_EXPORT const fop_law_desc *fop_law_desc_panda_computed_torque(void) { return &desc; }

@@ -25,14 +25,15 @@ static const fop_law_param rows[14] = {
 };
 
 static const fop_law_desc desc = {
-    1, 7, "foptsmc", "predefined-time fractional-order terminal SMC (the paper)",
+    2, 7, "foptsmc", "predefined-time fractional-order terminal SMC (the paper)",
     "d62183c43090bcae", "c71ca1b46ddf5c0b", "3.8.2",
     14, rows, 14,
     7, 7, 1,
     0, 0.0, "the law state", 28,
     FOP_FUNCTION(fopgen_panda_foptsmc_signal),
     FOP_FUNCTION(fopgen_panda_foptsmc_surface),
-    FOP_FUNCTION(fopgen_panda_foptsmc_torque)
+    FOP_FUNCTION(fopgen_panda_foptsmc_torque),
+    FOP_FUNCTION_NONE
 };
 
 FOPGEN_EXPORT const fop_law_desc *fop_law_desc_panda_foptsmc(void) { return &desc; }

@@ -20,14 +20,15 @@ static const fop_law_param rows[9] = {
 };
 
 static const fop_law_desc desc = {
-    1, 7, "super_twisting", "super-twisting on the fractional surface (eq. 6)",
+    2, 7, "super_twisting", "super-twisting on the fractional surface (eq. 6)",
     "d62183c43090bcae", "4fb3207df7c5e5ff", "3.8.2",
     9, rows, 9,
     7, 4, 1,
     7, 0.0, "the super-twisting integral v", 0,
     FOP_FUNCTION(fopgen_panda_super_twisting_signal),
     FOP_FUNCTION_NONE,
-    FOP_FUNCTION(fopgen_panda_super_twisting_torque)
+    FOP_FUNCTION(fopgen_panda_super_twisting_torque),
+    FOP_FUNCTION_NONE
 };
 
 FOPGEN_EXPORT const fop_law_desc *fop_law_desc_panda_super_twisting(void) { return &desc; }

@@ -19,14 +19,15 @@ static const fop_law_param rows[8] = {
 };
 
 static const fop_law_desc desc = {
-    1, 6, "baseline", "adaptive fractional-order NFTSMC (restated ref. 31)",
+    2, 6, "baseline", "adaptive fractional-order NFTSMC (restated ref. 31)",
     "089d23d4d44c88b8", "a7da249218009994", "3.8.2",
     8, rows, 8,
     6, 7, 0,
     6, 0.0, "the adaptive gain", 0,
     FOP_FUNCTION(fopgen_ur5_baseline_signal),
     FOP_FUNCTION_NONE,
-    FOP_FUNCTION(fopgen_ur5_baseline_torque)
+    FOP_FUNCTION(fopgen_ur5_baseline_torque),
+    FOP_FUNCTION_NONE
 };
 
 FOPGEN_EXPORT const fop_law_desc *fop_law_desc_ur5_baseline(void) { return &desc; }

@@ -13,14 +13,15 @@ static const fop_law_param rows[2] = {
 };
 
 static const fop_law_desc desc = {
-    1, 6, "computed_torque", "computed torque (inverse-dynamics PD)",
+    2, 6, "computed_torque", "computed torque (inverse-dynamics PD)",
     "089d23d4d44c88b8", "30a6e07d18ece262", "3.8.2",
     2, rows, 12,
     0, -1, 0,
     0, 0.0, "the law state", 0,
     FOP_FUNCTION_NONE,
     FOP_FUNCTION_NONE,
-    FOP_FUNCTION(fopgen_ur5_computed_torque_torque)
+    FOP_FUNCTION(fopgen_ur5_computed_torque_torque),
+    FOP_FUNCTION_NONE
 };
 
 FOPGEN_EXPORT const fop_law_desc *fop_law_desc_ur5_computed_torque(void) { return &desc; }

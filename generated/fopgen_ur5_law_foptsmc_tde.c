@@ -32,6 +32,7 @@ extern "C" {
 #define casadi_f0 CASADI_PREFIX(f0)
 #define casadi_f1 CASADI_PREFIX(f1)
 #define casadi_f2 CASADI_PREFIX(f2)
+#define casadi_f3 CASADI_PREFIX(f3)
 #define casadi_fabs CASADI_PREFIX(fabs)
 #define casadi_s0 CASADI_PREFIX(s0)
 #define casadi_s1 CASADI_PREFIX(s1)
@@ -1848,6 +1849,620 @@ CASADI_SYMBOL_EXPORT int fopgen_ur5_foptsmc_tde_torque_work(casadi_int *sz_arg, 
 }
 
 CASADI_SYMBOL_EXPORT int fopgen_ur5_foptsmc_tde_torque_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 12*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 3*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* fopgen_ur5_foptsmc_tde_torque_plain:(q[6],qd[6],q_des[6],qd_des[6],qdd_des[6],d_alpha[6],d_1alpha[6],x[24],p[35],dt,sigma_in[6],aux[24])->(tau[6],sigma[6],x_next[24]) */
+static int casadi_f3(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
+  casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
+  casadi_real a24, a25, a26, a27, a28, a29, a30, a31, a32, a33, a34, a35;
+  casadi_real a36, a37, a38, a39, a40, a41, a42, a43, a44, a45, a46;
+  a00=0.;
+  a01=arg[8]? arg[8][14] : 0;
+  a02=(a00<a01);
+  a01=(a02?a01:0);
+  a02=(!a02);
+  a03=1.0461996559858289e+00;
+  a04=arg[8]? arg[8][20] : 0;
+  a03=(a03*a04);
+  a02=(a02?a03:0);
+  a01=(a01+a02);
+  a02=arg[4]? arg[4][0] : 0;
+  a03=arg[8]? arg[8][0] : 0;
+  a05=1.;
+  a06=arg[8]? arg[8][5] : 0;
+  a07=2.;
+  a06=(a06/a07);
+  a07=(a05+a06);
+  a03=(a03*a07);
+  a07=arg[11]? arg[11][0] : 0;
+  a07=(a03*a07);
+  a08=arg[1]? arg[1][0] : 0;
+  a09=arg[3]? arg[3][0] : 0;
+  a09=(a08-a09);
+  a07=(a07*a09);
+  a02=(a02-a07);
+  a07=arg[8]? arg[8][1] : 0;
+  a06=(a05-a06);
+  a07=(a07*a06);
+  a06=arg[11]? arg[11][6] : 0;
+  a06=(a07*a06);
+  a06=(a06*a09);
+  a02=(a02-a06);
+  a06=arg[8]? arg[8][2] : 0;
+  a09=arg[6]? arg[6][0] : 0;
+  a09=(a06*a09);
+  a02=(a02-a09);
+  a09=arg[8]? arg[8][8] : 0;
+  a10=arg[8]? arg[8][9] : 0;
+  a11=arg[0]? arg[0][0] : 0;
+  a11=casadi_sq(a11);
+  a12=arg[0]? arg[0][1] : 0;
+  a12=casadi_sq(a12);
+  a11=(a11+a12);
+  a12=arg[0]? arg[0][2] : 0;
+  a12=casadi_sq(a12);
+  a11=(a11+a12);
+  a12=arg[0]? arg[0][3] : 0;
+  a12=casadi_sq(a12);
+  a11=(a11+a12);
+  a12=arg[0]? arg[0][4] : 0;
+  a12=casadi_sq(a12);
+  a11=(a11+a12);
+  a12=arg[0]? arg[0][5] : 0;
+  a12=casadi_sq(a12);
+  a11=(a11+a12);
+  a11=sqrt(a11);
+  a10=(a10*a11);
+  a09=(a09+a10);
+  a10=arg[8]? arg[8][10] : 0;
+  a11=casadi_sq(a08);
+  a12=arg[1]? arg[1][1] : 0;
+  a13=casadi_sq(a12);
+  a11=(a11+a13);
+  a13=arg[1]? arg[1][2] : 0;
+  a14=casadi_sq(a13);
+  a11=(a11+a14);
+  a14=arg[1]? arg[1][3] : 0;
+  a15=casadi_sq(a14);
+  a11=(a11+a15);
+  a15=arg[1]? arg[1][4] : 0;
+  a16=casadi_sq(a15);
+  a11=(a11+a16);
+  a16=arg[1]? arg[1][5] : 0;
+  a17=casadi_sq(a16);
+  a11=(a11+a17);
+  a10=(a10*a11);
+  a09=(a09+a10);
+  a10=arg[8]? arg[8][12] : 0;
+  a11=(a00<a10);
+  a17=arg[10]? arg[10][0] : 0;
+  a10=(a11?a10:0);
+  a18=(!a11);
+  a19=(a18?a05:0);
+  a10=(a10+a19);
+  a19=(a17/a10);
+  a20=(a05<a19);
+  a21=(a20?a05:0);
+  a20=(!a20);
+  a22=-1.;
+  a23=(a19<a22);
+  a24=(a23?a22:0);
+  a23=(!a23);
+  a23=(a23?a19:0);
+  a24=(a24+a23);
+  a20=(a20?a24:0);
+  a21=(a21+a20);
+  a21=(a11?a21:0);
+  a20=casadi_sign(a17);
+  a24=(a18?a20:0);
+  a21=(a21+a24);
+  a21=(a09*a21);
+  a02=(a02-a21);
+  a21=arg[8]? arg[8][3] : 0;
+  a24=arg[11]? arg[11][12] : 0;
+  a24=(a24*a20);
+  a24=(a21*a24);
+  a02=(a02-a24);
+  a24=arg[8]? arg[8][4] : 0;
+  a23=arg[11]? arg[11][18] : 0;
+  a23=(a23*a20);
+  a23=(a24*a23);
+  a02=(a02-a23);
+  a02=(a01*a02);
+  a23=arg[7]? arg[7][18] : 0;
+  a23=(a00<a23);
+  a20=arg[7]? arg[7][0] : 0;
+  a19=arg[8]? arg[8][21] : 0;
+  a25=(a00<a19);
+  a26=arg[7]? arg[7][12] : 0;
+  a27=arg[9]? arg[9][0] : 0;
+  a19=(a19+a27);
+  a19=(a27/a19);
+  a28=arg[7]? arg[7][6] : 0;
+  a28=(a08-a28);
+  a28=(a28/a27);
+  a29=(a28-a26);
+  a29=(a19*a29);
+  a26=(a26+a29);
+  a26=(a25?a26:0);
+  a29=(!a25);
+  a28=(a29?a28:0);
+  a26=(a26+a28);
+  a01=(a01*a26);
+  a20=(a20-a01);
+  a20=(a23?a20:0);
+  a02=(a02+a20);
+  if (res[0]!=0) res[0][0]=a02;
+  a20=arg[8]? arg[8][15] : 0;
+  a01=(a00<a20);
+  a20=(a01?a20:0);
+  a01=(!a01);
+  a28=2.6219784841512070e+00;
+  a28=(a28*a04);
+  a01=(a01?a28:0);
+  a20=(a20+a01);
+  a01=arg[4]? arg[4][1] : 0;
+  a28=arg[11]? arg[11][1] : 0;
+  a28=(a03*a28);
+  a30=arg[3]? arg[3][1] : 0;
+  a30=(a12-a30);
+  a28=(a28*a30);
+  a01=(a01-a28);
+  a28=arg[11]? arg[11][7] : 0;
+  a28=(a07*a28);
+  a28=(a28*a30);
+  a01=(a01-a28);
+  a28=arg[6]? arg[6][1] : 0;
+  a28=(a06*a28);
+  a01=(a01-a28);
+  a28=arg[10]? arg[10][1] : 0;
+  a30=(a28/a10);
+  a31=(a05<a30);
+  a32=(a31?a05:0);
+  a31=(!a31);
+  a33=(a30<a22);
+  a34=(a33?a22:0);
+  a33=(!a33);
+  a33=(a33?a30:0);
+  a34=(a34+a33);
+  a31=(a31?a34:0);
+  a32=(a32+a31);
+  a32=(a11?a32:0);
+  a31=casadi_sign(a28);
+  a34=(a18?a31:0);
+  a32=(a32+a34);
+  a32=(a09*a32);
+  a01=(a01-a32);
+  a32=arg[11]? arg[11][13] : 0;
+  a32=(a32*a31);
+  a32=(a21*a32);
+  a01=(a01-a32);
+  a32=arg[11]? arg[11][19] : 0;
+  a32=(a32*a31);
+  a32=(a24*a32);
+  a01=(a01-a32);
+  a01=(a20*a01);
+  a32=arg[7]? arg[7][19] : 0;
+  a32=(a00<a32);
+  a31=arg[7]? arg[7][1] : 0;
+  a34=arg[7]? arg[7][13] : 0;
+  a33=arg[7]? arg[7][7] : 0;
+  a33=(a12-a33);
+  a33=(a33/a27);
+  a30=(a33-a34);
+  a30=(a19*a30);
+  a34=(a34+a30);
+  a34=(a25?a34:0);
+  a33=(a29?a33:0);
+  a34=(a34+a33);
+  a20=(a20*a34);
+  a31=(a31-a20);
+  a31=(a32?a31:0);
+  a01=(a01+a31);
+  if (res[0]!=0) res[0][1]=a01;
+  a31=arg[8]? arg[8][16] : 0;
+  a20=(a00<a31);
+  a31=(a20?a31:0);
+  a20=(!a20);
+  a33=8.5076938123362533e-01;
+  a33=(a33*a04);
+  a20=(a20?a33:0);
+  a31=(a31+a20);
+  a20=arg[4]? arg[4][2] : 0;
+  a33=arg[11]? arg[11][2] : 0;
+  a33=(a03*a33);
+  a30=arg[3]? arg[3][2] : 0;
+  a30=(a13-a30);
+  a33=(a33*a30);
+  a20=(a20-a33);
+  a33=arg[11]? arg[11][8] : 0;
+  a33=(a07*a33);
+  a33=(a33*a30);
+  a20=(a20-a33);
+  a33=arg[6]? arg[6][2] : 0;
+  a33=(a06*a33);
+  a20=(a20-a33);
+  a33=arg[10]? arg[10][2] : 0;
+  a30=(a33/a10);
+  a35=(a05<a30);
+  a36=(a35?a05:0);
+  a35=(!a35);
+  a37=(a30<a22);
+  a38=(a37?a22:0);
+  a37=(!a37);
+  a37=(a37?a30:0);
+  a38=(a38+a37);
+  a35=(a35?a38:0);
+  a36=(a36+a35);
+  a36=(a11?a36:0);
+  a35=casadi_sign(a33);
+  a38=(a18?a35:0);
+  a36=(a36+a38);
+  a36=(a09*a36);
+  a20=(a20-a36);
+  a36=arg[11]? arg[11][14] : 0;
+  a36=(a36*a35);
+  a36=(a21*a36);
+  a20=(a20-a36);
+  a36=arg[11]? arg[11][20] : 0;
+  a36=(a36*a35);
+  a36=(a24*a36);
+  a20=(a20-a36);
+  a20=(a31*a20);
+  a36=arg[7]? arg[7][20] : 0;
+  a36=(a00<a36);
+  a35=arg[7]? arg[7][2] : 0;
+  a38=arg[7]? arg[7][14] : 0;
+  a37=arg[7]? arg[7][8] : 0;
+  a37=(a13-a37);
+  a37=(a37/a27);
+  a30=(a37-a38);
+  a30=(a19*a30);
+  a38=(a38+a30);
+  a38=(a25?a38:0);
+  a37=(a29?a37:0);
+  a38=(a38+a37);
+  a31=(a31*a38);
+  a35=(a35-a31);
+  a35=(a36?a35:0);
+  a20=(a20+a35);
+  if (res[0]!=0) res[0][2]=a20;
+  a35=arg[8]? arg[8][17] : 0;
+  a31=(a00<a35);
+  a35=(a31?a35:0);
+  a31=(!a31);
+  a37=2.4116530937514999e-01;
+  a37=(a37*a04);
+  a31=(a31?a37:0);
+  a35=(a35+a31);
+  a31=arg[4]? arg[4][3] : 0;
+  a37=arg[11]? arg[11][3] : 0;
+  a37=(a03*a37);
+  a30=arg[3]? arg[3][3] : 0;
+  a30=(a14-a30);
+  a37=(a37*a30);
+  a31=(a31-a37);
+  a37=arg[11]? arg[11][9] : 0;
+  a37=(a07*a37);
+  a37=(a37*a30);
+  a31=(a31-a37);
+  a37=arg[6]? arg[6][3] : 0;
+  a37=(a06*a37);
+  a31=(a31-a37);
+  a37=arg[10]? arg[10][3] : 0;
+  a30=(a37/a10);
+  a39=(a05<a30);
+  a40=(a39?a05:0);
+  a39=(!a39);
+  a41=(a30<a22);
+  a42=(a41?a22:0);
+  a41=(!a41);
+  a41=(a41?a30:0);
+  a42=(a42+a41);
+  a39=(a39?a42:0);
+  a40=(a40+a39);
+  a40=(a11?a40:0);
+  a39=casadi_sign(a37);
+  a42=(a18?a39:0);
+  a40=(a40+a42);
+  a40=(a09*a40);
+  a31=(a31-a40);
+  a40=arg[11]? arg[11][15] : 0;
+  a40=(a40*a39);
+  a40=(a21*a40);
+  a31=(a31-a40);
+  a40=arg[11]? arg[11][21] : 0;
+  a40=(a40*a39);
+  a40=(a24*a40);
+  a31=(a31-a40);
+  a31=(a35*a31);
+  a40=arg[7]? arg[7][21] : 0;
+  a40=(a00<a40);
+  a39=arg[7]? arg[7][3] : 0;
+  a42=arg[7]? arg[7][15] : 0;
+  a41=arg[7]? arg[7][9] : 0;
+  a41=(a14-a41);
+  a41=(a41/a27);
+  a30=(a41-a42);
+  a30=(a19*a30);
+  a42=(a42+a30);
+  a42=(a25?a42:0);
+  a41=(a29?a41:0);
+  a42=(a42+a41);
+  a35=(a35*a42);
+  a39=(a39-a35);
+  a39=(a40?a39:0);
+  a31=(a31+a39);
+  if (res[0]!=0) res[0][3]=a31;
+  a39=arg[8]? arg[8][18] : 0;
+  a35=(a00<a39);
+  a39=(a35?a39:0);
+  a35=(!a35);
+  a41=2.5324200000000002e-01;
+  a41=(a41*a04);
+  a35=(a35?a41:0);
+  a39=(a39+a35);
+  a35=arg[4]? arg[4][4] : 0;
+  a41=arg[11]? arg[11][4] : 0;
+  a41=(a03*a41);
+  a30=arg[3]? arg[3][4] : 0;
+  a30=(a15-a30);
+  a41=(a41*a30);
+  a35=(a35-a41);
+  a41=arg[11]? arg[11][10] : 0;
+  a41=(a07*a41);
+  a41=(a41*a30);
+  a35=(a35-a41);
+  a41=arg[6]? arg[6][4] : 0;
+  a41=(a06*a41);
+  a35=(a35-a41);
+  a41=arg[10]? arg[10][4] : 0;
+  a30=(a41/a10);
+  a43=(a05<a30);
+  a44=(a43?a05:0);
+  a43=(!a43);
+  a45=(a30<a22);
+  a46=(a45?a22:0);
+  a45=(!a45);
+  a45=(a45?a30:0);
+  a46=(a46+a45);
+  a43=(a43?a46:0);
+  a44=(a44+a43);
+  a44=(a11?a44:0);
+  a43=casadi_sign(a41);
+  a46=(a18?a43:0);
+  a44=(a44+a46);
+  a44=(a09*a44);
+  a35=(a35-a44);
+  a44=arg[11]? arg[11][16] : 0;
+  a44=(a44*a43);
+  a44=(a21*a44);
+  a35=(a35-a44);
+  a44=arg[11]? arg[11][22] : 0;
+  a44=(a44*a43);
+  a44=(a24*a44);
+  a35=(a35-a44);
+  a35=(a39*a35);
+  a44=arg[7]? arg[7][22] : 0;
+  a44=(a00<a44);
+  a43=arg[7]? arg[7][4] : 0;
+  a46=arg[7]? arg[7][16] : 0;
+  a45=arg[7]? arg[7][10] : 0;
+  a45=(a15-a45);
+  a45=(a45/a27);
+  a30=(a45-a46);
+  a30=(a19*a30);
+  a46=(a46+a30);
+  a46=(a25?a46:0);
+  a45=(a29?a45:0);
+  a46=(a46+a45);
+  a39=(a39*a46);
+  a43=(a43-a39);
+  a43=(a44?a43:0);
+  a35=(a35+a43);
+  if (res[0]!=0) res[0][4]=a35;
+  a43=arg[8]? arg[8][19] : 0;
+  a39=(a00<a43);
+  a43=(a39?a43:0);
+  a39=(!a39);
+  a45=1.7136473145400000e-02;
+  a45=(a45*a04);
+  a39=(a39?a45:0);
+  a43=(a43+a39);
+  a39=arg[4]? arg[4][5] : 0;
+  a45=arg[11]? arg[11][5] : 0;
+  a03=(a03*a45);
+  a45=arg[3]? arg[3][5] : 0;
+  a45=(a16-a45);
+  a03=(a03*a45);
+  a39=(a39-a03);
+  a03=arg[11]? arg[11][11] : 0;
+  a07=(a07*a03);
+  a07=(a07*a45);
+  a39=(a39-a07);
+  a07=arg[6]? arg[6][5] : 0;
+  a06=(a06*a07);
+  a39=(a39-a06);
+  a06=arg[10]? arg[10][5] : 0;
+  a10=(a06/a10);
+  a07=(a05<a10);
+  a45=(a07?a05:0);
+  a07=(!a07);
+  a03=(a10<a22);
+  a22=(a03?a22:0);
+  a03=(!a03);
+  a03=(a03?a10:0);
+  a22=(a22+a03);
+  a07=(a07?a22:0);
+  a45=(a45+a07);
+  a11=(a11?a45:0);
+  a45=casadi_sign(a06);
+  a18=(a18?a45:0);
+  a11=(a11+a18);
+  a09=(a09*a11);
+  a39=(a39-a09);
+  a09=arg[11]? arg[11][17] : 0;
+  a09=(a09*a45);
+  a21=(a21*a09);
+  a39=(a39-a21);
+  a21=arg[11]? arg[11][23] : 0;
+  a21=(a21*a45);
+  a24=(a24*a21);
+  a39=(a39-a24);
+  a39=(a43*a39);
+  a24=arg[7]? arg[7][23] : 0;
+  a00=(a00<a24);
+  a24=arg[7]? arg[7][5] : 0;
+  a21=arg[7]? arg[7][17] : 0;
+  a45=arg[7]? arg[7][11] : 0;
+  a45=(a16-a45);
+  a45=(a45/a27);
+  a27=(a45-a21);
+  a19=(a19*a27);
+  a21=(a21+a19);
+  a25=(a25?a21:0);
+  a29=(a29?a45:0);
+  a25=(a25+a29);
+  a43=(a43*a25);
+  a24=(a24-a43);
+  a24=(a00?a24:0);
+  a39=(a39+a24);
+  if (res[0]!=0) res[0][5]=a39;
+  if (res[1]!=0) res[1][0]=a17;
+  if (res[1]!=0) res[1][1]=a28;
+  if (res[1]!=0) res[1][2]=a33;
+  if (res[1]!=0) res[1][3]=a37;
+  if (res[1]!=0) res[1][4]=a41;
+  if (res[1]!=0) res[1][5]=a06;
+  if (res[2]!=0) res[2][0]=a02;
+  if (res[2]!=0) res[2][1]=a01;
+  if (res[2]!=0) res[2][2]=a20;
+  if (res[2]!=0) res[2][3]=a31;
+  if (res[2]!=0) res[2][4]=a35;
+  if (res[2]!=0) res[2][5]=a39;
+  if (res[2]!=0) res[2][6]=a08;
+  if (res[2]!=0) res[2][7]=a12;
+  if (res[2]!=0) res[2][8]=a13;
+  if (res[2]!=0) res[2][9]=a14;
+  if (res[2]!=0) res[2][10]=a15;
+  if (res[2]!=0) res[2][11]=a16;
+  a23=(a23?a26:0);
+  if (res[2]!=0) res[2][12]=a23;
+  a32=(a32?a34:0);
+  if (res[2]!=0) res[2][13]=a32;
+  a36=(a36?a38:0);
+  if (res[2]!=0) res[2][14]=a36;
+  a40=(a40?a42:0);
+  if (res[2]!=0) res[2][15]=a40;
+  a44=(a44?a46:0);
+  if (res[2]!=0) res[2][16]=a44;
+  a00=(a00?a25:0);
+  if (res[2]!=0) res[2][17]=a00;
+  if (res[2]!=0) res[2][18]=a05;
+  if (res[2]!=0) res[2][19]=a05;
+  if (res[2]!=0) res[2][20]=a05;
+  if (res[2]!=0) res[2][21]=a05;
+  if (res[2]!=0) res[2][22]=a05;
+  if (res[2]!=0) res[2][23]=a05;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int fopgen_ur5_foptsmc_tde_torque_plain(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f3(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int fopgen_ur5_foptsmc_tde_torque_plain_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void fopgen_ur5_foptsmc_tde_torque_plain_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void fopgen_ur5_foptsmc_tde_torque_plain_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void fopgen_ur5_foptsmc_tde_torque_plain_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int fopgen_ur5_foptsmc_tde_torque_plain_n_in(void) { return 12;}
+
+CASADI_SYMBOL_EXPORT casadi_int fopgen_ur5_foptsmc_tde_torque_plain_n_out(void) { return 3;}
+
+CASADI_SYMBOL_EXPORT casadi_real fopgen_ur5_foptsmc_tde_torque_plain_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* fopgen_ur5_foptsmc_tde_torque_plain_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "q";
+    case 1: return "qd";
+    case 2: return "q_des";
+    case 3: return "qd_des";
+    case 4: return "qdd_des";
+    case 5: return "d_alpha";
+    case 6: return "d_1alpha";
+    case 7: return "x";
+    case 8: return "p";
+    case 9: return "dt";
+    case 10: return "sigma_in";
+    case 11: return "aux";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* fopgen_ur5_foptsmc_tde_torque_plain_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "tau";
+    case 1: return "sigma";
+    case 2: return "x_next";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* fopgen_ur5_foptsmc_tde_torque_plain_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s0;
+    case 2: return casadi_s0;
+    case 3: return casadi_s0;
+    case 4: return casadi_s0;
+    case 5: return casadi_s0;
+    case 6: return casadi_s0;
+    case 7: return casadi_s1;
+    case 8: return casadi_s2;
+    case 9: return casadi_s3;
+    case 10: return casadi_s0;
+    case 11: return casadi_s1;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* fopgen_ur5_foptsmc_tde_torque_plain_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s0;
+    case 2: return casadi_s1;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int fopgen_ur5_foptsmc_tde_torque_plain_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 12;
+  if (sz_res) *sz_res = 3;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int fopgen_ur5_foptsmc_tde_torque_plain_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
   if (sz_arg) *sz_arg = 12*sizeof(const casadi_real*);
   if (sz_res) *sz_res = 3*sizeof(casadi_real*);
   if (sz_iw) *sz_iw = 0*sizeof(casadi_int);

@@ -71,6 +71,24 @@ int fopgen_ur5_foptsmc_tde_torque_work_bytes(casadi_int *sz_arg, casadi_int* sz_
 #define fopgen_ur5_foptsmc_tde_torque_SZ_RES 3
 #define fopgen_ur5_foptsmc_tde_torque_SZ_IW 0
 #define fopgen_ur5_foptsmc_tde_torque_SZ_W 0
+int fopgen_ur5_foptsmc_tde_torque_plain(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int fopgen_ur5_foptsmc_tde_torque_plain_checkout(void);
+void fopgen_ur5_foptsmc_tde_torque_plain_release(int mem);
+void fopgen_ur5_foptsmc_tde_torque_plain_incref(void);
+void fopgen_ur5_foptsmc_tde_torque_plain_decref(void);
+casadi_int fopgen_ur5_foptsmc_tde_torque_plain_n_in(void);
+casadi_int fopgen_ur5_foptsmc_tde_torque_plain_n_out(void);
+casadi_real fopgen_ur5_foptsmc_tde_torque_plain_default_in(casadi_int i);
+const char* fopgen_ur5_foptsmc_tde_torque_plain_name_in(casadi_int i);
+const char* fopgen_ur5_foptsmc_tde_torque_plain_name_out(casadi_int i);
+const casadi_int* fopgen_ur5_foptsmc_tde_torque_plain_sparsity_in(casadi_int i);
+const casadi_int* fopgen_ur5_foptsmc_tde_torque_plain_sparsity_out(casadi_int i);
+int fopgen_ur5_foptsmc_tde_torque_plain_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int fopgen_ur5_foptsmc_tde_torque_plain_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define fopgen_ur5_foptsmc_tde_torque_plain_SZ_ARG 12
+#define fopgen_ur5_foptsmc_tde_torque_plain_SZ_RES 3
+#define fopgen_ur5_foptsmc_tde_torque_plain_SZ_IW 0
+#define fopgen_ur5_foptsmc_tde_torque_plain_SZ_W 0
 void fopgen_ur5_law_foptsmc_tde_casadi_version(int* major, int* minor, int* patch);
 int fopgen_ur5_law_foptsmc_tde_casadi_int_size(void);
 int fopgen_ur5_law_foptsmc_tde_casadi_real_size(void);

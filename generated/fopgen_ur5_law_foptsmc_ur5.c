@@ -25,14 +25,15 @@ static const fop_law_param rows[14] = {
 };
 
 static const fop_law_desc desc = {
-    1, 6, "foptsmc", "predefined-time fractional-order terminal SMC (the paper)",
+    2, 6, "foptsmc", "predefined-time fractional-order terminal SMC (the paper)",
     "089d23d4d44c88b8", "f68eb3751f859ebe", "3.8.2",
     14, rows, 14,
     6, 7, 1,
     0, 0.0, "the law state", 24,
     FOP_FUNCTION(fopgen_ur5_foptsmc_signal),
     FOP_FUNCTION(fopgen_ur5_foptsmc_surface),
-    FOP_FUNCTION(fopgen_ur5_foptsmc_torque)
+    FOP_FUNCTION(fopgen_ur5_foptsmc_torque),
+    FOP_FUNCTION_NONE
 };
 
 FOPGEN_EXPORT const fop_law_desc *fop_law_desc_ur5_foptsmc(void) { return &desc; }

@@ -20,14 +20,15 @@ static const fop_law_param rows[9] = {
 };
 
 static const fop_law_desc desc = {
-    1, 6, "super_twisting", "super-twisting on the fractional surface (eq. 6)",
+    2, 6, "super_twisting", "super-twisting on the fractional surface (eq. 6)",
     "089d23d4d44c88b8", "b6df34c91becb0c8", "3.8.2",
     9, rows, 9,
     6, 4, 1,
     6, 0.0, "the super-twisting integral v", 0,
     FOP_FUNCTION(fopgen_ur5_super_twisting_signal),
     FOP_FUNCTION_NONE,
-    FOP_FUNCTION(fopgen_ur5_super_twisting_torque)
+    FOP_FUNCTION(fopgen_ur5_super_twisting_torque),
+    FOP_FUNCTION_NONE
 };
 
 FOPGEN_EXPORT const fop_law_desc *fop_law_desc_ur5_super_twisting(void) { return &desc; }

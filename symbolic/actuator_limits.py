@@ -34,6 +34,12 @@ from __future__ import annotations
 import casadi as ca
 
 
+#: The rows of the two options; while all their values are 0 a law may run its plain
+#: torque stage instead (``Law.plain_when_zero``): both options' results are then the
+#: unlimited ones exactly, and their arithmetic is skipped.
+ROWS = ("tau_max", "v_max")
+
+
 def _bounded(limit) -> ca.SX:
     return limit > 0
 

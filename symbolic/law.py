@@ -155,6 +155,13 @@ class Law:
     state_doc: str = "the law state"
     aux: int = 0
     applied_torque: bool = False
+    #: Optional: the same torque stage without the options of the ``plain_when_zero`` rows,
+    #: which the controller runs instead of ``torque`` while every value of those rows is 0
+    #: (chosen at create and at each accepted parameter change, not per step).  It must give
+    #: the torque stage's outputs bit for bit there (tests/test_law_plain.py checks the
+    #: built-in laws): it saves the options' branch-free arithmetic when they are off.
+    plain_torque: Optional[Callable] = None
+    plain_when_zero: tuple = ()
     source: str = ""
 
     def __post_init__(self):
@@ -188,6 +195,12 @@ class Law:
                              "the first n state values (state >= 1)")
         if not math.isfinite(self.state_init):
             raise ValueError(f"law {self.name}: state_init must be finite")
+        if (self.plain_torque is None) != (not self.plain_when_zero):
+            raise ValueError(f"law {self.name}: plain_torque and plain_when_zero go together "
+                             "(the rows whose zeros select the plain torque stage)")
+        for name in self.plain_when_zero:
+            if name not in names:
+                raise ValueError(f"law {self.name}: plain_when_zero names {name!r}: no such row")
 
     # -- the table -------------------------------------------------------------------------
     def row(self, name: str) -> Param:
@@ -266,14 +279,19 @@ def functions(law: Law, robot: RobotModel, prefix: str) -> dict[str, ca.Function
         sigma, aux = law.surface(inp)
         make("surface", stage_args, STAGE_INPUTS, [sigma, aux], ("sigma", "aux"),
              (n, law.aux * n))
-        tau, _, x_next = law.torque(inp, sigma_in, aux_in)
-        sigma_out = sigma_in  # not used by the controller (it has the surface's)
-    else:
-        tau, sigma_out, x_next = law.torque(inp, ca.DM.zeros(n), ca.DM.zeros(law.aux * n))
-    if x_next is None:
-        x_next = ca.SX(0, 1)
-    make("torque", stage_args + [sigma_in, aux_in], TORQUE_INPUTS, [tau, sigma_out, x_next],
-         ("tau", "sigma", "x_next"), (n, n, law.state * n))
+    roles = [("torque", law.torque)]
+    if law.plain_torque is not None:
+        roles.append(("torque_plain", law.plain_torque))
+    for role, torque in roles:
+        if law.surface is not None:
+            tau, _, x_next = torque(inp, sigma_in, aux_in)
+            sigma_out = sigma_in  # not used by the controller (it has the surface's)
+        else:
+            tau, sigma_out, x_next = torque(inp, ca.DM.zeros(n), ca.DM.zeros(law.aux * n))
+        if x_next is None:
+            x_next = ca.SX(0, 1)
+        make(role, stage_args + [sigma_in, aux_in], TORQUE_INPUTS, [tau, sigma_out, x_next],
+             ("tau", "sigma", "x_next"), (n, n, law.state * n))
     return out
 
 

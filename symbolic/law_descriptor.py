@@ -19,17 +19,19 @@ from .law import Law
 from .robot import RobotModel
 
 #: Law descriptor layout version (FOP_LAW_ABI_VERSION in foptsmc.h, checked at compile time
-#: through the generated fopgen_abi.h).
-ABI_VERSION = 1
+#: through the generated fopgen_abi.h).  2: the optional torque_plain stage.
+ABI_VERSION = 2
 
 #: Row flags (FOP_PARAM_* in foptsmc.h).
 FLAG_LO_CLOSED, FLAG_HI_CLOSED, FLAG_PER_JOINT, FLAG_ORDER = 1, 2, 4, 8
+#: The row is one of ``Law.plain_when_zero`` (FOP_PARAM_PLAIN_ZERO).
+FLAG_PLAIN_ZERO = 16
 #: Law flags (FOP_LAW_* in foptsmc.h): the law reads D^(1+alpha) (else the engine skips it).
 LAW_USES_D1ALPHA = 1
 #: The first n state values are the previous torque, set to the applied one by the loops.
 LAW_APPLIED_TORQUE = 2
 
-ROLES = ("signal", "surface", "torque")
+ROLES = ("signal", "surface", "torque", "torque_plain")
 
 
 def row_flags(law: Law, row) -> int:
@@ -42,6 +44,8 @@ def row_flags(law: Law, row) -> int:
         flags |= FLAG_PER_JOINT
     if law.order == row.name:
         flags |= FLAG_ORDER
+    if row.name in law.plain_when_zero:
+        flags |= FLAG_PLAIN_ZERO
     return flags
 
 
@@ -49,7 +53,7 @@ def law_flags(fns: dict[str, ca.Function], law: Law | None = None) -> int:
     """LAW_USES_D1ALPHA if a stage depends on its d_1alpha input; LAW_APPLIED_TORQUE if the
     law declares ``applied_torque``."""
     flags = LAW_APPLIED_TORQUE if law is not None and law.applied_torque else 0
-    for role in ("surface", "torque"):
+    for role in ("surface", "torque", "torque_plain"):
         f = fns.get(role)
         if f is None:
             continue

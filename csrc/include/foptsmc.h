@@ -89,7 +89,7 @@ enum { FOP_MAX_SUBSTEPS = 10000 };
  * the one it was made for, and fop_robot_create / fop_controller_create refuse any other.
  * (The numbers are symbolic/descriptor.py's and symbolic/law_descriptor.py's; the library
  * checks at compile time that they match the generated code's fopgen_abi.h.) */
-enum { FOP_ROBOT_ABI_VERSION = 4, FOP_LAW_ABI_VERSION = 1 };
+enum { FOP_ROBOT_ABI_VERSION = 4, FOP_LAW_ABI_VERSION = 2 };
 /* Largest parameter vector of a law (values, per-joint rows counting nq each). */
 enum { FOP_MAX_LAW_VALUES = 512 };
 
@@ -149,10 +149,13 @@ typedef struct fop_robot_desc {
  * Row flags: the range (lower, upper) is open at both ends unless FOP_PARAM_LO_CLOSED /
  * FOP_PARAM_HI_CLOSED; +-HUGE_VAL: no bound.  FOP_PARAM_ORDER: the row is the order alpha
  * of the law's fractional-derivative engine (fixed at create).  greater_than >= 0: each
- * value must exceed that row's (elementwise; a scalar row broadcast).
+ * value must exceed that row's (elementwise; a scalar row broadcast).  FOP_PARAM_PLAIN_ZERO:
+ * while every value of every such row is 0 the controller runs the law's torque_plain
+ * stage instead of torque (the same result without those options' arithmetic; chosen at
+ * create and at each accepted parameter change).
  */
 enum { FOP_PARAM_LO_CLOSED = 1, FOP_PARAM_HI_CLOSED = 2, FOP_PARAM_PER_JOINT = 4,
-       FOP_PARAM_ORDER = 8 };
+       FOP_PARAM_ORDER = 8, FOP_PARAM_PLAIN_ZERO = 16 };
 /* Law flags: the law reads D^(1+alpha) (else the engine does not compute it). */
 enum { FOP_LAW_USES_D1ALPHA = 1 };
 /* Law flags: the first nq state values are the law's previous torque; the loops overwrite
@@ -199,6 +202,7 @@ typedef struct fop_law_desc {
     const char *state_doc;     /* what the state is, for messages */
     int n_aux;                 /* values passed from surface to torque */
     fop_function signal, surface, torque;
+    fop_function torque_plain; /* optional (FOP_FUNCTION_NONE): see FOP_PARAM_PLAIN_ZERO */
 } fop_law_desc;
 
 /* The built-in laws of the PUMA 560 ("foptsmc", "baseline", ...), NULL for another name. */

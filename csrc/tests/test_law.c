@@ -15,6 +15,11 @@
         CHECK_MSG(word);                                                 \
     } while (0)
 
+static int failing_eval(const double **arg, double **res, long long *iw, double *w, int mem) {
+    (void)arg, (void)res, (void)iw, (void)w, (void)mem;
+    return 1;
+}
+
 static void run(fop_controller *c, int steps, double *tau_out, double *sigma_out) {
     double q[3] = {-0.2, -0.1, 0.3}, qd[3] = {0.1, 0, -0.2}, qs[3], qds[3], qdds[3];
     for (int k = 0; k < steps; ++k) {
@@ -207,5 +212,36 @@ int main(void) {
         CHECK_CLOSE(tk[i], want, 1e-9 * (1.0 + fabs(want)));
     }
     fop_controller_destroy(k);
+    /* The plain torque stage (FOP_PARAM_PLAIN_ZERO rows): the TDE law runs torque_plain
+     * while tau_max and v_max are all 0, torque otherwise, switched by set_param.  A copy of
+     * the descriptor whose torque_plain fails shows which stage a step ran. */
+    const fop_law_desc *td = fop_law_builtin("foptsmc_tde");
+    CHECK(td && td->torque_plain.eval != NULL);
+    int plain_rows = 0;
+    for (int j = 0; j < td->n_rows; ++j)
+        if (td->rows[j].flags & FOP_PARAM_PLAIN_ZERO) {
+            ++plain_rows;
+            CHECK(strcmp(td->rows[j].name, "tau_max") == 0 || strcmp(td->rows[j].name, "v_max") == 0);
+        }
+    CHECK(plain_rows == 2);
+    fop_law_desc tdx = *td;
+    tdx.torque_plain.eval = failing_eval;
+    fop_controller *px = NULL;
+    CHECK_STATUS(fop_controller_create(NULL, &tdx, NULL, 0, 1e-4, NULL, &px), FOP_OK);
+    CHECK_STATUS(fop_controller_step(px, q, qd, z, z, z, tk, NULL), FOP_ERR_GENERATED);
+    const double big = 1e12, zero = 0.0;
+    CHECK_STATUS(fop_controller_set_param(px, "tau_max", &big, 1), FOP_OK);
+    CHECK_STATUS(fop_controller_step(px, q, qd, z, z, z, tk, NULL), FOP_OK);
+    const double one_joint[3] = {0.0, 0.0, 5.0};
+    CHECK_STATUS(fop_controller_set_param(px, "tau_max", &zero, 1), FOP_OK);
+    CHECK_STATUS(fop_controller_set_param(px, "v_max", one_joint, 3), FOP_OK);  /* one joint on */
+    CHECK_STATUS(fop_controller_step(px, q, qd, z, z, z, tk, NULL), FOP_OK);
+    CHECK_STATUS(fop_controller_set_param(px, "v_max", &zero, 1), FOP_OK);
+    CHECK_STATUS(fop_controller_step(px, q, qd, z, z, z, tk, NULL), FOP_ERR_GENERATED);
+    fop_controller_destroy(px);
+    /* torque_plain and PLAIN_ZERO rows go together. */
+    fop_law_desc tdn = *td;
+    tdn.torque_plain = (fop_function)FOP_FUNCTION_NONE;
+    EXPECT_LAW_REFUSED(&tdn, "torque_plain");
     return CHECK_REPORT("test_law");
 }

@@ -92,20 +92,32 @@ def protect(i, u):
     return al.velocity_barrier(u, i.qd, i.k["v_max"], i.k["v_horizon"])
 
 
-def _torque(i, sigma, powers):
+def _torque(i, sigma, powers, limits=True):
     tau_prev, qd_prev, filt_prev, started = history(i)
     mb = m_bar(i)
     qdd_hat = acceleration_estimate(i, qd_prev, filt_prev)
     h_hat = ca.if_else(started > 0, tau_prev - mb * qdd_hat, 0)
     u_nom, u_full = bracket(i, sigma, powers)
-    # The torque is affine in u with a diagonal M_bar: lambda from the torques, applied to u.
-    lam = al.reaching_scale(mb * u_nom + h_hat, mb * u_full + h_hat, i.k["tau_max"])
-    tau = mb * protect(i, al.blend(u_nom, u_full, lam)) + h_hat
+    if limits:
+        # The torque is affine in u with a diagonal M_bar: lambda from the torques, applied
+        # to u.
+        lam = al.reaching_scale(mb * u_nom + h_hat, mb * u_full + h_hat, i.k["tau_max"])
+        u = protect(i, al.blend(u_nom, u_full, lam))
+    else:
+        u = u_full  # what blend (lambda = 1) and protect (v_max = 0) return with both off
+    tau = mb * u + h_hat
     x_next = ca.vertcat(tau, i.qd, ca.if_else(started > 0, qdd_hat, 0), ca.DM.ones(i.n))
     return tau, sigma, x_next
+
+
+def _torque_plain(i, sigma, powers):
+    """The torque with the limit options off (tau_max = v_max = 0): the controller's stage
+    while they are, bit for bit the full one's result there."""
+    return _torque(i, sigma, powers, limits=False)
 
 
 LAW = Law(name="foptsmc_tde", title="FoPtSMC with time-delay estimation (no model at run time)",
           params=PARAMS, order="alpha", signal=paper._signal, surface=paper._surface,
           torque=_torque, aux=len(fl.POWER_NAMES), state=STATE, state_init=0.0,
-          state_doc="tau(k-1), qd(k-1), filtered qdd_hat, started", applied_torque=True)
+          state_doc="tau(k-1), qd(k-1), filtered qdd_hat, started", applied_torque=True,
+          plain_torque=_torque_plain, plain_when_zero=al.ROWS)

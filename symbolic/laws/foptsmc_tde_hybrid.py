@@ -28,25 +28,35 @@ PARAMS = paper.PARAMS + tuple(p for p in tde.TDE_PARAMS if p.name == "accel_filt
 STATE = 5
 
 
-def _torque(i, sigma, powers):
+def _torque(i, sigma, powers, limits=True):
     n = i.n
     tau_prev, q_prev, qd_prev, filt_prev, started = (i.x[j * n:(j + 1) * n]
                                                       for j in range(STATE))
     qdd_hat = tde.acceleration_estimate(i, qd_prev, filt_prev)
     explained = i.robot.inverse_dynamics(q_prev, qd_prev, qdd_hat)
     h_res = ca.if_else(started > 0, tau_prev - explained, 0)
-    u_nom, u_full = (tde.protect(i, u) for u in tde.bracket(i, sigma, powers))
-    # M is not diagonal: the torques of both brackets; with the bound off (lambda = 1) the
-    # torque is the full one itself.
-    tau = al.scale_reaching(i.robot.inverse_dynamics(i.q, i.qd, u_nom) + h_res,
-                            i.robot.inverse_dynamics(i.q, i.qd, u_full) + h_res,
-                            i.k["tau_max"])
+    if limits:
+        u_nom, u_full = (tde.protect(i, u) for u in tde.bracket(i, sigma, powers))
+        # M is not diagonal: the torques of both brackets; with the bound off (lambda = 1)
+        # the torque is the full one itself.
+        tau = al.scale_reaching(i.robot.inverse_dynamics(i.q, i.qd, u_nom) + h_res,
+                                i.robot.inverse_dynamics(i.q, i.qd, u_full) + h_res,
+                                i.k["tau_max"])
+    else:  # both off: protect returns u, scale_reaching the full torque
+        _, u_full = tde.bracket(i, sigma, powers)
+        tau = i.robot.inverse_dynamics(i.q, i.qd, u_full) + h_res
     x_next = ca.vertcat(tau, i.q, i.qd, ca.if_else(started > 0, qdd_hat, 0), ca.DM.ones(n))
     return tau, sigma, x_next
+
+
+def _torque_plain(i, sigma, powers):
+    """The torque with the limit options off (tau_max = v_max = 0), one Newton-Euler pass
+    fewer: the controller's stage while they are, bit for bit the full one's result there."""
+    return _torque(i, sigma, powers, limits=False)
 
 
 LAW = Law(name="foptsmc_tde_hybrid", title="FoPtSMC on the model plus a time-delay estimate "
           "of its residual", params=PARAMS, order="alpha", signal=paper._signal,
           surface=paper._surface, torque=_torque, aux=len(fl.POWER_NAMES), state=STATE,
           state_init=0.0, state_doc="tau(k-1), q(k-1), qd(k-1), filtered qdd_hat, started",
-          applied_torque=True)
+          applied_torque=True, plain_torque=_torque_plain, plain_when_zero=al.ROWS)
