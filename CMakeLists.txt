@@ -92,6 +92,7 @@ set(FOPTSMC_SOURCES
   csrc/plant.cpp
   csrc/loop.cpp
   csrc/loop_core.cpp
+  csrc/monitor.cpp
   csrc/model.cpp
   csrc/bench.cpp
   csrc/realtime.cpp

@@ -76,13 +76,19 @@ int run_samples(fop::LoopCore &L, long long every, long long m, fop_log *log, lo
     const long long end = L.k + m < L.n ? L.k + m : L.n;
     while (L.k < end) {
         int s = fop::loop_core_control(L);
-        if (s != FOP_OK) return s;
+        if (s != FOP_OK) {
+            fop_monitor_mark_failed(lg.monitor);
+            return s;
+        }
         for (int i = 0; i < L.nq; ++i) lg.saturated[i] += L.saturated[i];
-        if (lg.monitor) fop::loop_core_monitor(L, *lg.monitor);
+        if (lg.monitor) fop::loop_core_monitor(L, lg.monitor);
         if (L.k % every == 0) write_sample(L, lg, (*written)++);
         ++*done;
         s = fop::loop_core_integrate(L);
-        if (s != FOP_OK) return s;
+        if (s != FOP_OK) {
+            fop_monitor_mark_failed(lg.monitor);
+            return s;
+        }
     }
     return FOP_OK;
 }
@@ -111,6 +117,11 @@ int run_loop(const char *fn, fop_controller *c, fop_plant *p, const fop_plant_op
     s = fop::loop_core_init(L, fn, c, p, cfg->trajectory, cfg->q0, cfg->qd0, cfg->substeps,
                             cfg->io, n, ops);
     if (s != FOP_OK) return s;
+    if (log) {
+        s = fop::loop_core_check_monitor(fn, L, log->monitor);
+        if (s != FOP_OK) return s;
+        fop_monitor_reset(log->monitor);  // a fresh run from t = 0
+    }
     long long done = 0, written = 0;
     s = run_samples(L, cfg->log_every, n, log, &done, &written);
     if (n_written) *n_written = written;
@@ -128,20 +139,6 @@ struct fop_loop {
 };
 
 extern "C" {
-
-void fop_monitor_init(fop_monitor *m, double t_band, double t_sigma, double sigma_layer,
-                      double band) {
-    if (!m) return;
-    *m = fop_monitor{};
-    m->t_band = t_band;
-    m->t_sigma = t_sigma;
-    m->sigma_layer = sigma_layer;
-    m->band = band;
-    for (int i = 0; i < FOP_MAX_JOINTS; ++i) {
-        m->sigma_reached_at[i] = -1.0;
-        m->max_abs_e_after[i] = -1.0;
-    }
-}
 
 void fop_loop_config_default(fop_loop_config *cfg) {
     if (!cfg) return;
@@ -242,6 +239,12 @@ int fop_loop_advance(fop_loop *l, long long max_samples, fop_log *log, long long
         return FOP_ERR_CONFIG;
     }
     fop::LoopCore &L = l->core;
+    if (log && log->monitor && fop_monitor_nq(log->monitor) != L.nq) {
+        std::snprintf(l->error, sizeof l->error,
+                      "fop_loop_advance: the monitor is for %d joints, the loop has %d",
+                      fop_monitor_nq(log->monitor), L.nq);
+        return FOP_ERR_ROBOT;
+    }
     const long long m = max_samples < L.n - L.k ? max_samples : L.n - L.k;
     const long long need = due(L.k, m, l->log_every);
     if (log && log_any(*log) && log->capacity < need) {

@@ -130,8 +130,9 @@ int loop_core_control(LoopCore &L) {
         return FOP_ERR_NUMERIC;
     }
     const double *q = L.q, *qd = L.qd;
-    double qm[FOP_MAX_JOINTS], qdm[FOP_MAX_JOINTS];
-    if (L.noisy || L.quantised) {
+    double *qm = L.qm, *qdm = L.qdm;
+    L.measured = L.noisy || L.quantised;
+    if (L.measured) {
         for (int i = 0; i < nq; ++i) {
             qm[i] = L.q[i];
             qdm[i] = L.qd[i];
@@ -171,46 +172,18 @@ int loop_core_control(LoopCore &L) {
     return FOP_OK;
 }
 
-void loop_core_monitor(const LoopCore &L, fop_monitor &m) {
-    const int nq = L.nq;
-    if (m.samples == 0) {
-        for (int i = 0; i < nq; ++i) {
-            m.abs_e0[i] = std::fabs(L.q[i] - L.q_des[i]);
-            m.q_min[i] = m.q_max[i] = L.q[i];
-        }
-    }
-    // Local restrict pointers: the monitor's arrays alias none of the loop's, so the
-    // compiler need not reload L's state after each store (a third fewer instructions).
-    const double *__restrict q = L.q;
-    const double *__restrict q_des = L.q_des;
-    const double *__restrict qd = L.qd;
-    double *__restrict e_max = m.max_abs_e;
-    double *__restrict speed = m.peak_speed;
-    double *__restrict lo = m.q_min;
-    double *__restrict hi = m.q_max;
-    for (int i = 0; i < nq; ++i) {
-        const double e = std::fabs(q[i] - q_des[i]);
-        const double v = std::fabs(qd[i]);
-        e_max[i] = e > e_max[i] ? e : e_max[i];
-        speed[i] = v > speed[i] ? v : speed[i];
-        lo[i] = q[i] < lo[i] ? q[i] : lo[i];
-        hi[i] = q[i] > hi[i] ? q[i] : hi[i];
-    }
-    if (L.t >= m.t_band) {
-        double *__restrict after = m.max_abs_e_after;
-        for (int i = 0; i < nq; ++i) {
-            const double e = std::fabs(q[i] - q_des[i]);
-            after[i] = e > after[i] ? e : after[i];
-        }
-    }
-    if (m.reached < nq) {  // until every joint's sigma has reached its layer
-        for (int i = 0; i < nq; ++i)
-            if (m.sigma_reached_at[i] < 0.0 && std::fabs(L.sigma[i]) <= m.sigma_layer) {
-                m.sigma_reached_at[i] = L.t;
-                ++m.reached;
-            }
-    }
-    ++m.samples;
+void loop_core_monitor(const LoopCore &L, fop_monitor *m) {
+    // What the controller saw (with noise or quantisation on, its measurement; the log
+    // keeps the plant's exact state), and what the plant received.
+    fop_monitor_update(m, L.t, L.measured ? L.qm : L.q, L.measured ? L.qdm : L.qd, L.q_des,
+                       L.qd_des, L.sigma, L.tau_cmd, L.tau);
+}
+
+int loop_core_check_monitor(const char *fn, const LoopCore &L, const fop_monitor *m) {
+    if (m && fop_monitor_nq(m) != L.nq)
+        return fail(FOP_ERR_ROBOT, "%s: the monitor is for %d joints, the loop has %d", fn,
+                    fop_monitor_nq(m), L.nq);
+    return FOP_OK;
 }
 
 int loop_core_integrate(LoopCore &L) {

@@ -32,6 +32,10 @@ struct LoopCore {
            qdd_des[FOP_MAX_JOINTS] = {}, tau_cmd[FOP_MAX_JOINTS] = {}, tau[FOP_MAX_JOINTS] = {},
            sigma[FOP_MAX_JOINTS] = {};
     bool saturated[FOP_MAX_JOINTS] = {};
+    // What the controller measured at the last control() when noise or quantisation is on
+    // (measured = true); else it measured q, qd themselves.  The monitor is fed this.
+    bool measured = false;
+    double qm[FOP_MAX_JOINTS] = {}, qdm[FOP_MAX_JOINTS] = {};
     // fop_bench_loop: time the controller step (CLOCK_MONOTONIC) into step_ns.
     bool time_step = false;
     long long step_ns = 0;
@@ -51,8 +55,11 @@ int loop_core_control(LoopCore &L);
 // Plant over [t_k, t_k + dt) with the applied torque (skipped after the last sample), k + 1:
 // RK4 on p, or the external plant's advance.
 int loop_core_integrate(LoopCore &L);
-// The guarantee monitor at the sample of the last control() (see fop_monitor).
-void loop_core_monitor(const LoopCore &L, fop_monitor &m);
+// The guarantee monitor at the sample of the last control() (fop_monitor_update with the
+// measured state, the desired values, sigma, the command and the applied torque).
+void loop_core_monitor(const LoopCore &L, fop_monitor *m);
+// A monitor for the loop's robot (FOP_ERR_ROBOT with a message via fail(), prefixed fn).
+int loop_core_check_monitor(const char *fn, const LoopCore &L, const fop_monitor *m);
 
 }  // namespace fop
 

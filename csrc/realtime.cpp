@@ -77,6 +77,9 @@ int fop_rt_run(fop_controller *c, fop_plant *p, const fop_rt_config *cfg, fop_rt
     int check = fop::loop_core_init(L, "fop_rt_run", c, p, cfg->trajectory, cfg->q0, cfg->qd0,
                                     cfg->substeps, cfg->io, cfg->cycles + 1);
     if (check != FOP_OK) return check;
+    check = fop::loop_core_check_monitor("fop_rt_run", L, cfg->monitor);
+    if (check != FOP_OK) return check;
+    fop_monitor_reset(cfg->monitor);  // NULL: none
 
     // Real-time set-up, before the loop (may be refused without privileges).
     char fifo_msg[96] = "SCHED_FIFO not requested", lock_msg[96] = "mlockall not requested";
@@ -124,9 +127,13 @@ int fop_rt_run(fop_controller *c, fop_plant *p, const fop_rt_config *cfg, fop_rt
         status = fop::loop_core_control(L);
         if (status == FOP_OK) {
             for (int i = 0; i < L.nq; ++i) out->saturated[i] += L.saturated[i];
+            if (cfg->monitor) fop::loop_core_monitor(L, cfg->monitor);
             status = fop::loop_core_integrate(L);
         }
-        if (status != FOP_OK) stage = L.stage;
+        if (status != FOP_OK) {
+            stage = L.stage;
+            fop_monitor_mark_failed(cfg->monitor);
+        }
         const long long done = now_ns();
         if (wake_ns) wake_ns[k] = woke - deadline;
         if (compute_ns) compute_ns[k] = done - woke;

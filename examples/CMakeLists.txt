@@ -16,3 +16,14 @@ add_executable(readme_example readme_example.c)
 target_link_libraries(readme_example PRIVATE foptsmc::foptsmc_static)
 add_test(NAME readme_example COMMAND readme_example)
 set_tests_properties(readme_example PROPERTIES PASS_REGULAR_EXPRESSION "status 0, tau = ")
+
+# The guarantee monitor in a loop of one's own (docs/monitor.md): held without a limit;
+# with an actuator that clips at 60 N m (below the PUMA shoulder's gravity load) the error
+# still settles, but the command saturated after t0 and the monitor says so.
+add_executable(own_loop_monitor own_loop_monitor.c)
+target_link_libraries(own_loop_monitor PRIVATE foptsmc::foptsmc_static)
+add_test(NAME own_loop_monitor COMMAND own_loop_monitor)
+set_tests_properties(own_loop_monitor PROPERTIES PASS_REGULAR_EXPRESSION "guarantee: held\n")
+add_test(NAME own_loop_monitor_saturated COMMAND own_loop_monitor 60)
+set_tests_properties(own_loop_monitor_saturated PROPERTIES
+                     PASS_REGULAR_EXPRESSION "guarantee: not held: saturated \\(")

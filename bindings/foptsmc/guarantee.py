@@ -1,28 +1,45 @@
-"""Did the predefined-time guarantee hold?  ``run.guarantee`` of a FoPtSMC run.
+"""Did the predefined-time guarantee hold, and if not, what failed?  ``run.guarantee``.
 
 The predefined-time argument of the paper (eq. 20 and 28) holds when the lumped uncertainty
 stays inside the robust term rho sign(sigma): then sigma reaches zero within the
 reaching-phase bound T2 (eq. 28) and the error follows within the sliding-phase bound T1
 (eq. 20).  On a plant the controller's model does not describe (joint terms it does not
-know, MuJoCo, a payload) nothing in the law says so; the monitor measures it.  The C loop
-updates a ``fop_monitor`` at every processed sample (logged or not; a few comparisons per
-joint): per joint, when |sigma| first reached its layer, max |e| after T1 + T2, max |e| and
-|e(0)|, the peak joint speed and the range of positions.  From these:
+know, MuJoCo, a payload) nothing in the law says so; the monitor measures it.  Every C loop
+(``fop_loop_*``, the MuJoCo loop through the same loop core, ``fop_rt_run``) feeds a
+``fop_monitor`` (``csrc/monitor.cpp``) at every processed sample, logged or not, with what
+the controller measured (with measurement noise on: the noisy values), the desired values,
+sigma, the command and the torque the plant received.  A user's own loop calls the same
+object (:class:`Monitor`, or ``fop_monitor_update`` in C: ``examples/own_loop_monitor.c``).
+docs/monitor.md has the semantics; in short, with t0 the task's start (the end of a smooth
+start's blend, ``Trajectory.smooth_start``; 0 without one), per joint:
 
-* ``sigma_reached[i]``: |sigma_i| <= layer by T2 (layer: the boundary layer phi when one is
-  set, else :data:`SIGN_LAYER_PERIODS` x phi1 x dt, the size of sign(sigma)'s chattering);
-* ``band_held[i]``: |e_i| < band (default :data:`BAND`, the project's behaviour bound) for
-  every t >= T1 + T2;
-* ``diverged[i]``: after T1 + T2 the error exceeds its start |e_i(0)| (the loop did not
-  contract at all), or the run stopped on a non-finite state;
-* ``speed_ok[i]``, ``position_ok[i]``: the peak |qd_i| within the robot's velocity limit,
-  the positions within its limits (None where the robot has none).
+* ``sigma late``: |sigma_i| <= layer at no sample in [t0, t0 + T2] (layer: the boundary
+  layer phi when one is set, else :data:`SIGN_LAYER_PERIODS` x phi1 x dt, the size of
+  sign(sigma)'s chattering).  A joint already inside at t0 (a smooth start: e = sigma = 0)
+  is "on the surface from t0" (``on_surface_from_t0``), not a crossing;
+* ``left layer``: |sigma_i| > :data:`LAYER_TOLERANCE` x layer at some t >= t0 + T2 (the
+  reached layer must be kept, with a hysteresis of 2 so that chattering at its edge is not a
+  departure); ``max_abs_sigma_after`` is reported;
+* ``band missed``: |e_i| >= band (default :data:`BAND`) at some t >= t0 + T1 + T2;
+* ``saturated``: at some t >= t0 the command exceeded the loop's torque limit (or the
+  applied torque was not the command): any such sample makes the run not held; the counts
+  (``saturated_samples``; ``saturated_total`` over the whole run, the blend included) and
+  ``peak_command_over_limit`` are reported;
+* ``diverged``: max |e_i| over t >= t0 + T1 + T2 exceeds both |e_i(t0)| and
+  :data:`DIVERGED_BANDS` x band (the loop did not contract from where the task started, and
+  the error is far outside the guarantee's scale: with a smooth start e(t0) = 0, so a small
+  residual is "band missed", not "diverged"), or a non-finite sample, or the run failed;
 
-``held`` = every joint's sigma reached its layer, its band held and it did not diverge.
-Limits are reported beside it, not in it: the guarantee is about the error, a violated
-limit is about the arm.
+and ``too short`` for a run that ended before t0 + T1 + T2.  ``held`` = none of these;
+``failed`` lists the labels that fired, :meth:`Guarantee.lines` prints them per joint.
+Velocity and position limits (``speed_ok``, ``position_ok``) and the robot's declared
+torque limits (``torque_ok``) are reported beside the verdict, not in it.
 
-**Which laws** (:data:`MONITORED`, :func:`monitored`, :func:`reason_none`):
+For the paper's scenario (no smooth start, t0 = 0, no torque limit) the verdict is the one
+of the monitor before the window and these checks were added: held.
+
+**Which laws** (:data:`MONITORED`, :func:`monitored`, :func:`reason_none`): the laws that
+declare the FoPtSMC bound (``fop_law_declared_bound`` in C):
 
 * ``foptsmc``: the paper's law; the lumped uncertainty is what its model M(q), h(q, qd)
   does not describe.
@@ -42,6 +59,10 @@ limit is about the arm.
   (:func:`reason_none`): the comparison law ``baseline``, ``computed_torque`` and
   ``super_twisting`` converge without the paper's predefined-time bound, and a user's law
   declares none.
+
+:func:`from_log` computes the same verdict offline from a fully logged run (log_every = 1):
+equal to the C monitor's field for field when the controller measured the exact state (no
+noise or quantisation: the log holds the plant's state, the monitor what was measured).
 """
 from __future__ import annotations
 
@@ -50,60 +71,124 @@ import math
 
 import numpy as np
 
-from ._ffi import ffi, lib
+from ._ffi import as_ptr, ffi, lib
 
 #: Default error band (rad) after T1 + T2 (tests/test_c_vs_python.py's behaviour bound).
 BAND = 1e-4
 #: sign(sigma)'s layer, in controller periods times phi1 (the chattering size rho dt).
 SIGN_LAYER_PERIODS = 10.0
+#: After t0 + T2, |sigma| must stay within this many layers (a hysteresis over the
+#: reaching test; measured: sliding runs stay within 0.24-1.03 layers, docs/monitor.md).
+LAYER_TOLERANCE = 2.0
+#: "diverged": the error after T1 + T2 above |e(t0)| and this many bands.
+DIVERGED_BANDS = 100.0
+
+#: The checks, in the order they are reported: (FOP_MONITOR_* flag, label).
+CHECKS = ((int(lib.FOP_MONITOR_SIGMA_LATE), "sigma late"),
+          (int(lib.FOP_MONITOR_LEFT_LAYER), "left layer"),
+          (int(lib.FOP_MONITOR_BAND_MISSED), "band missed"),
+          (int(lib.FOP_MONITOR_SATURATED), "saturated"),
+          (int(lib.FOP_MONITOR_DIVERGED), "diverged"))
+TOO_SHORT = (int(lib.FOP_MONITOR_TOO_SHORT), "too short")
+
+
+def labels(flags: int) -> tuple:
+    """The labels of FOP_MONITOR_* ``flags``, in report order."""
+    return tuple(name for bit, name in CHECKS + (TOO_SHORT,) if flags & bit)
 
 
 @dataclasses.dataclass
 class Guarantee:
-    """The monitor's verdict of one run (see the module docstring); per-joint tuples."""
+    """The monitor's verdict of one run (see the module docstring); per-joint tuples.
+
+    Times are absolute: ``t_sigma`` = t0 + T2, ``t_band`` = t0 + T1 + T2.  A per-joint
+    figure is None where its window held no sample (the run ended first)."""
     held: bool
     t_band: float
     t_sigma: float
     sigma_layer: float
     band: float
     joint_names: tuple
-    sigma_reached_at: tuple      # s, or None: never
-    sigma_reached: tuple
-    max_abs_e_after: tuple       # rad, or None: the run ended before T1 + T2
+    sigma_reached_at: tuple      # s, or None: never (first t >= t0 inside the layer)
+    sigma_reached: tuple         # reached by t_sigma
+    max_abs_e_after: tuple       # rad over t >= t_band, or None
     band_held: tuple
-    max_abs_e: tuple
+    max_abs_e: tuple             # rad over t >= t0
     diverged: tuple
-    peak_speed: tuple
+    peak_speed: tuple            # over the whole run
     velocity_limit: tuple | None
     speed_ok: tuple | None
     q_min: tuple
     q_max: tuple
     position_ok: tuple | None
+    t0: float = 0.0              # the task's start
+    t1: float = math.nan         # eq. (20)
+    t2: float = math.nan         # eq. (28)
+    layer_tolerance: float = LAYER_TOLERANCE
+    diverged_bands: float = DIVERGED_BANDS
+    on_surface_from_t0: tuple = ()
+    max_abs_sigma_after: tuple = ()  # over t >= t_sigma, or None
+    sigma_stayed: tuple = ()
+    abs_e_t0: tuple = ()
+    torque_limit: tuple | None = None  # the limits the command was checked against
+    peak_command: tuple = ()           # max |tau_command| over t >= t0, or None
+    peak_command_over_limit: tuple | None = None
+    saturated_samples: tuple = ()      # over t >= t0
+    saturated_total: tuple = ()        # over the whole run
+    torque_ok: tuple | None = None     # peak command within the robot's declared limits
+    joint_failed: tuple = ()           # per joint: its labels
+    failed: tuple = ()                 # the run's labels (too short included)
+    reasons: int = 0                   # FOP_MONITOR_* flags of the run
+
+    @property
+    def message(self) -> str:
+        """"held", or "not held: " and each failed check with its joints (the C
+        monitor's ``fop_monitor_message``)."""
+        if self.held:
+            return "held"
+        parts = []
+        for _bit, name in CHECKS:
+            joints = [jn for jn, f in zip(self.joint_names, self.joint_failed) if name in f]
+            if joints:
+                parts.append(f"{name} ({', '.join(joints)})")
+        if TOO_SHORT[1] in self.failed:
+            parts.append(TOO_SHORT[1])
+        return "not held: " + "; ".join(parts)
 
     def lines(self) -> list[str]:
         """A short human-readable report (``foptsmc run`` prints it)."""
-        verdict = "HELD" if self.held else "NOT HELD"
-        out = [f"guarantee (sigma within {self.sigma_layer:.3g} by T2 = {self.t_sigma:.4f} s, "
-               f"|e| < {self.band:g} rad after T1 + T2 = {self.t_band:.4f} s): {verdict}"]
+        verdict = "HELD" if self.held else "NOT HELD (" + ", ".join(self.failed) + ")"
+        start = "" if self.t0 == 0 else f"from the task's start t0 = {self.t0:g} s, "
+        out = [f"guarantee ({start}sigma within {self.sigma_layer:.3g} by t0 + T2 = "
+               f"{self.t_sigma:.4f} s and within {self.layer_tolerance:g} layers after, "
+               f"|e| < {self.band:g} rad after t0 + T1 + T2 = {self.t_band:.4f} s"
+               + ("" if self.torque_limit is None else ", no saturation after t0")
+               + f"): {verdict}"]
         for i, jn in enumerate(self.joint_names):
             at = self.sigma_reached_at[i]
+            if self.on_surface_from_t0 and self.on_surface_from_t0[i]:
+                reach = "sigma on the surface from t0"
+            else:
+                reach = f"sigma {'at ' + format(at, '.4f') + ' s' if at is not None else 'never'}"
+            s_after = self.max_abs_sigma_after[i] if self.max_abs_sigma_after else None
             after = self.max_abs_e_after[i]
-            bits = [f"sigma {'at ' + format(at, '.4f') + ' s' if at is not None else 'never'}",
+            bits = [reach,
+                    "max |sigma| after T2 " + ("n/a" if s_after is None else
+                                                f"{s_after / self.sigma_layer:.2g} layers"),
                     "max |e| after " + ("n/a" if after is None else f"{after:.2e}"),
                     f"peak speed {self.peak_speed[i]:.3g}"
                     + ("" if self.velocity_limit is None else
                        f"/{self.velocity_limit[i]:.3g} rad/s")]
-            flags = []
-            if not self.sigma_reached[i]:
-                flags.append("sigma late")
-            if not self.band_held[i]:
-                flags.append("band missed")
-            if self.diverged[i]:
-                flags.append("diverged")
+            if self.torque_limit is not None and self.peak_command_over_limit is not None:
+                bits.append(f"peak command {self.peak_command_over_limit[i]:.3g}x limit, "
+                            f"{self.saturated_samples[i]} saturated")
+            flags = list(self.joint_failed[i]) if self.joint_failed else []
             if self.speed_ok is not None and not self.speed_ok[i]:
                 flags.append("over velocity limit")
             if self.position_ok is not None and not self.position_ok[i]:
                 flags.append("outside position limits")
+            if self.torque_ok is not None and not self.torque_ok[i]:
+                flags.append("over declared torque limit")
             out.append(f"    {jn:24s} " + ", ".join(bits)
                        + (f"  [{'; '.join(flags)}]" if flags else ""))
         return out
@@ -163,22 +248,67 @@ def surface_params(params):
     return FoPtSMCParams(**{k: getattr(params, k) for k in names})
 
 
-def settings(params, robot, dt: float, band: float = BAND) -> tuple[float, float, float, float]:
+def settings(params, robot, dt: float, band: float = BAND, t0: float = 0.0
+             ) -> tuple[float, float, float, float]:
     """(t_band, t_sigma, sigma_layer, band) of a FoPtSMC run (or a TDE law's: the same
-    surface and gains, :func:`surface_params`)."""
+    surface and gains, :func:`surface_params`) whose task starts at ``t0``: t_band =
+    t0 + T1 + T2 (eq. 20, 28), t_sigma = t0 + T2."""
     from .params import predefined_time_bound
     params = surface_params(params)
     t1, t2 = predefined_time_bound(params, n=robot.n)
     layer = params.boundary_layer if params.boundary_layer > 0 else \
         SIGN_LAYER_PERIODS * params.phi1 * dt
-    return t1 + t2, t2, layer, band
+    return t0 + t1 + t2, t0 + t2, layer, band
 
 
-def new_monitor(params, robot, dt: float):
-    """A fop_monitor (cdata) initialised for a run of a monitored law (:data:`MONITORED`)."""
-    monitor = ffi.new("fop_monitor *")
-    lib.fop_monitor_init(monitor, *settings(params, robot, dt))
-    return monitor
+def task_start(trajectory) -> float:
+    """The task's start of a :class:`foptsmc.Trajectory`: a smooth start's blend duration
+    (``fop_monitor_task_start``), 0 for the other kinds."""
+    if trajectory is None:
+        return 0.0
+    return float(lib.fop_monitor_task_start(trajectory._ptr))
+
+
+def _config(t0: float, band: float, torque_limit, n: int, keep: list):
+    cfg = ffi.new("fop_monitor_config *")
+    lib.fop_monitor_config_default(cfg)
+    cfg.t0 = float(t0)
+    cfg.band = float(band)
+    if torque_limit is not None:
+        lim = np.ascontiguousarray(np.broadcast_to(np.asarray(torque_limit, dtype=float), (n,)))
+        keep.append(lim)
+        cfg.torque_limit = as_ptr(lim)
+    return cfg
+
+
+def new_monitor(params=None, robot=None, dt: float = 1e-4, *, controller=None,
+                t0: float = 0.0, torque_limit=None, band: float = BAND):
+    """A fop_monitor (cdata, owned by the GC) for a run of a monitored law
+    (:data:`MONITORED`): from ``controller`` (a cdata ``fop_controller *``: its robot, law,
+    parameters and dt), or else from ``params`` (the surface's rows, :func:`surface_params`)
+    on ``robot`` at ``dt``.  ``t0``: the task's start (:func:`task_start`);
+    ``torque_limit``: the loop's limits (None: none)."""
+    from .errors import check_create
+    out = ffi.new("fop_monitor **")
+    keep: list = []
+    if controller is not None:
+        n = int(lib.fop_robot_nq(lib.fop_controller_robot(controller)))
+        cfg = _config(t0, band, torque_limit, n, keep)
+        check_create(lib.fop_monitor_create_for(controller, cfg, out))
+    else:
+        from .controller import param_vector
+        from .laws import Law
+        from .params import FoPtSMCParams
+        from .robot import resolve as resolve_robot
+        robot = resolve_robot(robot)
+        p = FoPtSMCParams() if params is None else surface_params(params)
+        law = Law.builtin("foptsmc")
+        vec = param_vector(p, robot)
+        cfg = _config(t0, band, torque_limit, robot.n, keep)
+        check_create(lib.fop_monitor_create(robot._ptr, law.descriptor(robot),
+                                            ffi.new("double[]", list(vec)), len(vec),
+                                            float(dt), cfg, out))
+    return ffi.gc(out[0], lib.fop_monitor_destroy)
 
 
 def _limit_ok(values, limits, test):
@@ -187,54 +317,201 @@ def _limit_ok(values, limits, test):
     return tuple(bool(test(v, lim)) for v, lim in zip(values, limits))
 
 
-def from_monitor(monitor, robot, t_end: float, failed: bool = False) -> Guarantee:
-    """The verdict from a filled fop_monitor (``t_end``: the last sample's time)."""
+def _none(v: float):
+    return None if v < 0 else float(v)
+
+
+def from_monitor(monitor, robot, t_end: float | None = None, failed: bool = False
+                 ) -> Guarantee:
+    """The verdict of a filled fop_monitor (``t_end``, ``failed``: unused, kept for old
+    callers; the monitor knows its last sample and whether the run failed)."""
     n = robot.n
-    get = lambda name: tuple(float(getattr(monitor, name)[i]) for i in range(n))  # noqa: E731
-    reached_at = tuple(None if v < 0 else v for v in get("sigma_reached_at"))
-    after = tuple(None if v < 0 else v for v in get("max_abs_e_after"))
-    return _verdict(robot, monitor.t_band, monitor.t_sigma, monitor.sigma_layer,
-                    monitor.band, reached_at, after, get("max_abs_e"), get("abs_e0"),
-                    get("peak_speed"), get("q_min"), get("q_max"), t_end, failed)
+    summary = ffi.new("fop_monitor_summary *")
+    lib.fop_monitor_get_summary(monitor, summary)
+    joints = []
+    j = ffi.new("fop_monitor_joint *")
+    for i in range(n):
+        lib.fop_monitor_get_joint(monitor, i, j)
+        joints.append({f: getattr(j, f) for f in (
+            "sigma_reached_at", "on_surface_from_t0", "max_abs_sigma_after",
+            "max_abs_e_after", "max_abs_e", "abs_e_t0", "peak_command", "torque_limit",
+            "peak_command_over_limit", "saturated", "saturated_total", "peak_speed", "q_min",
+            "q_max", "reasons")})
+    col = lambda name: tuple(d[name] for d in joints)  # noqa: E731
+    limit = col("torque_limit") if summary.limited else None
+    return _build(robot, summary.t0, summary.t1, summary.t2, summary.t_sigma,
+                  summary.t_band, summary.sigma_layer, summary.layer_tolerance, summary.band,
+                  summary.diverged_bands,
+                  reached_at=tuple(_none(v) for v in col("sigma_reached_at")),
+                  on_surface=tuple(bool(v) for v in col("on_surface_from_t0")),
+                  sigma_after=tuple(_none(v) for v in col("max_abs_sigma_after")),
+                  after=tuple(_none(v) for v in col("max_abs_e_after")),
+                  max_e=tuple(_none(v) for v in col("max_abs_e")),
+                  e_t0=tuple(_none(v) for v in col("abs_e_t0")),
+                  peak_cmd=tuple(_none(v) for v in col("peak_command")),
+                  limit=limit,
+                  ratio=None if limit is None else tuple(float(v) for v in
+                                                         col("peak_command_over_limit")),
+                  sat=tuple(int(v) for v in col("saturated")),
+                  sat_total=tuple(int(v) for v in col("saturated_total")),
+                  speed=tuple(float(v) for v in col("peak_speed")),
+                  q_min=tuple(float(v) for v in col("q_min")),
+                  q_max=tuple(float(v) for v in col("q_max")),
+                  joint_flags=tuple(int(v) for v in col("reasons")),
+                  flags=int(summary.reasons))
 
 
-def from_log(run, robot, params, band: float = BAND) -> Guarantee:
-    """The same verdict from a run's logged samples (the Python reference; with
-    ``log_every`` > 1 it sees the logged samples only)."""
-    t_band, t_sigma, layer, band = settings(params, robot, run.dt, band)
-    e = np.abs(run.e)
-    late = run.t >= t_band
-    reached = []
-    for i in range(robot.n):
-        hit = np.flatnonzero(np.abs(run.sigma[:, i]) <= layer)
-        reached.append(float(run.t[hit[0]]) if hit.size else None)
-    after = tuple(float(e[late, i].max()) if late.any() else None for i in range(robot.n))
-    return _verdict(robot, t_band, t_sigma, layer, band, tuple(reached), after,
-                    tuple(e.max(axis=0)), tuple(e[0]), tuple(np.abs(run.qd).max(axis=0)),
-                    tuple(run.q.min(axis=0)), tuple(run.q.max(axis=0)), float(run.t[-1]),
-                    False)
-
-
-def _verdict(robot, t_band, t_sigma, layer, band, reached_at, after, max_e, e0, speed,
-             q_min, q_max, t_end, failed) -> Guarantee:
+def from_log(run, robot, params, band: float = BAND, t0: float | None = None,
+             torque_limit=dataclasses.MISSING) -> Guarantee:
+    """The same verdict from a run's logged samples, computed in numpy (with ``log_every``
+    > 1 it sees the logged samples only).  ``t0``: default ``run.task_start`` (0 without);
+    ``torque_limit``: default the run's (``run.options["torque_limit"]``)."""
+    if t0 is None:
+        t0 = float(getattr(run, "task_start", 0.0) or 0.0)
+    if torque_limit is dataclasses.MISSING:
+        torque_limit = (getattr(run, "options", None) or {}).get("torque_limit")
     n = robot.n
-    sigma_ok = tuple(at is not None and at <= t_sigma for at in reached_at)
-    band_ok = tuple(a is not None and a < band for a in after)
-    diverged = tuple(failed or not math.isfinite(max_e[i])
-                     or (after[i] is not None and after[i] > max(e0[i], band))
-                     for i in range(n))
+    p = surface_params(params)
+    from .params import predefined_time_bound
+    t1, t2 = predefined_time_bound(p, n=n)
+    t_band, t_sigma, layer, band = settings(params, robot, run.dt, band, t0)
+    tol, db = LAYER_TOLERANCE, DIVERGED_BANDS
+    t = np.asarray(run.t)
+    e = np.abs(np.asarray(run.q) - np.asarray(run.q_des))
+    sigma = np.abs(np.asarray(run.sigma))
+    cmd = np.asarray(run.tau_command)
+    applied = np.asarray(run.tau)
+    limit = None if torque_limit is None else tuple(
+        float(v) for v in np.broadcast_to(np.asarray(torque_limit, dtype=float), (n,)))
+    lim = np.full(n, np.inf) if limit is None else np.array(limit)
+    saturated = (np.abs(cmd) > lim) | (applied != cmd)
+    nonfinite = not (np.isfinite(t).all() and np.isfinite(run.q).all()
+                     and np.isfinite(run.qd).all() and np.isfinite(run.q_des).all()
+                     and np.isfinite(run.sigma).all() and np.isfinite(cmd).all())
+    win = t >= t0
+    first = int(np.argmax(win)) if win.any() else None
+    after_s = t >= t_sigma
+    after_e = t >= t_band
+    top = lambda x, mask: tuple(float(v) for v in x[mask].max(axis=0)) if mask.any() \
+        else (None,) * n  # noqa: E731
+    reached, on_surface = [], []
+    for i in range(n):
+        hit = np.flatnonzero(win & (sigma[:, i] <= layer))
+        reached.append(float(t[hit[0]]) if hit.size else None)
+        on_surface.append(bool(hit.size and hit[0] == first))
+    peak_cmd = top(np.abs(cmd), win)
+    ratio = None
+    if limit is not None:
+        ratio = tuple(0.0 if pc is None or not lim[i] < np.inf else float(pc / lim[i])
+                      for i, pc in enumerate(peak_cmd))
+    t_last = float(t[-1]) if t.size else -1.0
+    after = top(e, after_e)
+    sigma_after = top(sigma, after_s)
+    e_t0 = (None,) * n if first is None else tuple(float(v) for v in e[first])
+    sat = tuple(int(v) for v in saturated[win].sum(axis=0))
+    joint_flags = []
+    for i in range(n):
+        f = 0
+        at = reached[i]
+        if (at is None and t_last >= t_sigma) or (at is not None and at > t_sigma):
+            f |= lib.FOP_MONITOR_SIGMA_LATE
+        if sigma_after[i] is not None and sigma_after[i] > tol * layer:
+            f |= lib.FOP_MONITOR_LEFT_LAYER
+        if after[i] is not None and after[i] >= band:
+            f |= lib.FOP_MONITOR_BAND_MISSED
+        if sat[i] > 0:
+            f |= lib.FOP_MONITOR_SATURATED
+        ref = db * band
+        if e_t0[i] is not None and e_t0[i] > ref:
+            ref = e_t0[i]
+        if nonfinite or (after[i] is not None and after[i] > ref):
+            f |= lib.FOP_MONITOR_DIVERGED
+        joint_flags.append(int(f))
+    flags = 0 if t_last >= t_band else int(lib.FOP_MONITOR_TOO_SHORT)
+    for f in joint_flags:
+        flags |= f
+    return _build(robot, float(t0), t1, t2, t_sigma, t_band, layer, tol, band, db,
+                  reached_at=tuple(reached), on_surface=tuple(on_surface),
+                  sigma_after=sigma_after, after=after, max_e=top(e, win), e_t0=e_t0,
+                  peak_cmd=peak_cmd, limit=limit, ratio=ratio, sat=sat,
+                  sat_total=tuple(int(v) for v in saturated.sum(axis=0)),
+                  speed=tuple(float(v) for v in np.abs(run.qd).max(axis=0)),
+                  q_min=tuple(float(v) for v in np.asarray(run.q).min(axis=0)),
+                  q_max=tuple(float(v) for v in np.asarray(run.q).max(axis=0)),
+                  joint_flags=tuple(joint_flags), flags=flags)
+
+
+def _build(robot, t0, t1, t2, t_sigma, t_band, layer, tol, band, db, *, reached_at,
+           on_surface, sigma_after, after, max_e, e_t0, peak_cmd, limit, ratio, sat,
+           sat_total, speed, q_min, q_max, joint_flags, flags) -> Guarantee:
+    n = robot.n
+    bit = lambda f, name: tuple(bool(j & getattr(lib, name)) for j in f)  # noqa: E731
     speed_ok = _limit_ok(speed, robot.velocity_limit, lambda v, lim: v <= lim)
     lo, hi = robot.position_lower, robot.position_upper
     position_ok = None if lo is None or hi is None else tuple(
         bool(lo[i] <= q_min[i] and q_max[i] <= hi[i]) for i in range(n))
-    held = bool(t_end >= t_band and all(sigma_ok) and all(band_ok) and not any(diverged))
-    return Guarantee(held=held, t_band=float(t_band), t_sigma=float(t_sigma),
-                     sigma_layer=float(layer), band=float(band),
-                     joint_names=tuple(robot.joint_names), sigma_reached_at=reached_at,
-                     sigma_reached=sigma_ok, max_abs_e_after=after, band_held=band_ok,
-                     max_abs_e=tuple(max_e), diverged=diverged, peak_speed=tuple(speed),
-                     velocity_limit=robot.velocity_limit, speed_ok=speed_ok,
-                     q_min=tuple(q_min), q_max=tuple(q_max), position_ok=position_ok)
+    declared = getattr(robot, "torque_limit", None)
+    torque_ok = None if declared is None else tuple(
+        bool(pc is None or pc <= lim) for pc, lim in zip(peak_cmd, declared))
+    return Guarantee(
+        held=flags == 0, t_band=float(t_band), t_sigma=float(t_sigma),
+        sigma_layer=float(layer), band=float(band), joint_names=tuple(robot.joint_names),
+        sigma_reached_at=reached_at,
+        sigma_reached=tuple(at is not None and at <= t_sigma for at in reached_at),
+        max_abs_e_after=after,
+        band_held=tuple(a is not None and a < band for a in after),
+        max_abs_e=max_e, diverged=bit(joint_flags, "FOP_MONITOR_DIVERGED"),
+        peak_speed=speed, velocity_limit=robot.velocity_limit, speed_ok=speed_ok,
+        q_min=q_min, q_max=q_max, position_ok=position_ok, t0=float(t0), t1=float(t1),
+        t2=float(t2), layer_tolerance=float(tol), diverged_bands=float(db),
+        on_surface_from_t0=on_surface, max_abs_sigma_after=sigma_after,
+        sigma_stayed=tuple(not b for b in bit(joint_flags, "FOP_MONITOR_LEFT_LAYER")),
+        abs_e_t0=e_t0, torque_limit=limit, peak_command=peak_cmd,
+        peak_command_over_limit=ratio, saturated_samples=sat, saturated_total=sat_total,
+        torque_ok=torque_ok, joint_failed=tuple(labels(f) for f in joint_flags),
+        failed=labels(flags), reasons=int(flags))
+
+
+class Monitor:
+    """The C monitor for a user's own loop: ``update`` once per sample, ``guarantee`` at any
+    time (see the module docstring).  ``controller``: a :class:`foptsmc.Controller` (its
+    robot, law, parameters, dt); ``t0``: the task's start (default: its trajectory's,
+    :func:`task_start`); ``torque_limit``: the actuators' limits (None: none)."""
+
+    def __init__(self, controller, t0: float | None = None, torque_limit=None,
+                 band: float = BAND):
+        if not monitored(controller.law):
+            raise ValueError(reason_none(controller.law))
+        self.robot = controller.robot
+        if t0 is None:
+            t0 = task_start(controller.trajectory)
+        self._ptr = new_monitor(controller=controller._ptr, t0=t0, torque_limit=torque_limit,
+                                band=band)
+        n = self.robot.n
+        self._buf = [np.empty(n) for _ in range(7)]
+
+    def update(self, t, q, qd, q_des, qd_des, sigma, tau_command, tau_applied=None) -> None:
+        """One sample (``fop_monitor_update``): the measured state, the desired values,
+        sigma, the command and the torque applied (None: the command)."""
+        from .errors import raise_for_status
+        ptrs = []
+        for buf, v in zip(self._buf, (q, qd, q_des, qd_des, sigma, tau_command, tau_applied)):
+            if v is None:
+                ptrs.append(ffi.NULL)
+                continue
+            buf[:] = v
+            ptrs.append(as_ptr(buf))
+        status = lib.fop_monitor_update(self._ptr, float(t), *ptrs)
+        if status not in (lib.FOP_OK, lib.FOP_ERR_NONFINITE):
+            raise_for_status(status, "fop_monitor_update: a required array is missing")
+
+    @property
+    def message(self) -> str:
+        return ffi.string(lib.fop_monitor_message(self._ptr)).decode()
+
+    @property
+    def guarantee(self) -> Guarantee:
+        return from_monitor(self._ptr, self.robot)
 
 
 def realised_uncertainty(run, robot) -> dict:
@@ -271,5 +548,6 @@ def realised_uncertainty(run, robot) -> dict:
             "phi1_needed": float(max(need.max(), 0.0))}
 
 
-__all__ = ["BAND", "Guarantee", "MONITORED", "from_log", "from_monitor", "monitored",
-           "realised_uncertainty", "reason_none", "surface_params"]
+__all__ = ["BAND", "CHECKS", "DIVERGED_BANDS", "Guarantee", "LAYER_TOLERANCE", "MONITORED",
+           "Monitor", "from_log", "from_monitor", "labels", "monitored",
+           "realised_uncertainty", "reason_none", "surface_params", "task_start"]

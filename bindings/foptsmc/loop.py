@@ -61,8 +61,10 @@ class Loop:
         from . import guarantee
         self._monitor = None
         self.guarantee_reason = guarantee.reason_none(controller)
+        self.task_start = guarantee.task_start(sc.trajectory)
         if guarantee.monitored(controller):
-            self._monitor = guarantee.new_monitor(self.params, sc.robot, sc.dt)
+            self._monitor = guarantee.new_monitor(controller=self._ctl, t0=self.task_start,
+                                                  torque_limit=sc.io.torque_limit)
 
     @property
     def position(self) -> int:
@@ -129,7 +131,7 @@ class Loop:
                                                               if self._mujoco else {})),
                                 guarantee=self.guarantee,
                                 guarantee_reason=self.guarantee_reason, loop_options=sc.loop,
-                                **{k: out[k] for k in LOGGED})
+                                task_start=self.task_start, **{k: out[k] for k in LOGGED})
 
     @property
     def guarantee(self):
@@ -139,8 +141,7 @@ class Loop:
         if self._monitor is None or self.position == 0:
             return None
         from . import guarantee
-        return guarantee.from_monitor(self._monitor, self._sc.robot,
-                                      (self.position - 1) * self._sc.dt)
+        return guarantee.from_monitor(self._monitor, self._sc.robot)
 
     def __repr__(self) -> str:
         return (f"Loop({self.controller!r}, robot={self._sc.robot.name!r}, "

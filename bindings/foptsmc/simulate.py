@@ -64,6 +64,9 @@ class SimulationResult:
     #: The run's :class:`foptsmc.loop_options.ResolvedLoopOptions` (the loop options as
     #: given, ``.options``, and as resolved against the robot: limits, plant, seed).
     loop_options: object = None
+    #: The task's start t0 (s): the end of a smooth start's blend, 0 without one; the
+    #: monitor's window starts there (foptsmc.guarantee).
+    task_start: float = 0.0
 
     def max_abs_error_after(self, t0: float) -> float:
         """max |e_i(t)| over joints and t >= t0 (rad); NaN if no sample has t >= t0.
@@ -279,6 +282,7 @@ def simulate(controller: str = "foptsmc", backend: str = "c", t_final: float = U
             "(about 20 min for the PUMA 560); run it in chunks with foptsmc.Loop, or set "
             "FOPTSMC_MAX_RUN_STEPS")
     options = sc.options()
+    t0 = _guarantee.task_start(trajectory)  # the monitor's window starts there
     if backend == "c":
         ptr, params = create_c_controller(controller, params, dt, fractional, robot)
         out = {name: np.zeros((n, nq)) for name in LOGGED}
@@ -291,7 +295,8 @@ def simulate(controller: str = "foptsmc", backend: str = "c", t_final: float = U
             setattr(log, name, as_ptr(out[name]))
         monitor = None
         if _guarantee.monitored(controller):  # the monitor, updated inside the C loop
-            monitor = _guarantee.new_monitor(params, robot, dt)
+            monitor = _guarantee.new_monitor(controller=ptr, t0=t0,
+                                             torque_limit=io.torque_limit)
             log.monitor = monitor
         written = ffi.new("long long *")
         if _is_mujoco(plant_robot):  # MuJoCo's mj_step as the plant, still one C call
@@ -302,8 +307,7 @@ def simulate(controller: str = "foptsmc", backend: str = "c", t_final: float = U
             plant_ptr = create_c_plant(plant_robot, scale)
             check_create(lib.fop_loop_run(ptr, plant_ptr, cfg, log, written))
         saturated = np.array([log.saturated[i] for i in range(nq)], dtype=float)
-        verdict = None if monitor is None else _guarantee.from_monitor(
-            monitor, robot, (steps - 1) * dt)
+        verdict = None if monitor is None else _guarantee.from_monitor(monitor, robot)
     elif backend == "python":
         from . import reference  # the oracle: loads CasADi
 
@@ -329,7 +333,8 @@ def simulate(controller: str = "foptsmc", backend: str = "c", t_final: float = U
         saturated = out.pop("saturated")
         verdict = None
         if _guarantee.monitored(controller):
-            verdict = _guarantee.from_log(_LogView(t, dt, out), robot, params)
+            verdict = _guarantee.from_log(_LogView(t, dt, out), robot, params, t0=t0,
+                                          torque_limit=io.torque_limit)
     else:
         raise InvalidInputError(f"backend = {show(backend)} must be 'c' or 'python'")
     name = getattr(controller, "name", controller)  # a foptsmc.Law or a built-in name
@@ -338,7 +343,8 @@ def simulate(controller: str = "foptsmc", backend: str = "c", t_final: float = U
                             saturation=saturated / steps, seed=io.seed, log_every=log_every,
                             plant=plant_robot.name, options=options, guarantee=verdict,
                             guarantee_reason=_guarantee.reason_none(controller),
-                            loop_options=sc.loop, **{k: out[k] for k in LOGGED})
+                            loop_options=sc.loop, task_start=t0,
+                            **{k: out[k] for k in LOGGED})
 
 
 @dataclasses.dataclass

@@ -538,28 +538,127 @@ typedef struct fop_loop_config {
     fop_loop_io io;                     /* default: all off */
 } fop_loop_config;
 
-/* The guarantee monitor (optional, fop_log.monitor): per joint, over every processed
- * sample (logged or not), what the predefined-time argument needs and what a real arm must
- * respect.  Initialise with fop_monitor_init; the loop only accumulates into it (a run
- * advanced in chunks keeps accumulating when the same monitor is passed each time).
- * "Held" (decided by the caller): every joint's sigma reached its layer by t_sigma and its
- * error stayed inside band for t >= t_band.  Costs a few comparisons per joint and sample. */
-typedef struct fop_monitor {
-    double t_band;       /* in: the band is checked for t >= t_band (T1 + T2), s */
-    double t_sigma;      /* in: sigma should reach its layer by this time, s */
-    double sigma_layer;  /* in: |sigma_i| <= sigma_layer counts as reached */
-    double band;         /* in: |e_i| < band required for t >= t_band, rad */
-    long long samples;   /* out: samples seen */
-    double sigma_reached_at[FOP_MAX_JOINTS]; /* first t with |sigma_i| <= layer; -1: never */
-    double max_abs_e_after[FOP_MAX_JOINTS];  /* max |e_i| over t >= t_band; -1: none seen */
-    double max_abs_e[FOP_MAX_JOINTS];        /* max |e_i| over the run */
-    double abs_e0[FOP_MAX_JOINTS];           /* |e_i| at the first sample */
-    double peak_speed[FOP_MAX_JOINTS];       /* max |qd_i| */
-    double q_min[FOP_MAX_JOINTS], q_max[FOP_MAX_JOINTS];
-    int reached;         /* out: joints whose sigma has reached its layer */
-} fop_monitor;
-FOP_API void fop_monitor_init(fop_monitor *m, double t_band, double t_sigma, double sigma_layer,
-                      double band);
+/* ---------------------------------------------------------------------------------------
+ * The guarantee monitor: did the predefined-time guarantee of the paper hold on this run,
+ * and if not, what failed?  (docs/monitor.md)  A law declares a bound (today: foptsmc,
+ * foptsmc_tde, foptsmc_tde_hybrid, which share the surface of eq. 6 and the reaching law of
+ * eq. 10): T1 of eq. (20) and T2 of eq. (28) from its a1, a2, b1, b2, eta, mu and n, and
+ * the layer of sigma (boundary_layer phi when > 0, else 10 phi1 dt, the size of
+ * sign(sigma)'s chattering).  The window starts at the task's start t0 (the end of a smooth
+ * start's blend, fop_monitor_task_start; 0 without one).  Per joint i:
+ *   sigma late   |sigma_i| <= layer at no sample t in [t0, t0 + T2] (the reaching phase;
+ *                a sample at t0 already inside is "on the surface from t0", not a crossing)
+ *   left layer   |sigma_i| > layer_tolerance x layer at some t >= t0 + T2
+ *   band missed  |e_i| >= band at some t >= t0 + T1 + T2 (the sliding phase, eq. 20)
+ *   saturated    at some t >= t0 the command exceeded the torque limit (|tau_command_i| >
+ *                limit_i) or the applied torque differed from the command
+ *   diverged     max |e_i| over t >= t0 + T1 + T2 > max(|e_i(t0)|, diverged_bands x band),
+ *                or a non-finite sample, or the run stopped on a failure
+ * and for the run: too short (no sample at or after t0 + T1 + T2).  Held = none of these.
+ * Velocity, position and declared torque limits of the robot are figures beside the
+ * verdict (peak speed, q range, peak command), not part of it.
+ *
+ * Create allocates the monitor (its size is fixed: FOP_MAX_JOINTS per figure); update, the
+ * getters and reset never allocate, lock, print or do I/O.  The robot must outlive it.
+ */
+typedef struct fop_monitor fop_monitor;
+
+enum {
+    FOP_MONITOR_SIGMA_LATE = 1,
+    FOP_MONITOR_LEFT_LAYER = 2,
+    FOP_MONITOR_BAND_MISSED = 4,
+    FOP_MONITOR_SATURATED = 8,
+    FOP_MONITOR_DIVERGED = 16,
+    FOP_MONITOR_TOO_SHORT = 32
+};
+
+typedef struct fop_monitor_config {
+    double t0;               /* the task's start (s, >= 0); default 0 */
+    double band;             /* rad, > 0; default 1e-4 */
+    double sigma_layer;      /* > 0: this layer instead of the law's; default 0 (the law's) */
+    double layer_tolerance;  /* after t0 + T2, |sigma_i| <= tolerance x layer (>= 1); default 2 */
+    double diverged_bands;   /* see "diverged" (>= 1); default 100 */
+    const double *torque_limit;  /* nq limits > 0 (N m; HUGE_VAL: none) or NULL: none (the
+                                  * loops pass their fop_loop_io.torque_limit); copied */
+} fop_monitor_config;
+FOP_API void fop_monitor_config_default(fop_monitor_config *cfg);
+
+/* The bound `law` declares for parameter vector p (n_params values; NULL: the defaults) on
+ * nq joints at period dt: T1 (eq. 20), T2 (eq. 28), the layer of sigma (any output may be
+ * NULL).  FOP_ERR_CONFIG when the law declares none (fop_last_error() says why). */
+FOP_API int fop_law_declared_bound(const fop_law_desc *law, const double *p, int n_params,
+                                   int nq, double dt, double *t1, double *t2, double *layer);
+/* The task's start of a trajectory: a smooth start's blend duration, 0 for the others (and
+ * for NULL). */
+FOP_API double fop_monitor_task_start(const fop_trajectory *tr);
+/* A monitor for `law` (with parameters p, NULL: defaults) on `robot` (NULL: the PUMA 560)
+ * at period dt; cfg NULL: defaults.  FOP_ERR_CONFIG for a law that declares no bound. */
+FOP_API int fop_monitor_create(const fop_robot *robot, const fop_law_desc *law, const double *p,
+                               int n_params, double dt, const fop_monitor_config *cfg,
+                               fop_monitor **out);
+/* The same from a controller: its robot, law, current parameters and dt. */
+FOP_API int fop_monitor_create_for(const fop_controller *c, const fop_monitor_config *cfg,
+                                   fop_monitor **out);
+FOP_API void fop_monitor_destroy(fop_monitor *m);
+/* Forget every sample (the settings stay): a new run from t = 0. */
+FOP_API void fop_monitor_reset(fop_monitor *m);
+FOP_API int fop_monitor_nq(const fop_monitor *m);
+/* One sample at time t (increasing): the state the controller measured (q, qd), the desired
+ * values, its sigma, its command and the torque applied (tau_applied NULL: the command;
+ * qd_des may be NULL).  All nq values.  FOP_ERR_NULL (nothing recorded), FOP_ERR_NONFINITE
+ * (recorded: diverged), else FOP_OK.  A few comparisons per joint. */
+FOP_API int fop_monitor_update(fop_monitor *m, double t, const double *q, const double *qd,
+                               const double *q_des, const double *qd_des, const double *sigma,
+                               const double *tau_command, const double *tau_applied);
+/* The run stopped on a failure (the loops call it): every joint counts as diverged. */
+FOP_API void fop_monitor_mark_failed(fop_monitor *m);
+/* 1 if the guarantee held over the samples seen (reasons == 0), else 0 (and 0 for NULL). */
+FOP_API int fop_monitor_held(const fop_monitor *m);
+/* The FOP_MONITOR_* flags of the run (OR over the joints, plus TOO_SHORT), or of joint i
+ * (-1 out of range or NULL). */
+FOP_API int fop_monitor_reasons(const fop_monitor *m);
+FOP_API int fop_monitor_joint_reasons(const fop_monitor *m, int i);
+/* "sigma late", "left layer", "band missed", "saturated", "diverged", "too short" for one
+ * flag; "" for another value. */
+FOP_API const char *fop_monitor_reason_string(int flag);
+/* "held", or "not held: " and each failed check with its joints, e.g.
+ * "not held: sigma late (joint2, joint3); saturated (joint1)" (held inside the monitor
+ * until the next call; truncated with "..." past 511 characters). */
+FOP_API const char *fop_monitor_message(const fop_monitor *m);
+
+typedef struct fop_monitor_summary {
+    int nq;
+    double t0, t1, t2;          /* the task's start, T1 (eq. 20), T2 (eq. 28) */
+    double t_sigma, t_band;     /* t0 + T2, t0 + T1 + T2 */
+    double sigma_layer, layer_tolerance, band, diverged_bands;
+    long long samples;          /* samples seen */
+    long long window_samples;   /* of them at t >= t0 */
+    double t_last;              /* time of the last sample (-1: none) */
+    int limited;                /* a torque limit was given */
+    int nonfinite, failed;      /* a non-finite sample was seen; mark_failed was called */
+    int reasons, held;
+} fop_monitor_summary;
+FOP_API int fop_monitor_get_summary(const fop_monitor *m, fop_monitor_summary *out);
+
+/* Per-joint figures (-1: no sample in the window it covers). */
+typedef struct fop_monitor_joint {
+    double sigma_reached_at;     /* first t >= t0 with |sigma_i| <= layer */
+    int on_surface_from_t0;      /* 1: inside the layer at the first sample t >= t0 */
+    double max_abs_sigma_after;  /* over t >= t0 + T2 */
+    double max_abs_e_after;      /* over t >= t0 + T1 + T2 */
+    double max_abs_edot_after;   /* |qd_i - qd_des_i| over t >= t0 + T1 + T2 (qd_des given) */
+    double max_abs_e;            /* over t >= t0 */
+    double abs_e_t0;             /* at the first sample t >= t0 */
+    double peak_command;         /* max |tau_command_i| over t >= t0 */
+    double torque_limit;         /* the limit checked (HUGE_VAL: none) */
+    double peak_command_over_limit;  /* peak_command / torque_limit (0 without a limit) */
+    long long saturated;         /* saturated samples at t >= t0 */
+    long long saturated_total;   /* saturated samples over the whole run */
+    double peak_speed;           /* max |qd_i| over the whole run */
+    double q_min, q_max;         /* range of q_i over the whole run */
+    int reasons;                 /* FOP_MONITOR_* of this joint */
+} fop_monitor_joint;
+FOP_API int fop_monitor_get_joint(const fop_monitor *m, int i, fop_monitor_joint *out);
 
 typedef struct fop_log {
     long long capacity;
@@ -568,7 +667,9 @@ typedef struct fop_log {
     /* Out: for each joint, the samples (all processed ones, logged or not) at which its
      * command exceeded its torque limit. */
     long long saturated[FOP_MAX_JOINTS];
-    /* Optional (NULL: none): the guarantee monitor, updated at every processed sample. */
+    /* Optional (NULL: none): the guarantee monitor (fop_monitor_create), updated at every
+     * processed sample with what the controller measured; fop_loop_run resets it first,
+     * fop_loop_advance accumulates (pass the same one for every chunk). */
     fop_monitor *monitor;
 } fop_log;
 
@@ -701,6 +802,7 @@ typedef struct fop_rt_config {
     double qd0[FOP_MAX_JOINTS];
     const fop_trajectory *trajectory;   /* NULL: the paper's (3-joint robots only) */
     fop_loop_io io;                     /* torque limits, measurement noise; default off */
+    fop_monitor *monitor;               /* NULL, or reset and updated every cycle */
 } fop_rt_config;
 
 typedef struct fop_rt_result {

@@ -1,6 +1,6 @@
 foreach(name test_model test_fractional test_controller test_controller_traj test_robot
              test_trajectory test_law
-             test_generic_loop test_loop_options test_builtin_arms)
+             test_generic_loop test_loop_options test_builtin_arms test_monitor)
   add_executable(${name} ${name}.c)
   target_link_libraries(${name} PRIVATE foptsmc_static)
   add_test(NAME ${name} COMMAND ${name})

@@ -1,6 +1,7 @@
 /* Proof of the real-time contract: no heap allocation in fop_frac_step,
  * fop_controller_step, fop_controller_step_traj, fop_plant_step, fop_trajectory_eval
- * (every kind, smooth starts included), fop_loop_run or
+ * (every kind, smooth starts included), fop_monitor_update and the monitor's getters and
+ * message (alone and fed by fop_loop_run, fop_loop_advance and fop_rt_run), fop_loop_run or
  * fop_loop_advance (for the built-in robot, a robot created from a descriptor, every kind of
  * trajectory, and with torque limits, noise, quantisation and decimation switched on).
  *
@@ -171,6 +172,76 @@ static void robot_agnostic_paths(void) {
     fop_trajectory_destroy(samp);
 }
 
+/* The guarantee monitor: created before counting; update (every sample, noise and a torque
+ * limit on), the getters, the message (built without stdio) and reset, alone and inside
+ * every loop that feeds it. */
+static void monitor_paths(void) {
+    enum { NQ = 3 };
+    fop_controller *c = NULL;
+    fop_plant *p = NULL;
+    CHECK_STATUS(fop_controller_create_foptsmc(NULL, 1e-4, NULL, &c), FOP_OK);
+    CHECK_STATUS(fop_plant_create(&p), FOP_OK);
+    const double limit[NQ] = {40.0, 40.0, 40.0};
+    fop_monitor_config mc;
+    fop_monitor_config_default(&mc);
+    mc.t0 = 0.01;
+    mc.torque_limit = limit;
+    fop_monitor *m = NULL;
+    CHECK_STATUS(fop_monitor_create_for(c, &mc, &m), FOP_OK);
+    fop_loop_config cfg;
+    fop_loop_config_default(&cfg);
+    cfg.t_final = 0.05;
+    cfg.io.torque_limit = limit;
+    for (int i = 0; i < NQ; ++i) cfg.io.noise_std_q[i] = 1e-6;
+    cfg.io.seed = 7;
+    fop_log log;
+    memset(&log, 0, sizeof log);
+    log.monitor = m;
+    fop_loop *l = NULL;
+    CHECK_STATUS(fop_loop_create(c, p, &cfg, &l), FOP_OK);
+    fop_rt_config rt;
+    fop_rt_config_default(&rt);
+    rt.cycles = 50;
+    rt.use_fifo = rt.use_mlockall = 0;
+    rt.monitor = m;
+    fop_rt_result res;
+    fop_monitor_summary sum;
+    fop_monitor_joint joint;
+    double q[NQ] = {0.1, 0.2, 0.3}, qd[NQ] = {0, 0, 0}, sigma[NQ] = {1e-3, 0, 0},
+           cmd[NQ] = {50, 1, 1}, applied[NQ] = {40, 1, 1}, qdes[NQ] = {0, 0, 0};
+    int st[4] = {-1, -1, -1, -1}, held = -1, reasons = -1;
+    size_t len = 0;
+    n_alloc = n_free = 0;
+    counting = 1;
+    for (int k = 0; k < 1000; ++k) {
+        q[0] = 1e-3 * k;
+        fop_monitor_update(m, 1e-3 * k, q, qd, qdes, qd, sigma, cmd, applied);
+    }
+    fop_monitor_update(m, 1.0, q, qd, qdes, NULL, sigma, cmd, NULL);
+    held = fop_monitor_held(m);
+    reasons = fop_monitor_reasons(m);
+    len = strlen(fop_monitor_message(m));
+    fop_monitor_get_summary(m, &sum);
+    fop_monitor_get_joint(m, 0, &joint);
+    fop_monitor_reset(m);
+    st[0] = fop_loop_run(c, p, &cfg, &log, NULL);
+    st[1] = fop_loop_advance(l, 200, &log, NULL, NULL);
+    st[2] = fop_loop_advance(l, 1000, &log, NULL, NULL);
+    st[3] = fop_rt_run(c, p, &rt, &res, NULL, NULL);
+    len += strlen(fop_monitor_message(m));
+    counting = 0;
+    for (int k = 0; k < 4; ++k) CHECK_STATUS(st[k], FOP_OK);
+    CHECK(held == 0 && (reasons & FOP_MONITOR_SATURATED) && len > 20);
+    CHECK(sum.samples == 1001 && joint.saturated > 0);
+    printf("allocations in the monitor paths: %ld, frees: %ld\n", n_alloc, n_free);
+    CHECK(n_alloc == 0);
+    CHECK(n_free == 0);
+    fop_loop_destroy(l);
+    fop_monitor_destroy(m);
+    fop_plant_destroy(p);
+    fop_controller_destroy(c);
+}
+
 /* fop_controller_set_params / set_param between steps: accepted and refused calls (the
  * refusal formats its message into the per-thread buffer, without allocating). */
 static void set_params_paths(void) {
@@ -221,6 +292,7 @@ int main(void) {
     n_alloc = n_free = 0;
 
     set_params_paths();
+    monitor_paths();
     CHECK(n_alloc == 0);
 
     fop_controller *c = NULL;
