@@ -95,7 +95,7 @@ def test_the_c_message_is_the_python_message(runs):
         assert m.message == "not held: too short"
     run = runs["foptsmc", True, 60.0]
     ctl = foptsmc.Controller(law="foptsmc", params=run.params)
-    m = guarantee.Monitor(ctl, t0=BLEND, torque_limit=60.0)
+    m = ctl.monitor(t0=BLEND, torque_limit=60.0)
     for k in range(len(run.t)):
         m.update(run.t[k], run.q[k], run.qd[k], run.q_des[k], run.qd_des[k], run.sigma[k],
                  run.tau_command[k], run.tau[k])
@@ -141,4 +141,12 @@ def test_too_short_and_other_laws():
     assert not run.guarantee.held and run.guarantee.failed == ("too short",)
     assert run.guarantee.message == "not held: too short"
     with pytest.raises(ValueError, match="predefined"):
-        guarantee.Monitor(foptsmc.Controller(law="computed_torque"))
+        foptsmc.Controller(law="computed_torque").monitor()
+
+
+def test_a_controllers_monitor_takes_its_smooth_start():
+    robot = foptsmc.Robot.puma560()
+    task = robot.default_trajectory()
+    ctl = foptsmc.Controller(trajectory=task.smooth_start(task.evaluate(0.0)[0] - 0.2, 0.3))
+    m = ctl.monitor()
+    assert m.guarantee.t0 == 0.3 and m.guarantee.t_band == 0.3 + T1 + T2

@@ -305,6 +305,18 @@ class Controller:
         if status != lib.FOP_OK:
             raise InvalidInputError(ffi.string(lib.fop_controller_error(self._ptr)).decode())
 
+    def monitor(self, t0: float | None = None, torque_limit=None, band: float | None = None):
+        """A guarantee monitor for a loop of your own around this controller
+        (:class:`foptsmc.guarantee.Monitor`, ``fop_monitor`` in C; ``docs/monitor.md``):
+        call its ``update`` once per sample with what you measured, the desired values,
+        :attr:`sigma`, the command and the applied torque.  ``t0``: the task's start
+        (default: the end of this controller's smooth-start trajectory, else 0);
+        ``torque_limit``: your actuators' limits (None: none).  Only the laws that declare
+        the predefined-time bound (eq. 20, 28) have one: ValueError for the others."""
+        from . import guarantee
+        return guarantee.Monitor(self, t0=t0, torque_limit=torque_limit,
+                                 band=guarantee.BAND if band is None else band)
+
     def __repr__(self) -> str:
         return (f"Controller({self.name!r}, robot={self.robot.name!r}, dt={self.dt}, "
                 f"params={self.params})")
