@@ -45,7 +45,7 @@ constexpr double kSignLayerPeriods = 10.0;     // sign(sigma)'s layer: 10 phi1 d
 constexpr double kDefaultDivergedBands = 100;  // "diverged": above 100 bands and e(t0)
 // After t0 + T2 sigma must stay within 2 layers: a hysteresis over the reaching test, so
 // that chattering at the layer's edge is not a departure (docs/monitor.md: the sliding runs
-// measured stay within 0.24-1.03 layers, the failing ones leave by 5-800 layers).
+// measured stay within 0.24-1.03 layers, the joints that leave do so by 5.6-800 layers).
 constexpr double kDefaultLayerTolerance = 2.0;
 
 void clear(fop_monitor &m) {

@@ -150,3 +150,20 @@ def test_a_controllers_monitor_takes_its_smooth_start():
     ctl = foptsmc.Controller(trajectory=task.smooth_start(task.evaluate(0.0)[0] - 0.2, 0.3))
     m = ctl.monitor()
     assert m.guarantee.t0 == 0.3 and m.guarantee.t_band == 0.3 + T1 + T2
+
+
+@pytest.mark.parametrize("law", LAWS)
+def test_the_mujoco_loop_feeds_the_same_monitor(law):
+    """The MuJoCo plant runs through the same loop core: its monitor equals the verdict from
+    the full log too (UR5e with its own model, a smooth start, the arm's effort limits)."""
+    pytest.importorskip("mujoco")
+    path = foptsmc.robots.mjcf_path("ur5e")
+    robot = foptsmc.Robot.from_mjcf(path)
+    task = foptsmc.Trajectory.around(robot, amplitude=0.2)
+    t1, t2 = foptsmc.predefined_time_bound(n=robot.n)
+    run = foptsmc.simulate(controller=law, robot=robot,
+                           plant=foptsmc.MujocoPlant(path, timestep=1e-4),
+                           trajectory=task.smooth_start(task.evaluate(0.0)[0] - 0.2, 0.3),
+                           torque_limit="robot", t_final=0.3 + t1 + t2 + 0.05)
+    assert run.guarantee.t0 == 0.3
+    assert run.guarantee == guarantee.from_log(run, robot, run.params)
