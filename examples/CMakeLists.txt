@@ -1,6 +1,7 @@
 add_executable(paper_loop paper_loop.c)
 target_link_libraries(paper_loop PRIVATE foptsmc::foptsmc_static)
 add_test(NAME paper_loop COMMAND paper_loop 10)
+set_tests_properties(paper_loop PROPERTIES PASS_REGULAR_EXPRESSION "guarantee: held\n")
 
 add_executable(rt_loop rt_loop.c)
 target_link_libraries(rt_loop PRIVATE foptsmc::foptsmc_static)

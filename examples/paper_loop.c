@@ -3,8 +3,9 @@
  *
  *   paper_loop [t_final]
  *
- * Prints max |e| after the predefined-time bound T1 + T2 and the peak |tau|; exits 1 if
- * max |e| after T1 + T2 is not below 1e-4 rad. */
+ * Prints max |e| after the predefined-time bound T1 + T2, the peak |tau| and the guarantee
+ * monitor's verdict (fop_monitor, fed by the loop: docs/monitor.md); exits 1 if max |e|
+ * after T1 + T2 is not below 1e-4 rad. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -31,6 +32,12 @@ int main(int argc, char **argv) {
            *tau = malloc(sizeof(double) * 3 * n);
     if (!t || !e || !tau) return 2;
     fop_log log = {n, t, NULL, NULL, NULL, NULL, e, tau, NULL};
+    fop_monitor *monitor = NULL; /* the law's T1, T2 (eq. 20, 28); t0 = 0: no smooth start */
+    if (fop_monitor_create_for(c, NULL, &monitor) != FOP_OK) {
+        fprintf(stderr, "monitor: %s\n", fop_last_error());
+        return 2;
+    }
+    log.monitor = monitor; /* updated by the loop at every sample */
     long long written = 0;
     int status = fop_loop_run(c, plant, &cfg, &log, &written);
     if (status != FOP_OK) {
@@ -53,6 +60,8 @@ int main(int argc, char **argv) {
            cfg.t_final, dt);
     printf("T1 + T2 = %.4f s; max |e| for t >= T1 + T2: %.3e rad\n", t1 + t2, e_after);
     printf("peak |tau| (N m): %.2f %.2f %.2f\n", tau_peak[0], tau_peak[1], tau_peak[2]);
+    printf("guarantee: %s\n", fop_monitor_message(monitor));
+    fop_monitor_destroy(monitor);
     free(t);
     free(e);
     free(tau);
