@@ -13,7 +13,8 @@ ctl, params = create_c_controller("foptsmc", None, 1e-4, None, robot)
 plant = create_c_plant(robot)
 cfg = ffi.new("fop_loop_config *"); lib.fop_loop_config_default(cfg); cfg.t_final = (n - 1) * 1e-4
 log = ffi.new("fop_log *")
+monitor = guarantee.new_monitor(params, robot, 1e-4)  # kept alive: log.monitor borrows it
 if mode == "on":
-    log.monitor = guarantee.new_monitor(params, robot, 1e-4)
+    log.monitor = monitor
 if n > 1:
     assert lib.fop_loop_run(ctl, plant, cfg, log, ffi.NULL) == 0

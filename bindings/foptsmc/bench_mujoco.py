@@ -86,8 +86,8 @@ def bench_monitor(samples: int = 5_000, passes: int = 61, dt: float = 1e-4) -> d
     times = {"off": [], "on": []}
     for _ in range(passes):
         for mode in ("off", "on"):
-            log.monitor = guarantee.new_monitor(params, robot, dt) if mode == "on" \
-                else ffi.NULL
+            monitor = guarantee.new_monitor(params, robot, dt)  # log.monitor borrows it
+            log.monitor = monitor if mode == "on" else ffi.NULL
             t0 = time.perf_counter_ns()
             check_create(lib.fop_loop_run(ctl, plant, cfg, log, ffi.NULL))
             times[mode].append((time.perf_counter_ns() - t0) / samples)

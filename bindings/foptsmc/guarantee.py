@@ -287,7 +287,8 @@ def new_monitor(params=None, robot=None, dt: float = 1e-4, *, controller=None,
     (:data:`MONITORED`): from ``controller`` (a cdata ``fop_controller *``: its robot, law,
     parameters and dt), or else from ``params`` (the surface's rows, :func:`surface_params`)
     on ``robot`` at ``dt``.  ``t0``: the task's start (:func:`task_start`);
-    ``torque_limit``: the loop's limits (None: none)."""
+    ``torque_limit``: the loop's limits (None: none).  A ``fop_log.monitor`` or
+    ``fop_rt_config.monitor`` only borrows it: keep the returned object alive meanwhile."""
     from .errors import check_create
     out = ffi.new("fop_monitor **")
     keep: list = []
