@@ -16,7 +16,8 @@
  * `foptsmc codegen --urdf` (a generated C file with a fop_robot_desc_<name>() function).
  *
  * Real-time contract: every *_create function allocates all the memory the object will
- * ever use; *_step, *_reset and fop_loop_run never allocate, lock, print or do I/O.
+ * ever use; *_step, *_reset, fop_loop_run and fop_monitor_update never allocate, lock,
+ * print or do I/O.
  * Errors come back as fop_status codes; a readable message is available from
  * fop_last_error() (creation and validation, per thread) or from the object's *_error()
  * function (steps).  A failed step leaves the object's state exactly as it was.
