@@ -31,7 +31,8 @@ int main(int argc, char **argv) {
     if (fop_controller_create_foptsmc(NULL, dt, NULL, &c) != FOP_OK ||
         fop_plant_create(&plant) != FOP_OK ||
         /* The reference leaves the arm's state and blends into the paper's x_d over 0.5 s. */
-        fop_trajectory_create_smooth_start(fop_trajectory_paper(), q, qd, blend, &task) != FOP_OK) {
+        fop_trajectory_create_smooth_start(fop_trajectory_paper(), q, qd, blend, &task) !=
+            FOP_OK) {
         fprintf(stderr, "create failed: %s\n", fop_last_error());
         return 2;
     }

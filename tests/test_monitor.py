@@ -167,3 +167,9 @@ def test_the_mujoco_loop_feeds_the_same_monitor(law):
                            torque_limit="robot", t_final=0.3 + t1 + t2 + 0.05)
     assert run.guarantee.t0 == 0.3
     assert run.guarantee == guarantee.from_log(run, robot, run.params)
+
+
+def test_the_monitored_laws_are_the_ones_c_declares_a_bound_for():
+    names = tuple(foptsmc.laws())
+    assert tuple(n for n in names if guarantee.declares_bound(n)) == guarantee.MONITORED
+    assert not guarantee.declares_bound("no_such_law")

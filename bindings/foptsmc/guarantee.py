@@ -215,10 +215,22 @@ def _law_name(controller):
     return getattr(controller, "name", None), bool(getattr(controller, "is_builtin", False))
 
 
+def declares_bound(name: str) -> bool:
+    """Whether the built-in law ``name`` declares a predefined-time bound, asked of C
+    (``fop_law_declared_bound`` on the PUMA 560's law of that name): the one list of the
+    monitored laws; :data:`MONITORED` restates it."""
+    desc = lib.fop_law_builtin(name.encode()) if isinstance(name, str) else ffi.NULL
+    if desc == ffi.NULL:
+        return False
+    return lib.fop_law_declared_bound(desc, ffi.NULL, 0, int(desc.nq), 1e-4, ffi.NULL,
+                                      ffi.NULL, ffi.NULL) == lib.FOP_OK
+
+
 def monitored(controller) -> bool:
-    """Whether runs of ``controller`` (a built-in name or a foptsmc.Law) get a monitor."""
+    """Whether runs of ``controller`` (a built-in name or a foptsmc.Law) get a monitor:
+    a built-in law that declares its bound (:func:`declares_bound`)."""
     name, builtin = _law_name(controller)
-    return builtin and name in MONITORED
+    return bool(builtin and name and declares_bound(name))
 
 
 def reason_none(controller) -> str | None:
