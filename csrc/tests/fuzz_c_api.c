@@ -1146,8 +1146,22 @@ static void case_loop(void) {
     const int null_which = below(40);
     long long n_written = -5;
     long long *pw = chance(0.9) ? &n_written : NULL;
+    /* The guarantee monitor on some runs (the FoPtSMC controllers; refused for the others). */
+    fop_monitor *mon = NULL;
+    if (use_log && chance(0.3) && fop_monitor_create_for(c, NULL, &mon) == FOP_OK)
+        log.monitor = mon;
     s = record(E_LOOP_RUN, fop_loop_run(null_which == 0 ? NULL : c, null_which == 1 ? NULL : p,
                                         null_which == 2 ? NULL : &cfg, use_log ? &log : NULL, pw));
+    if (mon) {
+        fop_monitor_summary ms;
+        if (fop_monitor_get_summary(mon, &ms) != FOP_OK)
+            violation(&bad_status, "fop_monitor_get_summary", "refused a valid monitor");
+        else if (s == FOP_OK && ms.samples != fop_loop_steps(&cfg, dt))
+            violation(&twin_mismatch, "fop_monitor_update", "samples differ from the run's");
+        if (!fop_monitor_message(mon)[0]) violation(&bad_status, "fop_monitor_message", "empty");
+        log.monitor = NULL;
+        fop_monitor_destroy(mon);
+    }
     if (null_which <= 2 || expect_bad || bad_log)
         expect_refused(E_LOOP_RUN, s, "invalid loop arguments");
     if (s != FOP_OK && !fop_last_error()[0]) violation(&bad_status, "fop_loop_run", "no message");
