@@ -24,6 +24,7 @@ struct fop_monitor {
     double stay = 0;  // tolerance x layer
     bool limited = false;
     double limit[FOP_MAX_JOINTS] = {};
+    double limit_tol[FOP_MAX_JOINTS] = {};  // limit x (1 + kSaturationRtol)
     // Accumulated over the samples.
     long long samples = 0, window_samples = 0;
     double t_last = -1;
@@ -47,6 +48,11 @@ constexpr double kDefaultDivergedBands = 100;  // "diverged": above 100 bands an
 // that chattering at the layer's edge is not a departure (docs/monitor.md: the sliding runs
 // measured stay within 0.24-1.03 layers, the joints that leave do so by 5.6-800 layers).
 constexpr double kDefaultLayerTolerance = 2.0;
+// A command within this relative distance of its limit is at the limit, not beyond it: a
+// law that commands its limit exactly (the TDE laws' tau_max) lands 1-2 ulp on either side
+// by rounding (measured 2.2e-16 to 4.4e-16 above on the xArm7 and Panda), and the loop's
+// clip then changes the torque by as much.  Real saturation is many orders larger.
+constexpr double kSaturationRtol = 1e-12;
 
 void clear(fop_monitor &m) {
     m.samples = m.window_samples = 0;
@@ -266,8 +272,10 @@ int fop_monitor_create(const fop_robot *robot, const fop_law_desc *law, const do
     m->band = c.band;
     m->diverged_bands = c.diverged_bands;
     m->limited = c.torque_limit != nullptr;
-    for (int i = 0; i < FOP_MAX_JOINTS; ++i)
+    for (int i = 0; i < FOP_MAX_JOINTS; ++i) {
         m->limit[i] = m->limited && i < nq ? c.torque_limit[i] : HUGE_VAL;
+        m->limit_tol[i] = m->limit[i] * (1.0 + kSaturationRtol);
+    }
     clear(*m);
     *out = m;
     return FOP_OK;
@@ -300,14 +308,16 @@ int fop_monitor_update(fop_monitor *m, double t, const double *q, const double *
     if (m->samples == 0)
         for (int i = 0; i < nq; ++i) m->q_lo[i] = m->q_hi[i] = q[i];
     // Saturation: the command beyond its limit, or an applied torque that is not the command
-    // (a user's actuator that clips or rate-limits on its own).
+    // (a user's actuator that clips or rate-limits on its own), both beyond rounding.
     bool saturated[FOP_MAX_JOINTS];
     for (int i = 0; i < nq; ++i) {
         const double v = std::fabs(qd[i]), cmd = tau_command[i];
         m->speed[i] = v > m->speed[i] ? v : m->speed[i];
         m->q_lo[i] = q[i] < m->q_lo[i] ? q[i] : m->q_lo[i];
         m->q_hi[i] = q[i] > m->q_hi[i] ? q[i] : m->q_hi[i];
-        saturated[i] = std::fabs(cmd) > m->limit[i] || (tau_applied && tau_applied[i] != cmd);
+        saturated[i] = std::fabs(cmd) > m->limit_tol[i] ||
+                       (tau_applied && std::fabs(tau_applied[i] - cmd) >
+                                           kSaturationRtol * std::fabs(cmd));
         m->sat_total[i] += saturated[i];
         bad |= fop::nonfinite_bit(q[i]) | fop::nonfinite_bit(qd[i]) |
                fop::nonfinite_bit(q_des[i]) | fop::nonfinite_bit(sigma[i]) |

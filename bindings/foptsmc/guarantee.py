@@ -22,7 +22,8 @@ start's blend, ``Trajectory.smooth_start``; 0 without one), per joint:
   departure); ``max_abs_sigma_after`` is reported;
 * ``band missed``: |e_i| >= band (default :data:`BAND`) at some t >= t0 + T1 + T2;
 * ``saturated``: at some t >= t0 the command exceeded the loop's torque limit (or the
-  applied torque was not the command): any such sample makes the run not held; the counts
+  applied torque was not the command), beyond rounding (:data:`SATURATION_RTOL`): any such
+  sample makes the run not held; the counts
   (``saturated_samples``; ``saturated_total`` over the whole run, the blend included) and
   ``peak_command_over_limit`` are reported;
 * ``diverged``: max |e_i| over t >= t0 + T1 + T2 exceeds both |e_i(t0)| and
@@ -82,6 +83,9 @@ SIGN_LAYER_PERIODS = 10.0
 LAYER_TOLERANCE = 2.0
 #: "diverged": the error after T1 + T2 above |e(t0)| and this many bands.
 DIVERGED_BANDS = 100.0
+#: A command within this relative distance of its limit is at it, not beyond (a law that
+#: commands its limit exactly lands 1-2 ulp either side by rounding).
+SATURATION_RTOL = 1e-12
 
 #: The checks, in the order they are reported: (FOP_MONITOR_* flag, label).
 CHECKS = ((int(lib.FOP_MONITOR_SIGMA_LATE), "sigma late"),
@@ -397,7 +401,8 @@ def from_log(run, robot, params, band: float = BAND, t0: float | None = None,
     limit = None if torque_limit is None else tuple(
         float(v) for v in np.broadcast_to(np.asarray(torque_limit, dtype=float), (n,)))
     lim = np.full(n, np.inf) if limit is None else np.array(limit)
-    saturated = (np.abs(cmd) > lim) | (applied != cmd)
+    saturated = (np.abs(cmd) > lim * (1.0 + SATURATION_RTOL)) | (
+        np.abs(applied - cmd) > SATURATION_RTOL * np.abs(cmd))
     nonfinite = not (np.isfinite(t).all() and np.isfinite(run.q).all()
                      and np.isfinite(run.qd).all() and np.isfinite(run.q_des).all()
                      and np.isfinite(run.sigma).all() and np.isfinite(cmd).all())

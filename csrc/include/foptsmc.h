@@ -552,7 +552,9 @@ typedef struct fop_loop_config {
  *   left layer   |sigma_i| > layer_tolerance x layer at some t >= t0 + T2
  *   band missed  |e_i| >= band at some t >= t0 + T1 + T2 (the sliding phase, eq. 20)
  *   saturated    at some t >= t0 the command exceeded the torque limit (|tau_command_i| >
- *                limit_i) or the applied torque differed from the command
+ *                limit_i (1 + 1e-12)) or the applied torque differed from the command (by
+ *                more than 1e-12 |tau_command_i|: a command at its limit up to rounding is
+ *                not saturated)
  *   diverged     max |e_i| over t >= t0 + T1 + T2 > max(|e_i(t0)|, diverged_bands x band),
  *                or a non-finite sample, or the run stopped on a failure
  * and for the run: too short (no sample at or after t0 + T1 + T2).  Held = none of these.

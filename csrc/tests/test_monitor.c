@@ -92,6 +92,14 @@ static void saturates_before_t0(const fop_monitor_summary *s, double t, int j, d
     (void)j; (void)e; (void)sigma; (void)applied;
     if (t < s->t0) *cmd = 25.0;
 }
+static void at_the_limit_by_rounding(const fop_monitor_summary *s, double t, int j,
+                                     double *e, double *sigma, double *cmd, double *applied) {
+    (void)j; (void)e; (void)sigma;
+    if (t >= s->t0) {  /* a command at its limit of 10, 2 ulp above, clipped to it */
+        *cmd = nextafter(nextafter(10.0, 11.0), 11.0);
+        *applied = 10.0;
+    }
+}
 static void clipped_by_the_user(const fop_monitor_summary *s, double t, int j, double *e,
                                 double *sigma, double *cmd, double *applied) {
     (void)j; (void)e; (void)sigma; (void)cmd;
@@ -136,6 +144,7 @@ static void reasons_on_hand_made_samples(void) {
     expect("diverged", diverges, FOP_MONITOR_BAND_MISSED | FOP_MONITOR_DIVERGED, 0.0, NULL);
     expect("saturated", saturates_after_t0, FOP_MONITOR_SATURATED, 0.5, limit);
     expect("saturated before t0 only", saturates_before_t0, 0, 0.5, limit);
+    expect("at the limit up to rounding", at_the_limit_by_rounding, 0, 0.5, limit);
     expect("applied is not the command", clipped_by_the_user, FOP_MONITOR_SATURATED, 0.5, NULL);
     /* A large error before t0 is not the task's: the window starts at t0. */
     expect("late window", sigma_late, FOP_MONITOR_SIGMA_LATE, 0.7, NULL);
