@@ -23,11 +23,13 @@ Joint terms: armature and damping are MuJoCo's exactly (armature on M's diagonal
 model's smooth Coulomb friction f tanh(qd / v_s) (:mod:`symbolic.robot`); MuJoCo applies it
 as a stick-slip-aware constraint force, so the two agree only away from rest.
 
-Refused with :class:`MJCFError` naming the cause: a free joint (a floating base), a body
-with more than one joint, a chain joint that is not a hinge or has a reference angle
-(``ref``), springs (``stiffness``), gravity compensation (``gravcomp``), gravity other than
-(0, 0, -9.81).  Movable joints outside the chain (a gripper's slides) are locked at 0, as in
-a URDF.
+What the file holds beside the bodies is read by :mod:`symbolic.mjcf_file`, the same module
+the MuJoCo plant reads: effort limits from the joint's ``actuatorfrcrange`` and the
+actuators' ``forcerange`` x gear (the tighter wins), ``gravcomp`` (modelled exactly: a
+passive force in M's companion h, the inverse and the forward dynamics), joints outside the
+chain welded at their reference position (as the plant welds them), and what is refused
+(free joints, springs, reference angles, tendons or equality constraints on the chain,
+other gravity, NaN in the file), each naming the element and the remedy.
 """
 from __future__ import annotations
 
@@ -39,40 +41,12 @@ from typing import Optional, Sequence, Union
 import numpy as np
 
 from . import urdf as _urdf
+from .mjcf_file import MJCFError, compile_model, mujoco_module, read_arm
 from .robot import RobotModel
 
 
-class MJCFError(ValueError):
-    """The MJCF cannot be compiled, or its arm cannot be modelled."""
-
-
 def _mujoco():
-    try:
-        import mujoco
-    except ImportError:
-        raise MJCFError("reading an MJCF needs the mujoco package: "
-                        "pip install 'foptsmc[mujoco]'") from None
-    return mujoco
-
-
-def compile_model(mjcf: Union[str, bytes, pathlib.Path]):
-    """The compiled ``mujoco.MjModel`` of a path or of MJCF XML text."""
-    mujoco = _mujoco()
-    try:
-        if isinstance(mjcf, bytes):
-            return mujoco.MjModel.from_xml_string(mjcf.decode())
-        if isinstance(mjcf, str) and mjcf.lstrip().startswith("<"):
-            return mujoco.MjModel.from_xml_string(mjcf)
-        if isinstance(mjcf, (str, pathlib.Path)):
-            path = pathlib.Path(mjcf)
-            if not path.is_file():
-                raise MJCFError(f"MJCF file {str(path)!r} does not exist")
-            return mujoco.MjModel.from_xml_path(str(path))
-    except MJCFError:
-        raise
-    except Exception as exc:  # mujoco's compiler error names the element
-        raise MJCFError(f"MuJoCo could not compile the MJCF: {str(exc).strip()}") from None
-    raise MJCFError(f"mjcf must be a path or MJCF XML text, got {type(mjcf).__name__}")
+    return mujoco_module()
 
 
 def _rot(quat) -> np.ndarray:
@@ -112,65 +86,22 @@ def to_urdf(mjcf, joints: Optional[Sequence[str]] = None) -> dict:
     given, else every hinge joint of the file), ``armature``, ``damping``, ``friction``
     (per chain joint, from ``dof_armature``, ``dof_damping``, ``dof_frictionloss``),
     ``home`` (the chain's angles in a keyframe named ``home``, or None), ``name`` (the
-    ``<mujoco model>``), ``timestep`` and ``integrator`` (the file's options)."""
+    ``<mujoco model>``), ``timestep`` and ``integrator`` (the file's options),
+    ``gravcomp`` (body -> fraction, the URDF's links of the same names) and ``arm`` (the
+    :class:`~symbolic.mjcf_file.ArmFile`: welded joints, actuators, where each effort limit
+    came from)."""
     mujoco = _mujoco()
-    m = compile_model(mjcf)
-    gravity = tuple(float(v) for v in m.opt.gravity)
-    if gravity != _urdf.GRAVITY:
-        raise MJCFError(f"gravity {gravity} is not {_urdf.GRAVITY}: the project's models "
-                        "use that gravity")
+    m, arm = read_arm(mjcf, joints)
     body_t, joint_t = mujoco.mjtObj.mjOBJ_BODY, mujoco.mjtObj.mjOBJ_JOINT
     bodies = [_name(m, body_t, i, f"body_{i}") for i in range(m.nbody)]
     if len(set(bodies)) != len(bodies):
         raise MJCFError("two bodies have the same name")
     hinge, slide = int(mujoco.mjtJoint.mjJNT_HINGE), int(mujoco.mjtJoint.mjJNT_SLIDE)
-    free = int(mujoco.mjtJoint.mjJNT_FREE)
     joint_names = [_name(m, joint_t, j, f"joint_{j}") for j in range(m.njnt)]
-    if len(set(joint_names)) != len(joint_names):
-        raise MJCFError("two joints have the same name")
-    joint_of_body: dict[int, int] = {}
-    for j in range(m.njnt):
-        b = int(m.jnt_bodyid[j])
-        jn = joint_names[j]
-        if int(m.jnt_type[j]) == free:
-            raise MJCFError(f"joint {jn!r} is a free joint: only fixed-base arms can be "
-                            "modelled (remove it, or weld the base to the world)")
-        if b in joint_of_body:
-            raise MJCFError(f"body {bodies[b]!r} has more than one joint "
-                            f"({joint_names[joint_of_body[b]]!r}, {jn!r}): one joint per "
-                            "body is supported")
-        joint_of_body[b] = j
-
-    if joints is None:
-        chain = [joint_names[j] for j in range(m.njnt) if int(m.jnt_type[j]) == hinge]
-        if not chain:
-            raise MJCFError("the MJCF has no hinge joint")
-    else:
-        chain = [joints] if isinstance(joints, str) else list(joints)
+    joint_of_body = {int(m.jnt_bodyid[j]): j for j in range(m.njnt)}
+    chain = list(arm.chain)
     index = {jn: j for j, jn in enumerate(joint_names)}
-    for jn in chain:
-        if jn not in index:
-            raise MJCFError(f"joint {jn!r} is not in the MJCF (joints: {joint_names})")
-        j = index[jn]
-        if int(m.jnt_type[j]) != hinge:
-            raise MJCFError(f"joint {jn!r} is not a hinge: only hinge joints can be in the "
-                            "chain")
-        adr = int(m.jnt_qposadr[j])
-        if float(m.qpos0[adr]) != 0.0:
-            raise MJCFError(f"joint {jn!r} has a reference angle ref = {m.qpos0[adr]}: "
-                            "not supported (the model's q is MuJoCo's qpos)")
-        if float(m.jnt_stiffness[j]) != 0.0:
-            raise MJCFError(f"joint {jn!r} has a spring (stiffness "
-                            f"{m.jnt_stiffness[j]}): not modelled")
-        for attr in ("dof_dampingpoly", "jnt_stiffnesspoly"):
-            value = getattr(m, attr, None)
-            row = (m.jnt_dofadr[j] if attr.startswith("dof") else j)
-            if value is not None and np.any(np.asarray(value)[row] != 0.0):
-                raise MJCFError(f"joint {jn!r} has nonlinear {attr[4:]}: not modelled")
-    if np.any(np.asarray(m.body_gravcomp) != 0.0):
-        b = int(np.flatnonzero(np.asarray(m.body_gravcomp))[0])
-        raise MJCFError(f"body {bodies[b]!r} has gravity compensation (gravcomp): not "
-                        "modelled")
+    limit_of = dict(zip(arm.chain, arm.limits))
 
     robot = ET.Element("robot", {"name": _model_name(mjcf) or "mjcf"})
     offset = {0: np.zeros(3)}  # the joint's position in its body's frame (URDF frame origin)
@@ -221,9 +152,8 @@ def to_urdf(mjcf, joints: Optional[Sequence[str]] = None) -> dict:
             if jtype != "continuous":
                 limit.update(lower=repr(float(m.jnt_range[j][0])),
                              upper=repr(float(m.jnt_range[j][1])))
-            if m.jnt_actfrclimited[j]:
-                lo, hi = (float(v) for v in m.jnt_actfrcrange[j])
-                limit["effort"] = repr(min(-lo, hi))
+            if limit_of.get(jname) is not None:  # the tighter of joint and actuators
+                limit["effort"] = repr(float(limit_of[jname]))
             ET.SubElement(el, "limit", limit)
     dofs = [int(m.jnt_dofadr[index[jn]]) for jn in chain]
     home = None
@@ -240,6 +170,8 @@ def to_urdf(mjcf, joints: Optional[Sequence[str]] = None) -> dict:
         "name": _model_name(mjcf),
         "timestep": float(m.opt.timestep),
         "integrator": mujoco.mjtIntegrator(int(m.opt.integrator)).name,
+        "gravcomp": dict(arm.gravcomp),
+        "arm": arm,
     }
 
 
@@ -269,7 +201,8 @@ def load(mjcf, joints: Optional[Sequence[str]] = None, name: Optional[str] = Non
                           home=spec["home"] if home is None else home,
                           armature=spec["armature"] if armature is None else armature,
                           damping=spec["damping"] if damping is None else damping,
-                          friction=spec["friction"] if friction is None else friction)
+                          friction=spec["friction"] if friction is None else friction,
+                          gravcomp=spec["gravcomp"] or None)
     except _urdf.URDFError as exc:
         raise MJCFError(str(exc)) from None
 

@@ -31,20 +31,39 @@ So ``M(q) qdd + h(q, qd) = tau`` with ``h = C qd + G + d qd + f tanh(qd / v_s)``
 plant: the loop integrates with RK4 over a zero-order-held torque, which is fourth-order
 only for a smooth right-hand side; a stick-slip (switching) friction makes it
 discontinuous at qd = 0, where RK4 drops to first order and its stages chatter across the
-switch.  tanh is smooth, and RK4 resolves it when the step is short against the friction's
-time constant ``m_ii v_s / f_i`` (stable for ``dt f_i / (m_ii v_s) < 2.78``; with the
-Panda's wrist, m = 0.1 kg m^2 with armature, f = 1 N m, v_s = 0.01 rad/s and dt = 1e-4 s
-that is 0.1).  Near rest the model applies less than the full f (0.76 f at qd = v_s), where
-a real joint sticks: a controller that compensates it with this model leaves that part to
-its robust term.  MuJoCo's ``frictionloss`` is a stick-slip-aware constraint, which is
-why an MJCF arm's friction on the MuJoCo plant differs from this model at low speed.
+switch.  Near rest the model applies less than the full f (0.76 f at qd = v_s), where a
+real joint sticks: a controller that compensates it with this model leaves that part to
+its robust term.  MuJoCo's ``frictionloss`` is a stick-slip-aware constraint, which is why
+an MJCF arm's friction on the MuJoCo plant differs from this model at low speed.
+
+Stability of the friction term (per joint, any dt)
+--------------------------------------------------
+Near qd = 0 the term is a damper of slope f_i / v_s; a sampled controller that feeds it
+back on the measured qd (the laws of eq. 10), and an RK4 plant that integrates it, are
+stable only while ``r_i = dt f_i / (m_i v_s) < 2.78`` (RK4's real-axis stability limit;
+m_i the joint's smallest inertia), and a controller loop already misbehaves well before
+(the zero-order-held compensation overshoots for r_i > 2).  A light wrist breaks it at the
+old single v_s = 0.01 rad/s: the xArm7's joint 7 (m = 1.4e-4 kg m^2) has r = 71.5 at 10 kHz.
+So v_s is **per joint**, chosen when the model is built (``friction_velocity="auto"``,
+:func:`stable_friction_velocity`)::
+
+    v_s,i = max(FRICTION_VELOCITY, FRICTION_DT f_i / (FRICTION_RATIO m_floor,i)),
+
+with FRICTION_DT = 1e-3 s (the slowest loop in scope: 1 kHz torque interfaces), FRICTION_RATIO
+= 1 (a margin of 2.78 to RK4's limit and 2 to the sampled loop's) and m_floor,i = a_i + the
+inertia about joint i's axis of the link it moves (:attr:`RobotModel.inertia_floor`: a
+lower bound of M_ii(q) for every q, since the links beyond only add to it).  Every dt <=
+1 ms then satisfies r_i <= 1.  A joint heavy enough keeps 0.01 rad/s (every built-in arm:
+their models are unchanged).  :func:`friction_ratio` gives r_i for a dt;
+``foptsmc.Controller`` and ``simulate`` check ``r_i < FRICTION_RATIO_MAX`` at create and
+refuse a dt or a user's ``friction_velocity`` that breaks it, naming the joint and the fix.
 """
 from __future__ import annotations
 
 import dataclasses
 import math
 import re
-from typing import Callable, Optional, Sequence
+from typing import Callable, Optional, Sequence, Union
 
 import casadi as ca
 
@@ -55,6 +74,14 @@ _C_IDENT = re.compile(r"^[a-z][a-z0-9_]{0,39}$")
 
 #: Default v_s (rad/s) of the smooth Coulomb friction f tanh(qd / v_s) (module docstring).
 FRICTION_VELOCITY = 0.01
+#: The controller period (s) ``friction_velocity="auto"`` makes the friction term stable
+#: for (and every shorter one): 1 kHz, the rate of real torque interfaces.
+FRICTION_DT = 1e-3
+#: The ratio dt f / (m v_s) that "auto" aims at (module docstring).
+FRICTION_RATIO = 1.0
+#: The largest ratio accepted at create: RK4's real-axis limit is 2.785; a sampled loop
+#: feeding the term back overshoots past 2.
+FRICTION_RATIO_MAX = 2.0
 
 #: The joint terms, in the order of :func:`with_joint_terms`'s arguments.
 JOINT_TERMS = ("armature", "damping", "friction")
@@ -101,7 +128,11 @@ class RobotModel:
         docstring.  :attr:`mass`, :attr:`bias_terms` and :attr:`recursive_inverse_dynamics`
         already include them (made so by :func:`with_joint_terms`, the one way to set them).
     friction_velocity:
-        v_s (rad/s) of the smooth friction f tanh(qd / v_s).
+        v_s (rad/s) of the smooth friction f tanh(qd / v_s): one number, or one per joint
+        (module docstring: "Stability of the friction term").
+    inertia_floor:
+        Per joint, a lower bound of the rigid M_ii(q) over every q (kg m^2: the inertia of
+        the link the joint moves about its axis), or None when the source does not give it.
     rigid:
         The same model without joint terms (its rigid bodies only), or None when the model
         has no joint terms.  Variants that change the joint terms start from it.
@@ -142,6 +173,7 @@ class RobotModel:
     damping: Optional[tuple[float, ...]] = None
     friction: Optional[tuple[float, ...]] = None
     friction_velocity: float = FRICTION_VELOCITY
+    inertia_floor: Optional[tuple[float, ...]] = None
     rigid: Optional["RobotModel"] = dataclasses.field(default=None, repr=False, compare=False)
 
     def __post_init__(self):
@@ -163,9 +195,7 @@ class RobotModel:
             value = getattr(self, field)
             if value is not None:
                 joint_term_values(value, self.n, field)  # raises ValueError if invalid
-        v_s = self.friction_velocity
-        if not (isinstance(v_s, (int, float)) and math.isfinite(v_s) and v_s > 0):
-            raise ValueError(f"friction_velocity = {v_s!r} must be a positive number (rad/s)")
+        friction_velocities(self.friction_velocity, self.n)  # raises ValueError if invalid
 
     def has_joint_terms(self) -> bool:
         """Whether any joint has a nonzero armature, damping or friction."""
@@ -234,14 +264,59 @@ def joint_term_values(value, n: int, name: str) -> tuple[float, ...]:
     return tuple(values)
 
 
+def friction_velocities(value, n: int) -> tuple[float, ...]:
+    """v_s per joint from one positive number or n of them; ValueError otherwise."""
+    values = [value] * n if isinstance(value, (int, float)) else list(value) \
+        if isinstance(value, (tuple, list)) else None
+    if values is None or len(values) != n or not all(
+            isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+            and v > 0 for v in values):
+        raise ValueError(f"friction_velocity = {value!r} must be a positive number (rad/s) "
+                         f"or {n} of them")
+    return tuple(float(v) for v in values)
+
+
+def stable_friction_velocity(friction, armature, inertia_floor, n: int,
+                             dt: float = FRICTION_DT) -> tuple[float, ...]:
+    """v_s,i = max(FRICTION_VELOCITY, dt f_i / (FRICTION_RATIO (a_i + m_floor,i))) (module
+    docstring); FRICTION_VELOCITY where the model has no friction or no inertia floor."""
+    out = []
+    for i in range(n):
+        f = 0.0 if friction is None else float(friction[i])
+        m = None if inertia_floor is None else float(inertia_floor[i]) + (
+            0.0 if armature is None else float(armature[i]))
+        v = FRICTION_VELOCITY
+        if f > 0.0 and m is not None and m > 0.0:
+            v = max(v, dt * f / (FRICTION_RATIO * m))
+        out.append(v)
+    return tuple(out)
+
+
+def friction_ratio(model: "RobotModel", dt: float) -> Optional[tuple[float, ...]]:
+    """Per joint r_i = dt f_i / (m_floor,i v_s,i) (module docstring), or None when the model
+    has no friction; m_floor from :attr:`RobotModel.inertia_floor` plus the armature."""
+    if model.friction is None or not any(f > 0 for f in model.friction):
+        return None
+    if model.inertia_floor is None:
+        return None
+    v_s = friction_velocities(model.friction_velocity, model.n)
+    arm = model.armature or (0.0,) * model.n
+    out = []
+    for f, v, m, a in zip(model.friction, v_s, model.inertia_floor, arm):
+        mass = m + a
+        out.append(math.inf if mass <= 0 and f > 0 else (dt * f / (mass * v) if f else 0.0))
+    return tuple(out)
+
+
 def _joint_torque(n, damping, friction, v_s, qd) -> ca.SX:
+    v_s = friction_velocities(v_s, n)
     out = []
     for i in range(n):
         term = ca.SX(0.0)
         if damping is not None and damping[i] != 0.0:
             term = damping[i] * qd[i]
         if friction is not None and friction[i] != 0.0:
-            fr = friction[i] * ca.tanh(qd[i] / v_s)
+            fr = friction[i] * ca.tanh(qd[i] / v_s[i])
             term = fr if term.is_zero() else term + fr
         out.append(term)
     return ca.vertcat(*out)
@@ -255,7 +330,8 @@ def with_joint_terms(model: RobotModel, armature=None, damping=None, friction=No
     adding them to the Newton-Euler torque is exact).
 
     Each of ``armature``, ``damping``, ``friction`` is a number for every joint, n numbers,
-    or None: none.  The terms replace any the model had (they are applied to
+    or None: none.  ``friction_velocity``: v_s, one number or n; ``"auto"``: chosen per joint
+    for stability (:func:`stable_friction_velocity`); None: the model's.  The terms replace any the model had (they are applied to
     :attr:`RobotModel.rigid`).  A model with no nonzero term is returned as its rigid
     model, unchanged (the PUMA 560's generated code stays as it was)."""
     base = model.rigid if model.rigid is not None else model
@@ -263,10 +339,12 @@ def with_joint_terms(model: RobotModel, armature=None, damping=None, friction=No
     terms = {name: (None if value is None else joint_term_values(value, n, name))
              for name, value in zip(JOINT_TERMS, (armature, damping, friction))}
     v_s = base.friction_velocity if friction_velocity is None else friction_velocity
-    if not (isinstance(v_s, (int, float)) and not isinstance(v_s, bool)
-            and math.isfinite(v_s) and v_s > 0):
-        raise ValueError(f"friction_velocity = {v_s!r} must be a positive number (rad/s)")
-    v_s = float(v_s)
+    if isinstance(v_s, str) and v_s == "auto":
+        v_s = stable_friction_velocity(terms["friction"], terms["armature"],
+                                       base.inertia_floor, n)
+    v_s = friction_velocities(v_s, n)
+    if len(set(v_s)) == 1:
+        v_s = v_s[0]  # one number: the model as it always was
     if not any(v is not None and any(x != 0.0 for x in v) for v in terms.values()):
         return dataclasses.replace(base, friction_velocity=v_s, **terms)
     arm, damp, fric = terms["armature"], terms["damping"], terms["friction"]

@@ -160,6 +160,40 @@ def _check_inertial(link: ET.Element, name: str) -> Optional[str]:
 _INERTIA_KEYS = ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")
 
 
+def _rpy_matrix(rpy) -> np.ndarray:
+    r, p, y = rpy
+    cr, sr, cp, sp, cy, sy = (math.cos(r), math.sin(r), math.cos(p), math.sin(p),
+                              math.cos(y), math.sin(y))
+    return np.array([[cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
+                     [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
+                     [-sp, cp * sr, cp * cr]])
+
+
+def _axis_inertia(link: ET.Element, axis) -> float:
+    """The inertia (kg m^2) of ``link``'s own inertial about the axis ``axis`` through its
+    frame's origin (its joint): a lower bound of that joint's M_ii(q) (the links beyond
+    only add to it)."""
+    inertial = link.find("inertial")
+    if inertial is None or inertial.find("mass") is None:
+        return 0.0
+    origin = inertial.find("origin")
+    xyz = [float(v) for v in (origin.get("xyz", "0 0 0") if origin is not None
+                              else "0 0 0").split()]
+    rpy = [float(v) for v in (origin.get("rpy", "0 0 0") if origin is not None
+                              else "0 0 0").split()]
+    mass = float(inertial.find("mass").get("value", "0"))
+    el = inertial.find("inertia")
+    get = (lambda k: float(el.get(k, "0"))) if el is not None else (lambda k: 0.0)
+    inertia = np.array([[get("ixx"), get("ixy"), get("ixz")],
+                        [get("ixy"), get("iyy"), get("iyz")],
+                        [get("ixz"), get("iyz"), get("izz")]])
+    a = np.asarray(axis, float)
+    a = a / np.linalg.norm(a)
+    rot = _rpy_matrix(rpy)
+    c = np.asarray(xyz, float)
+    return float(a @ rot @ inertia @ rot.T @ a + mass * (c @ c - (a @ c) ** 2))
+
+
 def _default_origin(element: ET.Element) -> None:
     """Give ``element`` an explicit ``<origin xyz rpy>`` (URDF's default is the identity)."""
     origin = element.find("origin")
@@ -272,7 +306,8 @@ def load(urdf: Union[str, bytes, pathlib.Path], joints: Optional[Sequence[str]] 
          name: Optional[str] = None,
          home: Optional[Sequence[float]] = None,
          payload: Optional[tuple[float, Sequence[float]]] = None,
-         armature=None, damping=None, friction=None) -> RobotModel:
+         armature=None, damping=None, friction=None,
+         gravcomp: Optional[dict] = None, friction_velocity="auto") -> RobotModel:
     """The fixed-base dynamics of a serial chain of a URDF, as a :class:`RobotModel`.
 
     Parameters
@@ -506,9 +541,35 @@ def load(urdf: Union[str, bytes, pathlib.Path], joints: Optional[Sequence[str]] 
     if payload is not None:
         _attach_payload(tree, chain[-1].child, payload, set(links))
     clean = ET.tostring(tree, encoding="unicode")
+    clean_gc = None
+    if gravcomp:
+        unknown = sorted(set(gravcomp) - set(links))
+        if unknown:
+            raise URDFError(f"gravcomp names links that are not in the URDF: {unknown}")
+        for lname, c in gravcomp.items():
+            if not (isinstance(c, (int, float)) and math.isfinite(c)):
+                raise URDFError(f"gravcomp of link {lname!r} is {c!r}: it must be finite")
+        gc_tree = ET.fromstring(clean)
+        for el in gc_tree.findall("link"):
+            inertial = el.find("inertial")
+            c = float(gravcomp.get(el.get("name"), 0.0))
+            if inertial is None:
+                continue
+            if c == 0.0 or el.get("name") not in links:  # the payload: no gravcomp
+                el.remove(inertial)
+                continue
+            mass = inertial.find("mass")
+            mass.set("value", repr(float(mass.get("value")) * c))
+            inertia = inertial.find("inertia")
+            for k in _INERTIA_KEYS:
+                inertia.set(k, repr(float(inertia.get(k, "0")) * c))
+        clean_gc = ET.tostring(gc_tree, encoding="unicode")
 
     names = [j.name for j in chain]
     n = len(names)
+    floor = tuple(_axis_inertia(links[j.child],
+                                [float(v) for v in j.element.find("axis").get("xyz").split()])
+                  for j in chain)
     try:
         import adam.casadi
         kd = adam.casadi.KinDynComputations(clean, names,
@@ -523,6 +584,12 @@ def load(urdf: Union[str, bytes, pathlib.Path], joints: Optional[Sequence[str]] 
         id_expr = rnea.inverse_dynamics(kd, kd.g, q, qd, qdd)
         tau_sym = ca.SX.sym("tau", n)
         fd_expr = aba.forward_dynamics(kd, kd.g, q, qd, tau_sym)
+        gc_expr = None
+        if clean_gc is not None:
+            kd_gc = adam.casadi.KinDynComputations(
+                clean_gc, names, gravity=np.array([*GRAVITY, 0.0, 0.0, 0.0]))
+            _exact_right_angles(kd_gc)
+            gc_expr = kd_gc.gravity_term(H, q)[6:]
     except URDFError:
         raise
     except Exception as exc:  # adam / urdf_parser_py: report, don't dump their internals
@@ -533,6 +600,7 @@ def load(urdf: Union[str, bytes, pathlib.Path], joints: Optional[Sequence[str]] 
     f_grav = ca.Function("urdf_G", [q], [g_expr])
     f_id = ca.Function("urdf_ID", [q, qd, qdd], [id_expr])
     f_fd = ca.Function("urdf_FD", [q, qd, tau_sym], [fd_expr])
+    f_gc = None if gc_expr is None else ca.Function("urdf_Gc", [q], [gc_expr])
 
     # -- M must be positive definite: a joint that moves no inertia makes it singular ----
     lower = tuple(float(j.lower) for j in chain)
@@ -562,17 +630,28 @@ def load(urdf: Union[str, bytes, pathlib.Path], joints: Optional[Sequence[str]] 
                 raise URDFError(f"home {v} of joint {jn!r} is outside [{lo}, {hi}]")
     def forward_dynamics(q, qd, tau, armature=None):
         """qdd of the rigid arm (symbolic/aba.py); with ``armature`` on M's diagonal."""
+        if f_gc is not None:  # the passive gravcomp force acts with the joint torque
+            tau = tau + f_gc(q)
         if armature is None or not any(a != 0.0 for a in armature):
             return f_fd(q, qd, tau)
         return aba.forward_dynamics(kd, kd.g, q, qd, tau, armature=armature)
+
+    if f_gc is None:
+        bias_terms = lambda q, qd: (f_bias(q, qd),)  # noqa: E731
+        gravity = lambda q: f_grav(q)  # noqa: E731
+        inverse = lambda q, qd, a: f_id(q, qd, a)  # noqa: E731
+    else:
+        bias_terms = lambda q, qd: (f_bias(q, qd), -f_gc(q))  # noqa: E731
+        gravity = lambda q: f_grav(q) - f_gc(q)  # noqa: E731
+        inverse = lambda q, qd, a: f_id(q, qd, a) - f_gc(q)  # noqa: E731
 
     try:
         rigid = RobotModel(
             name=name, n=n, joint_names=tuple(names),
             mass=lambda q: f_mass(q),
-            bias_terms=lambda q, qd: (f_bias(q, qd),),
-            gravity=lambda q: f_grav(q),
-            recursive_inverse_dynamics=lambda q, qd, a: f_id(q, qd, a),
+            bias_terms=bias_terms,
+            gravity=gravity,
+            recursive_inverse_dynamics=inverse,
             forward_dynamics=forward_dynamics,
             torque_limit=(tuple(efforts) if all(e is not None and e > 0 for e in efforts)
                           else None),
@@ -581,13 +660,15 @@ def load(urdf: Union[str, bytes, pathlib.Path], joints: Optional[Sequence[str]] 
                                                      for v in velocities) else None),
             home=home,
             source=source,
+            inertia_floor=floor,
         )
         file_terms = {"damping": tuple(j.damping for j in chain),
                       "friction": tuple(j.friction for j in chain)}
         return with_joint_terms(
             rigid, armature=armature,
             damping=file_terms["damping"] if damping is None else damping,
-            friction=file_terms["friction"] if friction is None else friction)
+            friction=file_terms["friction"] if friction is None else friction,
+            friction_velocity=friction_velocity)
     except ValueError as exc:
         raise URDFError(str(exc)) from None
 

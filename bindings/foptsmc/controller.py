@@ -8,6 +8,7 @@ import numpy as np
 
 from ._ffi import ffi, lib
 from .arrays import positive_dt, real_scalar, real_vector, show, vector
+from . import friction
 from .errors import InvalidInputError, check_create, raise_for_status
 from .fractional import frac_config_from
 from .laws import Law, laws as laws_table
@@ -118,6 +119,7 @@ def create_c_controller(controller, params, dt: float, fractional: dict | None,
     law = resolve_law(controller)
     params = checked_params(law, params)
     robot = resolve_robot(robot)
+    friction.check(robot, dt)
     cfg = frac_config_from(fractional)
     desc = law.descriptor(robot)
     vec = param_vector(params, robot)

@@ -25,10 +25,13 @@ def _mujoco():
 def write_variant(path, out_dir, *, frictionloss=None, payload: float = 0.0,
                   payload_pos=(0.0, 0.0, 0.0), payload_body: str | None = None,
                   joint_names=None) -> pathlib.Path:
-    """An MJCF like ``path`` with every joint's ``frictionloss`` (N m; a number or one per
-    joint) set and a point-like ``payload`` (kg, inertia 1e-4 kg m^2 about its centre) fixed
-    to ``payload_body`` (default: the last body) at ``payload_pos`` in its frame; written to
-    ``out_dir`` under a name made from the inputs' hash.  ``joint_names``: new names for the
+    """An MJCF like ``path`` with ``frictionloss`` (N m; a number or one per joint) added to
+    every joint's own (the file's friction plus this: a plant with more friction than the
+    file says) and a point-like ``payload`` (kg, inertia 1e-4 kg m^2 about its centre) fixed
+    to ``payload_body`` (default: the last link of the arm's chain, the body of the file's
+    last hinge joint -- not a finger) at ``payload_pos`` in its frame; written to
+    ``out_dir`` under a name made from the inputs' hash.  Mesh and texture paths are made
+    absolute, so the variant compiles wherever it is written.  ``joint_names``: new names for the
     file's joints in their order (e.g. a URDF's names for the same arm, so that the plant
     accepts a controller built from that URDF; the correspondence is the caller's claim).
     Returns the new file's path."""
@@ -43,7 +46,7 @@ def write_variant(path, out_dir, *, frictionloss=None, payload: float = 0.0,
         if not np.all(np.isfinite(f)) or np.any(f < 0):
             raise InvalidInputError(f"frictionloss must be finite and >= 0, got {f.tolist()}")
         for j, v in zip(joints, f):
-            j.frictionloss = float(v)
+            j.frictionloss = float(j.frictionloss) + float(v)
     if joint_names is not None:
         names = list(joint_names)
         if len(names) != len(joints) or not all(isinstance(x, str) and x for x in names):
@@ -60,7 +63,8 @@ def write_variant(path, out_dir, *, frictionloss=None, payload: float = 0.0,
     if payload > 0:
         bodies = [b for b in spec.bodies if b.name != "world"]
         if payload_body is None:
-            parent = bodies[-1]
+            hinges = [j for j in joints if j.type == mujoco.mjtJoint.mjJNT_HINGE]
+            parent = hinges[-1].parent if hinges else bodies[-1]
         else:
             named = [b for b in bodies if b.name == payload_body]
             if not named:
@@ -75,6 +79,10 @@ def write_variant(path, out_dir, *, frictionloss=None, payload: float = 0.0,
         body.ipos = [0.0, 0.0, 0.0]
         body.iquat = [1.0, 0.0, 0.0, 0.0]
         body.explicitinertial = True
+    folder = path.resolve().parent
+    for attr in ("meshdir", "texturedir"):
+        value = getattr(spec, attr, "") or ""
+        setattr(spec, attr, str((folder / value).resolve()) + "/")
     text = spec.to_xml()
     out_dir = pathlib.Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)

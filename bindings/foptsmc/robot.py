@@ -47,6 +47,8 @@ class Robot:
         self.key = key
         self._origin = None           # how to rebuild it: (urdf source, options) or None
         self.mjcf_options = None      # from_mjcf: the file's timestep and integrator
+        # Where each joint's torque limit came from (from_mjcf: joint or actuator), or None
+        self.torque_limit_source = None
         # Whether the plant has uncertainty terms for disturbance_scale to scale: the PUMA's
         # v_u + v_d (Section 4), or a variant's disturbance; URDF arms have none.
         self.has_uncertainty = key == "builtin"
@@ -111,7 +113,8 @@ class Robot:
 
     @classmethod
     def from_urdf(cls, path, joints=None, root=None, tip=None, name=None,
-                  home=None, armature=None, damping=None, friction=None) -> "Robot":
+                  home=None, armature=None, damping=None, friction=None,
+                  friction_velocity="auto", gravcomp=None) -> "Robot":
         """The serial chain of revolute joints of a URDF (file path, or the XML text).
 
         The chain: ``joints`` (names, root to tip), or the movable joints between links
@@ -125,7 +128,12 @@ class Robot:
         Joint terms (in M and h of the law and of the plant; see ``symbolic.robot``): the
         file's ``<dynamics damping friction>``, replaced by ``armature`` (kg m^2),
         ``damping`` (N m s/rad), ``friction`` (N m) where given -- each a number for every
-        joint or one number per joint, >= 0."""
+        joint or one number per joint, >= 0.  ``friction_velocity``: v_s of the friction
+        term f tanh(qd / v_s) (rad/s, one or one per joint); ``"auto"`` (default): per joint,
+        stable at every controller period up to 1 ms (``symbolic.robot``, "Stability of the
+        friction term"; checked at create against the period in use).  ``gravcomp``:
+        ``{link: c}``, a passive force cancelling the share c of the link's weight (MuJoCo's
+        ``gravcomp``; :meth:`from_mjcf` sets it from the file)."""
         _check_urdf_args(path, joints, root, tip, name, home)
         source = cls._source_bytes(path)
         if isinstance(joints, str):
@@ -135,22 +143,25 @@ class Robot:
         terms = _joint_term_options(armature=armature, damping=damping, friction=friction)
         if terms:
             options["joint_terms"] = repr(sorted(terms.items()))
+        extra = _model_options(friction_velocity, gravcomp)
+        options.update({k: repr(v) for k, v in extra.items()})
         key = robot_build.cache_key(source, options)
         if key in _LOADED:  # loaded in this process: no parsing (issue 21)
             return _LOADED[key]
         urdf = _symbolic("urdf")
         try:
             model = urdf.load(path, joints=joints, root=root, tip=tip, name=name, home=home,
-                              **terms)
+                              **terms, **extra)
         except urdf.URDFError as exc:
             raise InvalidInputError(f"URDF: {exc}") from None
         robot = cls._load(model, key)
         robot._origin = (source, options)
+        robot._model_extra = extra
         return robot
 
     @classmethod
     def from_mjcf(cls, path, joints=None, name=None, home=None, armature=None,
-                  damping=None, friction=None) -> "Robot":
+                  damping=None, friction=None, friction_velocity="auto") -> "Robot":
         """The arm of an MJCF (MuJoCo's XML; path or text) as MuJoCo compiles it: body
         frames, inertias, joint axes and ranges, and the joint terms ``armature``,
         ``damping``, ``frictionloss`` (see ``symbolic.mjcf``).  Needs the ``mujoco``
@@ -160,7 +171,10 @@ class Robot:
         ``home``: default the file's keyframe named ``home``; ``armature``, ``damping``,
         ``friction``: replace the file's joint terms (a number or one per joint).
         Generated and compiled like :meth:`from_urdf` (cached); the MJCF's timestep and
-        integrator are in :attr:`mjcf_options`."""
+        integrator are in :attr:`mjcf_options`, with what the model did with the file's
+        other elements (``mjcf_options["arm"]``: joints welded, actuators, where each effort
+        limit came from, :attr:`torque_limit_source`; ``symbolic.mjcf_file``).
+        ``friction_velocity``: as in :meth:`from_urdf`."""
         mjcf = _symbolic("mjcf")
         if not isinstance(path, (bytes, str, pathlib.Path)):
             raise InvalidInputError(f"MJCF must be a path or MJCF XML text, got "
@@ -176,8 +190,13 @@ class Robot:
         urdf = _symbolic("urdf")
         robot = cls.from_urdf(spec["urdf"].encode(), joints=spec["joints"],
                               name=name or urdf._sanitise(spec["name"] or "mjcf"),
-                              home=spec["home"] if home is None else home, **terms)
-        robot.mjcf_options = {"timestep": spec["timestep"], "integrator": spec["integrator"]}
+                              home=spec["home"] if home is None else home,
+                              friction_velocity=friction_velocity,
+                              gravcomp=spec["gravcomp"] or None, **terms)
+        arm = spec["arm"]
+        robot.mjcf_options = {"timestep": spec["timestep"], "integrator": spec["integrator"],
+                              "arm": arm}
+        robot.torque_limit_source = arm.limit_source
         return robot
 
     @classmethod
@@ -259,7 +278,8 @@ class Robot:
             try:
                 base = urdf.load(self._origin[0], joints=o["joints"], root=o["root"],
                                  tip=o["tip"], name=o["name"], home=o["home"],
-                                 payload=spec["payload"])
+                                 payload=spec["payload"],
+                                 **getattr(self, "_model_extra", {}))
             except urdf.URDFError as exc:
                 raise InvalidInputError(f"URDF: {exc}") from None
         else:
@@ -421,6 +441,36 @@ def _joint_term_options(n=None, **terms) -> dict:
         except (ValueError, TypeError) as exc:
             raise InvalidInputError(str(exc)) from None
         out[key] = values[0] if np.ndim(value) == 0 else values
+    return out
+
+
+def _model_options(friction_velocity, gravcomp) -> dict:
+    """``friction_velocity`` ("auto", a positive number or one per joint) and ``gravcomp``
+    ({link: finite fraction} or None) checked, as urdf.load's keywords; InvalidInputError
+    naming the bad one."""
+    out = {}
+    if isinstance(friction_velocity, str):
+        if friction_velocity != "auto":
+            raise InvalidInputError(f"friction_velocity = {friction_velocity!r} must be "
+                                    "'auto' or a positive number (rad/s) per joint")
+    else:
+        values = np.atleast_1d(np.asarray(friction_velocity, dtype=object))
+        try:
+            floats = [float(v) for v in values if not isinstance(v, (bool, str, bytes))]
+        except (TypeError, ValueError, OverflowError):
+            floats = []
+        if len(floats) != values.size or not all(np.isfinite(v) and v > 0 for v in floats):
+            raise InvalidInputError(f"friction_velocity = {friction_velocity!r} must be "
+                                    "'auto' or a positive finite number (rad/s) per joint")
+        friction_velocity = floats[0] if np.ndim(friction_velocity) == 0 else tuple(floats)
+    out["friction_velocity"] = friction_velocity
+    if gravcomp is not None:
+        if not isinstance(gravcomp, dict) or not all(
+                isinstance(k, str) and isinstance(v, (int, float)) and not isinstance(v, bool)
+                and np.isfinite(v) for k, v in gravcomp.items()):
+            raise InvalidInputError(f"gravcomp must map link names to finite fractions, got "
+                                    f"{gravcomp!r}")
+        out["gravcomp"] = {k: float(v) for k, v in sorted(gravcomp.items())}
     return out
 
 
