@@ -377,6 +377,8 @@ def _cmd_run_text(args) -> int:
         mj = res.options["mujoco"]
         print(f"  plant: MuJoCo {mj['version']} ({mj['file']}), integrator {mj['integrator']}, "
               f"timestep {mj['timestep']:g} s ({mj['steps_per_sample']} mj_step per sample)")
+        for note in mj.get("notes", ()):  # what the plant did with the file's elements
+            print(f"    {note}")
     print(f"  {n_run} samples" + (f" ({n_samples} logged)" if n_run != n_samples else "")
           + f", dt = {args.dt:g} s, t_final = {t_final:g} s, wall time {wall:.3f} s")
     print(f"  predefined-time bound T1 + T2 = {t1:.4f} + {t2:.4f} = {bound:.4f} s"
