@@ -52,6 +52,16 @@ GRAVCOMP_XML = """
 """
 
 
+def _full_mass(m, d):
+    """M of MuJoCo (mj_fullM's arguments changed in MuJoCo 4: the range is tested)."""
+    full = np.zeros((m.nv, m.nv))
+    try:
+        mujoco.mj_fullM(m, d, full)
+    except TypeError:
+        mujoco.mj_fullM(m, full, d.qM)
+    return full
+
+
 @pytest.fixture(scope="module")
 def gc_file(tmp_path_factory):
     path = tmp_path_factory.mktemp("gc") / "gc.xml"
@@ -62,8 +72,10 @@ def gc_file(tmp_path_factory):
 def test_the_zoo_has_every_fixed_base_arm_with_its_licence():
     folders = {p.parent for p in ARMS.values()}
     assert len(ARMS) >= 12, sorted(ARMS)
-    for folder in folders:
-        assert (folder / "LICENSE").is_file(), f"{folder.name} has no LICENSE"
+    for folder in folders:  # the upstream text, or a note naming the licence (README)
+        note = folder / "LICENSE-NOTE.md"
+        assert (folder / "LICENSE").is_file() or (
+            note.is_file() and "SPDX-License-Identifier: " in note.read_text()), folder.name
     for name, path in ARMS.items():
         head = path.read_text()[:600]
         assert "Dynamics-only copy of mujoco_menagerie/" in head, name
@@ -131,8 +143,7 @@ def test_gravcomp_is_modelled_as_mujoco_applies_it(gc_file):
         d.qfrc_applied[:] = [*tau, 0.0]
         d.ctrl[:] = 0.0
         mujoco.mj_forward(m, d)
-        full = np.zeros((m.nv, m.nv))
-        mujoco.mj_fullM(m, d, full)
+        full = _full_mass(m, d)
         damping = np.array([0.1 * qd[0], 0.0, 0.0])
         h_mj = d.qfrc_bias[:3] - d.qfrc_gravcomp[:3] + damping
         assert np.abs(d.qfrc_gravcomp[:3]).max() > 0.1  # gravcomp acts here
