@@ -268,7 +268,9 @@ def reproduce(out: str | pathlib.Path = "results/reproduce", t_final: float = 10
     ``engine``: also the independent-engine section (:mod:`foptsmc.real_arms`: Menagerie
     arms x model with / without joint terms x own plant / MuJoCo, ``real_arms.md``; and
     :mod:`foptsmc.unknown_dynamics`: dry friction and a payload no model holds, the laws
-    side by side, TDE's rate and noise limits, ``unknown_dynamics.md``), skipped
+    side by side, TDE's rate and noise limits, ``unknown_dynamics.md``; and
+    :mod:`foptsmc.zoo`: every Menagerie arm file as downloaded, every law, 10 kHz and
+    1 kHz, ``zoo.md``), skipped
     with a message when ``mujoco`` is not installed; ``foptsmc reproduce`` turns it on
     (``--no-engine`` skips it)."""
     out = pathlib.Path(out)
@@ -294,7 +296,8 @@ def reproduce(out: str | pathlib.Path = "results/reproduce", t_final: float = 10
         result["files"] += _practice.write(report, out)
         result["practice"] = report
     if engine:
-        from . import real_arms, unknown_dynamics
+        from . import real_arms, unknown_dynamics, zoo
         result["files"] += real_arms.write(out)
         result["files"] += unknown_dynamics.write(out)
+        result["files"] += zoo.write(out)
     return result
