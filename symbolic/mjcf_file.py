@@ -6,7 +6,9 @@ what the project's model and MuJoCo-as-the-plant do with it.  Both
 ``foptsmc.MujocoPlant`` (the plant) read it from here, so the two treat every element the
 same way:
 
-* **The chain**: hinge joints, root to tip (default: every hinge joint of the file).
+* **The chain**: hinge joints, root to tip (default: the hinges of the arm's serial part,
+  from the world to where the tree first branches into several jointed subtrees, e.g. a
+  gripper's fingers).
 * **Joints outside the chain** (a gripper's finger slides, any other joint): welded at
   their reference position (``qpos0``) in both -- the model locks them (a fixed URDF joint),
   the plant deletes them with ``MjSpec`` (the body then sits at its frame, the same pose).
@@ -256,7 +258,7 @@ def read_arm(mjcf, joints: Optional[Sequence[str]] = None, model=None) -> tuple:
         joint_of_body[b] = j
 
     if joints is None:
-        chain = [names[j] for j in range(m.njnt) if int(m.jnt_type[j]) == hinge]
+        chain = [names[j] for j in _serial_hinges(m, joint_of_body, hinge)]
         if not chain:
             raise MJCFError("the MJCF has no hinge joint")
     else:
@@ -402,6 +404,27 @@ def read_arm(mjcf, joints: Optional[Sequence[str]] = None, model=None) -> tuple:
         limits=tuple(limits), limit_source=tuple(sources), gravcomp=gravcomp,
         timestep=ts, integrator=mujoco.mjtIntegrator(int(m.opt.integrator)).name)
     return m, arm
+
+
+def _serial_hinges(m, joint_of_body: dict, hinge: int) -> list:
+    """The default chain: the hinge joints from the world down the arm's serial part, which
+    ends where the tree branches into more than one jointed subtree (a gripper's fingers)
+    or at the last jointed body.  Joints below the branch, and non-hinge joints on the way,
+    are outside the chain (welded)."""
+    children: dict[int, list[int]] = {}
+    for b in range(1, m.nbody):
+        children.setdefault(int(m.body_parentid[b]), []).append(b)
+    jointed: dict[int, bool] = {}
+    for b in range(m.nbody - 1, -1, -1):  # children come after their parents
+        jointed[b] = b in joint_of_body or any(jointed[c] for c in children.get(b, ()))
+    out, body = [], 0
+    while True:
+        if body in joint_of_body and int(m.jnt_type[joint_of_body[body]]) == hinge:
+            out.append(joint_of_body[body])
+        nxt = [c for c in children.get(body, ()) if jointed[c]]
+        if len(nxt) != 1:
+            return out
+        body = nxt[0]
 
 
 def _carriers(m, in_chain: set) -> list:

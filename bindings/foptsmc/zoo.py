@@ -68,7 +68,15 @@ def run_arm(path, laws=LAWS, rates=RATES, folder=None) -> list[dict]:
     from .mujoco_variant import write_variant
 
     path = pathlib.Path(path)
-    robot = foptsmc.Robot.from_mjcf(path)
+    try:
+        robot = foptsmc.Robot.from_mjcf(path)
+    except foptsmc.InvalidInputError as exc:  # refused, naming the element and the fix
+        return [{"arm": path.stem, "folder": path.parent.name, "dof": None, "law": law,
+                 "rate_hz": round(1 / dt), "limits": None, "welded": [], "servos_off": [],
+                 "gravcomp": None, "error": None, "refused": str(exc),
+                 "max_abs_e_after": None, "held": None, "failed": [],
+                 "peak_command_over_limit": None, "saturated_fraction": None}
+                for law in laws for dt in rates]
     arm = robot.mjcf_options["arm"]
     tmp = tempfile.TemporaryDirectory() if folder is None else None
     out_dir = pathlib.Path(folder if folder is not None else tmp.name)
@@ -83,6 +91,7 @@ def run_arm(path, laws=LAWS, rates=RATES, folder=None) -> list[dict]:
             for dt in rates:
                 start = time.perf_counter()
                 row = {"arm": path.stem, "folder": path.parent.name, "dof": robot.n,
+                       "refused": None,
                        "law": law, "rate_hz": round(1 / dt),
                        "limits": "file" if limit is not None else "none",
                        "welded": list(arm.welded), "servos_off": list(arm.servos_off),
@@ -146,8 +155,10 @@ def _e(v) -> str:
 
 
 def _verdict(r) -> str:
+    if r.get("refused"):
+        return "refused: " + r["refused"].split(": ", 1)[-1][:80]
     if r.get("error"):
-        return "error"
+        return "error: " + r["error"][:80]
     if r["held"] is None:
         return "-"
     return "held" if r["held"] else "not held (" + ", ".join(r["failed"] or ["?"]) + ")"
