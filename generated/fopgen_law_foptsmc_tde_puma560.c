@@ -23,7 +23,7 @@ static const fop_law_param rows[20] = {
     {"boundary_layer", 1, 12, 0.0, 0.0, HUGE_VAL, 1, -1, "", "phi > 0: sat(sigma / phi) for sign(sigma) in rho sign(sigma)"},
     {"error_layer", 1, 13, 0.0, 0.0, HUGE_VAL, 1, -1, "rad", "eps > 0: sat(e / eps) for sign(e), the engine's input"},
     {"m_bar", 3, 14, 0.0, 0.0, HUGE_VAL, 5, -1, "kg m^2", "TDE inertia M_bar (diagonal); 0: m_bar_scale diag(M(q_home))"},
-    {"m_bar_scale", 1, 17, 0.25, 0.0, HUGE_VAL, 0, -1, "", "M_bar = m_bar_scale diag(M(q_home)) where m_bar = 0"},
+    {"m_bar_scale", 1, 17, 0.0, 0.0, HUGE_VAL, 1, -1, "", "M_bar = m_bar_scale diag(M(q_home)) where m_bar = 0; 0: Python passes foptsmc.mbar.default_mbar, C takes 0.25"},
     {"accel_filter", 1, 18, 0.0, 0.0, HUGE_VAL, 1, -1, "s", "time constant of the low-pass on qdd_hat (0: none)"},
     {"tau_max", 3, 19, 0.0, 0.0, HUGE_VAL, 21, -1, "N m", "bounded reaching: |tau| <= tau_max by scaling the reaching terms (0: off)"},
     {"v_max", 3, 22, 0.0, 0.0, HUGE_VAL, 21, -1, "rad/s", "speed protection: acceleration clamped to keep |qd| <= v_max (0: off)"},
@@ -32,7 +32,7 @@ static const fop_law_param rows[20] = {
 
 static const fop_law_desc desc = {
     2, 3, "foptsmc_tde", "FoPtSMC with time-delay estimation (no model at run time)",
-    "11fb6957d273ee63", "5a4843be50cb7e59", "3.8.2",
+    "11fb6957d273ee63", "545c4657e2c6ca8b", "3.8.2",
     20, rows, 26,
     3, 7, 3,
     12, 0.0, "tau(k-1), qd(k-1), filtered qdd_hat, started", 12,

@@ -920,6 +920,12 @@ static int casadi_f2(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a02=(!a02);
   a03=5.2738485235270294e-01;
   a04=arg[8]? arg[8][21] : 0;
+  a05=(a00<a04);
+  a04=(a05?a04:0);
+  a05=(!a05);
+  a06=2.5000000000000000e-01;
+  a05=(a05?a06:0);
+  a04=(a04+a05);
   a03=(a03*a04);
   a02=(a02?a03:0);
   a01=(a01+a02);
@@ -2105,6 +2111,12 @@ static int casadi_f3(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a02=(!a02);
   a03=5.2738485235270294e-01;
   a04=arg[8]? arg[8][21] : 0;
+  a05=(a00<a04);
+  a04=(a05?a04:0);
+  a05=(!a05);
+  a06=2.5000000000000000e-01;
+  a05=(a05?a06:0);
+  a04=(a04+a05);
   a03=(a03*a04);
   a02=(a02?a03:0);
   a01=(a01+a02);

@@ -23,7 +23,7 @@ static const fop_law_param rows[20] = {
     {"boundary_layer", 1, 12, 0.0, 0.0, HUGE_VAL, 1, -1, "", "phi > 0: sat(sigma / phi) for sign(sigma) in rho sign(sigma)"},
     {"error_layer", 1, 13, 0.0, 0.0, HUGE_VAL, 1, -1, "rad", "eps > 0: sat(e / eps) for sign(e), the engine's input"},
     {"m_bar", 7, 14, 0.0, 0.0, HUGE_VAL, 5, -1, "kg m^2", "TDE inertia M_bar (diagonal); 0: m_bar_scale diag(M(q_home))"},
-    {"m_bar_scale", 1, 21, 0.25, 0.0, HUGE_VAL, 0, -1, "", "M_bar = m_bar_scale diag(M(q_home)) where m_bar = 0"},
+    {"m_bar_scale", 1, 21, 0.0, 0.0, HUGE_VAL, 1, -1, "", "M_bar = m_bar_scale diag(M(q_home)) where m_bar = 0; 0: Python passes foptsmc.mbar.default_mbar, C takes 0.25"},
     {"accel_filter", 1, 22, 0.0, 0.0, HUGE_VAL, 1, -1, "s", "time constant of the low-pass on qdd_hat (0: none)"},
     {"tau_max", 7, 23, 0.0, 0.0, HUGE_VAL, 21, -1, "N m", "bounded reaching: |tau| <= tau_max by scaling the reaching terms (0: off)"},
     {"v_max", 7, 30, 0.0, 0.0, HUGE_VAL, 21, -1, "rad/s", "speed protection: acceleration clamped to keep |qd| <= v_max (0: off)"},
@@ -32,7 +32,7 @@ static const fop_law_param rows[20] = {
 
 static const fop_law_desc desc = {
     2, 7, "foptsmc_tde", "FoPtSMC with time-delay estimation (no model at run time)",
-    "d62183c43090bcae", "6d51a00e409810f4", "3.8.2",
+    "d62183c43090bcae", "52f24934998bd751", "3.8.2",
     20, rows, 38,
     7, 7, 3,
     28, 0.0, "tau(k-1), qd(k-1), filtered qdd_hat, started", 28,

@@ -106,10 +106,19 @@ def checked_params(controller, params):
 
 
 def param_vector(params, robot) -> list[float]:
-    """The law's parameter vector of a parameter object for ``robot``."""
+    """The law's parameter vector of a parameter object for ``robot``; for a TDE law given
+    no M_bar (``m_bar`` and ``m_bar_scale`` 0), with the per-joint default of
+    :func:`foptsmc.mbar.default_mbar` in its ``m_bar`` row."""
+    return param_vector_and_mbar(params, robot)[0]
+
+
+def param_vector_and_mbar(params, robot):
+    """(vector, :class:`foptsmc.mbar.MbarDefault` or None): :func:`param_vector` and the
+    default M_bar it filled in, if any."""
     if isinstance(params, (LawParams, TableParams)):
-        return params.vector(robot)
-    return [float(v) for v in params.law_vector()]
+        from . import mbar
+        return mbar.fill_default(params.law, params.vector(robot), robot)
+    return [float(v) for v in params.law_vector()], None
 
 
 def create_c_controller(controller, params, dt: float, fractional: dict | None,
@@ -128,6 +137,12 @@ def create_c_controller(controller, params, dt: float, fractional: dict | None,
                                            len(vec), dt, cfg, out))
     # The destructor holds the Law (and so its compiled descriptor) while the controller lives.
     return ffi.gc(out[0], lambda p, _law=law: lib.fop_controller_destroy(p)), params
+
+
+def default_mbar_used(params, robot):
+    """The :class:`foptsmc.mbar.MbarDefault` that a controller of ``params`` (a checked
+    parameter object) on ``robot`` uses, or None (no TDE law, or M_bar given)."""
+    return param_vector_and_mbar(params, robot)[1]
 
 
 class Controller:
@@ -154,6 +169,8 @@ class Controller:
         n = self.robot.n
         self._ptr, self.params = create_c_controller(self.law, params, self.dt, fractional,
                                                      self.robot)
+        #: The default M_bar of a TDE law given none (foptsmc.mbar.MbarDefault), else None.
+        self.m_bar_default = default_mbar_used(self.params, self.robot)
         if trajectory is not None and not isinstance(trajectory, Trajectory):
             raise InvalidInputError(f"trajectory must be a foptsmc.Trajectory, got "
                                     f"{type(trajectory).__name__}")
@@ -283,10 +300,11 @@ class Controller:
                 new = self.params.replace(**changes)
             else:  # a typed class: unknown names are refused by checked_params
                 new = checked_params(self.law, {**dataclasses.asdict(self.params), **changes})
-        vec = param_vector(new, self.robot)
+        vec, default = param_vector_and_mbar(new, self.robot)
         check_create(lib.fop_controller_set_params(self._ptr, ffi.new("double[]", vec),
                                                    len(vec)))
         self.params = new
+        self.m_bar_default = default
 
     @property
     def state(self) -> np.ndarray:

@@ -281,6 +281,7 @@ def simulate(controller: str = "foptsmc", backend: str = "c", t_final: float = U
     options = sc.options()
     if backend == "c":
         ptr, params = create_c_controller(controller, params, dt, fractional, robot)
+        _note_default_mbar(options, params, robot)
         out = {name: np.zeros((n, nq)) for name in LOGGED}
         t = np.zeros(n)
         cfg, keep = sc.c_config()
@@ -308,6 +309,7 @@ def simulate(controller: str = "foptsmc", backend: str = "c", t_final: float = U
         from . import reference  # the oracle: loads CasADi
 
         params = checked_params(controller, params)
+        _note_default_mbar(options, params, robot)
         if _is_mujoco(plant_robot):
             raise InvalidInputError("a MujocoPlant runs in C only (backend='c')")
         if fractional:
@@ -339,6 +341,15 @@ def simulate(controller: str = "foptsmc", backend: str = "c", t_final: float = U
                             plant=plant_robot.name, options=options, guarantee=verdict,
                             guarantee_reason=_guarantee.reason_none(controller),
                             loop_options=sc.loop, **{k: out[k] for k in LOGGED})
+
+
+def _note_default_mbar(options: dict, params, robot) -> None:
+    """options["m_bar"]: the default M_bar a TDE law given none used, and why."""
+    from .controller import default_mbar_used
+
+    used = default_mbar_used(params, robot)
+    if used is not None:
+        options["m_bar"] = used.to_dict()
 
 
 @dataclasses.dataclass

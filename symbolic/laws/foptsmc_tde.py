@@ -7,10 +7,17 @@ replaced by
 
 (time-delay control: Youcef-Toumi & Ito 1990, Hsia & Gao 1990; with sliding modes: Jin,
 Lee, Chang & Choi, IEEE TIE 55(1) 2008; Baek, Jin & Han, IEEE TIE 63(6) 2016).  M_bar is a
-constant diagonal (``m_bar``, one per joint; 0: ``m_bar_scale`` diag(M(q_home)) of the
-controller's model): choose it with :func:`foptsmc.mbar.admissible_mbar`, which checks the
-TDE condition ||I - M(q)^-1 M_bar|| < 1 over a box.  The law evaluates no M(q) and no
-h(q, qd) at run time.
+constant diagonal, chosen from a nominal model (the controller's) before the run; the law
+evaluates no M(q) and no h(q, qd) at run time.  Which M_bar:
+
+* ``m_bar`` > 0 (one per joint): that one;
+* else ``m_bar_scale`` = K > 0: K diag(M(q_home)) of the controller's model;
+* else (both 0, the defaults): in Python, the per-joint M_bar = diag(k_i d_i) of
+  :func:`foptsmc.mbar.default_mbar` -- the diagonal with the best worst-case contraction
+  of the TDE condition 0 < M_bar < 2 M(q) over the model's position limits (eq. W of
+  :mod:`foptsmc.mbar`) -- computed at create and passed as ``m_bar``; a C program that
+  passes both 0 gets FALLBACK_SCALE diag(M(q_home)) (0.25, the first default: not admissible
+  on every arm; print the per-joint one with ``foptsmc mbar``).
 
 qdd_hat(k-1) is the mean acceleration over the last period, the one tau(k-1) produced under
 the zero-order hold, so H_hat(k) is H over the last period; tau(k-1) is the torque the
@@ -40,7 +47,9 @@ INF = math.inf
 TDE_PARAMS = (
     Param("m_bar", 0.0, 0.0, INF, lo_closed=True, per_joint=True, unit="kg m^2",
           doc="TDE inertia M_bar (diagonal); 0: m_bar_scale diag(M(q_home))"),
-    Param("m_bar_scale", 0.25, 0.0, INF, doc="M_bar = m_bar_scale diag(M(q_home)) where m_bar = 0"),
+    Param("m_bar_scale", 0.0, 0.0, INF, lo_closed=True,
+          doc="M_bar = m_bar_scale diag(M(q_home)) where m_bar = 0; 0: Python passes "
+              "foptsmc.mbar.default_mbar, C takes 0.25"),
     Param("accel_filter", 0.0, 0.0, INF, lo_closed=True, unit="s",
           doc="time constant of the low-pass on qdd_hat (0: none)"),
 )
@@ -62,9 +71,16 @@ def home_inertia(robot) -> ca.DM:
     return ca.diag(mass(ca.DM(list(robot.home_pose()))))
 
 
+#: M_bar = FALLBACK_SCALE diag(M(q_home)) where m_bar = 0 and m_bar_scale = 0 (a C caller's
+#: defaults; Python callers get foptsmc.mbar.default_mbar instead).
+FALLBACK_SCALE = 0.25
+
+
 def m_bar(i):
-    """The M_bar diagonal: m_bar where given (> 0), else m_bar_scale diag(M(q_home))."""
-    return ca.if_else(i.k["m_bar"] > 0, i.k["m_bar"], i.k["m_bar_scale"] * home_inertia(i.robot))
+    """The M_bar diagonal: m_bar where given (> 0), else m_bar_scale diag(M(q_home)), else
+    FALLBACK_SCALE diag(M(q_home))."""
+    scale = ca.if_else(i.k["m_bar_scale"] > 0, i.k["m_bar_scale"], FALLBACK_SCALE)
+    return ca.if_else(i.k["m_bar"] > 0, i.k["m_bar"], scale * home_inertia(i.robot))
 
 
 def history(i):
