@@ -332,6 +332,7 @@ def _cmd_run_text(args) -> int:
         raise CLIError("--boundary-layer and --error-layer apply to --controller foptsmc")
     if args.controller == "foptsmc" and law_params:
         params = params.replace(**law_params)
+    _mbar_option(args, law_obj, law_params, robot)
     t1, t2 = foptsmc.predefined_time_bound(params, n=robot.n)
     bound = t1 + t2
     t_final = args.t_final
@@ -401,6 +402,7 @@ def _cmd_run_text(args) -> int:
         "settling_time": settle,
         "max_abs_error_after_bound": float(e_after) if res.t[-1] >= bound else None,
         "peak_abs_tau": [float(v) for v in peak]}
+    _print_mbar(args, res, law_obj, law_params)
     if res.t[-1] >= bound:
         print(f"  max |e| for t >= T1 + T2: {e_after:.3e} rad")
     else:
@@ -452,6 +454,108 @@ def _cmd_run_text(args) -> int:
             print("  the predefined-time guarantee did not hold (exit status 1)")
             return 1
     return 0
+
+
+def _mbar_option(args, law, law_params: dict, robot) -> None:
+    """--mbar auto | scale:K | v1,v2,...: the TDE inertia M_bar, into ``law_params``."""
+    text = getattr(args, "mbar", None)
+    if text is None:
+        return
+    rows = {r.name for r in law.table(robot)} if law.is_builtin or hasattr(law, "table") \
+        else set()
+    if not {"m_bar", "m_bar_scale"} <= rows:
+        raise CLIError(f"--mbar: law {law.name} has no M_bar (foptsmc_tde has)")
+    if {"m_bar", "m_bar_scale"} & set(law_params):
+        raise CLIError("--mbar: not with --param m_bar / m_bar_scale")
+    if text == "auto":  # the default: foptsmc.mbar.default_mbar at create
+        law_params.update(m_bar=0.0, m_bar_scale=0.0)
+        return
+    try:
+        if text.startswith("about:"):  # per joint over home +- R instead of the limits
+            r = float(text[len("about:"):])
+            if not (np.isfinite(r) and r > 0):
+                raise ValueError
+            from . import mbar
+            home = np.asarray(robot.home, float)
+            law_params["m_bar"] = mbar.default_mbar(robot, box=(home - r, home + r)) \
+                .m_bar.tolist()
+            args.mbar_why = (f"--mbar about:{r:g}: per joint, foptsmc.mbar.default_mbar over "
+                             f"home +- {r:g} rad")
+            return
+        if text.startswith("scale:"):
+            k = float(text[len("scale:"):])
+            if not (np.isfinite(k) and k > 0):
+                raise ValueError
+            law_params["m_bar_scale"] = k
+            return
+        values = [float(v) for v in text.split(",")]
+    except ValueError:
+        raise CLIError(f"--mbar {text!r}: give auto, about:R (R > 0 rad), scale:K (K > 0: "
+                       f"K diag(M(home))) or "
+                       f"{robot.n} positive numbers v1,...,v{robot.n} (kg m^2)") from None
+    if len(values) != robot.n or not all(np.isfinite(v) and v > 0 for v in values):
+        raise CLIError(f"--mbar {text!r}: give {robot.n} positive, finite numbers (one per "
+                       f"joint of {robot.name}, kg m^2), auto, about:R or scale:K")
+    law_params["m_bar"] = values
+
+
+def _print_mbar(args, res, law, law_params: dict) -> None:
+    """The M_bar a TDE run used, and why (also into ``args.summary["m_bar"]``)."""
+    used = res.options.get("m_bar")
+    if used is not None:
+        line = "M_bar = [" + ", ".join(f"{v:.4g}" for v in used["m_bar"]) + "] (" + \
+            used["why"] + ")"
+        args.summary["m_bar"] = {"m_bar": used["m_bar"], "why": used["why"]}
+    elif "m_bar" in law_params and law_params["m_bar"] != 0.0:
+        why = getattr(args, "mbar_why", "given")
+        line = "M_bar = [" + ", ".join(f"{v:.4g}" for v in np.atleast_1d(
+            law_params["m_bar"])) + f"] ({why})"
+        args.summary["m_bar"] = {"m_bar": law_params["m_bar"], "why": why}
+    elif law_params.get("m_bar_scale"):
+        k = law_params["m_bar_scale"]
+        line = f"M_bar = {k:g} diag(M(q_home)) (given: m_bar_scale)"
+        args.summary["m_bar"] = {"m_bar_scale": k, "why": "given: m_bar_scale"}
+    else:
+        return
+    print("  " + line)
+
+
+def _cmd_mbar(args) -> int:
+    """``foptsmc mbar``: the TDE inertia M_bar for an arm, per joint and as one k."""
+    from . import mbar
+
+    if args.mjcf is not None:
+        import foptsmc
+        if args.urdf is not None or args.robot is not None:
+            raise CLIError("give one of --urdf, --robot, --mjcf")
+        if not pathlib.Path(args.mjcf).is_file():
+            raise CLIError(f"MJCF file {args.mjcf!r} does not exist")
+        robot = foptsmc.Robot.from_mjcf(pathlib.Path(args.mjcf), joints=args.joints,
+                                        name=args.name)
+    else:
+        robot = _robot(args)
+    box = None
+    if args.about is not None:
+        home = np.asarray(robot.home, float)
+        box = (home - args.about, home + args.about)
+    rep = mbar.admissible_mbar(robot, box=box, samples=args.samples, seed=args.seed)
+    if args.json:
+        print(json.dumps(rep.to_dict()))
+    else:
+        where = (f"home +- {args.about:g}" if box is not None
+                 else "the position limits (one turn about home where none)")
+        print(f"box: {where}")
+        print(rep.summary())
+        if box is None and args.samples == mbar.DEFAULT_SAMPLES \
+                and args.seed == mbar.DEFAULT_SEED:
+            print("  (the per-joint M_bar above is foptsmc_tde's default in Python, "
+                  "foptsmc.mbar.default_mbar)")
+    if args.c:
+        pj = rep.per_joint
+        print(f"double m_bar[{robot.n}] = {{" + ", ".join(f"{v!r}" for v in
+                                                      pj.m_bar.tolist()) + "};  "
+              f"/* foptsmc mbar, {robot.name}: the foptsmc_tde row m_bar */")
+    return 0 if rep.per_joint.admissible else 3
 
 
 def _torque_limit(values, robot, keep_robot: bool = False):
@@ -844,7 +948,27 @@ def main(argv: list[str] | None = None) -> int:
                    help="start the reference where the arm is (e(0) = 0) and blend into "
                         "the task trajectory over SECONDS (quintic, Trajectory."
                         "smooth_start); default off: the paper's start, 0.2 rad off")
+    r.add_argument("--mbar", metavar="auto|scale:K|V1,...",
+                   help="foptsmc_tde's inertia M_bar: auto (the default: per joint, "
+                        "foptsmc.mbar.default_mbar from the model over its position limits), "
+                        "about:R (the same over home +- R rad), scale:K (K diag(M(home))) "
+                        "or one value per joint (kg m^2); `foptsmc mbar` prints it")
     r.set_defaults(func=_cmd_run)
+    mb = sub.add_parser("mbar", help="the TDE inertia M_bar of an arm: per joint (the "
+                                     "foptsmc_tde default) and one k, with their "
+                                     "worst-case contraction (exit status 3: none is "
+                                     "admissible)")
+    _add_robot_args(mb, "puma560")
+    mb.add_argument("--mjcf", metavar="FILE", help="the model from an MJCF (Robot.from_mjcf)")
+    mb.add_argument("--about", type=positive_float, default=None, metavar="RAD",
+                    help="the box home +- RAD (default: the position limits)")
+    mb.add_argument("--samples", type=positive_int, default=2000,
+                    help="random positions besides the centre and corners (default 2000)")
+    mb.add_argument("--seed", type=nonnegative_int, default=0, help="their seed (default 0)")
+    mb.add_argument("--json", action="store_true", help="print the report as JSON")
+    mb.add_argument("--c", action="store_true",
+                    help="also print the per-joint M_bar as a C initializer (the m_bar row)")
+    mb.set_defaults(func=_cmd_mbar)
     lw = sub.add_parser("laws", help="list the built-in control laws and their parameters")
     lw.set_defaults(func=_cmd_laws)
     bg = sub.add_parser("budget", help="gains for a torque budget: shortest predefined time "
