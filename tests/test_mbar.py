@@ -1,7 +1,11 @@
-"""The TDE inertia check (issue 20, item 1): foptsmc.mbar.admissible_mbar."""
+"""The TDE inertia check (issue 20, item 1): foptsmc.mbar.admissible_mbar; per joint and the
+TDE law's default (issue 27, item 4); its input checks (issue 31)."""
+import json
+
 import numpy as np
 import pytest
 
+import foptsmc
 from foptsmc import Robot, mbar
 from foptsmc.errors import InvalidInputError
 
@@ -64,3 +68,155 @@ def test_deterministic_and_default_diagonal_is_home_inertia():
 def test_bad_input_is_refused(kwargs, match):
     with pytest.raises(InvalidInputError, match=match):
         mbar.admissible_mbar("puma560", **kwargs)
+
+
+# --- Per joint (issue 27, item 4) and the TDE law's default ----------------------------
+
+def _stack(robot, lo, hi, samples, seed):
+    qs = mbar._positions(np.asarray(lo, float), np.asarray(hi, float), samples, seed)
+    return qs, np.linalg.inv(np.array([robot.mass_matrix(q) for q in qs]))
+
+
+def _worst_rho(p, m):
+    """max over the stack of rho(I - M^-1 diag(m)), from the eigenvalues of M^-1 diag(m)."""
+    lam = np.linalg.eigvals(p @ np.diag(m)).real
+    return float(np.max(np.abs(1 - lam)))
+
+
+@pytest.fixture(scope="module")
+def xarm7():
+    return Robot.builtin("xarm7")
+
+
+def test_per_joint_beats_one_k_on_a_light_wristed_arm_and_is_certified(xarm7):
+    home = np.array(xarm7.home)
+    box = (home - 0.5, home + 0.5)
+    rep = mbar.admissible_mbar(xarm7, box=box, samples=300, seed=2)
+    pj = rep.per_joint
+    # Against an independent evaluation (general eigenvalues of M^-1 M_bar) on the same set.
+    _, p = _stack(xarm7, *box, 300, 2)
+    assert _worst_rho(p, pj.m_bar) == pytest.approx(pj.contraction, abs=1e-9)
+    assert _worst_rho(p, rep.m_bar) == pytest.approx(rep.recommended[1], abs=1e-9)
+    assert pj.admissible and pj.contraction < rep.recommended[1]
+    assert pj.contraction <= pj.jacobi[1] + 1e-12
+    # The certificate: no diagonal M_bar does better on the samples than lower_bound, and
+    # the found one is within the ellipsoid method's tolerance of it.
+    assert pj.lower_bound <= pj.contraction <= pj.lower_bound + 1e-5
+    # ... which random diagonals (each at its best scale, W1) confirm.
+    rng = np.random.default_rng(5)
+    for _ in range(200):
+        m = pj.m_bar * np.exp(rng.normal(0.0, 0.3, xarm7.n))
+        m_scaled, f = mbar._scaled(p, m)
+        assert f >= pj.lower_bound - 1e-9
+    # The light wrist joints keep a larger share of their inertia than one k gives them.
+    assert np.max(pj.k) > 5 * rep.recommended[0]
+
+
+def test_per_joint_holds_on_positions_the_search_did_not_see():
+    robot = Robot.puma560()
+    box = ([-0.5] * 3, [0.5] * 3)
+    pj = mbar.admissible_mbar(robot, box=box, samples=200, seed=4).per_joint
+    qs, p = _stack(robot, *box, 500, 123)
+    assert _worst_rho(p, pj.m_bar) < 1
+    # 0 < M_bar < 2 M(q) in the matrix order, directly.
+    for q in qs[:100]:
+        mq = robot.mass_matrix(q)
+        assert np.linalg.eigvalsh(2 * mq - np.diag(pj.m_bar))[0] > 0
+    assert pj.norm2 == pytest.approx(max(np.linalg.norm(np.eye(3) - pi @ np.diag(pj.m_bar), 2)
+                                         for pi in _stack(robot, *box, 200, 4)[1]), rel=1e-12)
+
+
+def test_default_mbar_is_deterministic_bit_for_bit_and_is_what_the_law_uses():
+    robot = Robot.ur5()
+    a = mbar.default_mbar(robot)
+    mbar._DEFAULTS.clear()
+    b = mbar.default_mbar(robot)
+    assert a is not b and a.m_bar.tobytes() == b.m_bar.tobytes()
+    assert a.box == mbar.admissible_mbar(robot, samples=10).box  # the position limits
+    full = mbar.admissible_mbar(robot, per_joint=True)
+    assert full.per_joint.m_bar.tobytes() == a.m_bar.tobytes()
+    ctl = foptsmc.Controller(law="foptsmc_tde", robot=robot)
+    assert ctl.m_bar_default is not None
+    assert ctl.m_bar_default.m_bar.tobytes() == a.m_bar.tobytes()
+    # The same run as passing it explicitly; the run says what it used and why.
+    kw = dict(controller="foptsmc_tde", robot=robot, t_final=0.05)
+    auto = foptsmc.simulate(**kw)
+    given = foptsmc.simulate(params={"m_bar": a.m_bar.tolist()}, **kw)
+    assert np.array_equal(auto.tau, given.tau)
+    assert auto.options["m_bar"]["m_bar"] == a.m_bar.tolist()
+    assert "default_mbar" in auto.options["m_bar"]["why"]
+    assert "m_bar" not in given.options  # an explicit M_bar is the user's, not reported
+    # m_bar_scale given: the old family, no default.
+    scaled = foptsmc.Controller(law="foptsmc_tde", robot=robot, params={"m_bar_scale": 0.25})
+    assert scaled.m_bar_default is None
+
+
+def test_c_callers_passing_zeros_get_the_first_default():
+    """In C (no Python fill), m_bar = 0 and m_bar_scale = 0 is 0.25 diag(M(q_home))."""
+    from foptsmc._ffi import ffi, lib
+
+    robot = Robot.panda()
+    law = foptsmc.Law.builtin("foptsmc_tde")
+    raw = law.vector(robot, {})  # the table's defaults: m_bar = 0, m_bar_scale = 0
+    out = ffi.new("fop_controller **")
+    assert lib.fop_controller_create(robot._ptr, law.descriptor(robot),
+                                     ffi.new("double[]", raw), len(raw), 1e-4, ffi.NULL,
+                                     out) == lib.FOP_OK
+    ref = foptsmc.Controller(law="foptsmc_tde", robot=robot, params={"m_bar_scale": 0.25})
+    q_des, qd_des, qdd_des = robot.default_trajectory().evaluate(0.0)
+    q = q_des - 0.1
+    tau_c, sig = np.zeros(robot.n), np.zeros(robot.n)
+    bufs = [np.ascontiguousarray(v, float) for v in (q, np.zeros(robot.n), q_des, qd_des,
+                                                     qdd_des)]
+    for _ in range(3):  # the second step onwards uses M_bar (H_hat)
+        assert lib.fop_controller_step(out[0], *(ffi.from_buffer("double[]", b) for b in bufs),
+                                       ffi.from_buffer("double[]", tau_c),
+                                       ffi.from_buffer("double[]", sig)) == lib.FOP_OK
+        tau_r = ref.step(0.0, *bufs)
+        bufs[1] = bufs[1] + 1e-3
+        assert np.array_equal(tau_c, tau_r)
+    lib.fop_controller_destroy(out[0])
+
+
+@pytest.mark.parametrize("kwargs, match", [
+    ({"box": ([0, 0], [1, 1])}, r"box lower must hold one number or 3 \(one per joint"),
+    ({"box": ([0, 0, 0], [1, 1, 1, 1])}, r"box upper must hold one number or 3"),
+    ({"d": [1.0, 2.0]}, r"d must hold one number or 3"),
+    ({"box": ([-1e300] * 3, [1e300] * 3)}, r"too large.*within \+-10000"),
+    ({"box": (-2e4, 0.0)}, "too large"),
+])
+def test_issue_31_boxes_of_the_wrong_length_or_size(kwargs, match):
+    with pytest.raises(InvalidInputError, match=match):
+        mbar.admissible_mbar("puma560", samples=5, **kwargs)
+    if "box" in kwargs:
+        with pytest.raises(InvalidInputError, match=match):
+            mbar.default_mbar("puma560", box=kwargs["box"])
+
+
+def test_cli_mbar_and_run_option(capsys):
+    from foptsmc.cli import main
+
+    assert main(["mbar", "--robot", "panda", "--json", "--samples", "50"]) == 0
+    rep = json.loads(capsys.readouterr().out)
+    assert len(rep["per_joint"]["k"]) == 7 and rep["per_joint"]["contraction"] < 1
+    assert main(["mbar", "--robot", "panda", "--c"]) == 0
+    text = capsys.readouterr().out
+    assert "double m_bar[7] = {" in text and "per joint (recommended" in text
+    line = [ln for ln in text.splitlines() if ln.startswith("double m_bar")][0]
+    values = [float(v) for v in line.split("{")[1].split("}")[0].split(",")]
+    assert values == mbar.default_mbar("panda").m_bar.tolist()
+    base = ["run", "--robot", "ur5", "--law", "foptsmc_tde", "--t-final", "0.02",
+            "--bench-cycles", "0", "--json"]
+    assert main(base) == 0
+    auto = json.loads(capsys.readouterr().out)["m_bar"]
+    assert auto["m_bar"] == mbar.default_mbar("ur5").m_bar.tolist()
+    assert main(base + ["--mbar", "scale:0.3"]) == 0
+    assert json.loads(capsys.readouterr().out)["m_bar"]["m_bar_scale"] == 0.3
+    half = (0.5 * mbar.default_mbar("ur5").m_bar).tolist()
+    assert main(base + ["--mbar", ",".join(repr(v) for v in half)]) == 0
+    assert json.loads(capsys.readouterr().out)["m_bar"]["m_bar"] == half
+    assert main(base + ["--mbar", "1,2"]) == 2
+    assert "give 6 positive" in capsys.readouterr().err
+    assert main(base + ["--mbar", "auto", "--param", "m_bar_scale=0.2"]) == 2
+    assert main(["run", "--t-final", "0.01", "--bench-cycles", "0", "--mbar", "auto"]) == 2
+    assert "no M_bar" in capsys.readouterr().err

@@ -11,8 +11,10 @@ estimation error contracts from one sample to the next when
     || I - M(q)^-1 M_bar || < 1                                                      (TDE)
 
 over the states the arm visits (the standard sufficient condition).  M_bar is a constant
-diagonal; this module searches the family M_bar = k D (D: a diagonal the user gives, by
-default diag(M(q_home)) of the controller's model) over a box of positions and reports:
+diagonal, chosen from a nominal model before the run (TDE itself uses no model at run
+time).  This module searches M_bar per joint (below, "Per joint"), and the family
+M_bar = k D (D: a diagonal the user gives, by default diag(M(q_home)) of the controller's
+model), over a box of positions, and reports:
 
 * ``spectral``: the k for which (TDE) holds in the induced 2-norm at every sampled q (an
   interval, since q -> ||I - k B(q)|| is convex in k; it can be empty when M(q) is far from
@@ -23,8 +25,9 @@ default diag(M(q_home)) of the controller's model) over a box of positions and r
   (0, 2 / lam_max) and k = 2 / (lam_min + lam_max) minimises the worst case, at
   (lam_max - lam_min) / (lam_max + lam_min) < 1.  The 2-norm condition implies it (the
   spectral radius bounds the norm from below), so its upper end bounds both;
-* ``recommended``: the weighted optimum -- the M_bar to use, with the worst-case
-  contraction factor it gives, and whether the 2-norm condition holds there too.  Why the
+* ``recommended``: the weighted optimum of the single k (kept from the first version; the
+  per-joint M_bar below does at least as well) with the worst-case contraction factor it
+  gives, and whether the 2-norm condition holds there too.  Why the
   weighted one: for a frozen M the estimation error obeys e(k) = (I - M^-1 M_bar) e(k-1) +
   ..., which contracts when the spectral radius of I - M^-1 M_bar is below 1, and that
   radius is the weighted norm; the 2-norm is a stricter, uniform bound (often empty for
@@ -33,8 +36,49 @@ default diag(M(q_home)) of the controller's model) over a box of positions and r
   weighted optimum over home +- 0.5 rad settled to 2e-6 rad, diag(M(home)) (k = 1)
   saturated and missed by 0.18 rad.
 
+Per joint (the recommendation, and ``foptsmc_tde``'s default: :func:`default_mbar`).  One k
+keeps the ratios m_i / m_j of diag(M(home)); on an arm with light wrist joints the joint
+whose inertia varies most then forces a tiny k on every joint (Kinova Gen3 k = 0.013, xArm7
+0.021).  :func:`per_joint_mbar` searches every diagonal M_bar = diag(m) = diag(k_i d_i):
+
+    rho(q; m) = ||I - M(q)^-1/2 diag(m) M(q)^-1/2||_2 = max_i |1 - lambda_i(S(q; m))|,     (W)
+    S(q; m) = diag(m)^1/2 M(q)^-1 diag(m)^1/2   (the eigenvalues of M(q)^-1 diag(m)),
+
+    best scale along m: c = 2 / (Lambda_min + Lambda_max), rho = (Lambda_max - Lambda_min)
+    / (Lambda_max + Lambda_min), Lambda_max / min = max / min over q of lambda(S(q; m)),   (W1)
+
+    minimise F(m) = max(Lambda_max(m) - 1, 1 - Lambda_min(m)) over m > 0                    (W2)
+
+(min F = min over m of the worst-case rho, by W1).  F is convex: lambda_max(S(q; m)) =
+lambda_max(M^-1/2 diag(m) M^-1/2) is the largest eigenvalue of a matrix affine in m, hence
+convex, lambda_min concave, and a maximum of convex functions is convex (W2 is the LMI
+(1 - t) M(q) <= diag(m) <= (1 + t) M(q) for every q, minimise t).  No SDP solver is needed:
+there are only n unknowns and a subgradient is at hand,
+
+    d lambda / d m_i = lambda v_i^2 / m_i   for an eigenpair (lambda, v) of S, |v| = 1,       (W3)
+
+so the central-cut ellipsoid method (Shor 1977, Yudin & Nemirovski 1976; Boyd, EE364b
+"Ellipsoid method" notes) solves it: start from the ellipsoid around the box
+0 < m_i < 2 min_q M_ii(q), which holds every admissible diagonal (0 < M_bar < 2 M implies
+m_i < 2 M_ii(q)); cut with the subgradient at the centre, or with the box face where the
+centre is outside; stop when the best F minus the lower bound
+
+    F(m*) >= F(c) - sqrt(g^T P g)   (m* in the ellipsoid {x: (x - c)^T P^-1 (x - c) <= 1})    (W4)
+
+is below 1e-6, so the reported contraction is certified optimal over diagonal M_bar on the
+samples (``PerJointMbar.lower_bound``).  Each step uses a working set of positions (the
+extreme ones at the start), grown by the worst sample of the whole set until the working
+set's optimum holds on every sample (the exchange method of semi-infinite programming).
+The start, reported too, is the Jacobi scaling m_i = 1 / mean_q (M(q)^-1)_ii, scaled by W1:
+for one matrix it is within a factor n of the best diagonal scaling in condition number
+(van der Sluis, Numer. Math. 14, 1969).  No randomness besides the sampled positions (fixed
+seed): the same model gives the same M_bar bit for bit (same numpy and LAPACK).  The 2-norm
+form of (TDE) is reported for it as well (``norm2``); for 6- and 7-joint arms it usually
+fails for every diagonal, single k or not.
+
 The check samples positions only (M does not depend on qd); armature is part of M when the
-model holds it.  It uses the robot's generated M(q) (C), so it costs milliseconds.
+model holds it.  It uses the robot's generated M(q) (C), so it costs milliseconds; the
+per-joint search about 0.1 s for a 7-joint arm on 2 000 positions.
 """
 from __future__ import annotations
 
