@@ -4,6 +4,7 @@ controller does not know (tests/test_law_tde.py's set-up: 0.2 rad off the task's
 1 s smooth start, Table 1 gains, 10 kHz, MuJoCo at 1e-4 s), max |e| after 1 s + T1 + T2.
 
     python studies/mbar_per_joint.py OUT.json [--zoo DIR]
+    python studies/mbar_per_joint.py --markdown OUT.json    # the tables of the docs
 
 Arms: the shipped MJCF Panda and UR5e (controller: the project's URDF Panda / UR5, as the
 tests), each shipped MJCF with its own model, and, with ``--zoo DIR``, the dynamics-only
@@ -152,5 +153,38 @@ def main(argv):
     return 0
 
 
+
+
+def markdown(data: dict) -> str:
+    """The tables of docs/unknown-dynamics.md ("M_bar per joint") from main()'s JSON."""
+    def e(v):
+        return "diverged" if v is None else f"{v:.2g}"
+
+    def ks(v):
+        return " / ".join(f"{x:.3g}" for x in v)
+
+    lines = ["| arm | n | one k (limits box): k, worst contraction | per joint (limits box, "
+             "the default): k_i | worst contraction | no diagonal below | 2-norm |",
+             "|---|---|---|---|---|---|---|"]
+    for r in data["rows"]:
+        pj = r["per_joint_limits"]
+        lines.append(f"| {r['arm']} | {r['n']} | {r['single_k_limits'][0]:.3g}, "
+                     f"{r['single_k_limits'][1]:.4f} | {ks(pj['k'])} | "
+                     f"{pj['contraction']:.4f} | {pj['lower_bound']:.4f} | "
+                     f"{pj['norm2']:.3g} |")
+    names = [x["m_bar"] for x in data["rows"][0]["runs"]]
+    lines += ["", "| arm | " + " | ".join(names) + " |", "|---|" + "---|" * len(names)]
+    for r in data["rows"]:
+        cells = []
+        for x in r["runs"]:
+            held = x.get("held")
+            cells.append(e(x["max_abs_e"]) + ("" if held in (None, True) else ", not held"))
+        lines.append(f"| {r['arm']} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
 if __name__ == "__main__":
+    if sys.argv[1:2] == ["--markdown"]:
+        print(markdown(json.loads(pathlib.Path(sys.argv[2]).read_text())))
+        sys.exit(0)
     sys.exit(main(sys.argv[1:]))

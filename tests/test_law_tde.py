@@ -107,14 +107,18 @@ def mujoco_runs(tmp_path_factory):
         t_check = BLEND + t1 + t2
         for law, model, params in (("foptsmc", urdf, None),
                                    ("foptsmc_tde", urdf, {"m_bar": list(rep.m_bar)}),
-                                   ("foptsmc_tde_hybrid", own, None)):
+                                   ("foptsmc_tde_hybrid", own, None),
+                                   # TDE's default M_bar (per joint, from the model at create)
+                                   ("default foptsmc_tde", urdf, None),
+                                   ("default foptsmc_tde", own, None)):
             task = Trajectory.around(model, amplitude=amplitude)
             q0 = task.evaluate(0.0)[0] - 0.2
-            run = foptsmc.simulate(controller=law, params=params, robot=model,
+            run = foptsmc.simulate(controller=law.split()[-1], params=params, robot=model,
                                    plant=plants[model.joint_names],
                                    trajectory=task.smooth_start(q0, BLEND),
                                    t_final=t_check + 0.2, torque_limit=limit)
-            out[arm, law] = (run, t_check, limit)
+            out[arm, law if law != "default foptsmc_tde" else (law, model is own)] = \
+                (run, t_check, limit)
     return out
 
 
@@ -142,3 +146,18 @@ def test_the_monitor_reports_the_tde_runs_as_held(mujoco_runs, arm, law):
     run, _, _ = mujoco_runs[arm, law]
     assert run.guarantee is not None and run.guarantee_reason is None
     assert run.guarantee.held and all(run.guarantee.band_held)
+
+
+@pytest.mark.parametrize("arm", ARMS)
+@pytest.mark.parametrize("own", [False, True], ids=["urdf", "mjcf"])
+def test_tde_with_its_default_m_bar_settles_on_mujoco(mujoco_runs, arm, own):
+    """No M_bar given: the per-joint default of foptsmc.mbar.default_mbar (issue 27, item
+    4), computed at create from the controller's model (the URDF, or the MJCF's own model,
+    on which the first default 0.25 diag(M(home)) misses the Panda by 0.2 rad:
+    docs/unknown-dynamics.md), settles within the limits and the run reports it."""
+    run, t_check, limit = mujoco_runs[arm, ("default foptsmc_tde", own)]
+    assert run.max_abs_error_after(t_check) < 1e-4
+    assert np.all(np.abs(run.tau_command) <= np.array(limit))
+    assert run.guarantee.held
+    used = run.options["m_bar"]
+    assert used["contraction"] < 1 and len(used["k"]) == len(limit)
