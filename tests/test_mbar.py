@@ -112,6 +112,27 @@ def test_per_joint_beats_one_k_on_a_light_wristed_arm_and_is_certified(xarm7):
     assert np.max(pj.k) > 5 * rep.recommended[0]
 
 
+def test_per_joint_finds_the_known_optimum_of_uncoupled_joints():
+    """M(q) = diag(a_i(q)): the eigenvalues of M^-1 M_bar are m_i / a_i(q), so the best
+    worst-case contraction is max_i (r_i - 1) / (r_i + 1), r_i = max a_i / min a_i, at
+    m_i = 2 / (1 / min a_i + 1 / max a_i) scaled to the worst joint's interval -- while one
+    k for all joints (m = k a(home)) is worse whenever the joints' spreads differ."""
+    rng = np.random.default_rng(0)
+    a = np.exp(rng.normal(0.0, 2.0, (300, 5))) ** 0.2 * np.array([5.0, 2.0, 1.0, 0.01, 1e-4])
+    p = np.array([np.diag(1 / row) for row in a])
+    r = a.max(axis=0) / a.min(axis=0)
+    pj = mbar.per_joint_mbar(p, a[0], a.min(axis=0))
+    assert pj.contraction == pytest.approx(np.max((r - 1) / (r + 1)), abs=2e-6)
+    assert pj.lower_bound <= pj.contraction + 1e-12
+    # The worst joint sits at the centre of its interval: m_i / a_i spans [1 - t, 1 + t].
+    worst = int(np.argmax(r))
+    lam = pj.m_bar[worst] / a[:, worst]
+    assert lam.min() == pytest.approx(1 - pj.contraction, abs=1e-6)
+    assert lam.max() == pytest.approx(1 + pj.contraction, abs=1e-6)
+    one_k = mbar._scaled(p, a[0])[1]
+    assert one_k > pj.contraction + 1e-3
+
+
 def test_per_joint_holds_on_positions_the_search_did_not_see():
     robot = Robot.puma560()
     box = ([-0.5] * 3, [0.5] * 3)

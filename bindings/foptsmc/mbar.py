@@ -377,7 +377,6 @@ def per_joint_mbar(p: np.ndarray, d: np.ndarray, mass_diag_min: np.ndarray, *,
     jac_dir = 1.0 / p[:, np.arange(n), np.arange(n)].mean(axis=0)
     jac_m, jac_f = _scaled(p, jac_dir)
     if n == 1:  # one joint: the single k is the optimum
-        lo, hi = _spread(p, jac_m)
         return PerJointMbar(m_bar=jac_m, k=jac_m / d, contraction=jac_f, lower_bound=jac_f,
                             norm2=jac_f, jacobi=(jac_m / d, jac_f), iterations=0, active=len(p))
     max_iter = max_iter or 400 * n * n
@@ -438,10 +437,11 @@ def admissible_mbar(robot, *, box=None, d=None, samples: int = 2000,
     if not (np.all(np.isfinite(d)) and np.all(d > 0)):
         raise InvalidInputError(f"d must hold {n} positive, finite inertias, got {d.tolist()}")
     qs = _positions(lo, hi, samples, seed)
-    bs, lam_min, lam_max = [], math.inf, 0.0
+    bs, masses, lam_min, lam_max = [], [], math.inf, 0.0
     sqrt_d = np.sqrt(d)
     for q in qs:
         m = robot.mass_matrix(q)
+        masses.append(m)
         bs.append(np.linalg.solve(m, np.diag(d)))  # M^-1 D
         sym = sqrt_d[:, None] * np.linalg.inv(m) * sqrt_d[None, :]  # D^1/2 M^-1 D^1/2
         eig = np.linalg.eigvalsh((sym + sym.T) / 2)
@@ -451,7 +451,7 @@ def admissible_mbar(robot, *, box=None, d=None, samples: int = 2000,
     bs = np.array(bs)
     per_joint = None
     if per_joint_search:
-        masses = np.array([robot.mass_matrix(q) for q in qs])
+        masses = np.array(masses)
         per_joint = per_joint_mbar(np.linalg.inv(masses), d,
                                    masses[:, np.arange(n), np.arange(n)].min(axis=0))
     weighted_max = 2.0 / lam_max
