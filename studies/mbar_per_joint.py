@@ -9,8 +9,10 @@ controller does not know (tests/test_law_tde.py's set-up: 0.2 rad off the task's
 Arms: the shipped MJCF Panda and UR5e (controller: the project's URDF Panda / UR5, as the
 tests), each shipped MJCF with its own model, and, with ``--zoo DIR``, the dynamics-only
 Menagerie copies there (their actuators deleted with MjSpec, effort limits from the
-actuators' force ranges x gear, as /work/shared/reference/zoo.md).  Plus the shipped xArm7
-on the project's plant (its own model, rigid bodies; no MuJoCo file ships for it).
+actuators' force ranges x gear, as /work/shared/reference/zoo.md).  Plus the built-in Panda
+and UR5 and the shipped xArm7 on the project's plant (RK4 on their own model, the xArm7 with
+its URDF's joint damping and friction, at their URDF effort limits; no MuJoCo file ships for
+the xArm7).
 """
 from __future__ import annotations
 
@@ -128,8 +130,9 @@ def main(argv):
                 model = Robot.from_mjcf(bare)
                 arms.append((f"{src.stem} (Menagerie, MuJoCo, own MJCF model)", model,
                              foptsmc.MujocoPlant(plant_file, timestep=1e-4), limit, 0.3))
-        arms.append(("xarm7 (project's plant, own model)", Robot.builtin("xarm7"), None,
-                     "robot", 0.3))
+        for arm, amp in (("panda", 0.3), ("ur5", 0.2), ("xarm7", 0.3)):
+            arms.append((f"{arm} (project's plant, own model)", Robot.builtin(arm), None,
+                         "robot", amp))
         for label, model, plant, limit, amp in arms:
             configs, full, near = _configs(model)
             lim = list(model.torque_limit) if limit == "robot" else limit
