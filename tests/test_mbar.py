@@ -167,6 +167,11 @@ def test_default_mbar_is_deterministic_bit_for_bit_and_is_what_the_law_uses():
     assert auto.options["m_bar"]["m_bar"] == a.m_bar.tolist()
     assert "default_mbar" in auto.options["m_bar"]["why"]
     assert "m_bar" not in given.options  # an explicit M_bar is the user's, not reported
+    loop = foptsmc.Loop(controller="foptsmc_tde", robot=robot, t_final=0.05)
+    chunked = loop.advance(10**6)
+    assert loop.m_bar_default.m_bar.tobytes() == a.m_bar.tobytes()
+    assert np.array_equal(chunked.tau, auto.tau)
+    assert chunked.options["m_bar"] == auto.options["m_bar"]
     # m_bar_scale given: the old family, no default.
     scaled = foptsmc.Controller(law="foptsmc_tde", robot=robot, params={"m_bar_scale": 0.25})
     assert scaled.m_bar_default is None

@@ -6,7 +6,7 @@ import numpy as np
 
 from ._ffi import as_ptr, ffi, lib
 from .arrays import check_memory, integer
-from .controller import create_c_controller
+from .controller import create_c_controller, default_mbar_used
 from .errors import FoptsmcError, check_create, raise_for_status
 from .loop_options import UNSET, LoopOptions
 from .simulate import (LOGGED, SimulationResult, _is_mujoco, create_c_plant, log_bytes,
@@ -45,6 +45,8 @@ class Loop:
         self.controller = controller
         self._ctl, self.params = create_c_controller(controller, params, sc.dt,
                                                      sc.fractional, sc.robot)
+        #: The default M_bar of a TDE law given none (foptsmc.mbar.MbarDefault), else None.
+        self.m_bar_default = default_mbar_used(self.params, sc.robot)
         cfg, self._keep = sc.c_config()
         out = ffi.new("fop_loop **")
         self._mujoco = None
@@ -126,7 +128,9 @@ class Loop:
                                 saturation=sat / max(int(done[0]), 1), seed=sc.io.seed,
                                 log_every=every, plant=sc.plant.name,
                                 options=dict(sc.options(), **({"mujoco": self._mujoco}
-                                                              if self._mujoco else {})),
+                                                              if self._mujoco else {}),
+                                             **({"m_bar": self.m_bar_default.to_dict()}
+                                                if self.m_bar_default else {})),
                                 guarantee=self.guarantee,
                                 guarantee_reason=self.guarantee_reason, loop_options=sc.loop,
                                 **{k: out[k] for k in LOGGED})
