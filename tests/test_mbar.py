@@ -246,3 +246,17 @@ def test_cli_mbar_and_run_option(capsys):
     assert main(base + ["--mbar", "auto", "--param", "m_bar_scale=0.2"]) == 2
     assert main(["run", "--t-final", "0.01", "--bench-cycles", "0", "--mbar", "auto"]) == 2
     assert "no M_bar" in capsys.readouterr().err
+
+
+def test_a_short_step_budget_still_gives_a_valid_answer(xarm7):
+    home = np.array(xarm7.home)
+    _, p = _stack(xarm7, home - 0.5, home + 0.5, 100, 1)
+    d = np.diag(xarm7.mass_matrix(home))
+    mdiag = np.array([np.diag(np.linalg.inv(pi)) for pi in p]).min(axis=0)
+    full = mbar.per_joint_mbar(p, d, mdiag)
+    short = mbar.per_joint_mbar(p, d, mdiag, max_iter=30)
+    assert short.iterations <= 30 < full.iterations
+    # Never worse than the Jacobi start; its lower bound is weaker but still below the optimum.
+    assert short.contraction <= short.jacobi[1] + 1e-12
+    assert short.lower_bound <= full.contraction + 1e-9
+    assert _worst_rho(p, short.m_bar) == pytest.approx(short.contraction, abs=1e-9)

@@ -379,7 +379,7 @@ def per_joint_mbar(p: np.ndarray, d: np.ndarray, mass_diag_min: np.ndarray, *,
     if n == 1:  # one joint: the single k is the optimum
         return PerJointMbar(m_bar=jac_m, k=jac_m / d, contraction=jac_f, lower_bound=jac_f,
                             norm2=jac_f, jacobi=(jac_m / d, jac_f), iterations=0, active=len(p))
-    max_iter = max_iter or 400 * n * n
+    max_iter = max_iter or 400 * n * n  # ellipsoid steps over every round (default 400 n^2)
     w = np.linalg.eigvalsh(np.sqrt(jac_m)[None, :, None] * p * np.sqrt(jac_m)[None, None, :])
     # The working set: the positions with the largest and smallest eigenvalues at the start.
     active = sorted(set(np.argsort(-w[:, -1], kind="stable")[:4].tolist())
@@ -388,7 +388,9 @@ def per_joint_mbar(p: np.ndarray, d: np.ndarray, mass_diag_min: np.ndarray, *,
     total, lower = 0, -math.inf
     m = jac_m
     for _ in range(50):
-        m_w, f_w, lower_w, its = _ellipsoid(p[active], upper, tol, max_iter)
+        if total >= max_iter:  # the budget of ellipsoid steps over all rounds
+            break
+        m_w, f_w, lower_w, its = _ellipsoid(p[active], upper, tol, max_iter - total)
         total += its
         lower = max(lower, lower_w)  # a subset's optimum bounds the whole stack's below
         if m_w is None:
