@@ -108,7 +108,7 @@ def test_urdf_robot_laws_come_from_the_law_cache():
     run = foptsmc.simulate(robot=robot, t_final=0.05)
     assert np.isfinite(run.e).all()
     so = robot_build.law_library_for(law.spec, robot.model, robot.content_hash)
-    key = robot_build.law_cache_key(robot.content_hash, law.spec.content())
+    key = robot_build.law_cache_key(robot.content_hash, law.spec, robot.model)
     assert so.parent.parent.name == f"two_link-foptsmc-{key}"
     # another robot content hash, another key
-    assert robot_build.law_cache_key("0" * 16, law.spec.content()) != key
+    assert robot_build.law_cache_key("0" * 16, law.spec, robot.model) != key

@@ -3,8 +3,10 @@
 A law reaches C as a law descriptor generated for one robot (``fop_law_desc``): the built-in
 laws of the built-in robots (PUMA 560, UR5, Panda) are in the library (``fop_law_builtin_for``);
 for another robot the law is generated and compiled once
-into the per-user cache (:func:`foptsmc.robot_build.law_library_for`), the same way as a URDF
-robot.  :func:`laws` lists the built-in laws with their parameter tables (read from the C
+into the per-user cache (:func:`foptsmc.robot_build.law_library_for`, :mod:`foptsmc.cache`:
+keyed by the generated C sources, verified before ``dlopen``), the same way as a URDF robot.
+A law file (:meth:`Law.from_file`) is Python code and is executed when it is loaded: load
+only files you would run.  :func:`laws` lists the built-in laws with their parameter tables (read from the C
 descriptors, no CasADi needed).
 """
 from __future__ import annotations
@@ -15,7 +17,7 @@ import pathlib
 
 
 from . import robot_build
-from ._ffi import ffi, lib, load_function
+from ._ffi import ffi, lib
 from .errors import InvalidInputError, check_create
 
 
@@ -135,14 +137,10 @@ class Law:
         return desc
 
     def _compiled(self, robot):
-        getter = f"fop_law_desc_{robot.name}_{self.name}"
-        ctype = "const fop_law_desc *(*)(void)"
         # Every law of a generated robot, foptsmc included, is its own cached package
-        # (the robot's library is the arm only), keyed by the robot's content hash and the
-        # law's source.
-        so = robot_build.law_library_for(self.spec, robot.model, robot.content_hash)
-        handle, fn = load_function(so, getter, ctype)
-        return fn(), (handle, fn)
+        # (the robot's library is the arm only), keyed by its generated C sources (which
+        # record the robot's content hash), verified before dlopen (foptsmc.cache).
+        return robot_build.law_load(self.spec, robot.model, robot.content_hash)
 
     def table(self, robot=None) -> tuple[ParamRow, ...]:
         """The parameter table (for ``robot``, default the PUMA 560 for built-in laws)."""

@@ -16,17 +16,12 @@ freedom; otherwise the plant refuses, naming the difference.
 """
 from __future__ import annotations
 
-import hashlib
 import importlib.util
-import os
 import pathlib
-import shutil
-import subprocess
-import tempfile
 
 import cffi
 
-from . import robot_build
+from . import cache, robot_build
 from ._ffi import ffi
 from .errors import FoptsmcError, InvalidInputError
 
@@ -64,55 +59,55 @@ def _libmujoco(root: pathlib.Path) -> pathlib.Path:
     return found[0]
 
 
-def library_path() -> pathlib.Path:
-    """libfoptsmc_mujoco.so, compiled on first use and cached."""
+def _entry():
+    """(cache entry, compile command without its output file) of libfoptsmc_mujoco.so: the
+    key holds the source, the runtime header, libmujoco (its path and bytes' size and
+    SHA-256 prefix are in its folder's name and content) and the compile command itself
+    (``$CC`` split as shell words), nothing else."""
     root = _mujoco_dir()
     libmujoco = _libmujoco(root)
-    cc = os.environ.get("CC") or shutil.which("cc") or shutil.which("gcc")
-    if not cc:
-        raise FoptsmcError("building the MuJoCo plant needs a C compiler (cc) on PATH")
-    h = hashlib.sha256()
-    for part in (_SOURCE.read_bytes(), robot_build.header_path().read_bytes(),
-                 libmujoco.name.encode(), str(root).encode(), cc.encode(),
-                 os.environ.get("CFLAGS", "").encode()):
-        h.update(hashlib.sha256(part).digest())
-    key = h.hexdigest()[:20]
-    base = robot_build.cache_root() / "mujoco"
-    final = base / key
-    lib = final / "libfoptsmc_mujoco.so"
-    if lib.is_file():
-        return lib
-    base.mkdir(parents=True, exist_ok=True)
-    tmp = pathlib.Path(tempfile.mkdtemp(prefix=".mujoco-", dir=base))
-    try:
-        cmd = [cc, "-O2", "-std=c11", "-shared", "-fPIC", "-Wall",
-               "-I", str(robot_build.header_path().parent), "-I", str(root / "include"),
-               str(_SOURCE), "-o", str(tmp / lib.name), str(libmujoco),
-               f"-Wl,-rpath,{root}", "-lm"]
-        proc = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                              text=True)
-        if proc.returncode != 0:
-            raise FoptsmcError(f"compiling the MuJoCo plant failed: {' '.join(cmd)}\n"
-                               + "\n".join(proc.stdout.splitlines()[-30:]))
-        try:
-            os.rename(tmp, final)
-        except OSError:
-            if not lib.is_file():
-                raise FoptsmcError(f"cannot store the MuJoCo plant library in {final}")
-    finally:
-        if tmp.exists():
-            shutil.rmtree(tmp, ignore_errors=True)
-    return lib
+    cc = cache.c_compiler()
+    cmd = cc + ["-O2", "-std=c11", "-shared", "-fPIC", "-Wall",
+                "-I", str(robot_build.header_path().parent), "-I", str(root / "include"),
+                str(_SOURCE), str(libmujoco), f"-Wl,-rpath,{root}", "-lm"]
+    key, inputs = cache.key_of({
+        "source": _SOURCE.read_bytes(), "header": robot_build.header_path().read_bytes(),
+        "mujoco header": (root / "include" / "mujoco" / "mujoco.h").read_bytes(),
+        "command": "\0".join(cmd)})
+    entry = cache.Entry(kind="mujoco", name="mujoco", stem="plant", key=key,
+                        library="libfoptsmc_mujoco.so", what="MuJoCo plant", inputs=inputs)
+    return entry, cmd
+
+
+def _build_into(cmd):
+    def build(tmp: pathlib.Path):
+        cache.run(cmd + ["-o", str(tmp / "libfoptsmc_mujoco.so")], tmp,
+                  "compiling the MuJoCo plant")
+    return build
+
+
+def library_path() -> pathlib.Path:
+    """libfoptsmc_mujoco.so, compiled on first use and cached (:mod:`foptsmc.cache`:
+    verified before use, rebuilt once if bad)."""
+    entry, cmd = _entry()
+    return cache.ensure(entry, _build_into(cmd))
 
 
 def _library():
     global _LIB
     if _LIB is None:
-        # An FFI of its own (the package's is out-of-line and cannot be included): the plant
-        # ops pass to the loop as an address.
-        mffi = cffi.FFI()
-        mffi.cdef("typedef struct fop_plant_ops fop_plant_ops;" + _CDEF)
-        _LIB = (mffi, mffi.dlopen(str(library_path())))
+        entry, cmd = _entry()
+
+        def open_library(path, record):
+            # An FFI of its own (the package's is out-of-line and cannot be included): the
+            # plant ops pass to the loop as an address.
+            mffi = cffi.FFI()
+            mffi.cdef("typedef struct fop_plant_ops fop_plant_ops;" + _CDEF)
+            mlib = mffi.dlopen(str(path))
+            mlib.fop_mujoco_version  # a library without the plant's symbols: AttributeError
+            return mffi, mlib
+
+        _LIB = cache.load(entry, _build_into(cmd), open_library)
     return _LIB
 
 

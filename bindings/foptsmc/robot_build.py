@@ -38,6 +38,7 @@ import sys
 import tempfile
 import time
 
+from . import cache
 from .errors import FoptsmcError
 
 
@@ -145,61 +146,35 @@ def _cmake() -> str:
 
 
 def _run(cmd: list[str], cwd: pathlib.Path, what: str) -> None:
-    proc = subprocess.run(cmd, cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                          text=True)
-    if proc.returncode != 0:
-        tail = "\n".join(proc.stdout.strip().splitlines()[-30:])
-        raise FoptsmcError(f"{what} failed (exit {proc.returncode}): {' '.join(cmd)}\n{tail}")
+    cache.run(cmd, cwd, what)
 
 
 def library_file(name: str) -> str:
     return f"libfoptsmc_robot_{name}.so"
 
 
-RECORD = "library.json"
+RECORD = cache.RECORD
+_sha256 = cache.sha256_file
 
 
-def _sha256(path: pathlib.Path) -> str:
-    h = hashlib.sha256()
-    with open(path, "rb") as f:
-        for block in iter(lambda: f.read(1 << 20), b""):
-            h.update(block)
-    return h.hexdigest()
+def _entry(name: str, key: str) -> cache.Entry:
+    return cache.Entry(kind="robots", name=name, stem=name, key=key,
+                       library=f"build/{library_file(name)}", what=f"robot {name}")
 
 
 def _record(folder: pathlib.Path, name: str, key: str) -> None:
-    """Write ``folder/library.json``: what the build made (hash and size of the library,
-    the descriptor's content hash from the manifest)."""
-    lib = folder / "build" / library_file(name)
+    """Write ``folder/library.json`` (:func:`foptsmc.cache.write_record`): what the build
+    made, plus the robot and the descriptor's content hash from the manifest."""
     manifest = json.loads((folder / "src" / "manifest.json").read_text())
-    (folder / RECORD).write_text(json.dumps({
-        "library": f"build/{library_file(name)}", "sha256": _sha256(lib),
-        "size": lib.stat().st_size, "robot": name, "key": key,
-        "descriptor": manifest["descriptor"], "content_hash": manifest["content_hash"],
-    }, indent=2) + "\n")
+    cache.write_record(folder, _entry(name, key), {
+        "robot": name, "descriptor": manifest["descriptor"],
+        "content_hash": manifest["content_hash"]})
 
 
 def verify(folder: pathlib.Path, name: str, key: str) -> str | None:
     """Why the cached build in ``folder`` cannot be used (None: it can).  Checks the
     library's size and SHA-256 against the build's record before anything maps it."""
-    lib = folder / "build" / library_file(name)
-    try:
-        record = json.loads((folder / RECORD).read_text())
-    except FileNotFoundError:
-        return f"{folder / RECORD} is missing"
-    except (OSError, ValueError) as exc:
-        return f"{folder / RECORD} is unreadable ({exc})"
-    if not isinstance(record, dict) or record.get("robot") != name or record.get("key") != key:
-        return f"{folder / RECORD} does not describe robot {name} (key {key})"
-    try:
-        size = lib.stat().st_size
-        if size != record.get("size"):
-            return f"{lib} has {size} bytes, its build recorded {record.get('size')}"
-        if _sha256(lib) != record.get("sha256"):
-            return f"{lib} does not match the SHA-256 its build recorded"
-    except OSError as exc:
-        return f"{lib} cannot be read ({exc.strerror or exc})"
-    return None
+    return cache.verify(folder, _entry(name, key), name_field="robot")
 
 
 def quiet() -> bool:
@@ -231,20 +206,14 @@ class _Progress:
 
 def _writable(root: pathlib.Path) -> None:
     """Make ``root`` (the robots folder), or raise FoptsmcError if it cannot be written."""
-    try:
-        root.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise FoptsmcError(f"the robot cache {root} cannot be created ({exc.strerror or exc}): "
-                           "set FOPTSMC_CACHE_DIR to a writable folder") from None
-    if not os.access(root, os.W_OK | os.X_OK):
-        raise FoptsmcError(f"the robot cache {root} is not writable: set FOPTSMC_CACHE_DIR "
-                           "to a writable folder")
+    cache.writable(root)
 
 
 def _build(model, key: str, root: pathlib.Path) -> pathlib.Path:
     """Generate and compile ``model`` into a fresh temporary folder under ``root``, with
     its record; return that folder (the caller renames it into place)."""
     _writable(root)
+    cache.check_cmake_path(root)
     tmp = pathlib.Path(tempfile.mkdtemp(prefix=f".{model.name}-", dir=root))
     try:
         with _Progress(f"robot {model.name}", root):
@@ -267,133 +236,159 @@ def _build(model, key: str, root: pathlib.Path) -> pathlib.Path:
 
 def _discard(folder: pathlib.Path) -> None:
     """Move a bad cached build out of the way (atomically: a rename), then delete it."""
-    try:
-        trash = pathlib.Path(tempfile.mkdtemp(prefix=".trash-", dir=folder.parent))
-    except OSError as exc:
-        raise FoptsmcError(f"cannot replace the bad cached robot library in {folder}: "
-                           f"{exc.strerror or exc}") from None
-    try:
-        os.rename(folder, trash / "old")
-    except FileNotFoundError:  # another process moved it already
-        pass
-    except OSError as exc:
-        shutil.rmtree(trash, ignore_errors=True)
-        raise FoptsmcError(f"cannot replace the bad cached robot library in {folder}: "
-                           f"{exc.strerror or exc}") from None
-    shutil.rmtree(trash, ignore_errors=True)
+    cache.discard(folder, "robot")
 
 
 def library_for(model, key: str, *, rebuild: bool = False) -> pathlib.Path:
     """Path of the compiled robot library of ``model`` for cache key ``key``, building it
     if the cache does not hold a verified one (``rebuild``: replace what is there)."""
-    root = cache_root() / "robots"
-    final = root / f"{model.name}-{key}"
-    lib = final / "build" / library_file(model.name)
-    problem = verify(final, model.name, key) if final.exists() else "not built"
-    if problem is None and not rebuild:
-        return lib
-    tmp = _build(model, key, root)
-    try:
-        if final.exists() and verify(final, model.name, key) is not None or \
-                (rebuild and final.exists()):
-            _discard(final)  # stale, partly deleted, corrupted or another library
-        try:
-            os.rename(tmp, final)
-        except OSError:
-            if verify(final, model.name, key) is None:  # another process's good build
-                return lib
-            _discard(final)
-            try:
-                os.rename(tmp, final)
-            except OSError as exc:
-                raise FoptsmcError(f"cannot store the robot library in {final}: "
-                                   f"{exc.strerror or exc}") from None
-    finally:
-        if tmp.exists():
-            shutil.rmtree(tmp, ignore_errors=True)
-    return lib
+    entry = _entry(model.name, key)
+    return cache.ensure(entry, lambda tmp: None, rebuild=rebuild, name_field="robot",
+                        build_folder=lambda: _build(model, key, entry.root))
 
 
 def load(model, key: str):
-    """``(ffi, handle, descriptor pointer)`` of ``model``'s library for ``key``: built or
+    """``(fn, handle, descriptor pointer)`` of ``model``'s library for ``key``: built or
     found in the cache, verified before and after ``dlopen``, rebuilt once if it fails.
     FoptsmcError names the library and the loader's error if the rebuilt one fails too."""
-    import cffi
-
     from ._ffi import ffi, load_function
     getter = f"fop_robot_desc_{model.name}"
-    last = None
-    for attempt in range(2):
-        lib = library_for(model, key, rebuild=attempt > 0)
-        problem = verify(lib.parent.parent, model.name, key)
-        if problem is not None:  # changed between the build and now
-            last = problem
-            continue
-        try:  # ctypes' dlopen: the package's ffi is out-of-line and cannot be included
-            handle, fn = load_function(lib, getter, "const fop_robot_desc *(*)(void)")
-            desc = fn()
-        except (OSError, AttributeError) as exc:
-            last = f"{lib} cannot be loaded: {exc}"
-            continue
-        record = json.loads((lib.parent.parent / RECORD).read_text())
+
+    def open_library(lib, record):
+        # ctypes' dlopen: the package's ffi is out-of-line and cannot be included
+        handle, fn = load_function(lib, getter, "const fop_robot_desc *(*)(void)")
+        desc = fn()
         got = "" if desc == ffi.NULL else ffi.string(desc.content_hash).decode(errors="replace")
         if got != record.get("content_hash"):
-            last = (f"{lib} exports a descriptor with content hash {got!r}, its build "
-                    f"recorded {record.get('content_hash')!r}")
-            continue
+            raise cache.Unusable(f"it exports a descriptor with content hash {got!r}, its "
+                                 f"build recorded {record.get('content_hash')!r}")
         return fn, handle, desc
-    raise FoptsmcError(f"the robot library of {model.name} is unusable after a rebuild: {last}")
+
+    return cache.load(_entry(model.name, key), None, open_library, name_field="robot",
+                      ensure_fn=lambda rebuild: library_for(model, key, rebuild=rebuild))
 
 
 def law_library_file(robot_name: str, law_name: str) -> str:
     return f"libfoptsmc_law_{robot_name}_{law_name}.so"
 
 
-def law_cache_key(robot_hash: str, law_content: str) -> str:
-    """SHA-256 (first 20 hex digits) of a law package's inputs: the robot's content hash,
-    the law's source, the generators and the runtime header (as :func:`cache_key`)."""
-    from . import _extras
-    ca = _extras.require("casadi", "building a law's C code")
-    h = hashlib.sha256()
-    for part in (robot_hash.encode(), law_content.encode(), ca.__version__.encode(),
-                 _version().encode(), _symbolic_digest().encode(), header_path().read_bytes(),
-                 os.environ.get("CC", "").encode(), os.environ.get("CFLAGS", "").encode()):
-        h.update(hashlib.sha256(part).digest())
-    return h.hexdigest()[:20]
+def _cmake_toolchain() -> str:
+    """What a CMake build picks up from the environment besides its sources."""
+    return repr([os.environ.get(v, "") for v in ("CC", "CFLAGS", "LDFLAGS")])
+
+
+def _law_sources(law, model, robot_hash: str, out: pathlib.Path) -> None:
+    _symbolic_package().write_law(law, model, out, header=header_path(), version=_version(),
+                                  robot_hash=robot_hash)
+
+
+def _law_entry(model_name: str, law_name: str, src: pathlib.Path) -> cache.Entry:
+    key, inputs = cache.key_of({"generated sources": cache.tree_bytes(src),
+                                "toolchain": _cmake_toolchain()})
+    return cache.Entry(kind="laws", name=f"{model_name}-{law_name}",
+                       stem=f"{model_name}-{law_name}", key=key,
+                       library=f"build/{law_library_file(model_name, law_name)}",
+                       what=f"law {law_name} for robot {model_name}", inputs=inputs)
+
+
+def law_cache_key(robot_hash: str, law, model) -> str:
+    """The cache key of ``law`` (a symbolic Law) for ``model`` (whose loaded library has
+    content hash ``robot_hash``): a hash of the law package's *generated C sources* (which
+    record the robot's content hash and the runtime header, and hold whatever helper
+    modules the law's expressions came from) and the toolchain variables CMake reads
+    (``CC``, ``CFLAGS``, ``LDFLAGS``)."""
+    with tempfile.TemporaryDirectory(prefix="foptsmc-law-") as tmp:
+        src = pathlib.Path(tmp) / "src"
+        _law_sources(law, model, robot_hash, src)
+        return _law_entry(model.name, law.name, src).key
+
+
+def _law_prepare(law, model, robot_hash: str):
+    """``(entry, tmp)``: the law's sources generated into a fresh temporary folder under
+    the laws cache (``tmp / "src"``), and the cache entry they key."""
+    root = cache_root() / "laws"
+    try:
+        cache.writable(root)
+        tmp = pathlib.Path(tempfile.mkdtemp(prefix=f".{model.name}-{law.name}-", dir=root))
+    except FoptsmcError:
+        # A read-only cache can still hold a verified build: generate elsewhere to key it.
+        tmp = pathlib.Path(tempfile.mkdtemp(prefix=f"foptsmc-{model.name}-{law.name}-"))
+    try:
+        _law_sources(law, model, robot_hash, tmp / "src")
+        return _law_entry(model.name, law.name, tmp / "src"), tmp
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+
+
+def _law_build(law, model, entry: cache.Entry, tmp: pathlib.Path) -> None:
+    """Compile the law package generated in ``tmp / "src"`` into ``tmp / "build"``."""
+    root = entry.root
+    cache.writable(root)
+    if tmp.parent != root:
+        raise FoptsmcError(f"the law cache {root} is not writable: set FOPTSMC_CACHE_DIR "
+                           "to a writable folder")
+    cache.check_cmake_path(tmp)
+    target = f"foptsmc_law_{model.name}_{law.name}"
+    with _Progress(f"law {law.name} for robot {model.name}", root):
+        cmake = _cmake()
+        _run([cmake, "-S", str(tmp / "src"), "-B", str(tmp / "build"),
+              "-DCMAKE_BUILD_TYPE=Release"], tmp,
+             f"configuring law {law.name} for robot {model.name}")
+        _run([cmake, "--build", str(tmp / "build"), "--target", target], tmp,
+             f"compiling law {law.name} for robot {model.name}")
+
+
+def _law_ensure(law, model, robot_hash: str, *, rebuild: bool = False,
+                prepared=None) -> pathlib.Path:
+    entry, tmp = prepared or _law_prepare(law, model, robot_hash)
+    try:
+        problem = cache.verify(entry.folder, entry) if entry.folder.exists() else "not built"
+        if problem is None and not rebuild:
+            return entry.path
+        return cache.ensure(entry, lambda folder: _law_build(law, model, entry, folder),
+                            rebuild=rebuild, build_folder=lambda: tmp)
+    finally:
+        if tmp.exists():
+            shutil.rmtree(tmp, ignore_errors=True)
 
 
 def law_library_for(law, model, robot_hash: str) -> pathlib.Path:
     """Path of the compiled law package of ``law`` (a symbolic Law) for ``model`` (whose
-    loaded library has content hash ``robot_hash``), built into the cache if needed, the
-    same way as robots (temporary folder renamed into place)."""
-    key = law_cache_key(robot_hash, law.content())
-    root = cache_root() / "laws"
-    final = root / f"{model.name}-{law.name}-{key}"
-    lib = final / "build" / law_library_file(model.name, law.name)
-    if lib.is_file():
-        return lib
-    root.mkdir(parents=True, exist_ok=True)
-    tmp = pathlib.Path(tempfile.mkdtemp(prefix=f".{model.name}-{law.name}-", dir=root))
-    target = f"foptsmc_law_{model.name}_{law.name}"
+    loaded library has content hash ``robot_hash``), built into the cache if the cache does
+    not hold a verified one (:mod:`foptsmc.cache`: keyed by the generated C sources)."""
+    return _law_ensure(law, model, robot_hash)
+
+
+def law_load(law, model, robot_hash: str):
+    """``(descriptor pointer, (handle, fn))`` of the law package: found or built, verified
+    before ``dlopen``, its descriptor checked (the law's name, the robot's content hash);
+    moved aside and rebuilt once if any check fails, else FoptsmcError naming the path."""
+    from ._ffi import ffi, load_function
+    getter = f"fop_law_desc_{model.name}_{law.name}"
+    first = _law_prepare(law, model, robot_hash)
+    pending = [first]
+
+    def ensure_fn(rebuild):
+        # The sources generated for the key serve the first build; a rebuild regenerates.
+        return _law_ensure(law, model, robot_hash, rebuild=rebuild,
+                           prepared=pending.pop() if pending else None)
+
+    def open_library(lib, record):
+        handle, fn = load_function(lib, getter, "const fop_law_desc *(*)(void)")
+        desc = fn()
+        if desc == ffi.NULL:
+            raise cache.Unusable(f"{getter}() returned NULL")
+        name = ffi.string(desc.name).decode(errors="replace") if desc.name != ffi.NULL else ""
+        got = ffi.string(desc.robot_hash).decode(errors="replace") \
+            if desc.robot_hash != ffi.NULL else ""
+        if name != law.name or got != robot_hash:
+            raise cache.Unusable(f"it exports law {name!r} for robot hash {got!r}, expected "
+                                 f"{law.name!r} for {robot_hash!r}")
+        return desc, (handle, fn)
+
     try:
-        with _Progress(f"law {law.name} for robot {model.name}", root):
-            src = tmp / "src"
-            _symbolic_package().write_law(law, model, src, header=header_path(),
-                                          version=_version(), robot_hash=robot_hash)
-            cmake = _cmake()
-            _run([cmake, "-S", str(src), "-B", str(tmp / "build"),
-                  "-DCMAKE_BUILD_TYPE=Release"], tmp,
-                 f"configuring law {law.name} for robot {model.name}")
-            _run([cmake, "--build", str(tmp / "build"), "--target", target], tmp,
-                 f"compiling law {law.name} for robot {model.name}")
-        try:
-            os.rename(tmp, final)
-        except OSError:
-            if lib.is_file():
-                return lib
-            shutil.rmtree(final, ignore_errors=True)
-            os.rename(tmp, final)
+        return cache.load(first[0], None, open_library, ensure_fn=ensure_fn)
     finally:
-        if tmp.exists():
-            shutil.rmtree(tmp, ignore_errors=True)
-    return lib
+        if first[1].exists():
+            shutil.rmtree(first[1], ignore_errors=True)
