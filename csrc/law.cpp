@@ -209,6 +209,9 @@ int law_check(const fop_law_desc *d) {
         !std::isfinite(d->state_init))
         return fail(FOP_ERR_ROBOT, "law %s: n_state = %d, n_aux = %d must lie in [0, 8 nq], "
                     "state_init finite", name, d->n_state, d->n_aux);
+    if ((d->flags & FOP_LAW_APPLIED_TORQUE) && d->n_state < d->nq)
+        return fail(FOP_ERR_ROBOT, "law %s: FOP_LAW_APPLIED_TORQUE needs the first nq = %d state "
+                    "values (the applied torque), n_state is %d", name, d->nq, d->n_state);
     if (!d->torque.eval) return fail(FOP_ERR_ROBOT, "law %s: function torque is missing", name);
     if (d->n_aux > 0 && !d->surface.eval)
         return fail(FOP_ERR_ROBOT, "law %s: aux values need a surface function", name);

@@ -236,6 +236,11 @@ int fop_trajectory_create_smooth_start(const fop_trajectory *task, const double 
     const int nq = task->nq;
     int s = check_nq(fn, nq);
     if (s != FOP_OK) return s;
+    if (task->depth + 1 >= FOP_TRAJECTORY_MAX_DEPTH)
+        return fop::fail(FOP_ERR_CONFIG,
+                         "%s: the task is already %d smooth starts deep; at most %d trajectories "
+                         "may be nested (FOP_TRAJECTORY_MAX_DEPTH), so that an evaluation's stack "
+                         "is bounded", fn, task->depth, FOP_TRAJECTORY_MAX_DEPTH);
     if (!std::isfinite(duration) || !(duration > 0))
         return fop::fail(FOP_ERR_PARAM, "%s: duration = %g s must be positive and finite", fn,
                          duration);
@@ -252,6 +257,7 @@ int fop_trajectory_create_smooth_start(const fop_trajectory *task, const double 
     }
     tr->h = duration;
     tr->task = task;
+    tr->depth = task->depth + 1;
     return FOP_OK;
 }
 

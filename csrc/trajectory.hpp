@@ -16,6 +16,9 @@ struct fop_trajectory {
     // trajectory blended into (not owned; it must outlive this one).
     double *data = nullptr;
     const fop_trajectory *task = nullptr;
+    // Trajectories below this one (kSmoothStart: task->depth + 1; others 0); at most
+    // FOP_TRAJECTORY_MAX_DEPTH - 1, so an evaluation recurses at most that many times.
+    int depth = 0;
     long long n = 0;
     double t0 = 0, h = 0;
 };

@@ -85,6 +85,9 @@ typedef enum fop_status {
 enum { FOP_MAX_JOINTS = 32 };
 /* Largest number of RK4 substeps per controller period (plant, loops). */
 enum { FOP_MAX_SUBSTEPS = 10000 };
+/* Deepest nesting of trajectories (fop_trajectory_create_smooth_start), the innermost
+ * task included. */
+enum { FOP_TRAJECTORY_MAX_DEPTH = 16 };
 /* Versions of the fop_robot_desc and fop_law_desc layouts; a generated descriptor records
  * the one it was made for, and fop_robot_create / fop_controller_create refuse any other.
  * (The numbers are symbolic/descriptor.py's and symbolic/law_descriptor.py's; the library
@@ -298,7 +301,10 @@ FOP_API int fop_trajectory_create_samples(int nq, long long n, double t0, double
  *   x = t / duration clipped to [0, 1]  (generated: symbolic/trajectories.py),
  * continuous to the acceleration, so e(0) = 0 and edot(0) = 0 for a loop that starts at
  * (q0, qd0); from `duration` on it is `task` exactly.  Copies q0, qd0; keeps `task`, which
- * must outlive it.  nq is task's. */
+ * must outlive it.  nq is task's.  Smooth starts nest (a smooth start into a smooth start)
+ * at most FOP_TRAJECTORY_MAX_DEPTH trajectories deep, counting the innermost task: a deeper
+ * one is refused here with FOP_ERR_CONFIG, so the evaluation's recursion (one level per
+ * smooth start) and its stack are bounded (docs/embedding.md, "Stack"). */
 FOP_API int fop_trajectory_create_smooth_start(const fop_trajectory *task, const double *q0,
                                                const double *qd0, double duration,
                                                fop_trajectory **out);

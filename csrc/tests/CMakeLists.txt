@@ -5,11 +5,19 @@ foreach(name test_model test_fractional test_controller test_controller_traj tes
   target_link_libraries(${name} PRIVATE foptsmc_static)
   add_test(NAME ${name} COMMAND ${name})
 endforeach()
+# A controller step, a plant step and a loop chunk on a 64 KiB pthread stack, painted to
+# measure what they touch (docs/embedding.md, "Stack").
+find_package(Threads REQUIRED)
+add_executable(test_stack test_stack.c)
+target_link_libraries(test_stack PRIVATE foptsmc_static Threads::Threads)
+add_test(NAME test_stack COMMAND test_stack)
 # With or without the built-in UR5 and Panda (FOPTSMC_BUILTIN_ARMS).
 if(FOPTSMC_BUILTIN_ARMS)
   target_compile_definitions(test_builtin_arms PRIVATE FOPTSMC_TEST_ARMS=1)
+  target_compile_definitions(test_stack PRIVATE FOPTSMC_TEST_ARMS=1)
 else()
   target_compile_definitions(test_builtin_arms PRIVATE FOPTSMC_TEST_ARMS=0)
+  target_compile_definitions(test_stack PRIVATE FOPTSMC_TEST_ARMS=0)
 endif()
 
 # Seeded random fuzz driver of the whole C API (default seed, 10^4 cases; also under the

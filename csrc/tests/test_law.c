@@ -95,6 +95,14 @@ int main(void) {
     d = *fl;
     d.order_row = 0; /* a1 is not the order */
     EXPECT_LAW_REFUSED(&d, "order");
+    /* Issue 31: the applied-torque flag with fewer state values than joints would let
+     * fop_controller_set_applied_torque write nq values into a shorter state. */
+    d = *fl;
+    d.flags |= FOP_LAW_APPLIED_TORQUE;
+    d.n_state = fl->nq - 1;
+    EXPECT_LAW_REFUSED(&d, "FOP_LAW_APPLIED_TORQUE");
+    d.n_state = 0;
+    EXPECT_LAW_REFUSED(&d, "n_state is 0");
     fop_law_param rows[14];
     memcpy(rows, fl->rows, sizeof rows);
     rows[0].default_value = -3.0; /* a default outside its own range */
