@@ -45,14 +45,12 @@ import importlib.util
 import inspect
 import math
 import pathlib
-import re
 from typing import Callable, Optional
 
 import casadi as ca
 
-from .robot import RobotModel
+from .robot import IDENTIFIER_RULE, RobotModel, is_identifier
 
-_C_IDENT = re.compile(r"^[a-z][a-z0-9_]{0,31}$")
 
 #: Order of the inputs of the generated law functions (see the module docstring).
 SIGNAL_INPUTS = ("q", "qd", "q_des", "qd_des", "qdd_des", "x", "p")
@@ -82,8 +80,9 @@ class Param:
     greater_than: Optional[str] = None
 
     def __post_init__(self):
-        if not _C_IDENT.match(self.name):
-            raise ValueError(f"parameter name {self.name!r} must be a lower-case C identifier")
+        if not is_identifier(self.name, 32):
+            raise ValueError(f"parameter name {self.name!r} must be a lower-case C identifier: "
+                             f"{IDENTIFIER_RULE}, at most 32 characters")
         for what, value in (("default", self.default), ("lo", self.lo), ("hi", self.hi)):
             if not isinstance(value, (int, float)) or isinstance(value, bool) or math.isnan(value):
                 raise ValueError(f"parameter {self.name}: {what} = {value!r} must be a number")
@@ -165,9 +164,9 @@ class Law:
     source: str = ""
 
     def __post_init__(self):
-        if not _C_IDENT.match(self.name):
-            raise ValueError(f"law name {self.name!r} must be a lower-case C identifier "
-                             "(letters, digits, '_', starting with a letter, <= 32 chars)")
+        if not is_identifier(self.name, 32):
+            raise ValueError(f"law name {self.name!r} must be a lower-case C identifier: "
+                             f"{IDENTIFIER_RULE}, at most 32 characters")
         names = [p.name for p in self.params]
         if len(set(names)) != len(names):
             raise ValueError(f"law {self.name}: parameter names repeat: {names}")

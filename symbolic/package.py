@@ -35,13 +35,12 @@ import shutil
 import casadi as ca
 
 from . import codegen, descriptor, functions, textsafe
-from .robot import RobotModel
+from .robot import IDENTIFIER_RULE, RobotModel, is_identifier
 
 TEMPLATES = pathlib.Path(__file__).resolve().parent / "templates"
 
 #: What a robot name must be to be written into identifiers, file names and CMake targets
 #: (RobotModel checks the same; checked again here, where it is written).
-_NAME = re.compile(r"^[a-z][a-z0-9_]{0,39}$")
 #: A version as the templates write it (CMake ``project(VERSION)``, comments).
 _VERSION = re.compile(r"^[0-9A-Za-z.+_-]{1,64}$")
 _PLACEHOLDER = re.compile(r"@([A-Z_]+)@")
@@ -133,7 +132,7 @@ def write(robot: RobotModel, out_dir: pathlib.Path, *, header: pathlib.Path, ver
     laws = tuple(laws)
     law_names = [law if isinstance(law, str) else getattr(law, "name", None) for law in laws]
     for i, law_name in enumerate(law_names):
-        if not isinstance(law_name, str) or not _NAME.match(law_name):
+        if not is_identifier(law_name, 40):
             raise ValueError(f"laws[{i}]: {law_name!r} is not a law name (a lower-case C "
                              "identifier) or a symbolic Law")
         if law_name in law_names[:i]:
@@ -141,9 +140,10 @@ def write(robot: RobotModel, out_dir: pathlib.Path, *, header: pathlib.Path, ver
     example = "foptsmc" in law_names
     out_dir = pathlib.Path(out_dir)
     name = robot.name
-    if not isinstance(name, str) or not _NAME.match(name):
-        raise ValueError(f"robot name {name!r} must be a lower-case C identifier")
-    if not isinstance(version, str) or not _VERSION.match(version):
+    if not is_identifier(name, 40):
+        raise ValueError(f"robot name {name!r} must be a lower-case C identifier: "
+                         f"{IDENTIFIER_RULE}")
+    if not isinstance(version, str) or not _VERSION.fullmatch(version):
         raise ValueError(f"version {version!r} must be letters, digits and . + _ -")
     if not re.fullmatch(r"[0-9a-zA-Z_-]{0,64}", key or ""):
         raise ValueError(f"key {key!r} must be a hex digest")

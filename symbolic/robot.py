@@ -51,7 +51,21 @@ import casadi as ca
 #: Largest number of joints the C runtime accepts (FOP_MAX_JOINTS in foptsmc.h).
 MAX_JOINTS = 32
 
-_C_IDENT = re.compile(r"^[a-z][a-z0-9_]{0,39}$")
+#: The rule for every name that becomes part of a C or CasADi identifier (robot, law and
+#: parameter names): lower-case words of letters and digits joined by single underscores,
+#: starting with a letter -- no leading, trailing or doubled '_' (CasADi refuses a function
+#: name with '__', and names are joined with '_'), no other character, no trailing newline
+#: (checked with re.fullmatch).
+IDENTIFIER_RULE = ("lower-case letters and digits in words joined by single '_', starting "
+                   "with a letter (no leading, trailing or doubled '_')")
+_IDENT = re.compile(r"[a-z][a-z0-9]*(?:_[a-z0-9]+)*")
+
+
+def is_identifier(name, max_len: int) -> bool:
+    """``name`` follows :data:`IDENTIFIER_RULE` and has at most ``max_len`` characters."""
+    return isinstance(name, str) and len(name) <= max_len and _IDENT.fullmatch(name) is not None
+
+
 
 #: Default v_s (rad/s) of the smooth Coulomb friction f tanh(qd / v_s) (module docstring).
 FRICTION_VELOCITY = 0.01
@@ -145,9 +159,9 @@ class RobotModel:
     rigid: Optional["RobotModel"] = dataclasses.field(default=None, repr=False, compare=False)
 
     def __post_init__(self):
-        if not _C_IDENT.match(self.name):
-            raise ValueError(f"robot name {self.name!r} must be a lower-case C identifier "
-                             "(letters, digits, '_', starting with a letter, <= 40 chars)")
+        if not is_identifier(self.name, 40):
+            raise ValueError(f"robot name {self.name!r} must be a lower-case C identifier: "
+                             f"{IDENTIFIER_RULE}, at most 40 characters")
         if not 1 <= self.n <= MAX_JOINTS:
             raise ValueError(f"a robot must have 1 to {MAX_JOINTS} joints, got {self.n}")
         if len(self.joint_names) != self.n:
@@ -215,10 +229,15 @@ def joint_term_values(value, n: int, name: str) -> tuple[float, ...]:
         raise ValueError(f"{name} = {value!r} must be a number or {n} numbers")
     try:
         values = [float(value)] * n
+    except OverflowError:
+        raise ValueError(f"{name} = an integer of {int(value).bit_length()} bits is too large "
+                         "for a float64") from None
     except TypeError:
         try:
             values = [float(v) if not isinstance(v, (bool, str, bytes)) else None
                       for v in value]
+        except OverflowError:
+            raise ValueError(f"{name}: a value is too large for a float64") from None
         except (TypeError, ValueError):
             raise ValueError(f"{name} = {value!r} must be a number or {n} numbers") from None
         if None in values:

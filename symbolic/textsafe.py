@@ -88,7 +88,7 @@ def c_identifier(text: str) -> str:
     with ``u__``: the two never collide."""
     if not isinstance(text, str):
         raise TypeError(f"an identifier's text must be a str, got {type(text).__name__}")
-    if _PLAIN_IDENT.match(text):
+    if _PLAIN_IDENT.fullmatch(text):
         return text
     _utf8(text, "an identifier's text")
     body = "".join(ch if ("a" <= ch <= "z" or "0" <= ch <= "9") else f"_{ord(ch):x}_"
@@ -99,7 +99,7 @@ def c_identifier(text: str) -> str:
 def c_identifier_decode(ident: str) -> str:
     """The text :func:`c_identifier` mapped to ``ident`` (ValueError if it is not one of
     its results)."""
-    if _PLAIN_IDENT.match(ident):
+    if _PLAIN_IDENT.fullmatch(ident):
         return ident
     if not ident.startswith(_IDENT_MARK):
         raise ValueError(f"{ident!r} is not an identifier made by c_identifier")

@@ -298,6 +298,9 @@ def _law_args(args):
             nums = [float(v) for v in text.split(",")]
         except ValueError:
             raise CLIError(f"--param {item!r}: VALUE must be numbers") from None
+        if key in values:  # the last one used to win silently
+            raise CLIError(f"--param {key} is given twice ({key}=... {item!r}): give each "
+                           "parameter once (a per-joint row takes comma-separated values)")
         values[key] = nums[0] if len(nums) == 1 else nums
     return law, values
 

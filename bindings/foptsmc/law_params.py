@@ -20,6 +20,7 @@ import dataclasses
 
 import numpy as np
 
+from .arrays import _checked_float
 from .errors import InvalidInputError
 
 #: The built-in laws with hand-written classes (and C structs) in :mod:`foptsmc.params`.
@@ -52,7 +53,7 @@ class TableParams:
         for row in self._rows:
             value = getattr(self, row.name)
             if _is_real(value):
-                value = float(value)
+                value = _checked_float(value, f"parameter {row.name}")
                 scalar_only[row.name] = value
             elif row.per_joint and isinstance(value, (list, tuple, np.ndarray)):
                 items = list(np.asarray(value, dtype=object).ravel()) \
@@ -60,7 +61,7 @@ class TableParams:
                 if not items or not all(_is_real(v) for v in items):
                     raise InvalidInputError(f"parameter {row.name} must be a real number or "
                                             f"one real number per joint, got {value!r}")
-                value = [float(v) for v in items]
+                value = [_checked_float(v, f"parameter {row.name}") for v in items]
             else:
                 what = "a real number or one per joint" if row.per_joint else "a real number"
                 raise InvalidInputError(f"parameter {row.name} must be {what}, got {value!r}")

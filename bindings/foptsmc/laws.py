@@ -101,12 +101,25 @@ class Law:
     @classmethod
     def from_file(cls, path) -> "Law":
         """A user's law: a Python file defining ``LAW = symbolic.law.Law(...)`` (see
-        ``docs/contributing-laws.md`` and ``examples/pd_gravity_law.py``)."""
+        ``docs/contributing-laws.md`` and ``examples/pd_gravity_law.py``).
+
+        The file is Python code and is executed (``docs/security.md``): load only files you
+        would run.  Whatever the file raises (a missing file, a path the system refuses, a
+        name outside the identifier rule, an error in its code) is an
+        :class:`~foptsmc.InvalidInputError` naming the file."""
         law_mod = _symbolic("law")
+        if not isinstance(path, (str, pathlib.Path)):
+            raise InvalidInputError(f"law file must be a path, got {type(path).__name__}")
         try:
             spec = law_mod.load_file(pathlib.Path(path))
         except (FileNotFoundError, ValueError) as exc:
             raise InvalidInputError(str(exc)) from None
+        except OSError as exc:
+            raise InvalidInputError(f"law file {str(path)[:200]!r} cannot be read: "
+                                    f"{exc.strerror or exc}") from None
+        except Exception as exc:  # the file's own code failed
+            raise InvalidInputError(f"law file {str(path)[:200]!r} failed to load: "
+                                    f"{type(exc).__name__}: {exc}") from exc
         if spec.name in _builtin_names():
             raise InvalidInputError(f"law name {spec.name!r} is a built-in law's; choose another")
         return cls(spec.name, spec)

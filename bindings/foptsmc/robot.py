@@ -379,7 +379,8 @@ def _real_number(value, name: str) -> float:
     if isinstance(value, (bool, np.bool_, str, bytes)) or not isinstance(
             value, (int, float, np.integer, np.floating)):
         raise InvalidInputError(f"{name} = {value!r} must be a number")
-    return float(value)
+    from .arrays import _checked_float
+    return _checked_float(value, name)
 
 
 def _check_urdf_args(path, joints, root, tip, name, home) -> None:

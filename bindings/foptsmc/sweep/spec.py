@@ -88,6 +88,7 @@ except ModuleNotFoundError:  # Python 3.10: the same parser as the tomli package
 
 import numpy as np
 
+from ..errors import InvalidInputError
 from ..params import PARAMS_FOR
 
 FORMAT = 1  # bump when the meaning of a spec changes
@@ -134,8 +135,21 @@ MAX_BATCH = 1_000_000       # [sweep] batch_size
 MAX_SEED = 2**63 - 1
 
 
-class SpecError(ValueError):
-    """An invalid sweep spec; the message starts with the offending key."""
+class SpecError(InvalidInputError):
+    """An invalid sweep spec; the message starts with the offending key.  An
+    :class:`~foptsmc.InvalidInputError` (so a :class:`~foptsmc.FoptsmcError` and a
+    ``ValueError``)."""
+
+
+def _file(p: pathlib.Path, key: str) -> bytes | None:
+    """The bytes of file ``p`` (None: no such file); a path the system refuses (too long,
+    a NUL) or an unreadable file is a SpecError naming ``key``, not a raw OSError."""
+    try:
+        if not p.is_file():
+            return None
+        return p.read_bytes()
+    except (OSError, ValueError) as exc:
+        _fail(key, f"cannot read {str(p)[:200]!r}: {getattr(exc, 'strerror', None) or exc}")
 
 
 def _fail(key: str, message: str):
@@ -352,10 +366,13 @@ def load(source, base: pathlib.Path | None = None) -> Spec:
     dict.  Relative URDF paths are taken from the spec file's folder (or ``base``)."""
     if isinstance(source, (str, pathlib.Path)):
         path = pathlib.Path(source)
-        if not path.is_file():
-            raise SpecError(f"sweep spec: file {str(path)!r} does not exist")
+        data = _file(path, "file")
+        if data is None:
+            raise SpecError(f"sweep spec: file {str(path)[:200]!r} does not exist")
         try:
-            raw = tomllib.loads(path.read_text())
+            raw = tomllib.loads(data.decode())
+        except UnicodeDecodeError as exc:
+            raise SpecError(f"sweep spec: {str(path)[:200]}: not UTF-8 text: {exc}") from None
         except tomllib.TOMLDecodeError as exc:
             raise SpecError(f"sweep spec: {path}: not valid TOML: {exc}") from None
         base = base or path.parent
@@ -415,10 +432,11 @@ def load(source, base: pathlib.Path | None = None) -> Spec:
     else:
         p = pathlib.Path(_str(robot["urdf"], "robot.urdf"))
         p = p if p.is_absolute() else (base / p)
-        if not p.is_file():
-            _fail("robot.urdf", f"file {str(p)!r} does not exist")
+        data = _file(p, "robot.urdf")
+        if data is None:
+            _fail("robot.urdf", f"file {str(p)[:200]!r} does not exist")
         robot["urdf"] = str(p.resolve())
-        robot["urdf_sha256"] = hashlib.sha256(p.read_bytes()).hexdigest()
+        robot["urdf_sha256"] = hashlib.sha256(data).hexdigest()
         if "joints" in robot and not (isinstance(robot["joints"], list) and all(
                 isinstance(j, str) for j in robot["joints"])):
             _fail("robot.joints", "must be a list of joint names")
@@ -616,10 +634,11 @@ def _mjcf_source(value, key: str, base: pathlib.Path) -> dict:
         return {"mjcf": value}
     p = pathlib.Path(_str(value, key))
     p = p if p.is_absolute() else (base / p)
-    if not p.is_file():
+    data = _file(p, key)
+    if data is None:
         _fail(key, f"neither a shipped MJCF arm ({', '.join(sorted(_robots.MJCF))}) nor an "
-                   f"existing file: {str(p)!r}")
-    return {"mjcf": str(p.resolve()), "mjcf_sha256": hashlib.sha256(p.read_bytes()).hexdigest()}
+                   f"existing file: {str(p)[:200]!r}")
+    return {"mjcf": str(p.resolve()), "mjcf_sha256": hashlib.sha256(data).hexdigest()}
 
 
 def mjcf_file(source: dict) -> pathlib.Path:

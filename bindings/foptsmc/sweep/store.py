@@ -18,6 +18,7 @@ import os
 import pathlib
 
 from .. import _extras
+from ..errors import FoptsmcError
 
 pa = _extras.require("pyarrow", "foptsmc sweep")
 pq = _extras.require("pyarrow.parquet", "foptsmc sweep")
@@ -25,8 +26,9 @@ pq = _extras.require("pyarrow.parquet", "foptsmc sweep")
 from .spec import Spec
 
 
-class SweepError(ValueError):
-    """A sweep cannot run as asked (e.g. --out holds another spec's results)."""
+class SweepError(FoptsmcError, ValueError):
+    """A sweep cannot run as asked (e.g. --out holds another spec's results): a
+    :class:`~foptsmc.FoptsmcError` (and, as before, a ``ValueError``)."""
 
 
 def to_table(rows: dict) -> pa.Table:
