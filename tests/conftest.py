@@ -71,3 +71,98 @@ def pytest_collection_modifyitems(config, items):
             item.add_marker(pytest.mark.slow)
         if item.path.name in _ONE_WORKER_FILES:
             item.add_marker(pytest.mark.xdist_group(item.path.name))
+
+
+# --- the fuzz counts: reported by the run that makes them (issue 31) -----------------------
+# tests/test_fuzz_python.py counts its examples and calls in module globals.  At the end of
+# a session each process (an xdist worker, or the only process) collects them; a worker
+# sends its counts to the controller (workeroutput), which adds them up.  The terminal
+# summary shows the totals of every process, and FOPTSMC_FUZZ_REPORT=PATH writes them as
+# JSON.  Failed fuzz tests are counted by kind: "silent acceptance" (an invalid input
+# accepted) and any other failure (a wrong exception type, a wrong result).
+def _fuzz_module():
+    import sys
+    for name, module in list(sys.modules.items()):
+        if name.rsplit(".", 1)[-1] == "test_fuzz_python" and hasattr(module, "OUTCOMES"):
+            return module
+    return None
+
+
+def _local_fuzz_counts() -> dict:
+    module = _fuzz_module()
+    counts = {"examples": {}, "outcomes": {}, "calls": 0, "scale": None}
+    if module is not None:
+        counts.update(examples=dict(module.COUNTS), calls=module.CALLS[0], scale=module.SCALE,
+                      outcomes={k: list(v) for k, v in module.OUTCOMES.items()})
+    return counts
+
+
+def _merge_fuzz(total: dict, part: dict) -> None:
+    for k, v in part["examples"].items():
+        total["examples"][k] = total["examples"].get(k, 0) + v
+    for k, (a, b) in part["outcomes"].items():
+        old = total["outcomes"].get(k, [0, 0])
+        total["outcomes"][k] = [old[0] + a, old[1] + b]
+    total["calls"] += part["calls"]
+    total["scale"] = part["scale"] if part["scale"] is not None else total["scale"]
+    total["processes"] = total.get("processes", 0) + 1
+
+
+def pytest_runtest_logreport(report):
+    """Failed fuzz tests, counted where every report arrives: the only process, or the xdist
+    controller (a worker's reports reach it too; workers do not count)."""
+    config = _CONFIG[0]
+    if config is None or hasattr(config, "workeroutput"):
+        return
+    if report.failed and "test_fuzz_python" in report.nodeid:
+        kind = "silent_acceptances" if "silent acceptance" in str(report.longrepr) \
+            else "other_failures"
+        config._fuzz_total[kind] += 1
+
+
+_CONFIG = [None]
+
+
+def pytest_configure(config):
+    _CONFIG[0] = config
+    config._fuzz_total = {"examples": {}, "outcomes": {}, "calls": 0, "scale": None,
+                          "silent_acceptances": 0, "other_failures": 0, "processes": 0}
+
+
+def pytest_sessionfinish(session):
+    counts = _local_fuzz_counts()
+    if hasattr(session.config, "workeroutput"):  # an xdist worker: the controller adds up
+        import json
+        session.config.workeroutput["fuzz_counts"] = json.dumps(counts)
+    elif counts["calls"] or counts["examples"]:  # this process ran fuzz tests itself
+        _merge_fuzz(session.config._fuzz_total, counts)
+
+
+@pytest.hookimpl(optionalhook=True)
+def pytest_testnodedown(node, error):
+    import json
+    data = getattr(node, "workeroutput", {}).get("fuzz_counts")
+    if data:
+        _merge_fuzz(node.config._fuzz_total, json.loads(data))
+
+
+def pytest_terminal_summary(terminalreporter, exitstatus, config):
+    total = config._fuzz_total
+    if not total["examples"] and not total["calls"]:
+        return  # the fuzz file did not run
+    import json
+    import os
+    terminalreporter.section("fuzz counts (tests/test_fuzz_python.py)")
+    terminalreporter.line(f"processes {total['processes']}, scale {total['scale']}, public "
+                          f"API calls {total['calls']}, examples "
+                          f"{sum(total['examples'].values())}")
+    terminalreporter.line(f"silent acceptances (failed tests) {total['silent_acceptances']}, "
+                          f"other failures (wrong exception types, wrong results) "
+                          f"{total['other_failures']}")
+    terminalreporter.line("examples per test: " + ", ".join(
+        f"{k} {v}" for k, v in sorted(total["examples"].items())))
+    path = os.environ.get("FOPTSMC_FUZZ_REPORT")
+    if path:
+        with open(path, "w") as f:
+            json.dump(total, f, indent=2, sort_keys=True)
+        terminalreporter.line(f"written to {path}")

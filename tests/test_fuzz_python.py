@@ -24,7 +24,9 @@ from foptsmc import model  # noqa: E402
 from foptsmc._ffi import lib  # noqa: E402
 
 ALLOWED = (foptsmc.InvalidInputError, foptsmc.FoptsmcError)
-#: Examples run per test, reported by the summary below (for the issue's report).
+#: Examples run per test; tests/conftest.py reports them (and the calls below) in the
+#: terminal summary of the run that made them, summed over xdist workers
+#: (FOPTSMC_FUZZ_REPORT=PATH also writes them as JSON).
 COUNTS: dict[str, int] = {}
 #: Per function: (calls that returned, calls refused with an allowed error).
 OUTCOMES: dict[str, tuple[int, int]] = {}
@@ -588,12 +590,156 @@ def test_gains_for_settling_time_extremes(T1, T2, eta, n):
         assert math.isfinite(t1) and math.isfinite(t2) and t1 > 0 and t2 > 0
 
 
-def test_zz_report_counts(capsys):
-    """Not a check: prints how many examples each fuzz test ran (pytest -s shows it)."""
-    with capsys.disabled():
-        print("\nfuzz examples run: " + ", ".join(f"{k} {v}" for k, v in COUNTS.items()))
-        print("calls returned / refused: " + ", ".join(f"{k} {a}/{b}"
-                                                       for k, (a, b) in OUTCOMES.items()))
-        print(f"public API calls checked: {CALLS[0]} (scale {SCALE}); every one returned a "
-              "checked result or an allowed error: 0 silent acceptances, 0 wrong exception "
-              "types (either fails the test)")
+# --- issue 31: the laws' surface, smooth starts, the MuJoCo plant, sweep spec paths --------
+LAW_NAMES = tuple(foptsmc.laws())
+_CONTROLLERS: dict = {}
+
+
+def _law_controller(name: str):
+    """One controller per built-in law (PUMA 560, dt 1e-4), made once."""
+    if name not in _CONTROLLERS:
+        _CONTROLLERS[name] = foptsmc.Controller(law=name, dt=1e-4)
+    return _CONTROLLERS[name]
+
+
+def _param_values(rows):
+    good = st.one_of(st.floats(0.01, 0.99), st.lists(st.floats(0.01, 0.99), min_size=3,
+                                                       max_size=3))
+    keys = st.one_of(st.sampled_from(rows), st.text(max_size=4), st.integers(), st.none(),
+                     st.sampled_from([b"kp", 1.5, ("a1",), rows[0] + "\n"]))
+    return st.dictionaries(mostly(st.sampled_from(rows), keys, 3),
+                           mostly(good, st.one_of(FLOATS, SCALARS, JUNK, vectors(3)), 3),
+                           max_size=3)
+
+
+def _step_is_finite(ctl) -> None:
+    tau = checked(ctl.step, 0.0, np.array([-0.2, -0.2, -0.2]), np.zeros(3))
+    if tau is not None:
+        assert np.all(np.isfinite(tau))
+
+
+@fuzz(300)
+@given(law=mostly(st.sampled_from(LAW_NAMES), st.one_of(JUNK, st.text(max_size=6)), 8),
+       data=st.data())
+def test_controller_law_params(law, data):
+    """Controller(law=..., params=...): a controller, or an allowed error (an unknown law, a
+    row it does not have, a value outside the row's range or beyond float64, junk)."""
+    count("Controller(law, params)")
+    rows = sorted(r.name for r in foptsmc.Law(law).table()) if law in LAW_NAMES else ["kp"]
+    params = data.draw(_param_values(rows))
+    ctl = checked(foptsmc.Controller, law=law, params=params, dt=1e-4)
+    if ctl is not None:
+        _step_is_finite(ctl)
+
+
+@fuzz(400)
+@given(law=st.sampled_from(LAW_NAMES), data=st.data())
+def test_set_params(law, data):
+    """set_params: all changes applied or none (a refused call leaves the vector as it
+    was), and the next step is finite or refused."""
+    count("Controller.set_params")
+    ctl = _law_controller(law)
+    rows = sorted(r.name for r in ctl.law.table())
+    before = ctl.params
+    values = data.draw(_param_values(rows))
+    CALLS[0] += 1
+    try:
+        ctl.set_params(values)
+    except ALLOWED:
+        assert ctl.params is before  # a refused change leaves the controller as it was
+    _step_is_finite(ctl)
+
+
+@fuzz(300)
+@given(law=st.sampled_from(LAW_NAMES), tau=vectors(3))
+def test_set_applied_torque(law, tau):
+    count("Controller.set_applied_torque")
+    ctl = _law_controller(law)
+    checked(ctl.set_applied_torque, tau)
+    _step_is_finite(ctl)
+
+
+@fuzz(300)
+@given(depth=st.integers(1, 24), q0=vectors(3), qd0=st.one_of(st.none(), vectors(3)),
+       duration=mostly(st.floats(1e-3, 5), st.one_of(FLOATS, SCALARS)),
+       ts=st.lists(st.one_of(st.floats(-1, 10), FLOATS), min_size=1, max_size=3))
+def test_trajectory_smooth_start(depth, q0, qd0, duration, ts):
+    """Nested smooth starts: each a trajectory or an allowed error; deeper than the cap is
+    always refused; every accepted one evaluates to finite values or an allowed error."""
+    count("Trajectory.smooth_start")
+    cap = lib.FOP_TRAJECTORY_MAX_DEPTH
+    tr = foptsmc.Trajectory.paper()
+    for level in range(2, depth + 2):
+        if level > cap:
+            return refused(tr.smooth_start, q0, duration, qd0)
+        nxt = checked(tr.smooth_start, q0, duration, qd0)
+        if nxt is None:
+            return
+        tr = nxt
+        for t in ts:
+            out = checked(tr.evaluate, t)
+            if out is not None:
+                assert all(np.all(np.isfinite(v)) for v in out)
+
+
+_HAVE_MUJOCO = __import__("importlib").util.find_spec("mujoco") is not None
+#: Path names the system refuses (longer than NAME_MAX): a known finding in
+#: MujocoPlant.__init__ (raw OSError), outside this fuzz until fixed; see
+#: test_mujoco_plant_over_long_path (strict xfail) and docs/testing.md's triage.
+_NAME_MAX = 255
+
+
+@st.composite
+def mujoco_paths(draw, folder):
+    kind = draw(st.sampled_from(["missing", "folder", "empty", "garbage", "bad-xml", "junk",
+                                 "text"]))
+    if kind == "missing":
+        return str(folder / "absent.xml")
+    if kind == "folder":
+        return str(folder)
+    if kind == "junk":
+        return draw(JUNK)
+    if kind == "text":
+        return draw(st.text(max_size=40).filter(lambda s: len(s.encode("utf-8", "replace"))
+                                                 <= _NAME_MAX))
+    path = folder / f"{kind}.xml"
+    content = {"empty": b"", "garbage": draw(st.binary(max_size=64)),
+               "bad-xml": b"<mujoco><worldbody><body><joint/></body></worldbody></mujoco>"}
+    path.write_bytes(content[kind])
+    return str(path)
+
+
+@pytest.mark.skipif(not _HAVE_MUJOCO, reason="needs mujoco")
+@fuzz(150)
+@given(data=st.data(), timestep=st.one_of(st.none(), FLOATS, SCALARS, JUNK))
+def test_mujoco_plant_construction(tmp_path_factory, data, timestep):
+    """MujocoPlant(path, timestep) with missing, folder, empty, garbage and invalid files,
+    junk paths and junk timesteps: refused with an allowed error (none of them is a model)."""
+    count("MujocoPlant()")
+    folder = tmp_path_factory.mktemp("mj", numbered=True)
+    path = data.draw(mujoco_paths(folder))
+    refused(foptsmc.MujocoPlant, path, timestep=timestep)
+
+
+@pytest.mark.skipif(not _HAVE_MUJOCO, reason="needs mujoco")
+@pytest.mark.xfail(strict=True, raises=OSError,
+                   reason="finding (issue 31): MujocoPlant.__init__ calls Path.is_file(), which "
+                          "raises OSError(ENAMETOOLONG) for a name beyond NAME_MAX; the class "
+                          "is the lead's (MJCF checks), not this branch's")
+def test_mujoco_plant_over_long_path():
+    refused(foptsmc.MujocoPlant, "a" * 5000)
+
+
+@fuzz(300)
+@given(where=st.sampled_from(["file", "urdf", "mjcf"]),
+       text=st.one_of(st.text(max_size=12), st.sampled_from(["a" * 5000, "/" + "b" * 300,
+                                                            "x\x00y", "", ".", "/", "~"])))
+def test_sweep_spec_paths(tmp_path_factory, where, text):
+    """Paths in or of a sweep spec (missing, too long, a NUL, a folder): refused with a
+    SpecError, never a raw OSError / ValueError."""
+    count("sweep.load (paths)")
+    if where == "file":
+        return refused(_sweep.load, text if text else "absent.toml")
+    raw = __import__("copy").deepcopy(_SPEC)
+    raw["robot"] = {where: text}
+    checked(_sweep.load, raw, tmp_path_factory.getbasetemp())
