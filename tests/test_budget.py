@@ -5,6 +5,7 @@ designed for, the designed runs settle within T1 + T2, bad input is refused."""
 from __future__ import annotations
 
 import json
+import math
 
 import numpy as np
 import pytest
@@ -36,12 +37,26 @@ def _peak_ratio(params, res, total=None):
     return worst, runs
 
 
+def _paper_bounds(n: int = 3) -> tuple[float, float]:
+    """T1, T2 of the paper's Table 1 gains from eq. (20) and (28), written out here:
+    T1 = pi / (eta sqrt(a1 a2 n^(-eta/4))),  T2 = pi / (mu sqrt(b1 b2 n^(-mu/4)))."""
+    p = foptsmc.FoPtSMCParams()
+    t1 = math.pi / (p.eta * math.sqrt(p.a1 * p.a2 * n ** (-p.eta / 4)))
+    t2 = math.pi / (p.mu * math.sqrt(p.b1 * p.b2 * n ** (-p.mu / 4)))
+    return t1, t2
+
+
+def test_paper_bounds_are_the_libraries():
+    np.testing.assert_allclose(foptsmc.predefined_time_bound(), _paper_bounds(), rtol=1e-14)
+
+
 def test_shortest_time_is_within_budget_and_a_shorter_one_is_not(shortest):
     res = shortest
     assert res.feasible and res.kind == "shortest_time"
-    assert res.T1 / res.T2 == pytest.approx(1.8187349586990025 / 1.0616775492661406)
+    paper_t1, paper_t2 = _paper_bounds()
+    assert res.T1 / res.T2 == pytest.approx(paper_t1 / paper_t2)
     # the paper's design (2.88 s) asks 6-8x the limits from 0.2 rad: the answer is longer
-    assert res.bound > 2 * 2.8804
+    assert res.bound > 2 * (paper_t1 + paper_t2)
     np.testing.assert_allclose(foptsmc.predefined_time_bound(res.params), (res.T1, res.T2),
                                rtol=1e-12)
     worst, runs = _peak_ratio(res.params, res)

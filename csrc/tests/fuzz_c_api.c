@@ -91,7 +91,9 @@ enum {
     E_TRAJ_SIN, E_TRAJ_SAMPLES, E_TRAJ_EVAL,
     E_ROBOT_CREATE, E_ROBOT_MASS, E_ROBOT_BIAS, E_ROBOT_GRAVITY, E_ROBOT_CORIOLIS,
     E_MODEL_MASS, E_MODEL_CORIOLIS, E_MODEL_GRAVITY, E_PAPER_TRAJ,
-    E_LOOP_SAMPLES, E_LOOP_RUN, E_PT_BOUND, E_FOPTSMC_CHECK, E_BASELINE_CHECK, E_COUNT
+    E_LOOP_SAMPLES, E_LOOP_RUN, E_PT_BOUND, E_FOPTSMC_CHECK, E_BASELINE_CHECK,
+    E_TRAJ_SMOOTH, E_LAW_CREATE, E_LAW_SET_PARAMS, E_LAW_SET_APPLIED, E_LAW_STEP, E_LAW_CHECK,
+    E_COUNT
 };
 static const char *const entry_names[E_COUNT] = {
     "fop_frac_create", "fop_frac_step", "fop_frac_run", "fop_frac_reset",
@@ -103,7 +105,10 @@ static const char *const entry_names[E_COUNT] = {
     "fop_robot_coriolis", "fop_model_mass", "fop_model_coriolis", "fop_model_gravity",
     "fop_paper_trajectory", "fop_loop_samples", "fop_loop_run",
     "fop_foptsmc_predefined_time_bound", "fop_foptsmc_params_check",
-    "fop_baseline_params_check"};
+    "fop_baseline_params_check", "fop_trajectory_create_smooth_start",
+    "fop_controller_create (every law)", "fop_controller_set_params",
+    "fop_controller_set_applied_torque", "fop_controller_step (every law)",
+    "fop_law_check (mutated)"};
 
 enum { N_CODES = 11 };
 static long long calls[E_COUNT], oks[E_COUNT], errs[E_COUNT][N_CODES];
@@ -743,6 +748,48 @@ static fop_trajectory *random_samples(int nq, int *status, double *t0_out, doubl
     return s == FOP_OK ? tr : NULL;
 }
 
+/* Smooth starts nested up to 24 deep into the paper's trajectory, random arguments: deeper
+ * than FOP_TRAJECTORY_MAX_DEPTH, a NULL or non-finite q0, a non-finite qd0 or a duration
+ * that is not positive and finite must be refused; every accepted one evaluates. */
+static void smooth_starts(void) {
+    fop_trajectory *nest[32] = {0};
+    const fop_trajectory *task = fop_trajectory_paper();
+    const int depth = 1 + below(24);
+    int made = 0;
+    for (int level = 2; level <= depth + 1; ++level) {
+        double q0[3], qd0[3];
+        const int q0_bad = fill(q0, 3, 0.5, 0.05), qd0_bad = fill(qd0, 3, 0.5, 0.05);
+        const int null_q0 = chance(0.02), null_qd0 = chance(0.3);
+        const double duration = chance(0.9) ? unif_in(1e-3, 3.0) : any_double();
+        fop_trajectory *tr = NULL;
+        const int s = record(E_TRAJ_SMOOTH, fop_trajectory_create_smooth_start(
+                                                 task, null_q0 ? NULL : q0,
+                                                 null_qd0 ? NULL : qd0, duration, &tr));
+        if (level > FOP_TRAJECTORY_MAX_DEPTH)
+            expect_refused(E_TRAJ_SMOOTH, s, "deeper than FOP_TRAJECTORY_MAX_DEPTH");
+        if (null_q0 || q0_bad || (!null_qd0 && qd0_bad) || !isfinite(duration) ||
+            !(duration > 0))
+            expect_refused(E_TRAJ_SMOOTH, s, "NULL q0, non-finite q0/qd0 or bad duration");
+        if (s != FOP_OK) {
+            if (tr) violation(&bad_status, "fop_trajectory_create_smooth_start",
+                              "*out set on failure");
+            break;
+        }
+        nest[made++] = tr;
+        task = tr;
+        double q[3], qd[3], qdd[3];
+        const double t = chance(0.8) ? unif_in(-1.0, 5.0) : any_double();
+        const int se = record(E_TRAJ_EVAL, fop_trajectory_eval(tr, t, q, qd, qdd));
+        if (!isfinite(t)) expect_refused(E_TRAJ_EVAL, se, "non-finite t");
+        if (se == FOP_OK) {
+            expect_finite(E_TRAJ_EVAL, q, 3, "q");
+            expect_finite(E_TRAJ_EVAL, qd, 3, "qd");
+            expect_finite(E_TRAJ_EVAL, qdd, 3, "qdd");
+        }
+    }
+    while (made > 0) fop_trajectory_destroy(nest[--made]);
+}
+
 static void case_trajectory(void) {
     const int nq = chance(0.8) ? 1 + below(6) : any_count(1, FOP_MAX_JOINTS);
     if (chance(0.5)) {
@@ -756,6 +803,7 @@ static void case_trajectory(void) {
         fop_trajectory_destroy(tr);
     }
     if (chance(0.2)) eval_trajectory(fop_trajectory_paper(), 0.0, 0.1);
+    if (chance(0.5)) smooth_starts();
     double q[3], qd[3], qdd[3];
     int s = record(E_TRAJ_EVAL, fop_trajectory_eval(NULL, 0.0, q, qd, qdd));
     expect_refused(E_TRAJ_EVAL, s, "trajectory is NULL");
@@ -1169,6 +1217,74 @@ static void case_loop(void) {
 
 /* ------------------------------------------------------------------------- param cases */
 
+/* Every built-in law of the PUMA 560: create with a random parameter vector, set_params and
+ * set_applied_torque with random inputs, a step after each; and fop_law_check of a law
+ * mutated to claim the applied-torque flag with a random state size (n_state < nq must be
+ * refused: the loops write nq values there). */
+static void case_law(void) {
+    const int count = fop_law_builtin_count();
+    const fop_law_desc *law = fop_law_builtin_at(below(count));
+    const int nv = fop_law_n_values(law), nq = law->nq;
+    double p[FOP_MAX_LAW_VALUES + 4];
+    fop_law_defaults(law, p, FOP_MAX_LAW_VALUES);
+    int bad = 0;
+    for (int i = 0; i < nv; ++i)
+        if (chance(0.1)) {
+            p[i] = chance(0.5) ? any_double() : p[i] * unif_in(0.5, 1.5);
+            bad |= is_bad(p[i]);
+        }
+    const int n_given = chance(0.9) ? nv : any_count(0, FOP_MAX_LAW_VALUES + 4);
+    fop_controller *c = NULL;
+    const int null_p = chance(0.1); /* NULL: the table's defaults */
+    int s = record(E_LAW_CREATE, fop_controller_create(NULL, law, null_p ? NULL : p,
+                                                       n_given, 1e-4, NULL, &c));
+    if (!null_p && bad && n_given == nv)
+        expect_refused(E_LAW_CREATE, s, "non-finite parameter");
+    if (s != FOP_OK) {
+        if (c) violation(&bad_status, "fop_controller_create", "*out set on failure");
+        fop_controller_create(NULL, law, NULL, 0, 1e-4, NULL, &c);
+    }
+    if (!c) return;
+    double q[3] = {-0.2, -0.2, -0.2}, qd[3] = {0}, qs[3], qds[3], qdds[3], tau[3], sigma[3];
+    for (int k = 0; k < 4; ++k) {
+        const int what = below(3);
+        if (what == 0) {
+            double v[FOP_MAX_LAW_VALUES + 4];
+            fop_controller_get_params(c, v, FOP_MAX_LAW_VALUES + 4);
+            int vbad = 0;
+            for (int i = 0; i < nv; ++i)
+                if (chance(0.2)) {
+                    v[i] = chance(0.5) ? any_double() : v[i] * unif_in(0.5, 1.5);
+                    vbad |= is_bad(v[i]);
+                }
+            const int n = chance(0.9) ? nv : any_count(0, FOP_MAX_LAW_VALUES + 4);
+            double before[FOP_MAX_LAW_VALUES], after[FOP_MAX_LAW_VALUES];
+            fop_controller_get_params(c, before, FOP_MAX_LAW_VALUES);
+            s = record(E_LAW_SET_PARAMS, fop_controller_set_params(c, chance(0.02) ? NULL : v, n));
+            if (n != nv || vbad) expect_refused(E_LAW_SET_PARAMS, s, "bad count or value");
+            fop_controller_get_params(c, after, FOP_MAX_LAW_VALUES);
+            if (s != FOP_OK && memcmp(before, after, sizeof(double) * (size_t)nv) != 0)
+                violation(&state_changed, "fop_controller_set_params", "refused, changed");
+        } else if (what == 1) {
+            double t[3];
+            const int tbad = fill(t, 3, 50.0, 0.1), null_t = chance(0.05);
+            s = record(E_LAW_SET_APPLIED,
+                       fop_controller_set_applied_torque(c, null_t ? NULL : t));
+            if (null_t || tbad) expect_refused(E_LAW_SET_APPLIED, s, "NULL or non-finite tau");
+        }
+        fop_paper_trajectory(k * 1e-4, qs, qds, qdds);
+        s = record(E_LAW_STEP, fop_controller_step(c, q, qd, qs, qds, qdds, tau, sigma));
+        if (s == FOP_OK) expect_finite(E_LAW_STEP, tau, 3, "tau");
+    }
+    fop_controller_destroy(c);
+
+    fop_law_desc d = *law;
+    d.flags |= FOP_LAW_APPLIED_TORQUE;
+    d.n_state = below(nq + 3);
+    s = record(E_LAW_CHECK, fop_law_check(&d));
+    if (d.n_state < nq) expect_refused(E_LAW_CHECK, s, "applied torque with n_state < nq");
+}
+
 static void case_params(void) {
     fop_foptsmc_params fp;
     fop_baseline_params bp;
@@ -1241,12 +1357,12 @@ int main(int argc, char **argv) {
         return 2;
     }
     static const char *const group_names[] = {"frac", "controller", "plant", "trajectory",
-                                              "robot", "model", "loop", "params"};
-    static const int group_of[16] = {0, 0, 0, 1, 1, 1, 2, 2, 3, 3, 4, 4, 5, 6, 6, 7};
-    long long group_cases[8] = {0};
-    double group_seconds[8] = {0};
+                                              "robot", "model", "loop", "params", "law"};
+    static const int group_of[18] = {0, 0, 0, 1, 1, 1, 2, 2, 3, 3, 4, 4, 5, 6, 6, 7, 8, 8};
+    long long group_cases[9] = {0};
+    double group_seconds[9] = {0};
     for (case_index = 0; case_index < cases; ++case_index) {
-        const int g = group_of[below(16)];
+        const int g = group_of[below(18)];
         const clock_t t0 = clock();
         switch (g) {
             case 0: case_frac(); break;
@@ -1256,7 +1372,8 @@ int main(int argc, char **argv) {
             case 4: case_robot(); break;
             case 5: case_model(); break;
             case 6: case_loop(); break;
-            default: case_params(); break;
+            case 7: case_params(); break;
+            default: case_law(); break;
         }
         ++group_cases[g];
         group_seconds[g] += (double)(clock() - t0) / CLOCKS_PER_SEC;
@@ -1277,7 +1394,7 @@ int main(int argc, char **argv) {
         total_ok += oks[e];
     }
     printf("cases (CPU s):");
-    for (int g = 0; g < 8; ++g) printf(" %s %lld (%.2f)", group_names[g], group_cases[g], group_seconds[g]);
+    for (int g = 0; g < 9; ++g) printf(" %s %lld (%.2f)", group_names[g], group_cases[g], group_seconds[g]);
     printf("\n");
     printf("total calls %lld, FOP_OK %lld, errors:", total, total_ok);
     for (int k = 1; k < N_CODES; ++k) printf(" %s=%lld", fop_status_string(k), by_code[k]);
