@@ -5,9 +5,9 @@ every C loop: torque limits, noise, quantisation, decimated logs, chunks) calls 
 plant of ``libfoptsmc_mujoco`` (``native/fop_mujoco_plant.c``) once per sample, which
 writes the applied torque to ``qfrc_applied`` and calls ``mj_step`` dt / timestep times.
 No Python runs per step.  The library is compiled on first use against the ``mujoco``
-wheel's ``libmujoco`` and headers (``pip install 'foptsmc[mujoco]'``) and cached like the
-robot libraries (:mod:`foptsmc.robot_build`), keyed by its source, the header and the
-MuJoCo version.
+wheel's ``libmujoco`` and headers (``pip install 'foptsmc[mujoco]'``) and cached like every
+compiled library (:mod:`foptsmc.cache`: verified before ``dlopen``, rebuilt once if bad),
+keyed by its source, the runtime header, MuJoCo's header and the compile command.
 
 The file's integrator and timestep are MuJoCo's to choose (the user's file; ``timestep=``
 replaces the file's), and are reported in the results (``run.options["mujoco"]``).  The
