@@ -119,7 +119,12 @@ def test_cache_key_holds_the_named_inputs_only():
     assert dict(inputs) == {"a": cache._digest(b"1"), "b": cache._digest(b"2")}
 
 
-@pytest.mark.parametrize("bad", ['with"quote', "semi;colon", "new\nline"])
+def test_cache_paths_cmake_can_build_in_are_kept():
+    for ok in ("/tmp/a$b", "/tmp/c#d", "/tmp/with space", "/tmp/ünï"):
+        cache.check_cmake_path(pathlib.Path(ok))  # no error: CMake builds there
+
+
+@pytest.mark.parametrize("bad", ['with"quote', "semi;colon", "new\nline", "back\\slash"])
 def test_a_cache_path_cmake_cannot_hold_is_refused_naming_it(tmp_path, monkeypatch, bad):
     """Before: CMake failed somewhere in its output without naming the folder."""
     from foptsmc.symbolic import urdf

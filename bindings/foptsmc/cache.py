@@ -22,7 +22,7 @@ Each library lives in its own folder ``<cache root>/<kind>/<stem>-<key>/``:
 * **Tools**: compiler-not-found and compiler failures are :class:`FoptsmcError` with the
   command and the tail of its output (:func:`run`); ``CC`` is split like a shell word list
   (``CC="gcc -m64"``, :func:`c_compiler`).  A cache path CMake cannot hold (``"``, ``;``,
-  ``\\``, ``$``, ``#``, a control character) is refused naming the path
+  ``\\``, a control character) is refused naming the path
   (:func:`check_cmake_path`).
 """
 from __future__ import annotations
@@ -41,10 +41,11 @@ from typing import Callable, Mapping
 from .errors import FoptsmcError
 
 RECORD = "library.json"
-#: Characters a CMake build folder may not hold: CMake splits lists at ``;``, reads ``"``,
-#: ``\``, ``$`` and ``#`` as syntax in the files it writes, and a control character
-#: (newline) ends a line.
-CMAKE_PATH_FORBIDDEN = frozenset('";\\$#')
+#: Characters a CMake build folder may not hold (tried with CMake 3.25: a folder with
+#: ``"``, ``;`` or ``\`` fails to configure or build; ``$`` and ``#`` work): CMake splits
+#: lists at ``;`` and reads ``"`` and ``\`` as syntax; a control character (newline) ends
+#: a line.
+CMAKE_PATH_FORBIDDEN = frozenset('";\\')
 
 
 class Unusable(Exception):
@@ -178,7 +179,7 @@ def check_cmake_path(path: pathlib.Path) -> None:
     if bad:
         raise FoptsmcError(f"the cache folder {text!r} holds {', '.join(map(repr, bad))}, "
                            "which CMake cannot build in: set FOPTSMC_CACHE_DIR to a folder "
-                           "without \" ; \\ $ # or control characters")
+                           "without \" ; \\ or control characters")
 
 
 def discard(folder: pathlib.Path, what: str) -> None:

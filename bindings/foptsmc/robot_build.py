@@ -127,8 +127,8 @@ def cache_key(source: bytes, options: dict) -> str:
 
     # Everything that shapes the library: the inputs, the generators (CasADi, adam and its
     # URDF parser, foptsmc's symbolic sources and templates, the runtime header) and the
-    # compiler the build picks up from the environment.
-    toolchain = repr([_dists(), os.environ.get("CC", ""), os.environ.get("CFLAGS", "")])
+    # compiler and flags the CMake build picks up from the environment (CC, CFLAGS, LDFLAGS).
+    toolchain = repr([_dists(), _cmake_toolchain()])
     h = hashlib.sha256()
     for part in (source, repr(sorted(options.items())).encode(), ca.__version__.encode(),
                  _version().encode(), _symbolic_digest().encode(), _header_bytes(),

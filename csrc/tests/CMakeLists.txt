@@ -11,6 +11,10 @@ find_package(Threads REQUIRED)
 add_executable(test_stack test_stack.c)
 target_link_libraries(test_stack PRIVATE foptsmc_static Threads::Threads)
 add_test(NAME test_stack COMMAND test_stack)
+# Under ASan + UBSan frames are larger and partly elsewhere: a 1 MiB stack, no budget.
+if(FOPTSMC_SANITIZE)
+  target_compile_definitions(test_stack PRIVATE FOPTSMC_TEST_SANITIZED=1)
+endif()
 # With or without the built-in UR5 and Panda (FOPTSMC_BUILTIN_ARMS).
 if(FOPTSMC_BUILTIN_ARMS)
   target_compile_definitions(test_builtin_arms PRIVATE FOPTSMC_TEST_ARMS=1)

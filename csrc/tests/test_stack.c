@@ -22,7 +22,13 @@
 #define FOPTSMC_TEST_ARMS 1
 #endif
 
-enum { STACK_BYTES = 64 * 1024, STACK_BUDGET = 48 * 1024 };
+#ifndef FOPTSMC_TEST_SANITIZED
+#define FOPTSMC_TEST_SANITIZED 0
+#endif
+/* Under the sanitizers (their frames are larger, their fake stacks elsewhere) the thread
+ * gets 1 MiB and the budget is not checked; the nesting cap still is. */
+enum { STACK_BYTES = FOPTSMC_TEST_SANITIZED ? 1024 * 1024 : 64 * 1024,
+       STACK_BUDGET = FOPTSMC_TEST_SANITIZED ? 1024 * 1024 : 48 * 1024 };
 #define PAINT 0xA5
 
 typedef struct job {
