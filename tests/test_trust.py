@@ -144,3 +144,20 @@ def test_repeated_param_on_the_cli_is_an_error_naming_it(capsys):
     out, err = capsys.readouterr()
     assert rc != 0
     assert "--param kp is given twice" in err
+
+
+def test_a_law_that_cannot_be_generated_is_invalid_input(tmp_path):
+    """A user law whose torque has the wrong shape: CasADi's error as an InvalidInputError
+    naming the law and the robot (before it escaped as CasADi's RuntimeError or a
+    ValueError)."""
+    law = tmp_path / "wrong_shape.py"
+    law.write_text('''
+import casadi as ca
+from foptsmc.symbolic.law import Law
+def torque(i, _s, _a):
+    return ca.vertcat(i.e, i.e), i.e, None   # 2 n values for n joints
+LAW = Law(name="wrong_shape", title="t", torque=torque, params=())
+''')
+    robot = foptsmc.Robot.from_urdf(URDF, name="two_link")
+    with pytest.raises(foptsmc.InvalidInputError, match="wrong_shape cannot be generated"):
+        foptsmc.Controller(robot=robot, law=foptsmc.Law.from_file(law), dt=1e-3)

@@ -11,8 +11,8 @@ as is a folder that cannot be written when a build is needed).  A build goes to 
 temporary folder renamed into place, so concurrent processes (sweep workers) never see
 half a library.
 
-A cache that heals: each build records the SHA-256 and size of its library
-(``library.json`` beside ``build/``).  :func:`load` checks the file against that record
+A cache that heals (the layer every compiled library shares, :mod:`foptsmc.cache`): each
+build records the SHA-256 and size of its library (``library.json`` beside ``build/``).  :func:`load` checks the file against that record
 before ``dlopen`` (a truncated library would otherwise kill the process with SIGBUS, and a
 garbage or foreign one fail obscurely), then that the descriptor it exports is the one
 recorded.  A library that fails either check is moved aside and rebuilt once (atomically,
@@ -278,8 +278,19 @@ def _cmake_toolchain() -> str:
 
 
 def _law_sources(law, model, robot_hash: str, out: pathlib.Path) -> None:
-    _symbolic_package().write_law(law, model, out, header=header_path(), version=_version(),
-                                  robot_hash=robot_hash)
+    """Generate the law package's C project into ``out``; a law whose expressions cannot be
+    generated for this robot (CasADi's or the generator's error) is an InvalidInputError
+    naming the law and the robot."""
+    from .errors import InvalidInputError
+    package = _symbolic_package()
+    try:
+        package.write_law(law, model, out, header=header_path(), version=_version(),
+                          robot_hash=robot_hash)
+    except (OSError, FoptsmcError):
+        raise
+    except Exception as exc:
+        raise InvalidInputError(f"law {law.name} cannot be generated for robot {model.name}: "
+                                f"{type(exc).__name__}: {exc}") from exc
 
 
 def _law_entry(model_name: str, law_name: str, src: pathlib.Path) -> cache.Entry:
