@@ -5,8 +5,8 @@
  *    and segfault); the deepest allowed one evaluates, one more is refused with
  *    FOP_ERR_CONFIG naming the cap.
  * 2. Every built-in arm (PUMA 560, UR5, Panda) with every built-in law: a controller step
- *    (fop_controller_step_traj on the deepest smooth-start nest), a plant step and a closed
- *    loop's chunk (fop_loop_advance) run on a pthread whose stack is only STACK_BYTES
+ *    (fop_controller_step_traj on its own trajectory and on the deepest smooth-start nest), a
+ *    plant step and a closed loop's chunk (fop_loop_advance, 50 samples) run on a pthread whose stack is only STACK_BYTES
  *    (64 KiB).  The stack is painted before the run; the bytes the run touched are its
  *    high-water mark, printed as "stack <arm> <law> <bytes>" (docs/embedding.md, "Stack",
  *    quotes these lines) and checked against STACK_BUDGET.
@@ -36,7 +36,7 @@ typedef struct job {
     const fop_law_desc *law;
     fop_controller *c;
     fop_plant *p;
-    fop_loop *loop;               /* PUMA 560 only (the default scenario), else NULL */
+    fop_loop *loop;               /* MODE_LOOP only, else NULL */
     const fop_trajectory *traj;   /* the deepest smooth-start nest into the arm's task */
     const fop_trajectory *task;   /* the arm's task: the paper's or a sinusoid */
     int mode;
@@ -150,9 +150,12 @@ static void arm_on_small_stack(const char *arm) {
     for (int i = 0; i < fop_law_builtin_count(); ++i) {
         const char *name = fop_law_name(fop_law_builtin_at(i));
         for (int mode = 0; mode < N_MODES; ++mode) {
-            const int puma = strcmp(arm, "puma560") == 0;
-            if (mode == MODE_LOOP && !puma) continue;  /* the default scenario is the PUMA's */
             if (mode == MODE_PLANT && i > 0) continue;  /* no law in a plant step */
+            /* The loop with every law on the PUMA 560; on the other arms with the paper's law
+             * (their TDE laws' default M_bar is not theirs: foptsmc.mbar chooses one, and
+             * the loop diverges without; their steps are measured above). */
+            if (mode == MODE_LOOP && strcmp(arm, "puma560") != 0 && strcmp(name, "foptsmc") != 0)
+                continue;
             job j = {r, fop_law_builtin_for(r, name), NULL, NULL, NULL, traj, task, mode, -1, -1};
             CHECK(j.law != NULL);
             if (!j.law) continue;
@@ -162,6 +165,9 @@ static void arm_on_small_stack(const char *arm) {
                 fop_loop_config cfg;
                 fop_loop_config_default(&cfg);
                 cfg.t_final = 0.01;
+                cfg.trajectory = task;  /* started on it: e(0) = 0 */
+                double qdd0[FOP_MAX_JOINTS];
+                CHECK_STATUS(fop_trajectory_eval(task, 0.0, cfg.q0, cfg.qd0, qdd0), FOP_OK);
                 CHECK_STATUS(fop_loop_create(j.c, j.p, &cfg, &j.loop), FOP_OK);
             }
             if (j.c && j.p && (mode != MODE_LOOP || j.loop)) {
