@@ -52,15 +52,22 @@ _SLOW_TESTS = {
     "test_builtin_arms.py::test_first_use_build_prints_two_lines_then_nothing",
     "test_builtin_arms.py::test_first_use_build_is_silenced_by_foptsmc_quiet",
     "test_isa_clones.py::test_avx_and_baseline_builds_agree_bit_for_bit",
+    # issue 31 (2026-12-25): compilers run by the test (law and MuJoCo plant cache rebuilds,
+    # a law built twice for a changed helper, the MuJoCo plant built with CC="gcc -m64").
+    "test_cache.py::test_bad_cached_law_library_is_rebuilt",
+    "test_cache.py::test_a_changed_helper_module_rebuilds_the_law",
+    "test_cache.py::test_bad_cached_mujoco_plant_is_rebuilt",
+    "test_cache.py::test_mujoco_plant_cc_with_flags_and_missing_compiler",
 }
 
 
 # Under pytest-xdist (scripts/test.sh: -n, --dist loadgroup) the tests of these files stay
 # on one worker, so that their expensive session and module fixtures are computed once (the
 # 10 s Python reference, a whole `foptsmc reproduce`, the practice study, the MuJoCo runs);
-# every other test goes to whichever worker is free.
+# every other test goes to whichever worker is free.  (test_cache.py: its module fixtures
+# build a law and the MuJoCo plant into fresh caches.)
 _ONE_WORKER_FILES = {"test_c_vs_python.py", "test_reproduce.py", "test_practice.py",
-                     "test_law_tde.py"}
+                     "test_law_tde.py", "test_cache.py"}
 
 
 @pytest.hookimpl(tryfirst=True)  # before xdist reads the groups
