@@ -120,7 +120,7 @@ def check_numbers(mjcf) -> None:
             scan(ET.fromstring(text), "the MJCF", None)
         else:
             path = pathlib.Path(mjcf)
-            if path.is_file():
+            if path.is_file():  # compile_model checked the path first
                 scan(ET.parse(str(path)).getroot(), path.name, path.resolve().parent)
     except ET.ParseError:
         return  # MuJoCo's compiler names the parse error
@@ -132,8 +132,14 @@ def compile_model(mjcf: Union[str, bytes, pathlib.Path]):
     mujoco = mujoco_module()
     if not isinstance(mjcf, (str, bytes, pathlib.Path)):
         raise MJCFError(f"mjcf must be a path or MJCF XML text, got {type(mjcf).__name__}")
-    if not _is_text(mjcf) and not pathlib.Path(mjcf).is_file():
-        raise MJCFError(f"MJCF file {str(mjcf)!r} does not exist")
+    if not _is_text(mjcf):
+        try:
+            found = pathlib.Path(mjcf).is_file()
+        except (OSError, ValueError) as exc:  # a name beyond NAME_MAX, a NUL
+            raise MJCFError(f"cannot read MJCF file {str(mjcf)[:200]!r}: "
+                            f"{getattr(exc, 'strerror', None) or exc}") from None
+        if not found:
+            raise MJCFError(f"MJCF file {str(mjcf)[:200]!r} does not exist")
     check_numbers(mjcf)
     try:
         if isinstance(mjcf, bytes):

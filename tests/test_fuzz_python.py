@@ -683,10 +683,6 @@ def test_trajectory_smooth_start(depth, q0, qd0, duration, ts):
 
 
 _HAVE_MUJOCO = __import__("importlib").util.find_spec("mujoco") is not None
-#: Path names the system refuses (longer than NAME_MAX): a known finding in
-#: MujocoPlant.__init__ (raw OSError), outside this fuzz until fixed; see
-#: test_mujoco_plant_over_long_path (strict xfail) and docs/testing.md's triage.
-_NAME_MAX = 255
 
 
 @st.composite
@@ -700,8 +696,7 @@ def mujoco_paths(draw, folder):
     if kind == "junk":
         return draw(JUNK)
     if kind == "text":
-        return draw(st.text(max_size=40).filter(lambda s: len(s.encode("utf-8", "replace"))
-                                                 <= _NAME_MAX))
+        return draw(st.one_of(st.text(max_size=40), st.just("a" * 5000)))
     path = folder / f"{kind}.xml"
     content = {"empty": b"", "garbage": draw(st.binary(max_size=64)),
                "bad-xml": b"<mujoco><worldbody><body><joint/></body></worldbody></mujoco>"}
@@ -722,11 +717,8 @@ def test_mujoco_plant_construction(tmp_path_factory, data, timestep):
 
 
 @pytest.mark.skipif(not _HAVE_MUJOCO, reason="needs mujoco")
-@pytest.mark.xfail(strict=True, raises=OSError,
-                   reason="finding (issue 31): MujocoPlant.__init__ calls Path.is_file(), which "
-                          "raises OSError(ENAMETOOLONG) for a name beyond NAME_MAX; the class "
-                          "is the lead's (MJCF checks), not this branch's")
 def test_mujoco_plant_over_long_path():
+    """Was a finding (issue 31): Path.is_file() raised OSError(ENAMETOOLONG)."""
     refused(foptsmc.MujocoPlant, "a" * 5000)
 
 

@@ -210,8 +210,13 @@ class MujocoPlant:
         if not isinstance(path, (str, pathlib.Path)):
             raise InvalidInputError(f"MujocoPlant needs a file path, got {type(path).__name__}")
         p = pathlib.Path(path)
-        if not p.is_file():
-            raise InvalidInputError(f"MuJoCo model file {str(p)!r} does not exist")
+        try:
+            found = p.is_file()
+        except (OSError, ValueError) as exc:  # a name beyond NAME_MAX, a NUL
+            raise InvalidInputError(f"cannot read MuJoCo model file {str(p)[:200]!r}: "
+                                    f"{getattr(exc, 'strerror', None) or exc}") from None
+        if not found:
+            raise InvalidInputError(f"MuJoCo model file {str(p)[:200]!r} does not exist")
         if timestep is not None:
             from .arrays import real_scalar
             timestep = real_scalar(timestep, "timestep")
