@@ -74,6 +74,13 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 include(GNUInstallDirs)
 
+# A bare-metal target (cmake/toolchains/cortex-m7.cmake, cortex-m4f.cmake): the runtime core
+# alone, with its options and the QEMU images (docs/embedded.md); nothing below applies.
+if(CMAKE_SYSTEM_NAME STREQUAL "Generic")
+  include(cmake/foptsmcEmbedded.cmake)
+  return()
+endif()
+
 if(FOPTSMC_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
                       -fno-sanitize-recover=undefined)

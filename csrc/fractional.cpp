@@ -10,6 +10,7 @@
 #include <new>
 #include <utility>
 
+#include "portable.hpp"
 #include "status.hpp"
 
 namespace fop {
@@ -19,7 +20,7 @@ namespace {
 // arrays never straddle two).  Freed with std::free.
 double *alloc_doubles(long long n) {
     const size_t bytes = (static_cast<size_t>(n > 0 ? n : 1) * sizeof(double) + 63) / 64 * 64;
-    void *p = std::aligned_alloc(64, bytes);
+    void *p = fop_aligned_alloc(64, bytes);
     if (p) std::memset(p, 0, bytes);
     return static_cast<double *>(p);
 }
@@ -233,7 +234,7 @@ int FracEngine::design_soe_nodes(double horizon, double tolerance) {
     const double log_tol = std::log(1.0 / tolerance) + kSoeMargin;
     const double s_min = std::pow(tolerance, 1.0 / (1.0 + alpha_)) / (3.0 * n_max);
     const double s_max = log_tol / window_;
-    const double du = M_PI * M_PI / log_tol;
+    const double du = kPi * kPi / log_tol;
     const double u_min = std::log(s_min), u_max = std::log(s_max);
     const double k_real = std::ceil((u_max - u_min) / du) + 1.0;
     if (!(k_real >= 1.0) || k_real > kFracMaxTerms)
@@ -242,17 +243,17 @@ int FracEngine::design_soe_nodes(double horizon, double tolerance) {
                     k_real, kFracMaxTerms);
     // Stage 1: trapezoid nodes (s ascending) and weights (all of the sign of -sin(pi a)).
     std::vector<double> s, c;
-    try {
+    FOP_TRY {
         const int k1 = static_cast<int>(k_real);
         s.resize(k1);
         c.resize(k1);
-        const double front = -std::sin(M_PI * alpha_) / M_PI * du;
+        const double front = -std::sin(kPi * alpha_) / kPi * du;
         for (int j = 0; j < k1; ++j) {
             s[j] = std::exp(u_min + j * du);
             c[j] = front * s[j] * std::pow(std::expm1(s[j]), alpha_);
         }
         compress_low_cluster(n_max, tolerance, s, c);
-    } catch (...) {
+    } FOP_CATCH_ALL {
         return fail(FOP_ERR_NOMEM, "cannot allocate the SOE design");
     }
     terms_ = static_cast<int>(s.size());

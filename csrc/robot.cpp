@@ -11,6 +11,7 @@
 
 #include "fopgen_abi.h"
 #include "fopgen_params.h"
+#include "portable.hpp"
 #include "status.hpp"
 
 static_assert(FOP_ROBOT_ABI_VERSION == FOPGEN_ROBOT_ABI_VERSION,
@@ -157,13 +158,13 @@ int validate(const fop_robot_desc *d, fop_robot *r) {
 // The result (`count` values) must be finite: FOP_ERR_NUMERIC otherwise.
 int eval_once(const fop_robot *r, const fop_function &f, std::initializer_list<const double *> args,
               double *res, int count) {
-    try {
+    FOP_TRY {
         fop::Workspace ws;
         int s = ws.init(r->sizes);
         if (s != FOP_OK) return s;
         if (ws.call(f, args, {res}) != FOP_OK)
             return fop::fail(FOP_ERR_GENERATED, "generated %s failed", f.name);
-    } catch (...) {  // no C++ exception crosses the C API
+    } FOP_CATCH_ALL {  // no C++ exception crosses the C API
         return fop::fail(FOP_ERR_NOMEM, "out of memory");
     }
     if (!fop::all_finite(res, count))

@@ -5,13 +5,14 @@
 #include <cstdio>
 
 #include "fopgen.h"
+#include "portable.hpp"
 
 #ifndef FOPTSMC_VERSION
 #define FOPTSMC_VERSION "0.0.0"
 #endif
 
 namespace {
-thread_local char g_last_error[512];
+FOP_THREAD_LOCAL char g_last_error[512];
 }
 
 namespace fop {

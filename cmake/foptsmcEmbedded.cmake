@@ -1,0 +1,149 @@
+# The runtime core for a bare-metal target (CMAKE_SYSTEM_NAME Generic: the toolchain files
+# cmake/toolchains/cortex-m7.cmake, cortex-m4f.cmake), included by CMakeLists.txt in place
+# of the host build.  docs/embedded.md has the measurements; README the commands.
+#
+#   foptsmc_static  (alias foptsmc::foptsmc_static) the core: robot and law descriptors,
+#                   controller, fractional engine, trajectories, plant (for tests), status;
+#                   none of the host loops (fop_loop_*, fop_rt_run, fop_bench_*: threads,
+#                   clocks, file I/O).  C++17 with -fno-exceptions -fno-rtti, no TLS
+#                   (FOPTSMC_NO_TLS: fop_last_error() is one buffer), no stdio (messages
+#                   are formatted into buffers at create), no heap after create.
+#   FOPTSMC_ARMS    which built-in arms are linked (puma560 ur5 panda; the PUMA 560's robot
+#                   functions are always in: it is the default robot and carries the
+#                   shared generated functions, the paper's trajectory and T1/T2)
+#   FOPTSMC_LAWS    which built-in laws, for each of those arms (foptsmc baseline
+#                   computed_torque super_twisting foptsmc_tde foptsmc_tde_hybrid).  The
+#                   typed API (fop_controller_create_foptsmc, fop_foptsmc_params_default,
+#                   ...) needs the PUMA 560's foptsmc and baseline laws; the generic API
+#                   (fop_controller_create with fop_law_builtin_for) any.
+#   FOPTSMC_EMBEDDED_IMAGES  the QEMU images of embedded/ (mps2 boards): paper_loop.elf,
+#                   step_count.elf, and one step_count image per linked arm x law for the
+#                   footprint (image_<arm>_<law>.elf).
+set(CMAKE_POSITION_INDEPENDENT_CODE OFF)
+enable_language(ASM)
+set(_fop_all_arms puma560 ur5 panda)
+set(_fop_all_laws foptsmc baseline computed_torque super_twisting foptsmc_tde foptsmc_tde_hybrid)
+set(FOPTSMC_ARMS "${_fop_all_arms}" CACHE STRING "Built-in arms linked (subset of: ${_fop_all_arms})")
+set(FOPTSMC_LAWS "${_fop_all_laws}" CACHE STRING "Built-in laws linked (subset of: ${_fop_all_laws})")
+option(FOPTSMC_EMBEDDED_IMAGES "Build the QEMU images of embedded/ (tests, counts, footprint)" ON)
+foreach(_a ${FOPTSMC_ARMS})
+  if(NOT _a IN_LIST _fop_all_arms)
+    message(FATAL_ERROR "FOPTSMC_ARMS: unknown arm '${_a}' (built in: ${_fop_all_arms})")
+  endif()
+endforeach()
+foreach(_l ${FOPTSMC_LAWS})
+  if(NOT _l IN_LIST _fop_all_laws)
+    message(FATAL_ERROR "FOPTSMC_LAWS: unknown law '${_l}' (built in: ${_fop_all_laws})")
+  endif()
+endforeach()
+
+set(_fop_core_sources
+  csrc/status.cpp csrc/workspace.cpp csrc/robot.cpp csrc/trajectory.cpp csrc/fractional.cpp
+  csrc/params.cpp csrc/controller.cpp csrc/controller_traj.cpp csrc/plant.cpp csrc/model.cpp
+  csrc/law.cpp)
+set(_fop_gen ${CMAKE_CURRENT_SOURCE_DIR}/generated)
+set(_fop_gen_sources ${_fop_gen}/fopgen.c ${_fop_gen}/fopgen_robot_puma560.c)
+foreach(_a ${FOPTSMC_ARMS})
+  if(NOT _a STREQUAL "puma560")
+    list(APPEND _fop_gen_sources ${_fop_gen}/fopgen_${_a}.c ${_fop_gen}/fopgen_robot_${_a}.c)
+  endif()
+  foreach(_l ${FOPTSMC_LAWS})
+    if(_a STREQUAL "puma560")
+      list(APPEND _fop_gen_sources ${_fop_gen}/fopgen_law_${_l}.c ${_fop_gen}/fopgen_law_${_l}_puma560.c)
+    else()
+      list(APPEND _fop_gen_sources ${_fop_gen}/fopgen_${_a}_law_${_l}.c ${_fop_gen}/fopgen_${_a}_law_${_l}_${_a}.c)
+    endif()
+  endforeach()
+endforeach()
+
+# The tables of generated/fopgen_laws.c and fopgen_arms.c for a selection (generated/ is
+# not touched): fop_law_builtin* and fop_robot_builtin see only what is linked; an arm left
+# out gets a descriptor function returning NULL, as with FOPTSMC_BUILTIN_ARMS=OFF.
+function(fop_write_tables file arms laws)
+  set(decl "")
+  set(puma "")
+  set(arm_descs "")
+  set(arm_laws "")
+  set(stubs "")
+  set(n_puma 0)
+  set(n_arms 0)
+  set(n_arm_laws 0)
+  foreach(a ur5 panda)
+    if(a IN_LIST arms)
+      string(APPEND decl "const fop_robot_desc *fop_robot_desc_${a}(void);\n")
+      string(APPEND arm_descs "    fop_robot_desc_${a},\n")
+      math(EXPR n_arms "${n_arms} + 1")
+    else()
+      string(APPEND stubs "const fop_robot_desc *fop_robot_desc_${a}(void) { return 0; }\n")
+    endif()
+  endforeach()
+  foreach(a ${_fop_all_arms})
+    if(NOT a IN_LIST arms)
+      continue()
+    endif()
+    foreach(l ${_fop_all_laws})
+      if(NOT l IN_LIST laws)
+        continue()
+      endif()
+      string(APPEND decl "const fop_law_desc *fop_law_desc_${a}_${l}(void);\n")
+      if(a STREQUAL "puma560")
+        string(APPEND puma "    fop_law_desc_${a}_${l},\n")
+        math(EXPR n_puma "${n_puma} + 1")
+      else()
+        string(APPEND arm_laws "    fop_law_desc_${a}_${l},\n")
+        math(EXPR n_arm_laws "${n_arm_laws} + 1")
+      endif()
+    endforeach()
+  endforeach()
+  foreach(v puma arm_descs arm_laws)
+    if("${${v}}" STREQUAL "")
+      set(${v} "    0, /* none: C has no empty arrays; the count is 0 */\n")
+    endif()
+  endforeach()
+  file(WRITE ${file}.tmp
+"/* Written by cmake/foptsmcEmbedded.cmake: the built-in tables of generated/fopgen_laws.c
+ * and generated/fopgen_arms.c for arms {${arms}} x laws {${laws}}. */
+#include \"foptsmc.h\"
+
+${decl}${stubs}
+const fop_law_desc *(*const fopgen_builtin_laws[])(void) = {
+${puma}};
+const int fopgen_n_builtin_laws = ${n_puma};
+const fop_robot_desc *(*const fopgen_builtin_arms[])(void) = {
+${arm_descs}};
+const int fopgen_n_builtin_arms = ${n_arms};
+const fop_law_desc *(*const fopgen_arm_laws[])(void) = {
+${arm_laws}};
+const int fopgen_n_arm_laws = ${n_arm_laws};
+")
+  configure_file(${file}.tmp ${file} COPYONLY)
+endfunction()
+
+set(_fop_tables ${CMAKE_CURRENT_BINARY_DIR}/fop_tables.c)
+fop_write_tables(${_fop_tables} "${FOPTSMC_ARMS}" "${FOPTSMC_LAWS}")
+
+add_library(foptsmc_objects OBJECT ${_fop_core_sources} ${_fop_gen_sources})
+target_include_directories(foptsmc_objects PUBLIC
+  ${CMAKE_CURRENT_SOURCE_DIR}/csrc/include ${CMAKE_CURRENT_SOURCE_DIR}/generated)
+target_link_libraries(foptsmc_objects PRIVATE Eigen3::Eigen)
+target_compile_definitions(foptsmc_objects PRIVATE FOPTSMC_VERSION="${PROJECT_VERSION}"
+                           FOPTSMC_NO_TLS=1 FOPTSMC_NO_CLONES=1)
+# Eigen's own asserts and its static allocation checks: off (NDEBUG in Release); no
+# vectorisation on these cores.
+target_compile_options(foptsmc_objects PRIVATE $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra>)
+set_source_files_properties(${_fop_gen_sources} PROPERTIES COMPILE_OPTIONS "-w;-fno-math-errno")
+
+# The core without tables (for the footprint images, each with its own tables), and the
+# library a user links: the core with the configured selection's tables.
+add_library(foptsmc_core STATIC $<TARGET_OBJECTS:foptsmc_objects>)
+add_library(foptsmc_static STATIC $<TARGET_OBJECTS:foptsmc_objects> ${_fop_tables})
+target_include_directories(foptsmc_static PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/csrc/include)
+target_include_directories(foptsmc_static PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/generated)
+target_link_libraries(foptsmc_static PUBLIC m)
+add_library(foptsmc::foptsmc_static ALIAS foptsmc_static)
+message(STATUS "foptsmc: embedded core for ${CMAKE_SYSTEM_PROCESSOR}: arms {${FOPTSMC_ARMS}} "
+               "x laws {${FOPTSMC_LAWS}}")
+
+if(FOPTSMC_EMBEDDED_IMAGES)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/embedded/images.cmake)
+endif()

@@ -1,0 +1,43 @@
+# The QEMU images (mps2 boards) of embedded/: start-up code, linker script, the heap that
+# traps after init, semihosting output (included by cmake/foptsmcEmbedded.cmake).
+set(_emb ${CMAKE_CURRENT_SOURCE_DIR}/embedded)
+add_library(fop_board STATIC ${_emb}/startup.c ${_emb}/heap.c ${_emb}/board_common.c
+            ${_emb}/cxx_support.cpp)
+target_include_directories(fop_board PUBLIC ${_emb})
+set(_fop_image_link -T${_emb}/mps2.ld -nostartfiles --specs=nano.specs --specs=nosys.specs
+    -Wl,--no-warn-rwx-segments -Wl,-Map=$<TARGET_PROPERTY:NAME>.map
+    -Wl,--wrap=malloc,--wrap=free,--wrap=calloc,--wrap=realloc,--wrap=memalign
+    -Wl,--wrap=_malloc_r,--wrap=_free_r,--wrap=_calloc_r,--wrap=_realloc_r,--wrap=_memalign_r)
+
+# An image: one program + the board + the core with a table object (default: the
+# configured selection's, inside foptsmc_static).
+function(fop_image name main)
+  add_executable(${name} ${main} ${ARGN})
+  set_target_properties(${name} PROPERTIES SUFFIX .elf)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/csrc/include ${_emb})
+  target_link_options(${name} PRIVATE ${_fop_image_link})
+  set_property(TARGET ${name} APPEND PROPERTY LINK_DEPENDS ${_emb}/mps2.ld)
+endfunction()
+
+fop_image(paper_loop ${_emb}/paper_loop.c)
+target_link_libraries(paper_loop PRIVATE foptsmc_static fop_board stdc++ m)
+fop_image(step_count ${_emb}/step_count.c)
+target_link_libraries(step_count PRIVATE foptsmc_static fop_board stdc++ m)
+# The longer run of the accuracy table (T1 + T2 = 2.88 s: 5 s of the paper's scenario).
+fop_image(paper_loop_5s ${_emb}/paper_loop.c)
+target_compile_definitions(paper_loop_5s PRIVATE FOP_LOOP_SECONDS=5.0 FOP_LOOP_EVERY=1000)
+target_link_libraries(paper_loop_5s PRIVATE foptsmc_static fop_board stdc++ m)
+
+# One image per linked arm x law: what a user's image with one arm and one law takes.
+set(_fop_footprint_images "")
+foreach(_a ${FOPTSMC_ARMS})
+  foreach(_l ${FOPTSMC_LAWS})
+    set(_t ${CMAKE_CURRENT_BINARY_DIR}/tables_${_a}_${_l}.c)
+    fop_write_tables(${_t} "${_a}" "${_l}")
+    fop_image(image_${_a}_${_l} ${_emb}/step_count.c ${_t})
+    target_compile_definitions(image_${_a}_${_l} PRIVATE FOP_ONLY_ARM="${_a}" FOP_ONLY_LAW="${_l}")
+    target_link_libraries(image_${_a}_${_l} PRIVATE foptsmc_core fop_board stdc++ m)
+    list(APPEND _fop_footprint_images image_${_a}_${_l})
+  endforeach()
+endforeach()
+add_custom_target(footprint_images DEPENDS ${_fop_footprint_images})
