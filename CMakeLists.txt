@@ -329,3 +329,22 @@ if(FOPTSMC_BUILD_TESTS)
     add_subdirectory(tests/consumers)
   endif()
 endif()
+
+# The host side of the embedded comparison (docs/embedded.md): embedded/paper_loop.c, the
+# paper's loop as the emulated Cortex-M images run it, here checked against fop_loop_run
+# (same hash, or the test fails); scripts/embedded_ci.sh compares its log with the targets'
+# (and the aarch64 build's, where ctest runs it under qemu-aarch64).
+if(FOPTSMC_BUILD_TESTS)
+  add_executable(embedded_paper_loop embedded/paper_loop.c embedded/board_common.c
+                 embedded/board_host.c)
+  target_compile_definitions(embedded_paper_loop PRIVATE FOP_HOST_CHECK=1)
+  target_include_directories(embedded_paper_loop PRIVATE embedded)
+  target_link_libraries(embedded_paper_loop PRIVATE foptsmc_static m)
+  add_test(NAME embedded_paper_loop_host COMMAND embedded_paper_loop)
+  set_tests_properties(embedded_paper_loop_host PROPERTIES PASS_REGULAR_EXPRESSION "result ok")
+  # A static cross build (cmake/toolchains/aarch64-linux.cmake): the allocation counter's
+  # malloc and libc.a's are both linked; the first, the test's, must win.
+  if(CMAKE_CROSSCOMPILING AND TARGET test_no_alloc AND CMAKE_EXE_LINKER_FLAGS MATCHES "-static")
+    target_link_options(test_no_alloc PRIVATE -Wl,--allow-multiple-definition)
+  endif()
+endif()

@@ -133,6 +133,7 @@ target_compile_definitions(foptsmc_objects PRIVATE FOPTSMC_VERSION="${PROJECT_VE
 target_compile_options(foptsmc_objects PRIVATE $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra>)
 set_source_files_properties(${_fop_gen_sources} PROPERTIES COMPILE_OPTIONS "-w;-fno-math-errno")
 
+
 # The core without tables (for the footprint images, each with its own tables), and the
 # library a user links: the core with the configured selection's tables.
 add_library(foptsmc_core STATIC $<TARGET_OBJECTS:foptsmc_objects>)

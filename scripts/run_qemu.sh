@@ -10,5 +10,6 @@ case "$1" in
   *) echo "usage: $0 m7|m4f IMAGE.elf" >&2; exit 2 ;;
 esac
 exec timeout "${FOP_QEMU_TIMEOUT:-600}" qemu-system-arm -machine "$machine" -cpu "$cpu" \
-  -nographic -monitor none -serial none -semihosting-config enable=on,target=native \
+  -nographic -monitor none -serial none -chardev stdio,id=fopsh \
+  -semihosting-config enable=on,target=native,chardev=fopsh \
   -icount shift=0 -kernel "$2"

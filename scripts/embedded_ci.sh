@@ -1,0 +1,65 @@
+#!/usr/bin/env bash
+# The embedded CI step (.ci/run; docs/embedded.md): build the runtime core and the QEMU
+# images for the Cortex-M7 (double) and the Cortex-M4F, run the paper's closed loop (PUMA
+# 560, 1 s: 10 001 samples) on the emulated boards and compare each log with the host's;
+# count the instructions of every built-in arm x law's step there and report each
+# footprint image's size; build the whole library and its C tests for aarch64 Linux
+# (static) and run them under qemu-aarch64.  Exits 1 when a build, a run, a test or a
+# comparison fails.  Output: build/embedded/*.txt, one summary line per check.
+#   scripts/embedded_ci.sh [--no-aarch64]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/setup_embedded.sh
+out=build/embedded
+mkdir -p "$out"
+jobs=$(nproc)
+aarch64=1
+[ "${1:-}" = "--no-aarch64" ] && aarch64=0
+
+echo "== embedded: host reference (embedded/paper_loop.c against fop_loop_run)"
+cmake -S . -B "$out/host" -DCMAKE_BUILD_TYPE=Release -DFOPTSMC_BUILD_TESTS=ON >/dev/null
+cmake --build "$out/host" -j"$jobs" --target embedded_paper_loop >/dev/null
+"$out/host/embedded_paper_loop" > "$out/paper_loop_host.txt"
+grep -q "fop_loop_run_hash equal" "$out/paper_loop_host.txt"
+echo "host: $(grep '^hash' "$out/paper_loop_host.txt"), the same as fop_loop_run's"
+
+fail=0
+for target in m7 m4f; do
+  case $target in
+    m7) tc=cortex-m7; tol=1e-6 ;;
+    m4f) tc=cortex-m4f; tol=1e-6 ;;
+  esac
+  echo "== embedded: $target ($tc.cmake)"
+  cmake -S . -B "$out/$target" -DCMAKE_TOOLCHAIN_FILE="cmake/toolchains/$tc.cmake" \
+        -DCMAKE_BUILD_TYPE=Release >/dev/null
+  cmake --build "$out/$target" -j"$jobs" >/dev/null
+  if ! scripts/run_qemu.sh "$target" "$out/$target/paper_loop.elf" > "$out/paper_loop_$target.txt"; then
+    echo "$target: the paper's loop FAILED on the emulated board"; fail=1; continue
+  fi
+  python3 embedded/compare_logs.py "$out/paper_loop_host.txt" "$out/paper_loop_$target.txt" \
+          --label "$target" --tol-q "$tol" || fail=1
+  grep '^heap_create' "$out/paper_loop_$target.txt" | sed "s/^/$target paper loop: /"
+  if ! scripts/run_qemu.sh "$target" "$out/$target/step_count.elf" > "$out/step_count_$target.txt"; then
+    echo "$target: step counts FAILED"; fail=1
+  fi
+  grep -E '^(calibration|count)' "$out/step_count_$target.txt" | sed "s/^/$target /"
+  (cd "$out/$target" && arm-none-eabi-size image_*.elf) > "$out/footprint_$target.txt"
+  sed "s/^/$target /" "$out/footprint_$target.txt"
+done
+
+if [ $aarch64 = 1 ]; then
+  echo "== embedded: aarch64 Linux (static), the C tests under qemu-aarch64"
+  cmake -S . -B "$out/aarch64" -DCMAKE_TOOLCHAIN_FILE=cmake/toolchains/aarch64-linux.cmake \
+        -DCMAKE_BUILD_TYPE=Release -DFOPTSMC_BUILD_TESTS=ON >/dev/null
+  cmake --build "$out/aarch64" -j"$jobs" >/dev/null
+  # consumer tests configure CMake projects of their own (host compilers); fuzz_c_api's
+  # 10^4 cases run on the host lane.
+  ctest --test-dir "$out/aarch64" --output-on-failure -LE consumer -E '^fuzz_c_api$' \
+        > "$out/ctest_aarch64.txt" 2>&1 || { tail -n 30 "$out/ctest_aarch64.txt"; fail=1; }
+  grep -E "tests passed|tests failed" "$out/ctest_aarch64.txt" | sed 's/^/aarch64 ctest: /'
+  qemu-aarch64 "$out/aarch64/embedded_paper_loop" > "$out/paper_loop_aarch64.txt" || fail=1
+  python3 embedded/compare_logs.py "$out/paper_loop_host.txt" "$out/paper_loop_aarch64.txt" \
+          --label aarch64 --tol-q 0 --identical || fail=1
+fi
+if [ $fail = 0 ]; then echo "embedded: all checks passed"; else echo "embedded: FAILED"; fi
+exit $fail
