@@ -25,6 +25,13 @@ set(_fop_all_arms puma560 ur5 panda)
 set(_fop_all_laws foptsmc baseline computed_torque super_twisting foptsmc_tde foptsmc_tde_hybrid)
 set(FOPTSMC_ARMS "${_fop_all_arms}" CACHE STRING "Built-in arms linked (subset of: ${_fop_all_arms})")
 set(FOPTSMC_LAWS "${_fop_all_laws}" CACHE STRING "Built-in laws linked (subset of: ${_fop_all_laws})")
+# A controller-only image: the arms' model and plant functions (mass, bias, gravity,
+# coriolis, plant, inverse_dynamics) are reachable only through the robot descriptors,
+# which no linker can drop.  OFF replaces them at link time (-Wl,--wrap) by stubs that
+# fail, so the image holds the laws' functions alone: fop_controller_* work as before;
+# fop_robot_mass/bias/gravity/coriolis, fop_model_* and fop_plant_* steps return
+# FOP_ERR_GENERATED.  (The Panda: -45 kB of .text.)
+option(FOPTSMC_MODEL_FUNCTIONS "Link the arms' model and plant functions (OFF: controller-only image)" ON)
 option(FOPTSMC_EMBEDDED_IMAGES "Build the QEMU images of embedded/ (tests, counts, footprint)" ON)
 foreach(_a ${FOPTSMC_ARMS})
   if(NOT _a IN_LIST _fop_all_arms)
@@ -142,6 +149,36 @@ target_include_directories(foptsmc_static PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/csr
 target_include_directories(foptsmc_static PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/generated)
 target_link_libraries(foptsmc_static PUBLIC m)
 add_library(foptsmc::foptsmc_static ALIAS foptsmc_static)
+
+# The stubs and link options of a controller-only image for `arms` (the PUMA 560 always).
+function(fop_model_wrap target scope arms)
+  set(fns "")
+  foreach(a puma560 ${arms})
+    if(a STREQUAL "puma560")
+      set(pre fopgen_)
+    else()
+      set(pre fopgen_${a}_)
+    endif()
+    foreach(f mass bias gravity coriolis plant inverse_dynamics)
+      list(APPEND fns ${pre}${f})
+    endforeach()
+  endforeach()
+  list(REMOVE_DUPLICATES fns)
+  set(src "/* Written by cmake/foptsmcEmbedded.cmake (FOPTSMC_MODEL_FUNCTIONS=OFF): the arms'\n * model and plant functions replaced by failing stubs (-Wl,--wrap). */\n")
+  set(opts "")
+  foreach(f ${fns})
+    string(APPEND src "int __wrap_${f}(const double **a, double **r, long long *iw, double *w, int m) {\n    (void)a; (void)r; (void)iw; (void)w; (void)m;\n    return 1;\n}\n")
+    list(APPEND opts "-Wl,--wrap=${f}")
+  endforeach()
+  set(file ${CMAKE_CURRENT_BINARY_DIR}/model_stubs_${target}.c)
+  file(WRITE ${file}.tmp "${src}")
+  configure_file(${file}.tmp ${file} COPYONLY)
+  target_sources(${target} PRIVATE ${file})
+  target_link_options(${target} ${scope} ${opts})
+endfunction()
+if(NOT FOPTSMC_MODEL_FUNCTIONS)
+  fop_model_wrap(foptsmc_static INTERFACE "${FOPTSMC_ARMS}")
+endif()
 message(STATUS "foptsmc: embedded core for ${CMAKE_SYSTEM_PROCESSOR}: arms {${FOPTSMC_ARMS}} "
                "x laws {${FOPTSMC_LAWS}}")
 

@@ -28,15 +28,18 @@ fop_image(paper_loop_5s ${_emb}/paper_loop.c)
 target_compile_definitions(paper_loop_5s PRIVATE FOP_LOOP_SECONDS=5.0 FOP_LOOP_EVERY=1000)
 target_link_libraries(paper_loop_5s PRIVATE foptsmc_static fop_board stdc++ m)
 
-# One image per linked arm x law: what a user's image with one arm and one law takes.
+# One image per linked arm x law: what a user's controller image with one arm and one law
+# takes (embedded/user_image.c: no plant, no trajectory; the model functions not linked,
+# as with FOPTSMC_MODEL_FUNCTIONS=OFF); step_count.elf has the counts of every pair.
 set(_fop_footprint_images "")
 foreach(_a ${FOPTSMC_ARMS})
   foreach(_l ${FOPTSMC_LAWS})
     set(_t ${CMAKE_CURRENT_BINARY_DIR}/tables_${_a}_${_l}.c)
     fop_write_tables(${_t} "${_a}" "${_l}")
-    fop_image(image_${_a}_${_l} ${_emb}/step_count.c ${_t})
+    fop_image(image_${_a}_${_l} ${_emb}/user_image.c ${_t})
     target_compile_definitions(image_${_a}_${_l} PRIVATE FOP_ONLY_ARM="${_a}" FOP_ONLY_LAW="${_l}")
     target_link_libraries(image_${_a}_${_l} PRIVATE foptsmc_core fop_board stdc++ m)
+    fop_model_wrap(image_${_a}_${_l} PRIVATE "${_a}")
     list(APPEND _fop_footprint_images image_${_a}_${_l})
   endforeach()
 endforeach()
