@@ -31,6 +31,16 @@ set(FOPTSMC_LAWS "${_fop_all_laws}" CACHE STRING "Built-in laws linked (subset o
 # fail, so the image holds the laws' functions alone: fop_controller_* work as before;
 # fop_robot_mass/bias/gravity/coriolis, fop_model_* and fop_plant_* steps return
 # FOP_ERR_GENERATED.  (The Panda: -45 kB of .text.)
+# Single precision: the laws' generated code (casadi_real = float, float constants and
+# math functions: csrc/casadi_float.h), the controller's buffers and the fractional engine
+# in float (csrc/real.hpp); the API stays double (converted at the step), and
+# fop_controller_step_real (foptsmc_real.h) takes floats.  The arms' model, plant,
+# trajectories and the engine's design stay double.
+set(FOPTSMC_REAL double CACHE STRING "Real type of the controller's path: double or float")
+set_property(CACHE FOPTSMC_REAL PROPERTY STRINGS double float)
+if(NOT FOPTSMC_REAL MATCHES "^(double|float)$")
+  message(FATAL_ERROR "FOPTSMC_REAL must be double or float, not '${FOPTSMC_REAL}'")
+endif()
 option(FOPTSMC_MODEL_FUNCTIONS "Link the arms' model and plant functions (OFF: controller-only image)" ON)
 option(FOPTSMC_EMBEDDED_IMAGES "Build the QEMU images of embedded/ (tests, counts, footprint)" ON)
 foreach(_a ${FOPTSMC_ARMS})
@@ -47,21 +57,26 @@ endforeach()
 set(_fop_core_sources
   csrc/status.cpp csrc/workspace.cpp csrc/robot.cpp csrc/trajectory.cpp csrc/fractional.cpp
   csrc/params.cpp csrc/controller.cpp csrc/controller_traj.cpp csrc/plant.cpp csrc/model.cpp
-  csrc/law.cpp)
+  csrc/law.cpp csrc/controller_real.cpp)
 set(_fop_gen ${CMAKE_CURRENT_SOURCE_DIR}/generated)
 set(_fop_gen_sources ${_fop_gen}/fopgen.c ${_fop_gen}/fopgen_robot_puma560.c)
+set(_fop_law_functions "")
+set(_fop_law_descriptors "")
 foreach(_a ${FOPTSMC_ARMS})
   if(NOT _a STREQUAL "puma560")
     list(APPEND _fop_gen_sources ${_fop_gen}/fopgen_${_a}.c ${_fop_gen}/fopgen_robot_${_a}.c)
   endif()
   foreach(_l ${FOPTSMC_LAWS})
     if(_a STREQUAL "puma560")
-      list(APPEND _fop_gen_sources ${_fop_gen}/fopgen_law_${_l}.c ${_fop_gen}/fopgen_law_${_l}_puma560.c)
+      list(APPEND _fop_law_functions ${_fop_gen}/fopgen_law_${_l}.c)
+      list(APPEND _fop_law_descriptors ${_fop_gen}/fopgen_law_${_l}_puma560.c)
     else()
-      list(APPEND _fop_gen_sources ${_fop_gen}/fopgen_${_a}_law_${_l}.c ${_fop_gen}/fopgen_${_a}_law_${_l}_${_a}.c)
+      list(APPEND _fop_law_functions ${_fop_gen}/fopgen_${_a}_law_${_l}.c)
+      list(APPEND _fop_law_descriptors ${_fop_gen}/fopgen_${_a}_law_${_l}_${_a}.c)
     endif()
   endforeach()
 endforeach()
+list(APPEND _fop_gen_sources ${_fop_law_functions} ${_fop_law_descriptors})
 
 # The tables of generated/fopgen_laws.c and fopgen_arms.c for a selection (generated/ is
 # not touched): fop_law_builtin* and fop_robot_builtin see only what is linked; an arm left
@@ -139,6 +154,13 @@ target_compile_definitions(foptsmc_objects PRIVATE FOPTSMC_VERSION="${PROJECT_VE
 # vectorisation on these cores.
 target_compile_options(foptsmc_objects PRIVATE $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra>)
 set_source_files_properties(${_fop_gen_sources} PROPERTIES COMPILE_OPTIONS "-w;-fno-math-errno")
+if(FOPTSMC_REAL STREQUAL "float")
+  target_compile_definitions(foptsmc_objects PUBLIC FOPTSMC_REAL_FLOAT=1)
+  set_property(SOURCE ${_fop_law_functions} ${_fop_law_descriptors} APPEND PROPERTY
+               COMPILE_OPTIONS "-Dcasadi_real=float")
+  set_property(SOURCE ${_fop_law_functions} APPEND PROPERTY COMPILE_OPTIONS
+               "-fsingle-precision-constant" "-include" "${CMAKE_CURRENT_SOURCE_DIR}/csrc/casadi_float.h")
+endif()
 
 
 # The core without tables (for the footprint images, each with its own tables), and the
@@ -148,6 +170,10 @@ add_library(foptsmc_static STATIC $<TARGET_OBJECTS:foptsmc_objects> ${_fop_table
 target_include_directories(foptsmc_static PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/csrc/include)
 target_include_directories(foptsmc_static PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/generated)
 target_link_libraries(foptsmc_static PUBLIC m)
+if(FOPTSMC_REAL STREQUAL "float")
+  target_compile_definitions(foptsmc_static INTERFACE FOPTSMC_REAL_FLOAT=1)
+  target_compile_definitions(foptsmc_core INTERFACE FOPTSMC_REAL_FLOAT=1)
+endif()
 add_library(foptsmc::foptsmc_static ALIAS foptsmc_static)
 
 # The stubs and link options of a controller-only image for `arms` (the PUMA 560 always).
@@ -179,8 +205,8 @@ endfunction()
 if(NOT FOPTSMC_MODEL_FUNCTIONS)
   fop_model_wrap(foptsmc_static INTERFACE "${FOPTSMC_ARMS}")
 endif()
-message(STATUS "foptsmc: embedded core for ${CMAKE_SYSTEM_PROCESSOR}: arms {${FOPTSMC_ARMS}} "
-               "x laws {${FOPTSMC_LAWS}}")
+message(STATUS "foptsmc: embedded core for ${CMAKE_SYSTEM_PROCESSOR} (${FOPTSMC_REAL}): arms "
+               "{${FOPTSMC_ARMS}} x laws {${FOPTSMC_LAWS}}")
 
 if(FOPTSMC_EMBEDDED_IMAGES)
   include(${CMAKE_CURRENT_SOURCE_DIR}/embedded/images.cmake)

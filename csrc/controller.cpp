@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <new>
+#include <type_traits>
 
 #include "controller.hpp"
 #include "status.hpp"
@@ -51,6 +52,15 @@ void choose_torque(fop_controller *c) {
     c->torque = plain ? &d->torque_plain : &d->torque;
 }
 
+// A single-precision build's copy of p for the generated code (nothing in double).
+inline void sync_params(fop_controller *c) {
+#if defined(FOPTSMC_REAL_FLOAT)
+    for (int i = 0; i < c->np; ++i) c->p_real[i] = static_cast<fop::real>(c->p[i]);
+#else
+    (void)c;
+#endif
+}
+
 }  // namespace
 
 extern "C" {
@@ -91,6 +101,28 @@ int fop_controller_create(const fop_robot *robot, const fop_law_desc *law, const
     c->channels = law->channels;
     c->uses_d1alpha = law->flags & FOP_LAW_USES_D1ALPHA;
     c->applied_torque = (law->flags & FOP_LAW_APPLIED_TORQUE) && law->n_state >= 1;
+#if defined(FOPTSMC_REAL_FLOAT)
+    const size_t total = 2 * static_cast<size_t>(c->np);
+    const size_t rtotal = static_cast<size_t>(c->np) + 2 * c->n_state + 3 * c->channels +
+                          2 * n + c->n_aux + 5 * n;
+    c->block = static_cast<double *>(std::calloc(total + 1, sizeof(double)));
+    c->rblock = static_cast<fop::real *>(std::calloc(rtotal + 1, sizeof(fop::real)));
+    if (!c->block || !c->rblock) {
+        fop_controller_destroy(c);
+        return fop::fail(FOP_ERR_NOMEM, "cannot allocate the controller's buffers");
+    }
+    c->p = c->block;
+    c->p_next = c->block + c->np;
+    fop::real *at = c->rblock;
+    auto take = [&at](int k) {
+        fop::real *v = at;
+        at += k;
+        return v;
+    };
+    c->p_real = take(c->np);
+    c->in_real = take(5 * n);
+    c->dt_real = static_cast<fop::real>(dt);
+#else
     const size_t total = 2 * static_cast<size_t>(c->np) + 2 * c->n_state + 3 * c->channels +
                          2 * n + c->n_aux;
     c->block = static_cast<double *>(std::calloc(total + 1, sizeof(double)));
@@ -106,6 +138,7 @@ int fop_controller_create(const fop_robot *robot, const fop_law_desc *law, const
     };
     c->p = take(c->np);
     c->p_next = take(c->np);
+#endif
     c->x = take(c->n_state);
     c->x_next = take(c->n_state);
     c->u = take(c->channels);
@@ -118,8 +151,9 @@ int fop_controller_create(const fop_robot *robot, const fop_law_desc *law, const
         std::memcpy(c->p, p, sizeof(double) * c->np);
     else
         fop_law_defaults(law, c->p, c->np);
-    for (int i = 0; i < c->n_state; ++i) c->x[i] = law->state_init;
+    for (int i = 0; i < c->n_state; ++i) c->x[i] = static_cast<fop::real>(law->state_init);
     choose_torque(c);
+    sync_params(c);
     std::snprintf(c->msg_signal, sizeof c->msg_signal,
                   "fop_controller_step: generated %s signal failed", law->name);
     std::snprintf(c->msg_surface, sizeof c->msg_surface,
@@ -139,8 +173,8 @@ int fop_controller_create(const fop_robot *robot, const fop_law_desc *law, const
     if (status == FOP_OK) {
         c->n_arg = sizes.arg + 1;
         c->n_res = sizes.res + 1;
-        c->args = static_cast<const double **>(std::calloc(3 * c->n_arg, sizeof(double *)));
-        c->ress = static_cast<double **>(std::calloc(3 * c->n_res, sizeof(double *)));
+        c->args = static_cast<const fop::real **>(std::calloc(3 * c->n_arg, sizeof(fop::real *)));
+        c->ress = static_cast<fop::real **>(std::calloc(3 * c->n_res, sizeof(fop::real *)));
         if (!c->args || !c->ress || c->n_arg < 13 || c->n_res < 4)
             status = fop::fail(FOP_ERR_NOMEM, "cannot allocate the controller's call tables");
     }
@@ -149,10 +183,15 @@ int fop_controller_create(const fop_robot *robot, const fop_law_desc *law, const
         return status;
     }
     // The tables: inputs 5.. and every output are the controller's buffers (fixed).
-    const double **as = c->args, **af = c->args + c->n_arg, **at2 = c->args + 2 * c->n_arg;
+    const fop::real **as = c->args, **af = c->args + c->n_arg, **at2 = c->args + 2 * c->n_arg;
+#if defined(FOPTSMC_REAL_FLOAT)
+    const fop::real *p_gen = c->p_real, *dt_gen = &c->dt_real;
+#else
+    const double *p_gen = c->p, *dt_gen = &c->dt;
+#endif
     as[5] = c->x;
-    as[6] = c->p;
-    const double *stage[5] = {c->d_alpha, c->d_1alpha, c->x, c->p, &c->dt};
+    as[6] = p_gen;
+    const fop::real *stage[5] = {c->d_alpha, c->d_1alpha, c->x, p_gen, dt_gen};
     for (int i = 0; i < 5; ++i) af[5 + i] = at2[5 + i] = stage[i];
     const bool two = law->surface.eval != nullptr;
     at2[10] = two ? c->sigma_new : nullptr;  // one-stage laws: zeros (NULL inputs)
@@ -160,7 +199,7 @@ int fop_controller_create(const fop_robot *robot, const fop_law_desc *law, const
     c->ress[0] = c->u;
     c->ress[c->n_res] = c->sigma_new;
     c->ress[c->n_res + 1] = c->aux;
-    double **rt = c->ress + 2 * c->n_res;
+    fop::real **rt = c->ress + 2 * c->n_res;
     rt[0] = c->tau_new;
     rt[1] = two ? nullptr : c->sigma_new;  // two stages: sigma comes from the surface
     rt[2] = c->x_next;
@@ -176,6 +215,7 @@ int fop_controller_set_params(fop_controller *c, const double *p, int n_params) 
     if (s != FOP_OK) return s;
     std::memcpy(c->p, p, sizeof(double) * c->np);
     choose_torque(c);
+    sync_params(c);
     return FOP_OK;
 }
 
@@ -206,6 +246,7 @@ int fop_controller_set_param(fop_controller *c, const char *name, const double *
     if (s != FOP_OK) return s;
     std::memcpy(c->p, c->p_next, sizeof(double) * c->np);
     choose_torque(c);
+    sync_params(c);
     return FOP_OK;
 }
 
@@ -232,7 +273,7 @@ int fop_controller_set_applied_torque(fop_controller *c, const double *tau) {
         return FOP_ERR_NONFINITE;
     }
     if (c->applied_torque)
-        for (int i = 0; i < c->nq; ++i) c->x[i] = tau[i];
+        for (int i = 0; i < c->nq; ++i) c->x[i] = static_cast<fop::real>(tau[i]);
     return FOP_OK;
 }
 
@@ -251,6 +292,133 @@ int fop_controller_kind_of(const fop_controller *c) { return c ? c->kind : -1; }
 
 const fop_robot *fop_controller_robot(const fop_controller *c) { return c ? c->robot : nullptr; }
 
+#if defined(FOPTSMC_REAL_FLOAT)
+}  // extern "C"
+
+namespace {
+
+// The single-precision build's step (real.hpp): the checks of the double build's on inputs
+// of type T (double: fop_controller_step; float: fop_controller_step_real), the inputs
+// converted to float once, the stages in float, the outputs converted back.
+inline std::uint64_t bad_value(double x) { return fop::nonfinite_bit(x); }
+inline std::uint64_t bad_value(float x) { return fop::nonfinite_bit_f(x); }
+
+template <typename T>
+int step_generic(fop_controller *c, const T *q, const T *qd, const T *q_des, const T *qd_des,
+                 const T *qdd_des, T *tau, T *sigma) {
+    if (!c) return FOP_ERR_NULL;
+    const struct {
+        const T *v;
+        const char *null_msg, *nonfinite_msg;
+    } inputs[] = {
+        {q, "fop_controller_step: q is NULL", "fop_controller_step: q contains NaN or Inf"},
+        {qd, "fop_controller_step: qd is NULL", "fop_controller_step: qd contains NaN or Inf"},
+        {q_des, "fop_controller_step: q_des is NULL",
+         "fop_controller_step: q_des contains NaN or Inf"},
+        {qd_des, "fop_controller_step: qd_des is NULL",
+         "fop_controller_step: qd_des contains NaN or Inf"},
+        {qdd_des, "fop_controller_step: qdd_des is NULL",
+         "fop_controller_step: qdd_des contains NaN or Inf"},
+    };
+    for (const auto &in : inputs)
+        if (!in.v) {
+            c->error = in.null_msg;
+            return FOP_ERR_NULL;
+        }
+    const int n = c->nq;
+    std::uint64_t bad = 0;
+    for (int k = 0; k < 5; ++k)
+        for (int i = 0; i < n; ++i) bad |= bad_value(inputs[k].v[i]);
+    if (bad)
+        for (const auto &in : inputs) {
+            std::uint64_t b = 0;
+            for (int i = 0; i < n; ++i) b |= bad_value(in.v[i]);
+            if (b) {
+                c->error = in.nonfinite_msg;
+                return FOP_ERR_NONFINITE;
+            }
+        }
+    if (!tau) {
+        c->error = "fop_controller_step: tau is NULL";
+        return FOP_ERR_NULL;
+    }
+    if (sigma && sigma < tau + n && tau < sigma + n) {
+        c->error = "fop_controller_step: tau and sigma overlap (give separate buffers)";
+        return FOP_ERR_CONFIG;
+    }
+    const fop::real *in[5];
+    for (int k = 0; k < 5; ++k) {
+        if constexpr (std::is_same_v<T, fop::real>) {
+            in[k] = inputs[k].v;
+        } else {
+            fop::real *dst = c->in_real + k * n;
+            for (int i = 0; i < n; ++i) dst[i] = static_cast<fop::real>(inputs[k].v[i]);
+            in[k] = dst;
+        }
+    }
+    const fop_law_desc *d = c->law;
+    long long *iw = c->ws.iw();
+    fop::real *w = reinterpret_cast<fop::real *>(c->ws.w());  // sized for doubles: enough
+    for (int stage = 0; stage < 3; ++stage) {
+        const fop::real **a = c->args + stage * c->n_arg;
+        for (int k = 0; k < 5; ++k) a[k] = in[k];
+    }
+    if (c->channels > 0) {
+        if (fop::eval_of(d->signal)(c->args, c->ress, iw, w, 0) != 0) {
+            c->error = c->msg_signal;
+            return FOP_ERR_GENERATED;
+        }
+        c->frac.evaluate(c->u, c->d_alpha, c->uses_d1alpha ? c->d_1alpha : nullptr);
+    }
+    if (d->surface.eval &&
+        fop::eval_of(d->surface)(c->args + c->n_arg, c->ress + c->n_res, iw, w, 0) != 0) {
+        c->error = c->msg_surface;
+        return FOP_ERR_GENERATED;
+    }
+    if (fop::eval_of(*c->torque)(c->args + 2 * c->n_arg, c->ress + 2 * c->n_res, iw, w, 0) != 0) {
+        c->error = c->msg_torque;
+        return FOP_ERR_GENERATED;
+    }
+    std::uint64_t bad_out = 0;
+    for (int i = 0; i < n; ++i)
+        bad_out |= fop::nonfinite_bit_f(c->tau_new[i]) | fop::nonfinite_bit_f(c->sigma_new[i]);
+    if (bad_out) {
+        c->error = "fop_controller_step: the law produced a non-finite torque (state unchanged)";
+        return FOP_ERR_NUMERIC;
+    }
+    std::uint64_t bad_x = 0;
+    for (int i = 0; i < c->n_state; ++i) bad_x |= fop::nonfinite_bit_f(c->x_next[i]);
+    if (bad_x) {
+        c->error = c->msg_state;
+        return FOP_ERR_NUMERIC;
+    }
+    if (c->channels > 0) c->frac.commit();
+    for (int i = 0; i < c->n_state; ++i) c->x[i] = c->x_next[i];
+    for (int i = 0; i < n; ++i) tau[i] = static_cast<T>(c->tau_new[i]);
+    if (sigma)
+        for (int i = 0; i < n; ++i) sigma[i] = static_cast<T>(c->sigma_new[i]);
+    c->error = "";
+    return FOP_OK;
+}
+
+}  // namespace
+
+namespace fop {
+int controller_step_real(fop_controller *c, const real *q, const real *qd, const real *q_des,
+                         const real *qd_des, const real *qdd_des, real *tau, real *sigma) {
+    return step_generic<real>(c, q, qd, q_des, qd_des, qdd_des, tau, sigma);
+}
+}  // namespace fop
+
+extern "C" {
+
+int fop_controller_step(fop_controller *c, const double *q, const double *qd,
+                        const double *q_des, const double *qd_des, const double *qdd_des,
+                        double *tau, double *sigma) {
+    return step_generic<double>(c, q, qd, q_des, qd_des, qdd_des, tau, sigma);
+}
+
+#else
 int fop_controller_step(fop_controller *c, const double *q, const double *qd,
                         const double *q_des, const double *qd_des, const double *qdd_des,
                         double *tau, double *sigma) {
@@ -342,16 +510,21 @@ int fop_controller_step(fop_controller *c, const double *q, const double *qd,
     return FOP_OK;
 }
 
+#endif
+
 void fop_controller_reset(fop_controller *c) {
     if (!c) return;
     if (c->channels > 0) c->frac.reset();
-    for (int i = 0; i < c->n_state; ++i) c->x[i] = c->law->state_init;
+    for (int i = 0; i < c->n_state; ++i) c->x[i] = static_cast<fop::real>(c->law->state_init);
     c->error = "";
 }
 
 void fop_controller_destroy(fop_controller *c) {
     if (!c) return;
     std::free(c->block);
+#if defined(FOPTSMC_REAL_FLOAT)
+    std::free(c->rblock);
+#endif
     std::free(c->args);
     std::free(c->ress);
     c->~fop_controller();

@@ -5,6 +5,7 @@
 
 #include "foptsmc.h"
 #include "fractional.hpp"
+#include "real.hpp"
 #include "robot.hpp"
 #include "workspace.hpp"
 
@@ -22,15 +23,21 @@ struct fop_controller {
     const fop_function *torque = nullptr;
     // One block allocated at create: p (np), p_next (np, set_param's scratch), x, x_next
     // (n_state), u, d_alpha, d_1alpha (channels), tau_new, sigma_new (nq), aux (n_aux).
+    // (fop::real is double, real.hpp; a single-precision build keeps p and p_next in double,
+    // the rest in a second block of floats, with p_real, the five inputs and dt converted.)
     double *block = nullptr;
-    double *p = nullptr, *p_next = nullptr, *x = nullptr, *x_next = nullptr, *u = nullptr,
-           *d_alpha = nullptr, *d_1alpha = nullptr, *tau_new = nullptr, *sigma_new = nullptr,
-           *aux = nullptr;
+    double *p = nullptr, *p_next = nullptr;
+    fop::real *x = nullptr, *x_next = nullptr, *u = nullptr, *d_alpha = nullptr,
+              *d_1alpha = nullptr, *tau_new = nullptr, *sigma_new = nullptr, *aux = nullptr;
+#if defined(FOPTSMC_REAL_FLOAT)
+    fop::real *rblock = nullptr, *p_real = nullptr, *in_real = nullptr;
+    fop::real dt_real = 0;
+#endif
     // Argument and result tables of the three stages (sized from the work sizes at create):
     // everything but the five measured/desired inputs is the controller's own memory and is
     // written once at create; a step stores only q, qd, q_des, qd_des, qdd_des.
-    const double **args = nullptr;  // [3][n_arg]: signal, surface, torque
-    double **ress = nullptr;        // [3][n_res]
+    const fop::real **args = nullptr;  // [3][n_arg]: signal, surface, torque
+    fop::real **ress = nullptr;        // [3][n_res]
     long long n_arg = 0, n_res = 0;
     fop::FracEngine frac;  // D^alpha u, D^(1+alpha) u (laws with channels)
     fop::Workspace ws;
@@ -46,6 +53,11 @@ int law_check(const fop_law_desc *law);
 int law_params_check(const fop_law_desc *law, const double *p, int n);
 // The built-in law called `name` generated for `robot`'s content hash, or NULL.
 const fop_law_desc *builtin_law_for(const fop_robot *robot, const char *name);
+#if defined(FOPTSMC_REAL_FLOAT)
+// The step on real inputs (controller.cpp; fop_controller_step converts to it).
+int controller_step_real(fop_controller *c, const real *q, const real *qd, const real *q_des,
+                         const real *qd_des, const real *qdd_des, real *tau, real *sigma);
+#endif
 }  // namespace fop
 
 #endif

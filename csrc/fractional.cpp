@@ -16,19 +16,19 @@
 namespace fop {
 namespace {
 
-// Zeroed doubles on a 64-byte boundary (a cache line; full-width vector loads of the SOE
+// Zeroed reals on a 64-byte boundary (a cache line; full-width vector loads of the SOE
 // arrays never straddle two).  Freed with std::free.
-double *alloc_doubles(long long n) {
-    const size_t bytes = (static_cast<size_t>(n > 0 ? n : 1) * sizeof(double) + 63) / 64 * 64;
+real *alloc_doubles(long long n) {
+    const size_t bytes = (static_cast<size_t>(n > 0 ? n : 1) * sizeof(real) + 63) / 64 * 64;
     void *p = fop_aligned_alloc(64, bytes);
     if (p) std::memset(p, 0, bytes);
-    return static_cast<double *>(p);
+    return static_cast<real *>(p);
 }
 
 // Dot product of the exact window: four accumulators (two SIMD pairs at -O3), so that
 // short windows pay no call overhead and long GL windows still vectorise.
-double dot(const double *__restrict a, const double *__restrict b, int n) {
-    double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+real dot(const real *__restrict a, const real *__restrict b, int n) {
+    real s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
     int k = 0;
     if (n < 16) {  // the SOE window (8 taps by default): two accumulators suffice
         for (; k + 2 <= n; k += 2) {
@@ -61,17 +61,17 @@ double dot(const double *__restrict a, const double *__restrict b, int n) {
     !defined(FOPTSMC_NO_CLONES)
 __attribute__((target_clones("avx2", "default")))
 #endif
-void tail_update(const double *__restrict r, const double *__restrict g,
-                 const double *__restrict old, double *__restrict next,
-                 const double *__restrict leaving, int K, int channels, double *__restrict sum) {
+void tail_update(const real *__restrict r, const real *__restrict g,
+                 const real *__restrict old, real *__restrict next,
+                 const real *__restrict leaving, int K, int channels, real *__restrict sum) {
     for (int c = 0; c < channels; ++c) {
-        const double *__restrict o = old + static_cast<long long>(K) * c;
-        double *__restrict nx = next + static_cast<long long>(K) * c;
-        const double in = leaving[c];
-        double acc[8] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+        const real *__restrict o = old + static_cast<long long>(K) * c;
+        real *__restrict nx = next + static_cast<long long>(K) * c;
+        const real in = leaving[c];
+        real acc[8] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
         for (int j = 0; j + 8 <= K; j += 8) {
             for (int l = 0; l < 8; ++l) {
-                const double nj = r[j + l] * o[j + l] + g[j + l] * in;
+                const real nj = r[j + l] * o[j + l] + g[j + l] * in;
                 nx[j + l] = nj;
                 acc[l] += nj;
             }
@@ -116,8 +116,8 @@ int FracEngine::init(double alpha, double dt, int channels, const fop_frac_confi
 
     alpha_ = alpha;
     dt_ = dt;
-    scale_ = std::pow(dt, -alpha);
-    inv_dt_ = 1.0 / dt;
+    scale_ = static_cast<real>(std::pow(dt, -alpha));
+    inv_dt_ = static_cast<real>(1.0 / dt);
     if (!std::isfinite(scale_) || !std::isfinite(1.0 / dt))
         return fail(FOP_ERR_DT, "dt = %g is too small: dt^-alpha or 1/dt overflows", dt);
     channels_ = channels;
@@ -132,7 +132,8 @@ int FracEngine::init(double alpha, double dt, int channels, const fop_frac_confi
         return fail(FOP_ERR_NOMEM, "cannot allocate the fractional history (%d taps)", window);
     }
     weights_[0] = 1.0;
-    for (int k = 1; k < window; ++k) weights_[k] = weights_[k - 1] * (1.0 - (alpha + 1.0) / k);
+    for (int k = 1; k < window; ++k)
+        weights_[k] = static_cast<real>(weights_[k - 1] * (1.0 - (alpha + 1.0) / k));
 
     if (cfg.method == FOP_FRAC_SOE) {
         const double horizon = cfg.horizon == 0.0 ? kFracDefaultHorizon : cfg.horizon;
@@ -267,8 +268,8 @@ int FracEngine::design_soe_nodes(double horizon, double tolerance) {
     if (!decay_ || !gain_ || !tail_ || !tail_next_)
         return fail(FOP_ERR_NOMEM, "cannot allocate %d SOE terms", terms_);
     for (int j = 0; j < terms_; ++j) {
-        decay_[j] = std::exp(-s[j]);
-        gain_[j] = c[j] * std::exp(-s[j] * window_);
+        decay_[j] = static_cast<real>(std::exp(-s[j]));
+        gain_[j] = static_cast<real>(c[j] * std::exp(-s[j] * window_));
     }
     return FOP_OK;
 }
@@ -336,7 +337,7 @@ void FracEngine::compress_low_cluster(double n_max, double tolerance, std::vecto
 }
 
 void FracEngine::release() {
-    for (double **p : {&weights_, &history_, &decay_, &gain_, &tail_, &tail_next_,
+    for (real **p : {&weights_, &history_, &decay_, &gain_, &tail_, &tail_next_,
                        &y_prev_, &y_next_, &x_next_}) {
         std::free(*p);
         *p = nullptr;
@@ -347,22 +348,22 @@ void FracEngine::release() {
 }
 
 void FracEngine::reset() {
-    std::memset(history_, 0, sizeof(double) * 2 * window_ * channels_);
+    std::memset(history_, 0, sizeof(real) * 2 * window_ * channels_);
     if (terms_ > 0) {
-        std::memset(tail_, 0, sizeof(double) * stride_ * channels_);
-        std::memset(tail_next_, 0, sizeof(double) * stride_ * channels_);
+        std::memset(tail_, 0, sizeof(real) * stride_ * channels_);
+        std::memset(tail_next_, 0, sizeof(real) * stride_ * channels_);
     }
-    std::memset(y_prev_, 0, sizeof(double) * channels_);
-    std::memset(y_next_, 0, sizeof(double) * channels_);
-    std::memset(x_next_, 0, sizeof(double) * channels_);
+    std::memset(y_prev_, 0, sizeof(real) * channels_);
+    std::memset(y_next_, 0, sizeof(real) * channels_);
+    std::memset(x_next_, 0, sizeof(real) * channels_);
     head_ = 0;
     samples_ = 0;
 }
 
-void FracEngine::evaluate(const double *x, double *d_alpha, double *d_1alpha) {
+void FracEngine::evaluate(const real *x, real *d_alpha, real *d_1alpha) {
     const int W = window_, K = stride_;
     bool finite = true;
-    double leaving[kFracMaxChannels], tail[kFracMaxChannels];
+    real leaving[kFracMaxChannels], tail[kFracMaxChannels];
     if (K > 0) {
         // The sample at lag W-1 now moves to lag W: it leaves the window for the tail.
         // tail_j = c_j sum_(k >= W) r_j^(k-W) x_(n-k): the weights are folded in, so the
@@ -371,10 +372,10 @@ void FracEngine::evaluate(const double *x, double *d_alpha, double *d_1alpha) {
         tail_update(decay_, gain_, tail_, tail_next_, leaving, K, channels_, tail);
     }
     for (int c = 0; c < channels_; ++c) {
-        const double *hist = history_ + 2LL * W * c + head_;  // hist[k-1] = x_(n+1-k)
-        double sum = weights_[0] * x[c] + dot(weights_ + 1, hist, W - 1);
+        const real *hist = history_ + 2LL * W * c + head_;  // hist[k-1] = x_(n+1-k)
+        real sum = weights_[0] * x[c] + dot(weights_ + 1, hist, W - 1);
         if (K > 0) sum += tail[c];
-        const double y = scale_ * sum, dy = (y - y_prev_[c]) * inv_dt_;
+        const real y = scale_ * sum, dy = (y - y_prev_[c]) * inv_dt_;
         x_next_[c] = x[c];
         y_next_[c] = y;
         finite = finite && std::isfinite(y) && std::isfinite(dy);
@@ -388,7 +389,7 @@ void FracEngine::commit() {
     const int W = window_;
     head_ = (head_ == 0) ? W - 1 : head_ - 1;
     for (int c = 0; c < channels_; ++c) {
-        double *ring = history_ + 2LL * W * c;
+        real *ring = history_ + 2LL * W * c;
         ring[head_] = x_next_[c];
         ring[head_ + W] = x_next_[c];
         y_prev_[c] = y_next_[c];
@@ -446,7 +447,17 @@ int fop_frac_step(fop_frac *f, const double *x, double *d_alpha, double *d_1alph
         f->error = "fop_frac_step: the input sample contains NaN or Inf (state unchanged)";
         return FOP_ERR_NONFINITE;
     }
+#if defined(FOPTSMC_REAL_FLOAT)
+    // The engine's real type is float: the C API's doubles converted (kFracMaxChannels).
+    fop::real xr[fop::kFracMaxChannels], ya[fop::kFracMaxChannels], yb[fop::kFracMaxChannels];
+    const int ch = f->engine.channels();
+    for (int i = 0; i < ch; ++i) xr[i] = static_cast<fop::real>(x[i]);
+    f->engine.evaluate(xr, d_alpha ? ya : nullptr, d_1alpha ? yb : nullptr);
+    for (int i = 0; d_alpha && i < ch; ++i) d_alpha[i] = ya[i];
+    for (int i = 0; d_1alpha && i < ch; ++i) d_1alpha[i] = yb[i];
+#else
     f->engine.evaluate(x, d_alpha, d_1alpha);
+#endif
     if (!f->engine.pending_finite()) {
         f->error = "fop_frac_step: the derivative overflows (state unchanged)";
         return FOP_ERR_NUMERIC;

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "foptsmc.h"
+#include "real.hpp"
 
 namespace fop {
 
@@ -46,7 +47,8 @@ class FracEngine {
 
     // Compute D^alpha / D^(1+alpha) at a new sample x without changing the state
     // (either output may be NULL).  commit() then accepts the sample.
-    void evaluate(const double *x, double *d_alpha, double *d_1alpha);
+    // (real: double, or float in a single-precision build, real.hpp; the design is double.)
+    void evaluate(const real *x, real *d_alpha, real *d_1alpha);
     // After evaluate(): the pending D^alpha and D^(1+alpha) are finite (else do not commit).
     bool pending_finite() const { return pending_finite_; }
     void commit();
@@ -67,20 +69,21 @@ class FracEngine {
     void compress_low_cluster(double n_max, double tolerance, std::vector<double> &s,
                               std::vector<double> &c);
 
-    double alpha_ = 0, dt_ = 0, scale_ = 0, inv_dt_ = 0;  // scale_ = dt^-alpha, inv_dt_ = 1/dt
+    double alpha_ = 0, dt_ = 0;
+    real scale_ = 0, inv_dt_ = 0;  // scale_ = dt^-alpha, inv_dt_ = 1/dt
     double horizon_ = 0;                     // SOE design horizon (s); 0 for GL
     int channels_ = 0, window_ = 0, terms_ = 0, stride_ = 0, head_ = 0;  // stride_: terms_ padded to 8
     long long samples_ = 0;
     bool pending_finite_ = false;  // set by evaluate()
-    double *weights_ = nullptr;    // [window_]            w_0 .. w_(W-1)
-    double *history_ = nullptr;    // [channels_][2 W]     mirrored ring, newest at head_
-    double *decay_ = nullptr;      // [stride_]            r_j
-    double *gain_ = nullptr;       // [stride_]            c_j r_j^W
-    double *tail_ = nullptr;       // [channels_][stride_]  committed tail sums (times c_j)
-    double *tail_next_ = nullptr;  // [channels_][stride_]  pending tail sums
-    double *y_prev_ = nullptr;     // [channels_]          committed D^alpha
-    double *y_next_ = nullptr;     // [channels_]          pending D^alpha
-    double *x_next_ = nullptr;     // [channels_]          pending sample
+    real *weights_ = nullptr;    // [window_]            w_0 .. w_(W-1)
+    real *history_ = nullptr;    // [channels_][2 W]     mirrored ring, newest at head_
+    real *decay_ = nullptr;      // [stride_]            r_j
+    real *gain_ = nullptr;       // [stride_]            c_j r_j^W
+    real *tail_ = nullptr;       // [channels_][stride_]  committed tail sums (times c_j)
+    real *tail_next_ = nullptr;  // [channels_][stride_]  pending tail sums
+    real *y_prev_ = nullptr;     // [channels_]          committed D^alpha
+    real *y_next_ = nullptr;     // [channels_]          pending D^alpha
+    real *x_next_ = nullptr;     // [channels_]          pending sample
 };
 
 }  // namespace fop

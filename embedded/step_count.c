@@ -3,10 +3,12 @@
  * FOP_ONLY_ARM x FOP_ONLY_LAW: the footprint images).  Each controller follows a sinusoid
  * around the arm's home pose (the PUMA 560: the paper's trajectory) in closed loop with the
  * arm's generated plant (RK4, untimed), from 0.05 rad off; dt = 1e-4 s, STEPS steps, the
- * default parameters of each law.  Only fop_controller_step is counted, minus the
- * counter's own cost.  The heap is sealed after create (a step that allocated would end
+ * default parameters of each law.  Only the step is counted, minus the counter's own cost:
+ * fop_controller_step_real for STEPS steps (in a single-precision build on float arrays,
+ * converted outside the count; else it is fop_controller_step), then fop_controller_step
+ * (the double API: with the conversions of a float build) for API_STEPS more.  The heap is sealed after create (a step that allocated would end
  * the image with status 3), the stack painted around one step.
- * Output: "count <arm> <law> insns <mean> min <min> max <max> heap_create <bytes>
+ * Output: "count <arm> <law> insns <mean> min <min> max <max> api <mean> heap_create <bytes>
  *          stack_step <bytes> tau_hash <FNV-1a of the last torque's bits>" per pair. */
 #include <math.h>
 #include <stdint.h>
@@ -14,10 +16,12 @@
 
 #include "board.h"
 #include "foptsmc.h"
+#include "foptsmc_real.h"
 
 #ifndef STEPS
 #define STEPS 400
 #endif
+#define API_STEPS 50
 
 static const char *const kArms[] = {"puma560", "ur5", "panda"};
 static const char *const kLaws[] = {"foptsmc", "foptsmc_tde", "foptsmc_tde_hybrid",
@@ -71,22 +75,45 @@ static int count_one(const char *arm, const char *law_name, double overhead) {
         qd[i] = 0.0;
     }
     board_heap_seal(1);
-    double total = 0, lo = 1e30, hi = 0;
+    double total = 0, lo = 1e30, hi = 0, api = 0;
     size_t stack = 0;
-    for (int k = 0; k < STEPS; ++k) {
+    for (int k = 0; k < STEPS + API_STEPS; ++k) {
         const double t = k * dt;
         if (fop_trajectory_eval(tr, t, qdes, qddes, qdddes) != FOP_OK)
             return failed(arm, law_name, "trajectory");
+        fop_real rq[FOP_MAX_JOINTS], rqd[FOP_MAX_JOINTS], rqdes[FOP_MAX_JOINTS],
+            rqddes[FOP_MAX_JOINTS], rqdddes[FOP_MAX_JOINTS], rtau[FOP_MAX_JOINTS],
+            rsigma[FOP_MAX_JOINTS];
+        for (int i = 0; i < n; ++i) {
+            rq[i] = (fop_real)q[i];
+            rqd[i] = (fop_real)qd[i];
+            rqdes[i] = (fop_real)qdes[i];
+            rqddes[i] = (fop_real)qddes[i];
+            rqdddes[i] = (fop_real)qdddes[i];
+        }
         if (k == 1) board_stack_paint();
-        const uint32_t t0 = board_ticks();
-        const int s = fop_controller_step(c, q, qd, qdes, qddes, qdddes, tau, sigma);
-        const uint32_t t1 = board_ticks();
+        int s;
+        uint32_t t0, t1;
+        if (k < STEPS) {
+            t0 = board_ticks();
+            s = fop_controller_step_real(c, rq, rqd, rqdes, rqddes, rqdddes, rtau, rsigma);
+            t1 = board_ticks();
+            for (int i = 0; i < n; ++i) tau[i] = rtau[i];
+        } else {
+            t0 = board_ticks();
+            s = fop_controller_step(c, q, qd, qdes, qddes, qdddes, tau, sigma);
+            t1 = board_ticks();
+        }
         if (k == 1) stack = board_stack_used();
         if (s != FOP_OK) return failed(arm, law_name, fop_controller_error(c));
         const double insns = board_insns(t0, t1) - overhead;
-        total += insns;
-        lo = insns < lo ? insns : lo;
-        hi = insns > hi ? insns : hi;
+        if (k >= STEPS) {
+            api += insns;
+        } else {
+            total += insns;
+            lo = insns < lo ? insns : lo;
+            hi = insns > hi ? insns : hi;
+        }
         fop_plant_set_time(p, t);
         if (fop_plant_step(p, q, qd, tau, dt, 1) != FOP_OK)
             return failed(arm, law_name, fop_plant_error(p));
@@ -105,6 +132,8 @@ static int count_one(const char *arm, const char *law_name, double overhead) {
     board_put_fixed(lo, 0);
     board_puts(" max ");
     board_put_fixed(hi, 0);
+    board_puts(" api ");
+    board_put_fixed(api / API_STEPS, 0);
     board_puts(" heap_create ");
     board_put_long((long long)heap_create);
     board_puts(" stack_step ");
