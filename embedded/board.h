@@ -33,8 +33,9 @@ void board_heap_seal(int on);
 size_t board_heap_used(void); /* bytes live now (mallinfo) */
 size_t board_heap_peak(void); /* the arena's high-water mark (sbrk) */
 
-/* Stack painting: board_stack_paint() fills the free stack below the caller's frame with a
- * pattern; board_stack_used() the bytes of it overwritten since (the deepest use). */
+/* Stack painting: board_stack_paint() fills the free stack from 32 bytes below the caller's
+ * frame with a pattern; board_stack_used() the bytes of it overwritten since (the deepest
+ * use of what the caller called in between, within 32 bytes). */
 void board_stack_paint(void);
 size_t board_stack_used(void);
 

@@ -23,10 +23,21 @@ fop_image(paper_loop ${_emb}/paper_loop.c)
 target_link_libraries(paper_loop PRIVATE foptsmc_static fop_board stdc++ m)
 fop_image(step_count ${_emb}/step_count.c)
 target_link_libraries(step_count PRIVATE foptsmc_static fop_board stdc++ m)
-# The longer run of the accuracy table (T1 + T2 = 2.88 s: 5 s of the paper's scenario).
-fop_image(paper_loop_5s ${_emb}/paper_loop.c)
-target_compile_definitions(paper_loop_5s PRIVATE FOP_LOOP_SECONDS=5.0 FOP_LOOP_EVERY=1000)
-target_link_libraries(paper_loop_5s PRIVATE foptsmc_static fop_board stdc++ m)
+
+# The counts with a coarser SOE kernel (fop_frac_config.tolerance 1e-7 instead of 1e-10:
+# fewer exponential terms; float's own resolution is 6e-8).
+fop_image(step_count_tol7 ${_emb}/step_count.c)
+target_compile_definitions(step_count_tol7 PRIVATE FOP_COUNT_TOLERANCE=1e-7)
+target_link_libraries(step_count_tol7 PRIVATE foptsmc_static fop_board stdc++ m)
+set_target_properties(step_count_tol7 PROPERTIES EXCLUDE_FROM_ALL ON)
+
+# The paper's scenario (10 s) for the accuracy table, and the engine alone.
+fop_image(paper_loop_10s ${_emb}/paper_loop.c)
+target_compile_definitions(paper_loop_10s PRIVATE FOP_LOOP_SECONDS=10.0 FOP_LOOP_EVERY=1000)
+target_link_libraries(paper_loop_10s PRIVATE foptsmc_static fop_board stdc++ m)
+set_target_properties(paper_loop_10s PROPERTIES EXCLUDE_FROM_ALL ON)
+fop_image(frac_error ${_emb}/frac_error.c)
+target_link_libraries(frac_error PRIVATE foptsmc_static fop_board stdc++ m)
 
 # One image per linked arm x law: what a user's controller image with one arm and one law
 # takes (embedded/user_image.c: no plant, no trajectory; the model functions not linked,
@@ -44,3 +55,7 @@ foreach(_a ${FOPTSMC_ARMS})
   endforeach()
 endforeach()
 add_custom_target(footprint_images DEPENDS ${_fop_footprint_images})
+
+# The C library's math functions alone (compared with the host's by embedded_ci.sh).
+fop_image(libm_probe ${_emb}/libm_probe.c)
+target_link_libraries(libm_probe PRIVATE fop_board m)

@@ -104,7 +104,7 @@ static uint32_t *painted_from;
 __attribute__((noinline)) void board_stack_paint(void) {
     uint32_t *sp;
     __asm volatile("mov %0, sp" : "=r"(sp));
-    painted_from = sp - 64; /* below this function's own frame */
+    painted_from = sp - 8; /* 32 bytes below this function's frame: the loop needs no stack */
     for (uint32_t *p = __stack_limit; p < painted_from; ++p) *p = PAINT;
 }
 

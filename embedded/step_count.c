@@ -50,7 +50,12 @@ static int count_one(const char *arm, const char *law_name, double overhead) {
     fop_plant *p = NULL;
     fop_trajectory *own = NULL;
     const fop_trajectory *tr = fop_trajectory_paper();
-    if (fop_controller_create(robot, law, NULL, 0, dt, NULL, &c) != FOP_OK)
+    fop_frac_config frac;
+    fop_frac_config_default(&frac);
+#ifdef FOP_COUNT_TOLERANCE
+    frac.tolerance = FOP_COUNT_TOLERANCE; /* the SOE kernel's tolerance (default 1e-10) */
+#endif
+    if (fop_controller_create(robot, law, NULL, 0, dt, &frac, &c) != FOP_OK)
         return failed(arm, law_name, fop_last_error());
     const size_t heap_create = board_heap_used() - heap0;
     if (fop_plant_create_for(robot, &p) != FOP_OK) return failed(arm, law_name, fop_last_error());

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The embedded CI step (.ci/run; docs/embedded.md): build the runtime core and the QEMU
-# images for the Cortex-M7 (double) and the Cortex-M4F, run the paper's closed loop (PUMA
-# 560, 1 s: 10 001 samples) on the emulated boards and compare each log with the host's;
+# images for the Cortex-M7 (double) and the Cortex-M4F (single precision), run the paper's
+# closed loop (PUMA 560, 1 s: 10 001 samples) on the emulated boards and compare each log
+# with the host's, and the float engine's output with the double one's;
 # count the instructions of every built-in arm x law's step there and report each
 # footprint image's size; build the whole library and its C tests for aarch64 Linux
 # (static) and run them under qemu-aarch64.  Exits 1 when a build, a run, a test or a
@@ -17,27 +18,38 @@ aarch64=1
 [ "${1:-}" = "--no-aarch64" ] && aarch64=0
 
 echo "== embedded: host reference (embedded/paper_loop.c against fop_loop_run)"
-cmake -S . -B "$out/host" -DCMAKE_BUILD_TYPE=Release -DFOPTSMC_BUILD_TESTS=ON >/dev/null
-cmake --build "$out/host" -j"$jobs" --target embedded_paper_loop >/dev/null
-"$out/host/embedded_paper_loop" > "$out/paper_loop_host.txt"
+# The README's C build (scripts/test.sh made it before, in .ci/run): only this target.
+cmake -S . -B build/ctest -DCMAKE_BUILD_TYPE=Release -DFOPTSMC_BUILD_TESTS=ON >/dev/null
+cmake --build build/ctest -j"$jobs" --target embedded_paper_loop >/dev/null
+build/ctest/embedded_paper_loop > "$out/paper_loop_host.txt"
+cc -O2 -Iembedded embedded/libm_probe.c embedded/board_common.c embedded/board_host.c -lm \
+   -o "$out/libm_probe_host"
+"$out/libm_probe_host" > "$out/libm_probe_host.txt"
 grep -q "fop_loop_run_hash equal" "$out/paper_loop_host.txt"
 echo "host: $(grep '^hash' "$out/paper_loop_host.txt"), the same as fop_loop_run's"
 
 fail=0
+# Bounds on max |q_target - q_host| over the logged samples (measured 2026-12-25: 1.2e-7
+# rad in double, 4.4e-7 in float; docs/embedded.md says why they are not 0).
 for target in m7 m4f; do
   case $target in
-    m7) tc=cortex-m7; tol=1e-6 ;;
-    m4f) tc=cortex-m4f; tol=1e-6 ;;
+    m7) tc=cortex-m7; real=double; tol=1e-6 ;;
+    m4f) tc=cortex-m4f; real=float; tol=1e-5 ;;
   esac
-  echo "== embedded: $target ($tc.cmake)"
+  echo "== embedded: $target ($tc.cmake, $real)"
   cmake -S . -B "$out/$target" -DCMAKE_TOOLCHAIN_FILE="cmake/toolchains/$tc.cmake" \
-        -DCMAKE_BUILD_TYPE=Release >/dev/null
+        -DCMAKE_BUILD_TYPE=Release -DFOPTSMC_REAL=$real >/dev/null
   cmake --build "$out/$target" -j"$jobs" >/dev/null
   if ! scripts/run_qemu.sh "$target" "$out/$target/paper_loop.elf" > "$out/paper_loop_$target.txt"; then
     echo "$target: the paper's loop FAILED on the emulated board"; fail=1; continue
   fi
   python3 embedded/compare_logs.py "$out/paper_loop_host.txt" "$out/paper_loop_$target.txt" \
-          --label "$target" --tol-q "$tol" || fail=1
+          --label "$target-$real" --tol-q "$tol" || fail=1
+  scripts/run_qemu.sh "$target" "$out/$target/frac_error.elf" > "$out/frac_error_$target.txt" || fail=1
+  # Why a double log differs: the C library's math, newlib's against glibc's (<= 1 ulp).
+  scripts/run_qemu.sh "$target" "$out/$target/libm_probe.elf" > "$out/libm_probe_$target.txt" || fail=1
+  python3 embedded/compare_libm.py "$out/libm_probe_host.txt" "$out/libm_probe_$target.txt" \
+          --label "$target" --max-ulp 1 || fail=1
   grep '^heap_create' "$out/paper_loop_$target.txt" | sed "s/^/$target paper loop: /"
   if ! scripts/run_qemu.sh "$target" "$out/$target/step_count.elf" > "$out/step_count_$target.txt"; then
     echo "$target: step counts FAILED"; fail=1
@@ -46,6 +58,11 @@ for target in m7 m4f; do
   (cd "$out/$target" && arm-none-eabi-size image_*.elf) > "$out/footprint_$target.txt"
   sed "s/^/$target /" "$out/footprint_$target.txt"
 done
+
+# The single-precision engine against the double one (the M7's), relative to each series'
+# largest magnitude (measured: 3e-7 to 6e-7).
+python3 embedded/compare_frac.py "$out/frac_error_m7.txt" "$out/frac_error_m4f.txt" \
+        --label "m4f-float vs m7-double" --tol 1e-5 || fail=1
 
 if [ $aarch64 = 1 ]; then
   echo "== embedded: aarch64 Linux (static), the C tests under qemu-aarch64"
