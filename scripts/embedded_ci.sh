@@ -66,8 +66,11 @@ python3 embedded/compare_frac.py "$out/frac_error_m7.txt" "$out/frac_error_m4f.t
 
 if [ $aarch64 = 1 ]; then
   echo "== embedded: aarch64 Linux (static), the C tests under qemu-aarch64"
+  # Without the built-in UR5 and Panda (their generated code is most of the compile time;
+  # the PUMA 560 and every law remain; test_builtin_arms checks the OFF path): the arms
+  # run on x86-64 (the README's tests) and on the emulated Cortex-M cores above.
   cmake -S . -B "$out/aarch64" -DCMAKE_TOOLCHAIN_FILE=cmake/toolchains/aarch64-linux.cmake \
-        -DCMAKE_BUILD_TYPE=Release -DFOPTSMC_BUILD_TESTS=ON >/dev/null
+        -DCMAKE_BUILD_TYPE=Release -DFOPTSMC_BUILD_TESTS=ON -DFOPTSMC_BUILTIN_ARMS=OFF >/dev/null
   cmake --build "$out/aarch64" -j"$jobs" >/dev/null
   # consumer tests configure CMake projects of their own (host compilers); fuzz_c_api's
   # 10^4 cases run on the host lane.
