@@ -43,8 +43,8 @@ def main() -> int:
             ram = data + static + heap + stack
             n = float(c["insns"])
             print(f"| {key[0]} | {key[1]} | {core} | {real} | {n:.0f} | {float(c['api']):.0f} | "
-                  f"{100 * n / budget:.1f} | {10 * n / budget:.2f} | {text / 1024:.1f} K | "
-                  f"{data} | {static} | {heap} | {stack} | {ram / 1024:.1f} K |")
+                  f"{100 * n / budget:.1f} | {10 * n / budget:.2f} | {text / 1024:.1f} KiB | "
+                  f"{data} | {static} | {heap} | {stack} | {ram / 1024:.1f} KiB |")
     return 0
 
 
