@@ -57,7 +57,7 @@ endforeach()
 set(_fop_core_sources
   csrc/status.cpp csrc/workspace.cpp csrc/robot.cpp csrc/trajectory.cpp csrc/fractional.cpp
   csrc/params.cpp csrc/controller.cpp csrc/controller_traj.cpp csrc/plant.cpp csrc/model.cpp
-  csrc/law.cpp csrc/controller_real.cpp)
+  csrc/law.cpp csrc/controller_real.cpp csrc/monitor.cpp)
 set(_fop_gen ${CMAKE_CURRENT_SOURCE_DIR}/generated)
 set(_fop_gen_sources ${_fop_gen}/fopgen.c ${_fop_gen}/fopgen_robot_puma560.c)
 set(_fop_law_functions "")

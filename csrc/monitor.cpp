@@ -7,6 +7,7 @@
 // update and the getters (the message is built with plain character copies), so that it
 // builds for a Cortex-M like the rest of the step path.
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <new>
 
@@ -257,8 +258,10 @@ int fop_monitor_create(const fop_robot *robot, const fop_law_desc *law, const do
     double t1 = 0, t2 = 0, layer = 0;
     int s = declared_bound(fn, law, p, p ? n_params : law->n_values, nq, dt, &t1, &t2, &layer);
     if (s != FOP_OK) return s;
-    fop_monitor *m = new (std::nothrow) fop_monitor();
-    if (!m) return fop::fail(FOP_ERR_NOMEM, "%s: cannot allocate the monitor", fn);
+    // calloc + placement new, as the controller: no C++ allocator needed on bare metal.
+    void *mem = std::calloc(1, sizeof(fop_monitor));
+    if (!mem) return fop::fail(FOP_ERR_NOMEM, "%s: cannot allocate the monitor", fn);
+    fop_monitor *m = new (mem) fop_monitor();
     m->nq = nq;
     m->names = robot->desc->joint_names;
     m->t0 = c.t0;
@@ -291,7 +294,11 @@ int fop_monitor_create_for(const fop_controller *c, const fop_monitor_config *cf
     return fop_monitor_create(c->robot, c->law, c->p, c->np, c->dt, cfg, out);
 }
 
-void fop_monitor_destroy(fop_monitor *m) { delete m; }
+void fop_monitor_destroy(fop_monitor *m) {
+    if (!m) return;
+    m->~fop_monitor();
+    std::free(m);
+}
 
 void fop_monitor_reset(fop_monitor *m) {
     if (m) clear(*m);
