@@ -92,15 +92,15 @@ def test_the_c_message_is_the_python_message(runs):
     for run in runs.values():
         m = foptsmc.guarantee.Monitor(foptsmc.Controller(law=run.controller,
                                                          params=run.params))
-        assert m.message == "not held: too short"
+        assert m.message() == "not held: too short"
     run = runs["foptsmc", True, 60.0]
     ctl = foptsmc.Controller(law="foptsmc", params=run.params)
     m = ctl.monitor(t0=BLEND, torque_limit=60.0)
     for k in range(len(run.t)):
         m.update(run.t[k], run.q[k], run.qd[k], run.q_des[k], run.qd_des[k], run.sigma[k],
                  run.tau_command[k], run.tau[k])
-    assert m.guarantee == run.guarantee  # a user's loop, fed the same samples
-    assert m.message == run.guarantee.message == "not held: saturated (joint2)"
+    assert m.guarantee() == run.guarantee  # a user's loop, fed the same samples
+    assert m.message() == run.guarantee.message == "not held: saturated (joint2)"
 
 
 def test_labels_and_diverged_after_a_smooth_start():
@@ -118,7 +118,7 @@ def test_labels_and_diverged_after_a_smooth_start():
             e = residual if t >= BLEND + T1 + T2 else 0.0
             s = sigma_after if t >= BLEND + T2 else 0.0
             m.update(t, [e, 0, 0], [0, 0, 0], [0, 0, 0], [0, 0, 0], [s, 0, 0], [1, 1, 1])
-        verdicts[name] = m.guarantee
+        verdicts[name] = m.guarantee()
     assert verdicts["small"].failed == ("band missed",)
     assert verdicts["small"].joint_failed == (("band missed",), (), ())
     assert verdicts["large"].failed == ("band missed", "diverged")
@@ -149,7 +149,7 @@ def test_a_controllers_monitor_takes_its_smooth_start():
     task = robot.default_trajectory()
     ctl = foptsmc.Controller(trajectory=task.smooth_start(task.evaluate(0.0)[0] - 0.2, 0.3))
     m = ctl.monitor()
-    assert m.guarantee.t0 == 0.3 and m.guarantee.t_band == 0.3 + T1 + T2
+    assert m.guarantee().t0 == 0.3 and m.guarantee().t_band == 0.3 + T1 + T2
 
 
 @pytest.mark.parametrize("law", LAWS)

@@ -491,8 +491,8 @@ def _build(robot, t0, t1, t2, t_sigma, t_band, layer, tol, band, db, *, reached_
 
 
 class Monitor:
-    """The C monitor for a user's own loop: ``update`` once per sample, ``guarantee`` at any
-    time (see the module docstring).  ``controller``: a :class:`foptsmc.Controller` (its
+    """The C monitor for a user's own loop: ``update`` once per sample, ``guarantee()`` and
+    ``message()`` at any time (see the module docstring).  ``controller``: a :class:`foptsmc.Controller` (its
     robot, law, parameters, dt); ``t0``: the task's start (default: its trajectory's,
     :func:`task_start`); ``torque_limit``: the actuators' limits (None: none)."""
 
@@ -523,12 +523,12 @@ class Monitor:
         if status not in (lib.FOP_OK, lib.FOP_ERR_NONFINITE):
             raise_for_status(status, "fop_monitor_update: a required array is missing")
 
-    @property
     def message(self) -> str:
+        """The verdict in one line (``fop_monitor_message``): "held" or "not held: ..."."""
         return ffi.string(lib.fop_monitor_message(self._ptr)).decode()
 
-    @property
     def guarantee(self) -> Guarantee:
+        """The verdict over the samples so far (:class:`Guarantee`)."""
         return from_monitor(self._ptr, self.robot)
 
 
