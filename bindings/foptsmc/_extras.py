@@ -8,7 +8,9 @@ the C path need.  Everything else is an extra of ``pyproject.toml``:
   URDF robots, ``foptsmc codegen``, the fractional benchmark, sampled trajectories;
 * ``plots`` -- matplotlib: the figures of ``reproduce``, ``montecarlo`` and ``sweep``;
 * ``sweep`` -- dask.distributed and pyarrow: ``foptsmc sweep``;
-* ``mujoco`` -- the MuJoCo plant.
+* ``mujoco`` -- the MuJoCo plant;
+* ``video`` -- MuJoCo and imageio-ffmpeg: videos of runs (``foptsmc.video``);
+* ``report`` -- plotly: the HTML run report (``foptsmc.report``).
 
 A missing one raises :class:`MissingExtraError` whose message is a single line naming the
 extra to install; the command line prints that line without a traceback.
@@ -30,6 +32,8 @@ EXTRA_OF = {
     "distributed": "sweep",
     "pyarrow": "sweep",
     "mujoco": "mujoco",
+    "imageio_ffmpeg": "video",
+    "plotly": "report",
 }
 
 
