@@ -320,6 +320,7 @@ def _cmd_run_text(args) -> int:
     import foptsmc
     from foptsmc import bench, metrics
 
+    _check_view_args(args)
     robot, mujoco_plant = _run_robot_and_plant(args)
     paper = robot.key == "builtin"  # the PUMA 560 on the paper's trajectory
     params = foptsmc.FoPtSMCParams()
@@ -437,18 +438,102 @@ def _cmd_run_text(args) -> int:
             args.smooth_start is None else f"{robot.name}_{law_obj.name}" + (
                 "" if args.smooth_start is None else "_smooth_start")
         path = out / f"{stem}_{args.backend}.npz"
+        from . import saved_run as _saved_run
         np.savez(path, t=res.t, q=res.q, qd=res.qd, q_des=res.q_des, qd_des=res.qd_des,
                  e=res.e, tau=res.tau, sigma=res.sigma, tau_command=res.tau_command,
                  saturation=res.saturation, joint_names=np.array(robot.joint_names),
                  scenario=json.dumps({"seed": res.seed, "log_every": res.log_every,
-                                      "dt": res.dt, "plant": res.plant, **res.options}))
+                                      "dt": res.dt, "plant": res.plant, **res.options}),
+                 meta=_saved_run.meta(res))
         print(f"  data written to {path}")
+    _write_video_and_report(args, res)
     if res.guarantee is not None:
         for line in res.guarantee.lines():
             print("  " + line)
         if res.t[-1] >= res.guarantee.t_band and not res.guarantee.held:
             print("  the predefined-time guarantee did not hold (exit status 1)")
             return 1
+    return 0
+
+
+def _video_size(text: str) -> tuple[int, int]:
+    """--video-size WIDTHxHEIGHT."""
+    w, sep, h = text.lower().partition("x")
+    try:
+        size = (int(w), int(h))
+    except ValueError:
+        size = None
+    if not sep or size is None or min(size) < 16 or max(size) > 4096:
+        raise argparse.ArgumentTypeError(f"{text!r}: give WIDTHxHEIGHT, e.g. 640x480 "
+                                         "(16 ... 4096 pixels)")
+    return size
+
+
+def _add_view_args(p) -> None:
+    """--video, --video-fps, --video-size, --video-model, --report (run and report)."""
+    p.add_argument("--video", metavar="FILE.mp4",
+                   help="write a video of the run (the arm from the log, the desired pose "
+                        "as a ghost, time and the monitor's state; the 'video' extra)")
+    p.add_argument("--video-fps", type=positive_float, default=30.0, metavar="FPS",
+                   help="the video's frame rate, default 30")
+    p.add_argument("--video-size", type=_video_size, default=(640, 480), metavar="WxH",
+                   help="the video's size in pixels, default 640x480")
+    p.add_argument("--video-model", metavar="FILE",
+                   help="the MJCF or URDF to draw the arm with (default: the MuJoCo plant's "
+                        "file, or the shipped robot's)")
+
+
+def _check_view_args(args) -> None:
+    """Before the run: the --video / --report files' names and folders, their extras."""
+    from . import _extras
+
+    for flag, suffixes, module, feature in (
+            ("video", (".mp4",), "imageio_ffmpeg", "--video"),
+            ("report", (".html", ".htm"), "plotly", "--report")):
+        value = getattr(args, flag, None)
+        if not value:
+            continue
+        path = pathlib.Path(value)
+        if path.suffix.lower() not in suffixes:
+            raise CLIError(f"--{flag} {value!r}: the file name must end in {suffixes[0]}")
+        if not path.parent.is_dir():
+            raise CLIError(f"--{flag} {value!r}: folder {str(path.parent)!r} does not exist")
+        _extras.require(module, feature)
+        if flag == "video":
+            _extras.require("mujoco", feature)
+    if getattr(args, "video_model", None) and not getattr(args, "video", None):
+        raise CLIError("--video-model: only with --video")
+
+
+def _write_video_and_report(args, res) -> None:
+    """--video and --report of run / report: the video first (the report embeds it)."""
+    video = getattr(args, "video", None)
+    if video:
+        from . import video as _video
+
+        t0 = time.perf_counter()
+        _video.render(res, video, model=args.video_model, fps=args.video_fps,
+                      width=args.video_size[0], height=args.video_size[1],
+                      progress=_progress())
+        print(f"  video written to {video} ({_video.count(res, args.video_fps)} frames at "
+              f"{args.video_fps:g} fps, {args.video_size[0]}x{args.video_size[1]}, "
+              f"{time.perf_counter() - t0:.1f} s)")
+    report = getattr(args, "report", None)
+    if report:
+        from . import report as _report
+
+        _report.write(res, report, video=video or None)
+        print(f"  report written to {report}")
+
+
+def _cmd_report(args) -> int:
+    """``foptsmc report RUN.npz --out run.html``: the report of a saved run."""
+    from . import saved_run
+
+    args.report = args.out
+    _check_view_args(args)
+    res = saved_run.load(args.run)
+    _write_video_and_report(args, res)
     return 0
 
 
@@ -843,6 +928,16 @@ def main(argv: list[str] | None = None) -> int:
                         "the task trajectory over SECONDS (quintic, Trajectory."
                         "smooth_start); default off: the paper's start, 0.2 rad off")
     r.set_defaults(func=_cmd_run)
+    _add_view_args(r)
+    r.add_argument("--report", metavar="FILE.html",
+                   help="write the run's report: one self-contained HTML page (the "
+                        "'report' extra)")
+    rep = sub.add_parser("report", help="the HTML report (and video) of a run saved by "
+                                        "run --out")
+    rep.add_argument("run", metavar="RUN.npz", help="a run saved by foptsmc run --out DIR")
+    rep.add_argument("--out", required=True, metavar="FILE.html", help="the report to write")
+    _add_view_args(rep)
+    rep.set_defaults(func=_cmd_report)
     lw = sub.add_parser("laws", help="list the built-in control laws and their parameters")
     lw.set_defaults(func=_cmd_laws)
     bg = sub.add_parser("budget", help="gains for a torque budget: shortest predefined time "

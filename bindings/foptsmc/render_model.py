@@ -116,7 +116,7 @@ def _add_floor_and_light(spec, model) -> None:
         spec.add_texture(name="fop_floor", type=mujoco.mjtTexture.mjTEXTURE_2D,
                          builtin=mujoco.mjtBuiltin.mjBUILTIN_CHECKER, width=256, height=256,
                          rgb1=[0.78, 0.80, 0.83], rgb2=[0.66, 0.68, 0.72])
-        mat = spec.add_material(name="fop_floor", texrepeat=[8, 8], reflectance=0.05)
+        mat = spec.add_material(name="fop_floor", texrepeat=[8, 8])
         mat.textures[int(mujoco.mjtTextureRole.mjTEXROLE_RGB)] = "fop_floor"
         spec.worldbody.add_geom(type=mujoco.mjtGeom.mjGEOM_PLANE, size=[2, 2, 0.05],
                                 material="fop_floor", contype=0, conaffinity=0, group=0)

@@ -119,6 +119,10 @@ class _Scene:
         self.ctx = mujoco.MjrContext(model, mujoco.mjtFontScale.mjFONTSCALE_150.value)
         mujoco.mjr_setBuffer(mujoco.mjtFramebuffer.mjFB_OFFSCREEN.value, self.ctx)
         self.scene = mujoco.MjvScene(model, maxgeom=2 * model.ngeom + 100)
+        # Shadows and reflections multiply the cost of a frame by 5 on Mesa's software
+        # renderer (0.17 -> 0.034 s at 640x480 on a loaded 2-core VM): off.
+        self.scene.flags[mujoco.mjtRndFlag.mjRND_SHADOW] = 0
+        self.scene.flags[mujoco.mjtRndFlag.mjRND_REFLECTION] = 0
         self.data, self.ghost = mujoco.MjData(model), mujoco.MjData(model)
         self.opt, self.pert = mujoco.MjvOption(), mujoco.MjvPerturb()
         self.cam = mujoco.MjvCamera()
