@@ -297,4 +297,30 @@ def reproduce(out: str | pathlib.Path = "results/reproduce", t_final: float = 10
         from . import real_arms, unknown_dynamics
         result["files"] += real_arms.write(out)
         result["files"] += unknown_dynamics.write(out)
+        result["files"] += study_figures(out)
     return result
+
+
+#: The published friction x payload map (docs/robustness-map.md), found from a source tree.
+ROBUSTNESS_MAP = pathlib.Path("studies/published/panda_mujoco_robustness_map/robustness_map.csv")
+
+
+def study_figures(out: pathlib.Path) -> list[pathlib.Path]:
+    """The studies as pictures (:mod:`foptsmc.figures`): ``unknown_dynamics.png`` from the
+    section's ``unknown_dynamics.json`` (when it was written) and ``robustness_map.png``
+    from the published map (when run from the source tree, where it is)."""
+    from . import figures as study
+
+    files = []
+    data = out / "unknown_dynamics.json"
+    if data.is_file():
+        files.append(study.errors_by_arm_law(
+            study.unknown_dynamics_rows(json.loads(data.read_text())),
+            out / "unknown_dynamics.png",
+            title="unknown friction and payload on MuJoCo: max |e| after the smooth start "
+                  "+ T1 + T2"))
+    if ROBUSTNESS_MAP.is_file():
+        files.append(study.robustness_heatmap(
+            study.read_robustness_csv(ROBUSTNESS_MAP), out / "robustness_map.png",
+            title="MuJoCo Panda: max |e| after 3.96 s, frictionloss x payload"))
+    return files
