@@ -78,11 +78,13 @@ def test_base_install_needs_only_numpy_cffi_tqdm():
     assert "python_version < \"3.11\"" in tomli[0], tomli
     for extra, names in (("codegen", ("casadi==3.8.2", "adam-robotics", "scipy")),
                          ("plots", ("matplotlib",)), ("sweep", ("pyarrow", "dask")),
-                         ("mujoco", ("mujoco",))):
+                         ("mujoco", ("mujoco",)), ("video", ("mujoco", "imageio-ffmpeg")),
+                         ("report", ("plotly",))):
         got = [r for r in requires if f'extra == "{extra}"' in r]
         for name in names:
             assert any(r.startswith(name) for r in got), (extra, name, got)
-    assert set(_extras.EXTRA_OF.values()) <= {"codegen", "plots", "sweep", "mujoco"}
+    assert set(_extras.EXTRA_OF.values()) <= {"codegen", "plots", "sweep", "mujoco", "video",
+                                              "report"}
 
 
 def test_require_passes_through_and_error_type():

@@ -157,6 +157,7 @@ def load(path_or_model, source: str | None = None) -> tuple:
             raise InvalidInputError(f"MuJoCo cannot read {str(path)!r}: "
                                     f"{str(exc).splitlines()[0]}") from None
     source = source or str(path_or_model)[:80]
+    spec.compiler.discardvisual = False  # URDF's default would drop the added geometry
     model = _compile(spec, source)
     plain = not _visible(model)
     if plain:

@@ -100,6 +100,25 @@ def options_table(run) -> dict:
     return out
 
 
+def robot_limits(run) -> tuple[np.ndarray | None, bool]:
+    """(torque limits, applied?): the run's own limits, else the shipped robot's of that
+    name (drawn for reference: the run did not clip to them)."""
+    limit = (getattr(run, "options", None) or {}).get("torque_limit")
+    if limit is not None:
+        return np.asarray(limit, dtype=float), True
+    name = getattr(run, "robot", None)
+    from . import robots
+    if name == "puma560" or name in robots.BUILTIN:
+        from .robot import Robot
+        try:
+            lim = Robot.builtin(name).torque_limit
+        except Exception:  # pragma: no cover - a robot that cannot load here
+            lim = None
+        if lim is not None and len(lim) == np.asarray(run.tau).shape[1]:
+            return np.asarray(lim, dtype=float), False
+    return None, False
+
+
 def _video_tag(video) -> str:
     if video is None:
         return ""
@@ -148,10 +167,9 @@ def html_page(run, video=None, title: str | None = None) -> str:
     names = list(joint_names(run) or [f"joint {i + 1}" for i in range(n)])
     t_sigma, t_band, layer, band = _times(run)
     marks = {"T2": (t_sigma, "dot"), "T1 + T2": (t_band, "dash")}
-    limit = (getattr(run, "options", None) or {}).get("torque_limit")
-    limit = None if limit is None else np.asarray(limit, dtype=float)
+    limit, applied = robot_limits(run)
     figs = [rp.error_figure(t, np.asarray(run.e), names, marks, band),
-            rp.torque_figure(t, np.asarray(run.tau), names, limit),
+            rp.torque_figure(t, np.asarray(run.tau), names, limit, applied),
             rp.sigma_figure(t, np.asarray(run.sigma), names, layer, marks)]
     plots = "".join(f'<section class="plot">{f.to_html(full_html=False, include_plotlyjs=False, div_id=f"plot-{i}", config={"displaylogo": False, "responsive": True})}</section>'  # noqa: E501
                     for i, f in enumerate(figs))

@@ -71,8 +71,9 @@ def error_figure(t, e, names, marks: dict, band: float | None):
     return fig
 
 
-def torque_figure(t, tau, names, limit):
-    """tau_i(t) with +-limit_i dashed in the joint's colour (``limit``: None or n values)."""
+def torque_figure(t, tau, names, limit, applied: bool = True):
+    """tau_i(t) with +-limit_i dashed in the joint's colour (``limit``: None or n values;
+    ``applied``: the run clipped to them, else they are the robot's, for reference)."""
     go = _go()
     fig = go.Figure()
     for i, name in enumerate(names):
@@ -86,7 +87,9 @@ def torque_figure(t, tau, names, limit):
                     x=[t[0], t[-1]], y=[sign * limit[i]] * 2, mode="lines",
                     name=f"{name} limit", legendgroup=name, showlegend=sign == 1,
                     line=dict(width=1, dash="dash", color=color)))
-    title = "applied torque tau_i(t)" + ("" if limit is not None else " (no torque limits)")
+    title = "applied torque tau_i(t)" + (
+        " (no torque limits)" if limit is None else
+        "" if applied else " and the robot's limits (not applied in this run)")
     _layout(fig, title, "tau (N m)", log=False)
     return fig
 

@@ -104,6 +104,15 @@ class MonitorView:
         return "\n".join(left), "\n".join(right)
 
 
+def _font_scale(height: int) -> int:
+    """MuJoCo's font scale (50 ... 200 %) for a frame height: the overlay's share of the
+    frame stays about the same."""
+    for limit, scale in ((300, 50), (420, 100), (800, 150)):
+        if height < limit:
+            return scale
+    return 200
+
+
 class _Scene:
     """MuJoCo's offscreen renderer for one model: the arm, the ghost, the overlay."""
 
@@ -116,7 +125,7 @@ class _Scene:
         model.vis.global_.offwidth = max(int(model.vis.global_.offwidth), width)
         model.vis.global_.offheight = max(int(model.vis.global_.offheight), height)
         self.gl = render_gl.context(width, height)
-        self.ctx = mujoco.MjrContext(model, mujoco.mjtFontScale.mjFONTSCALE_150.value)
+        self.ctx = mujoco.MjrContext(model, _font_scale(height))
         mujoco.mjr_setBuffer(mujoco.mjtFramebuffer.mjFB_OFFSCREEN.value, self.ctx)
         self.scene = mujoco.MjvScene(model, maxgeom=2 * model.ngeom + 100)
         # Shadows and reflections multiply the cost of a frame by 5 on Mesa's software
@@ -130,7 +139,7 @@ class _Scene:
         self.cam.type = mujoco.mjtCamera.mjCAMERA_FREE.value
         self.cam.lookat[:] = (lo + hi) / 2
         self.cam.lookat[2] += 0.08 * float(np.max(hi - lo))  # room for the overlay
-        self.cam.distance = 2.6 * float(np.max(hi - lo)) + 0.4
+        self.cam.distance = 1.9 * float(np.max(hi - lo)) + 0.25
         self.cam.azimuth, self.cam.elevation = 135.0, -18.0
         self.rect = mujoco.MjrRect(0, 0, width, height)
         self.pixels = np.zeros((height, width, 3), dtype=np.uint8)
@@ -139,7 +148,7 @@ class _Scene:
         data.qpos[self.view.qpos] = q
         self.mj.mj_kinematics(self.view.model, data)
 
-    def render(self, q, q_des, text: tuple[str, str], footer: tuple[str, str]) -> np.ndarray:
+    def render(self, q, q_des, text: tuple[str, str], verdict: str, legend: str) -> np.ndarray:
         mj, model, scn = self.mj, self.view.model, self.scene
         self._pose(self.data, q)
         mj.mjv_updateScene(model, self.data, self.opt, self.pert, self.cam,
@@ -155,8 +164,10 @@ class _Scene:
         mj.mjr_overlay(mj.mjtFont.mjFONT_NORMAL.value, mj.mjtGridPos.mjGRID_TOPLEFT.value,
                        self.rect, text[0], text[1], self.ctx)
         mj.mjr_overlay(mj.mjtFont.mjFONT_NORMAL.value,
-                       mj.mjtGridPos.mjGRID_BOTTOMLEFT.value, self.rect, footer[0],
-                       footer[1], self.ctx)
+                       mj.mjtGridPos.mjGRID_BOTTOMLEFT.value, self.rect, verdict, "",
+                       self.ctx)
+        mj.mjr_overlay(mj.mjtFont.mjFONT_NORMAL.value,
+                       mj.mjtGridPos.mjGRID_TOPRIGHT.value, self.rect, legend, "", self.ctx)
         mj.mjr_readPixels(self.pixels, None, self.rect, self.ctx)
         return np.flipud(self.pixels)
 
@@ -200,14 +211,13 @@ def frames(run, *, model=None, fps: float = FPS, width: int = WIDTH, height: int
     picks = q[:: max(1, len(q) // 20)]
     bounds = _bounds(view, picks if q_des is None else np.vstack([picks, q_des[::10]]))
     monitor = MonitorView(run)
-    legend = ("arm: logged q", "green ghost: desired q_des") if q_des is not None else \
-        ("arm: logged q", "")
+    legend = "arm: logged q" + ("\nghost: desired q_des" if q_des is not None else "")
     scene = _Scene(view, width, height, bounds)
+    verdict = monitor.verdict()
     try:
         for i, time in enumerate(times):
-            footer = (f"{monitor.verdict()}\n{legend[0]}", f"\n{legend[1]}")
             yield scene.render(q[i], None if q_des is None else q_des[i],
-                               monitor.lines(float(time)), footer)
+                               monitor.lines(float(time)), verdict, legend)
     finally:
         scene.close()
 
