@@ -151,8 +151,18 @@ def test_short_clip_of_a_mujoco_panda_shows_the_arm_moving(panda_run, tmp_path):
              for i in range(len(frames) - 1)]
     assert min(diffs) > 0.05, diffs  # every frame differs from the next (arm, clock)
     assert np.abs(frames[0].astype(int) - frames[-1].astype(int)).mean() > 1.0
-    moved = (_orange(frames[0]) ^ _orange(frames[-1])).mean()  # the arm itself moved
-    assert moved > 0.001, moved
+
+
+def test_the_arm_is_drawn_at_the_logged_q(panda_run):
+    """Turning joint 1 by 0.8 rad in the log moves the drawn arm (not the ghost)."""
+    import dataclasses
+
+    turned = dataclasses.replace(panda_run, q=panda_run.q + np.r_[0.8, np.zeros(6)])
+    a, b = (next(video.frames(r, fps=1, width=320, height=240, ghost=False))
+            for r in (panda_run, turned))
+    moved = (_orange(a) ^ _orange(b)).mean()
+    assert moved > 0.3 * _orange(a).mean(), (moved, _orange(a).mean())
+    assert _green(a).mean() < 0.001  # no ghost when asked for none
 
 
 def test_render_checks_its_inputs(panda_run, tmp_path):
