@@ -10,6 +10,9 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 apt_packages=(build-essential cmake pkg-config libeigen3-dev python3 python3-venv python3-dev)
+# Videos of runs (foptsmc.video): headless OpenGL through Mesa's EGL, OSMesa as the fallback;
+# the run report's test in a real browser (tests/test_report.py): Debian's headless chromium.
+apt_packages+=(libegl1 libgl1-mesa-dri libegl-mesa0 libosmesa6 chromium)
 
 installed() {  # a package counts only when dpkg says "install ok installed"
   dpkg-query -W -f='${Status}' "$1" 2>/dev/null | grep -q 'install ok installed'
