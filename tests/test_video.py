@@ -99,6 +99,10 @@ def test_no_gl_backend_is_one_line_naming_both_and_what_to_install(monkeypatch):
     assert "libosmesa6" in msg and "libegl1" in msg
     monkeypatch.setenv("MUJOCO_GL", "osmesa")
     assert render_gl.candidates() == ("osmesa",)
+    for var, value in (("MUJOCO_GL", "glfw"), ("PYOPENGL_PLATFORM", "glx")):
+        monkeypatch.setenv(var, value)
+        with pytest.raises(render_gl.RenderError, match=f"{var}='{value}'"):
+            render_gl.candidates()
 
 
 def test_egl_then_osmesa(monkeypatch):

@@ -498,9 +498,11 @@ def _check_view_args(args) -> None:
             raise CLIError(f"--{flag} {value!r}: the file name must end in {suffixes[0]}")
         if not path.parent.is_dir():
             raise CLIError(f"--{flag} {value!r}: folder {str(path.parent)!r} does not exist")
-        _extras.require(module, feature)
-        if flag == "video":
+        if flag == "video":  # an unusable MUJOCO_GL fails at `import mujoco`: first
+            from . import render_gl
+            render_gl.candidates()
             _extras.require("mujoco", feature)
+        _extras.require(module, feature)
     if getattr(args, "video_model", None) and not getattr(args, "video", None):
         raise CLIError("--video-model: only with --video")
 

@@ -40,9 +40,9 @@ def candidates() -> tuple[str, ...]:
         asked = os.environ.get(var, "").strip().lower()
         if asked in BACKENDS:
             return (asked,)
-        if asked and var == "PYOPENGL_PLATFORM":
-            raise RenderError(f"PYOPENGL_PLATFORM={asked!r}: headless rendering needs 'egl' "
-                              "or 'osmesa' (unset it to let foptsmc choose)")
+        if asked:
+            raise RenderError(f"{var}={asked!r}: a video renders headless with 'egl' or "
+                              "'osmesa' (unset it to let foptsmc choose)")
     return BACKENDS
 
 
