@@ -429,7 +429,9 @@ def test_run_python_backend_no_bar_off_terminal(capsys):
 
 
 # --- scripts/setup.sh without root -----------------------------------------------------------
-SETUP_PACKAGES = "build-essential cmake pkg-config libeigen3-dev python3 python3-venv python3-dev"
+SETUP_PACKAGES = ("build-essential cmake pkg-config libeigen3-dev python3 python3-venv python3-dev"
+                  # headless video (EGL, OSMesa) and the report's browser test (issue 29)
+                  " libegl1 libgl1-mesa-dri libegl-mesa0 libosmesa6 chromium")
 
 
 def _fake_setup(tmp_path, uid: int, sudo: str | None):
