@@ -58,6 +58,8 @@ def test_overlay_follows_the_monitor_state_over_time():
     assert "held (max" in ok.lines(1.5)[1] and ok.verdict() == "run's verdict: HELD"
     none = video.MonitorView(_fake_run(t))
     assert none.verdict().startswith("monitor: none (no monitor here")
+    bare = video.MonitorView(_fake_run(t, guarantee={"held": True}))  # no phase settings
+    assert bare.verdict() == "run's verdict: HELD" and "phase" not in bare.lines(1.5)[0]
 
 
 # --- drawing models ---------------------------------------------------------------------------
@@ -167,6 +169,21 @@ def test_the_arm_is_drawn_at_the_logged_q(panda_run):
     moved = (_orange(a) ^ _orange(b)).mean()
     assert moved > 0.3 * _orange(a).mean(), (moved, _orange(a).mean())
     assert _green(a).mean() < 0.001  # no ghost when asked for none
+
+
+def test_a_failed_render_leaves_no_file(panda_run, tmp_path, monkeypatch):
+    calls = []
+
+    def broken(self, *args):
+        calls.append(1)
+        if len(calls) > 3:
+            raise KeyboardInterrupt
+        return np.zeros((240, 320, 3), np.uint8)
+
+    monkeypatch.setattr(video._Scene, "render", broken)
+    with pytest.raises(KeyboardInterrupt):
+        video.render(panda_run, tmp_path / "run.mp4", width=320, height=240, progress=False)
+    assert len(calls) == 4 and not (tmp_path / "run.mp4").exists()
 
 
 def test_render_checks_its_inputs(panda_run, tmp_path):

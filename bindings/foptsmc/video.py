@@ -58,12 +58,17 @@ class MonitorView:
         if isinstance(g, dict):
             from types import SimpleNamespace
             g = SimpleNamespace(**g)
+        # The phase needs these four; a verdict without them shows the verdict only.
+        self.settings = None if g is None else tuple(
+            getattr(g, k, None) for k in ("t_sigma", "t_band", "band", "sigma_layer"))
+        if self.settings is not None and None in self.settings:
+            self.settings = None
         self.g = g
         self.reason = getattr(run, "guarantee_reason", None)
         self.t = np.asarray(run.t, dtype=float)
         self.abs_e = np.abs(np.asarray(run.e, dtype=float)).max(axis=1)
         sigma = np.abs(np.asarray(run.sigma, dtype=float))
-        if g is not None:
+        if self.settings is not None:
             layer = float(g.sigma_layer)
             inside = sigma <= layer
             first = np.where(inside.any(axis=0), inside.argmax(axis=0), len(self.t))
@@ -76,7 +81,7 @@ class MonitorView:
         if self.g is None:
             return "monitor: none" + (f" ({self.reason})" if self.reason else "")
         held = getattr(self.g, "held", None)
-        short = self.t[-1] < float(self.g.t_band)
+        short = self.settings is not None and self.t[-1] < float(self.g.t_band)
         return "run's verdict: " + ("HELD" if held else "NOT HELD") + (
             " (the run ended before T1 + T2)" if short else "")
 
@@ -85,7 +90,7 @@ class MonitorView:
         k = max(int(np.searchsorted(self.t, time, side="right")) - 1, 0)
         left, right = ["time", "max |e|"], [f"{time:.2f} s", f"{self.abs_e[k]:.2e} rad"]
         g = self.g
-        if g is None:
+        if self.settings is None:
             return "\n".join(left), "\n".join(right)
         t_sigma, t_band, band = float(g.t_sigma), float(g.t_band), float(g.band)
         if time < t_sigma:
@@ -261,16 +266,20 @@ def render(run, path, *, model=None, fps: float = FPS, width: int = WIDTH,
                                  pix_fmt_out="yuv420p", quality=quality, macro_block_size=1,
                                  ffmpeg_log_level="error")
     writer.send(None)
+    done = False
     try:
         writer.send(np.ascontiguousarray(first))
         bar.update()
         for frame in gen:
             writer.send(np.ascontiguousarray(frame))
             bar.update()
+        done = True
     finally:
         gen.close()
         writer.close()
         bar.close()
+        if not done:  # no half-written video left behind (Ctrl-C, a failed frame)
+            path.unlink(missing_ok=True)
     return path
 
 
