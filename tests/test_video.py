@@ -220,3 +220,43 @@ def test_cli_names_the_missing_extra_before_the_run(tmp_path, blocked, flag, ext
     assert len(lines) == 1 and f"pip install 'foptsmc[{extra}]'" in lines[0], r.stderr
     assert "FoPtSMC" not in r.stdout  # refused before the run
     assert not (tmp_path / flag[1]).exists()
+
+
+MESHED = """<mujoco model="meshed">
+  <asset>
+    <mesh name="wedge" vertex="0 0 0  0.3 0 0  0 0.1 0  0 0 0.1  0.3 0.1 0.1"/>
+  </asset>
+  <worldbody>
+    <body name="l1" pos="0 0 0.2">
+      <joint name="a" axis="0 0 1"/>
+      <geom type="mesh" mesh="wedge" group="2" contype="0" conaffinity="0" rgba="0.9 0.5 0.1 1"/>
+      <body name="l2" pos="0.3 0 0">
+        <joint name="b" axis="0 1 0"/>
+        <geom type="box" size="0.15 0.03 0.03" pos="0.15 0 0" group="2" rgba="0.9 0.5 0.1 1"/>
+        <body name="finger" pos="0.3 0 0">
+          <joint name="finger" type="slide" axis="1 0 0"/>
+          <geom type="box" size="0.02 0.02 0.02" group="2" rgba="0.9 0.5 0.1 1"/>
+        </body>
+      </body>
+    </body>
+  </worldbody>
+</mujoco>
+"""
+
+
+def test_a_model_with_its_own_meshes_is_drawn_as_it_is(tmp_path):
+    """A Menagerie-like file (visual meshes in group 2, an extra finger joint): drawn with
+    its own geometry, the run's joints found by name, the ghost drawn from its meshes."""
+    from foptsmc import render_model
+
+    path = tmp_path / "meshed.xml"
+    path.write_text(MESHED)
+    t = np.linspace(0, 1, 11)
+    q = np.column_stack([0.5 * t, 0.3 * t])
+    run = SimpleNamespace(t=t, q=q, q_des=q + 0.5, e=np.full_like(q, 0.5), sigma=q,
+                          joint_names=("b", "a"), guarantee=None, guarantee_reason=None,
+                          options={"mujoco": {"file": str(path)}}, robot="meshed")
+    view = render_model.for_run(run)
+    assert not view.plain and list(view.qpos) == [1, 0]
+    frame = next(video.frames(run, fps=1, width=320, height=240))
+    assert _orange(frame).mean() > 0.002 and _green(frame).mean() > 0.001
