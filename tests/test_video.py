@@ -204,6 +204,10 @@ def test_import_foptsmc_does_not_load_video_or_report():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True).stdout.strip()
     assert out == "[]", out
+    lazy = subprocess.run([sys.executable, "-c", "import foptsmc\n"
+                           "print(foptsmc.video.render.__module__, foptsmc.report.write.__module__)"],
+                          capture_output=True, text=True, check=True).stdout.split()
+    assert lazy == ["foptsmc.video", "foptsmc.report"]  # foptsmc.video.render(...) works
 
 
 @pytest.mark.parametrize("blocked, flag, extra", [

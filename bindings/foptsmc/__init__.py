@@ -52,6 +52,10 @@ def __getattr__(name: str):
             value = "0.0.0"
         globals()["__version__"] = value
         return value
+    if name in ("video", "report", "figures"):  # imported on first use (their extras)
+        import importlib
+
+        return importlib.import_module(f"foptsmc.{name}")
     raise AttributeError(f"module 'foptsmc' has no attribute {name!r}")
 
 
