@@ -47,6 +47,23 @@ def test_errors_by_arm_law_from_tuples_and_dicts(tmp_path):
         figures.errors_by_arm_law([], tmp_path / "none.png")
 
 
+def test_a_zoo_of_arms_gets_one_panel_per_law(tmp_path):
+    rows = [{"arm": f"arm{i}", "law": law, "max_abs_e": 10.0 ** -(i % 7 + 1), "verdict": i % 2,
+             "variant": "10000 Hz"} for i in range(12) for law in ("foptsmc", "foptsmc_tde")]
+    wide = _png(figures.errors_by_arm_law(rows, tmp_path / "zoo.png"))
+    by_arm = _png(figures.errors_by_arm_law(rows[:8], tmp_path / "few.png"))
+    assert wide.shape[0] > wide.shape[1] / 2  # 12 arms down the side, 2 panels across
+    assert by_arm.shape[1] > 1.5 * by_arm.shape[0]  # 4 arms: 4 panels across
+    data = {"rows": [{"arm": "a", "law": "foptsmc", "rate_hz": 1000, "max_abs_e_after": 1e-3,
+                      "held": False, "refused": None, "error": None},
+                     {"arm": "b", "law": "foptsmc", "rate_hz": 1000, "max_abs_e_after": None,
+                      "held": None, "refused": "tendons", "error": None}]}
+    assert figures.zoo_rows(data) == [{"arm": "a", "law": "foptsmc", "max_abs_e": 1e-3,
+                                       "verdict": False, "variant": "1000 Hz"}]
+    with pytest.raises(ValueError):
+        figures.errors_by_arm_law(rows, tmp_path / "x.png", panels="joint")
+
+
 def test_unknown_dynamics_rows_from_the_measured_data(tmp_path):
     data = json.loads((ROOT / "docs/data/unknown_dynamics-2026-12-18.json").read_text())
     rows = figures.unknown_dynamics_rows(data)

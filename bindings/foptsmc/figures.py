@@ -52,14 +52,23 @@ def _row(row) -> dict:
 
 
 def errors_by_arm_law(rows, path, *, band: float = BAND, title: str | None = None,
-                      xlabel: str = "max |e| after T1 + T2 (rad)") -> pathlib.Path:
-    """A dot plot of max |e| per (arm, law), log scale, one panel per arm, the ``band``
-    line; colour: the monitor's verdict; marker: the row's variant.  A non-finite error
-    (diverged) is drawn at the right edge as an 'x'.  Returns the PNG's path."""
+                      xlabel: str = "max |e| after T1 + T2 (rad)",
+                      panels: str | None = None) -> pathlib.Path:
+    """A dot plot of max |e| per (arm, law), log scale, the ``band`` line; colour: the
+    monitor's verdict; marker: the row's variant.  ``panels``: "arm" (one panel per arm,
+    the laws down the side) or "law" (one per law, the arms down the side); default "arm"
+    up to 4 arms, else "law" (a zoo of arms).  A non-finite error (diverged) is drawn at
+    the right edge as an 'x'.  Returns the PNG's path."""
     plt = _plt()
     rows = [_row(r) for r in rows]
     if not rows:
         raise ValueError("errors_by_arm_law: no rows")
+    if panels is None:
+        panels = "arm" if len({r["arm"] for r in rows}) <= 4 else "law"
+    if panels not in ("arm", "law"):
+        raise ValueError(f"panels = {panels!r}: 'arm' or 'law'")
+    if panels == "law":  # the same drawing with the roles swapped
+        rows = [dict(r, arm=r["law"], law=r["arm"]) for r in rows]
     arms = list(dict.fromkeys(r["arm"] for r in rows))
     laws = list(dict.fromkeys(r["law"] for r in rows))
     variants = list(dict.fromkeys(r["variant"] for r in rows))
@@ -80,8 +89,8 @@ def errors_by_arm_law(rows, path, *, band: float = BAND, title: str | None = Non
         ax.axvline(band, color="#b00", ls="--", lw=1)
         ax.text(band, len(laws) - 0.45, f" {band:g} rad", color="#b00", fontsize=8,
                 va="bottom")
-        ax.set_xscale("log")
         ax.set_xlim(lo, hi)
+        ax.set_xscale("log")
         ax.set_ylim(len(laws) - 0.5, -0.5)
         ax.set_title(str(arm))
         ax.set_xlabel(xlabel, fontsize=9)
@@ -159,6 +168,14 @@ def unknown_dynamics_rows(data: dict) -> list[dict]:
             for r in data["rows"]]
 
 
+def zoo_rows(data: dict) -> list[dict]:
+    """Rows for :func:`errors_by_arm_law` of :func:`foptsmc.zoo.table`'s data: the runs
+    that ran (refused files and failed runs left out), one variant per controller rate."""
+    return [{"arm": r["arm"], "law": r["law"], "max_abs_e": r["max_abs_e_after"],
+             "verdict": r["held"], "variant": f"{r['rate_hz']} Hz"}
+            for r in data["rows"] if not r.get("refused") and not r.get("error")]
+
+
 def _save(fig, path) -> pathlib.Path:
     path = pathlib.Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -169,4 +186,4 @@ def _save(fig, path) -> pathlib.Path:
 
 
 __all__ = ["BAND", "errors_by_arm_law", "read_robustness_csv", "robustness_heatmap",
-           "unknown_dynamics_rows", "verdict_label"]
+           "unknown_dynamics_rows", "verdict_label", "zoo_rows"]

@@ -309,9 +309,10 @@ ROBUSTNESS_MAP = pathlib.Path("studies/published/panda_mujoco_robustness_map/rob
 
 
 def study_figures(out: pathlib.Path) -> list[pathlib.Path]:
-    """The studies as pictures (:mod:`foptsmc.figures`): ``unknown_dynamics.png`` from the
-    section's ``unknown_dynamics.json`` (when it was written) and ``robustness_map.png``
-    from the published map (when run from the source tree, where it is)."""
+    """The studies as pictures (:mod:`foptsmc.figures`): ``unknown_dynamics.png`` and
+    ``zoo.png`` from the sections' ``unknown_dynamics.json`` and ``zoo.json`` (when they
+    were written) and ``robustness_map.png`` from the published map (when run from the
+    source tree, where it is)."""
     from . import figures as study
 
     files = []
@@ -322,6 +323,13 @@ def study_figures(out: pathlib.Path) -> list[pathlib.Path]:
             out / "unknown_dynamics.png",
             title="unknown friction and payload on MuJoCo: max |e| after the smooth start "
                   "+ T1 + T2"))
+    zoo = out / "zoo.json"
+    if zoo.is_file():
+        rows = study.zoo_rows(json.loads(zoo.read_text()))
+        if rows:
+            files.append(study.errors_by_arm_law(
+                rows, out / "zoo.png", title="the Menagerie zoo: max |e| after the smooth "
+                                             "start + T1 + T2"))
     if ROBUSTNESS_MAP.is_file():
         files.append(study.robustness_heatmap(
             study.read_robustness_csv(ROBUSTNESS_MAP), out / "robustness_map.png",
