@@ -264,3 +264,17 @@ def test_a_model_with_its_own_meshes_is_drawn_as_it_is(tmp_path):
     assert not view.plain and list(view.qpos) == [1, 0]
     frame = next(video.frames(run, fps=1, width=320, height=240))
     assert _orange(frame).mean() > 0.002 and _green(frame).mean() > 0.001
+
+
+def test_every_zoo_arm_file_can_be_drawn():
+    """The zoo's dynamics-only Menagerie copies (childclasses naming materials the copies
+    no longer have) all compile for drawing, with the plain geometry added."""
+    import pathlib
+    from foptsmc import render_model
+
+    files = sorted((pathlib.Path(foptsmc.__file__).parent / "robots" / "zoo").glob("*/*.xml"))
+    if not files:
+        pytest.skip("no zoo shipped in this tree")
+    for path in files:
+        model, plain = render_model.load(path)
+        assert model.ngeom > 3, path

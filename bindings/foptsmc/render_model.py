@@ -96,15 +96,19 @@ def _add_plain_geometry(spec) -> None:
         for child in body.bodies:
             to = np.asarray(child.pos, dtype=float)
             if np.linalg.norm(to) > 1e-6:
-                body.add_geom(type=mujoco.mjtGeom.mjGEOM_CAPSULE, fromto=[0, 0, 0, *to],
-                              size=[radius, 0, 0], rgba=ARM_RGBA, contype=0,
-                              conaffinity=0, mass=0, group=0)
+                _drawing_geom(body, mujoco.mjtGeom.mjGEOM_CAPSULE, radius, ARM_RGBA,
+                              fromto=[0, 0, 0, *to])
         if body.joints:
-            body.add_geom(type=mujoco.mjtGeom.mjGEOM_SPHERE, size=[1.3 * radius, 0, 0],
-                          rgba=JOINT_RGBA, contype=0, conaffinity=0, mass=0, group=0)
+            _drawing_geom(body, mujoco.mjtGeom.mjGEOM_SPHERE, 1.3 * radius, JOINT_RGBA)
         if not body.bodies:  # the flange
-            body.add_geom(type=mujoco.mjtGeom.mjGEOM_SPHERE, size=[0.8 * radius, 0, 0],
-                          rgba=ARM_RGBA, contype=0, conaffinity=0, mass=0, group=0)
+            _drawing_geom(body, mujoco.mjtGeom.mjGEOM_SPHERE, 0.8 * radius, ARM_RGBA)
+
+
+def _drawing_geom(body, kind, radius: float, rgba, **extra) -> None:
+    """A geom for drawing only: no mass, no contacts, no material (a body's childclass may
+    name a material the dynamics-only file no longer has)."""
+    body.add_geom(type=kind, size=[radius, 0, 0], rgba=rgba, contype=0, conaffinity=0,
+                  mass=0, group=0, material="", **extra)
 
 
 def _add_floor_and_light(spec, model) -> None:

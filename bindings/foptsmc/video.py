@@ -83,7 +83,7 @@ class MonitorView:
         held = getattr(self.g, "held", None)
         short = self.settings is not None and self.t[-1] < float(self.g.t_band)
         return "run's verdict: " + ("HELD" if held else "NOT HELD") + (
-            " (the run ended before T1 + T2)" if short else "")
+            " (ended before T1 + T2)" if short else "")
 
     def lines(self, time: float) -> tuple[str, str]:
         """(labels, values) for the overlay at ``time``."""
@@ -168,11 +168,15 @@ class _Scene:
         mj.mjr_render(self.rect, scn, self.ctx)
         mj.mjr_overlay(mj.mjtFont.mjFONT_NORMAL.value, mj.mjtGridPos.mjGRID_TOPLEFT.value,
                        self.rect, text[0], text[1], self.ctx)
+        narrow = self.width < 560  # no room beside the state: the legend goes below
         mj.mjr_overlay(mj.mjtFont.mjFONT_NORMAL.value,
-                       mj.mjtGridPos.mjGRID_BOTTOMLEFT.value, self.rect, verdict, "",
-                       self.ctx)
-        mj.mjr_overlay(mj.mjtFont.mjFONT_NORMAL.value,
-                       mj.mjtGridPos.mjGRID_TOPRIGHT.value, self.rect, legend, "", self.ctx)
+                       mj.mjtGridPos.mjGRID_BOTTOMLEFT.value, self.rect,
+                       legend.replace("\n", "; ") + "\n" + verdict if narrow else verdict,
+                       "", self.ctx)
+        if not narrow:
+            mj.mjr_overlay(mj.mjtFont.mjFONT_NORMAL.value,
+                           mj.mjtGridPos.mjGRID_TOPRIGHT.value, self.rect, legend, "",
+                           self.ctx)
         mj.mjr_readPixels(self.pixels, None, self.rect, self.ctx)
         return np.flipud(self.pixels)
 
