@@ -85,6 +85,16 @@ def test_not_held_lists_the_reasons_and_new_monitor_fields_appear(tmp_path):
     assert 'class="verdict none"' in page and "computed torque has no sliding surface" in page
 
 
+def test_a_joint_name_cannot_close_the_script(paper_run):
+    import copy
+
+    run = copy.copy(paper_run)
+    run.guarantee = dataclasses.replace(
+        paper_run.guarantee, joint_names=("</script><script>alert(1)</script>", "b", "c"))
+    page = report.html_page(run)
+    assert "<script>alert(1)" not in page and "&lt;/script&gt;" in page
+
+
 def test_cli_run_report_and_report_of_the_saved_run(tmp_path):
     html = tmp_path / "run.html"
     rc = main(["run", "--t-final", "3", "--bench-cycles", "0", "--out", str(tmp_path),

@@ -164,7 +164,9 @@ def html_page(run, video=None, title: str | None = None) -> str:
         raise InvalidInputError("the run has no logged samples to report")
     n = np.asarray(run.q).shape[1]
     from .render_model import joint_names
-    names = list(joint_names(run) or [f"joint {i + 1}" for i in range(n)])
+    # Escaped: a name from a robot file must not close the plot's <script> ("</script>").
+    names = [html.escape(str(nm)) for nm in
+             (joint_names(run) or [f"joint {i + 1}" for i in range(n)])]
     t_sigma, t_band, layer, band = _times(run)
     marks = {"T2": (t_sigma, "dot"), "T1 + T2": (t_band, "dash")}
     limit, applied = robot_limits(run)
