@@ -8,8 +8,11 @@ after 20 missed 1 ms packets) has that ``simulate`` hides, written out in the us
   file's friction + 1 N m and an unknown 1 kg payload;
 * the controller: ``Robot.from_mjcf`` of the file, ``foptsmc_tde_hybrid`` at its defaults
   (the model plus a time-delay estimate of what it misses: docs/zoo.md's 1 kHz numbers);
-* the **measured** state: encoder counts (19 bits per turn) and a velocity from them,
-  filtered as drives do, plus noise;
+* the **measured** state: encoder counts (20 bits per turn) and the velocity by
+  differencing them, plus noise (``VEL_FILTER`` > 0 low-passes it; measured on this arm at
+  1 kHz, a 2 ms filter's delay costs more than its smoothing gains: 1.1e-3 rad with it,
+  9e-5 without; 19-bit counts: 1.6e-4 -- the time-delay estimate differentiates qd once
+  more, so 1 kHz wants a clean velocity);
 * the **applied** torque: the drive clamps at its limits and reports what it applied, which
   the law is told (``set_applied_torque``) and the monitor sees;
 * **deadlines**: the step's compute time against the 1 ms period, a missed packet holding
@@ -33,8 +36,8 @@ from foptsmc.mujoco_variant import write_variant
 
 DT = 1e-3                  # the torque interface's period
 SUBSTEPS = 10              # MuJoCo steps per period (1e-4 s)
-COUNTS = 2 ** 19           # encoder counts per turn
-VEL_FILTER = 2e-3          # s, first-order filter on the differentiated position
+COUNTS = 2 ** 20           # encoder counts per turn
+VEL_FILTER = 0.0           # s, first-order filter on the differentiated position (0: none)
 NOISE_QD = 1e-4            # rad/s, white noise on the velocity
 MAX_MISSED_IN_A_ROW = 20   # Franka's FCI stops the arm after 20 missed packets
 
@@ -70,7 +73,8 @@ def main(extra_time: float = 0.5, folder: str = "/tmp", seed: int = 0) -> dict:
         t = k * DT
         q_meas = np.round(data.qpos / quantum) * quantum      # the encoders
         qd_raw = (q_meas - q_prev) / DT
-        qd_filt += DT / (VEL_FILTER + DT) * (qd_raw - qd_filt)
+        qd_filt = qd_raw if VEL_FILTER == 0 else \
+            qd_filt + DT / (VEL_FILTER + DT) * (qd_raw - qd_filt)
         qd_meas = qd_filt + NOISE_QD * rng.standard_normal(robot.n)
         q_prev = q_meas
         q_des, qd_des, _ = trajectory.evaluate(t)
@@ -100,7 +104,7 @@ def main(extra_time: float = 0.5, folder: str = "/tmp", seed: int = 0) -> dict:
            "max_abs_e_after": max(v for v in g.max_abs_e_after if v is not None)}
     print("FR3 (Menagerie, as downloaded) at 1 kHz, " + ("servos off, " if arm.servos_off
           else "") + "file friction + 1 N m, unknown 1 kg payload, measured state "
-          "(19-bit encoders)")
+          f"({int(np.log2(COUNTS))}-bit encoders)")
     print(f"  {steps + 1} periods, {missed} deadline misses (worst step "
           f"{worst_ns / 1e3:.0f} us of {DT * 1e6:.0f} us)")
     for line in g.lines():

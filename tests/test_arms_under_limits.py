@@ -45,10 +45,18 @@ def test_rigid_xarm7_paper_law_diverges_and_the_limit_options_settle(offset):
 
 
 def test_xarm7_with_its_joint_terms_paper_law_misses_and_bounded_reaching_settles():
+    """Issue 27 item 3 changed the first half of this test.  The paper's law used to miss
+    here (> 0.1 rad, diverged joints, > 1.5x the velocity limits): not the law's fault but
+    its friction term's, f tanh(qd / 0.01) on light joints, unstable at this dt
+    (dt f / (m v_s) up to 5.9 > 2).  That configuration is now refused at create, and with
+    the per-joint v_s that a URDF robot gets by default the paper's law settles."""
+    unstable = foptsmc.Robot.from_urdf(foptsmc.robots.path("xarm7"), name="xarm7_vs001",
+                                       friction_velocity=0.01)
+    with pytest.raises(foptsmc.InvalidInputError, match="unstable at dt"):
+        foptsmc.Controller(robot=unstable, dt=1e-4)
     robot = study.xarm7()
     paper = _measure(robot, "paper", 0.2, study.T_FINAL)
-    assert paper["final_abs_e"] > 0.1 and paper["diverged_joints"]
-    assert paper["max_speed_over_limit"] > 1.5
+    assert paper["final_abs_e"] < 1e-6 and not paper["diverged_joints"]
     safe = _measure(robot, SAFE, 0.2, study.T_FINAL)
     assert safe["final_abs_e"] < 1e-6 and safe["max_speed_over_limit"] < 1.0
     assert safe["peak_command_over_limit"] <= 1.0 + 1e-9

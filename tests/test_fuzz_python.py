@@ -625,7 +625,8 @@ def test_controller_law_params(law, data):
     """Controller(law=..., params=...): a controller, or an allowed error (an unknown law, a
     row it does not have, a value outside the row's range or beyond float64, junk)."""
     count("Controller(law, params)")
-    rows = sorted(r.name for r in foptsmc.Law(law).table()) if law in LAW_NAMES else ["kp"]
+    rows = (sorted(r.name for r in foptsmc.Law(law).table())
+            if isinstance(law, str) and law in LAW_NAMES else ["kp"])
     params = data.draw(_param_values(rows))
     ctl = checked(foptsmc.Controller, law=law, params=params, dt=1e-4)
     if ctl is not None:
