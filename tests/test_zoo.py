@@ -250,16 +250,23 @@ def test_zoo_subset_unknown_dynamics_law_holds(subset_rows, arm, rate):
     assert best is not None
     assert best["max_abs_e_after"] < zoo.TARGET, best
     assert best["held"] is True, best
-    assert best["peak_command_over_limit"] <= 1.0 + 1e-9, best
+    # within the file's limits over the task (the smooth start's first samples are clamped
+    # by the loop; the monitor counts them and judges from t0)
+    assert best["peak_command_over_limit_task"] <= 1.0 + 1e-9, best
+    assert best["saturated_after_t0"] == 0, best
 
 
 @pytest.mark.slow
 def test_zoo_subset_never_a_false_held(subset_rows):
     """No run is called held with |e| > 1e-3 rad after T1 + T2 (the paper's law misses on
-    every one of these arms), nor with its command over the limits."""
+    every one of these arms), nor with its command over the limits in the task."""
     assert any(r["law"] == "foptsmc" for r in subset_rows)
     for r in subset_rows:
         if r["held"]:
             assert r["max_abs_e_after"] is not None and r["max_abs_e_after"] <= 1e-3, r
-            assert r["peak_command_over_limit"] is None or \
-                r["peak_command_over_limit"] <= 1.0 + 1e-9, r
+            assert r["peak_command_over_limit_task"] is None or \
+                r["peak_command_over_limit_task"] <= 1.0 + 1e-9, r
+            assert r["saturated_after_t0"] == 0, r
+        if r["peak_command_over_limit_task"] is not None and \
+                r["peak_command_over_limit_task"] > 1.0 + 1e-9:
+            assert not r["held"] and "saturated" in r["failed"], r

@@ -75,7 +75,8 @@ def run_arm(path, laws=LAWS, rates=RATES, folder=None) -> list[dict]:
                  "rate_hz": round(1 / dt), "limits": None, "welded": [], "servos_off": [],
                  "gravcomp": None, "error": None, "refused": str(exc),
                  "max_abs_e_after": None, "held": None, "failed": [],
-                 "peak_command_over_limit": None, "saturated_fraction": None}
+                 "peak_command_over_limit": None, "peak_command_over_limit_task": None,
+                 "saturated_fraction": None, "saturated_after_t0": None}
                 for law in laws for dt in rates]
     arm = robot.mjcf_options["arm"]
     tmp = tempfile.TemporaryDirectory() if folder is None else None
@@ -104,20 +105,27 @@ def run_arm(path, laws=LAWS, rates=RATES, folder=None) -> list[dict]:
                 except foptsmc.FoptsmcError as exc:
                     row.update(error=str(exc).splitlines()[0][:200], max_abs_e_after=None,
                                held=None, failed=[], peak_command_over_limit=None,
-                               saturated_fraction=None)
+                               peak_command_over_limit_task=None, saturated_fraction=None,
+                               saturated_after_t0=None)
                     rows.append(row)
                     continue
                 e = res.max_abs_error_after(t_check)
-                peak = None
-                if limit is not None:
-                    peak = float((np.abs(res.tau_command).max(axis=0) / np.array(limit)).max())
+                peak = peak_task = None
                 g = res.guarantee
+                if limit is not None:  # the run's, the smooth start's included
+                    peak = float((np.abs(res.tau_command).max(axis=0) / np.array(limit)).max())
+                    task = res.t >= BLEND  # the task's (the monitor's window, t >= t0)
+                    peak_task = float((np.abs(res.tau_command[task]).max(axis=0)
+                                       / np.array(limit)).max())
                 row.update(error=None, max_abs_e_after=float(e) if np.isfinite(e) else None,
                            held=None if g is None else bool(g.held),
                            failed=list(getattr(g, "failed", ()) or ()),
                            peak_command_over_limit=peak,
+                           peak_command_over_limit_task=peak_task,
                            saturated_fraction=float(np.max(res.saturation))
                            if limit is not None else 0.0,
+                           saturated_after_t0=None if g is None else
+                           int(sum(getattr(g, "saturated_samples", ()) or (0,))),
                            wall_s=round(time.perf_counter() - start, 2))
                 rows.append(row)
         return rows
@@ -169,12 +177,19 @@ def markdown(data: dict) -> str:
     lines = [f"# The zoo: Menagerie arms as downloaded (file friction + "
              f"{data['extra_friction_nm']:g} N m, unknown {data['payload_kg']:g} kg payload)",
              "", f"max |e| (rad) after the {data['blend_s']:g} s smooth start + T1 + T2; the "
-             "monitor's verdict; peak command over the file's effort limit.", "",
-             "| arm | dof | law | rate (Hz) | max abs e | monitor | peak cmd / limit | "
-             "saturated |", "|---|---|---|---|---|---|---|---|"]
+             "monitor's verdict (its window starts at the task, t0 = the end of the smooth "
+             "start); the peak command over the file's effort limit in the task (t >= t0) "
+             "and over the whole run (the smooth start's first samples included: the loop "
+             "clamps them to the limit; the monitor counts them but judges from t0); the "
+             "share of samples the loop clamped.  '-': the file has no effort limits.", "",
+             "| arm | dof | law | rate (Hz) | max abs e | monitor | peak cmd / limit, task "
+             "(run) | clamped |", "|---|---|---|---|---|---|---|---|"]
     for r in rows:
-        peak = "-" if r["peak_command_over_limit"] is None else \
-            f"{r['peak_command_over_limit']:.2f}"
+        if r["peak_command_over_limit"] is None:
+            peak = "-"
+        else:
+            peak = (f"{r.get('peak_command_over_limit_task') or 0:.2f} "
+                    f"({r['peak_command_over_limit']:.2f})")
         sat = "-" if r["saturated_fraction"] is None else f"{r['saturated_fraction']:.3f}"
         lines.append(f"| {r['arm']} | {r['dof']} | {r['law']} | {r['rate_hz']} | "
                      f"{_e(r['max_abs_e_after'])} | {_verdict(r)} | {peak} | {sat} |")
