@@ -75,7 +75,11 @@ if [ $aarch64 = 1 ]; then
   cmake --build "$out/aarch64" -j"$jobs" >/dev/null
   # consumer tests configure CMake projects of their own (host compilers); fuzz_c_api's
   # 10^4 cases run on the host lane.
-  ctest --test-dir "$out/aarch64" --output-on-failure -LE consumer -E '^fuzz_c_api$' \
+  # test_stack measures a painted pthread stack: under qemu-user the emulator places the
+  # guest's thread stacks itself and the painted region reads as untouched (0 bytes on
+  # every arm and law, measured), so the measurement is the host's (ctest, natively).
+  ctest --test-dir "$out/aarch64" --output-on-failure -LE consumer \
+        -E '^(fuzz_c_api|test_stack)$' \
         > "$out/ctest_aarch64.txt" 2>&1 || { tail -n 30 "$out/ctest_aarch64.txt"; fail=1; }
   grep -E "tests passed|tests failed" "$out/ctest_aarch64.txt" | sed 's/^/aarch64 ctest: /'
   qemu-aarch64 "$out/aarch64/embedded_paper_loop" > "$out/paper_loop_aarch64.txt" || fail=1
