@@ -42,6 +42,7 @@ import numpy as np
 
 from . import _extras, bench_fractional
 from ._ffi import ffi, lib
+from .errors import FoptsmcError
 from .controller import Controller
 from .params import FoPtSMCParams
 from .simulate import simulate
@@ -82,7 +83,7 @@ def _new_c(dt: float):
     plant = ffi.new("fop_plant **")
     if lib.fop_controller_create_foptsmc(FoPtSMCParams().to_c(), dt, ffi.NULL, ctl) \
             or lib.fop_plant_create(plant):
-        raise RuntimeError(ffi.string(lib.fop_last_error()).decode())
+        raise FoptsmcError(ffi.string(lib.fop_last_error()).decode())
     return (ffi.gc(ctl[0], lib.fop_controller_destroy), ffi.gc(plant[0], lib.fop_plant_destroy))
 
 
@@ -129,7 +130,7 @@ def bench_robot_steps(robot, n: int, dt: float = 1e-4, controller: str = "foptsm
     status = lib.fop_bench_loop(ctl, plant, cfg, n, ffi.cast("long long *", c_ns.ctypes.data),
                                 ffi.cast("long long *", p_ns.ctypes.data))
     if status:
-        raise RuntimeError(ffi.string(lib.fop_last_error()).decode())
+        raise FoptsmcError(ffi.string(lib.fop_last_error()).decode())
     out = {"robot": robot.name, "n": robot.n, "joint_names": list(robot.joint_names),
            "trajectory": traj.kind, "controller": controller, "cycles": int(n),
            "controller_step_ns": stats(c_ns), "plant_rk4_step_ns": stats(p_ns),
@@ -205,7 +206,7 @@ def _lib_puma_objects(clib, dt: float = 1e-4):
     plant = ffi.new("fop_plant **")
     if clib.fop_controller_create_foptsmc(FoPtSMCParams().to_c(), dt, ffi.NULL, ctl) \
             or clib.fop_plant_create(plant):
-        raise RuntimeError(ffi.string(clib.fop_last_error()).decode())
+        raise FoptsmcError(ffi.string(clib.fop_last_error()).decode())
     return (ffi.gc(ctl[0], clib.fop_controller_destroy),
             ffi.gc(plant[0], clib.fop_plant_destroy))
 
@@ -226,7 +227,7 @@ def _breakdown(clib, ctl, plant, cfg, n: int, passes: int) -> dict:
     """fop_bench_breakdown of these objects (see :func:`bench_breakdown`)."""
     out = ffi.new("double[]", len(BREAKDOWN_PARTS))
     if clib.fop_bench_breakdown(ctl, plant, cfg, n, passes, out):
-        raise RuntimeError(ffi.string(clib.fop_last_error()).decode())
+        raise FoptsmcError(ffi.string(clib.fop_last_error()).decode())
     parts = {k: float(out[i]) for i, k in enumerate(BREAKDOWN_PARTS)}
     parts["controller_rest"] = parts["controller"] - parts["switch"] - parts["engine"] \
         - parts["law"]
@@ -257,7 +258,7 @@ def bench_build(clib=lib, n: int = 200_000, scenario_repeats: int = 5) -> dict:
     p_ns = np.zeros(n, dtype=np.int64)
     if clib.fop_bench_loop(ctl, plant, cfg, n, ffi.cast("long long *", c_ns.ctypes.data),
                            ffi.cast("long long *", p_ns.ctypes.data)):
-        raise RuntimeError(ffi.string(clib.fop_last_error()).decode())
+        raise FoptsmcError(ffi.string(clib.fop_last_error()).decode())
     samples = clib.fop_loop_samples(cfg, 1e-4)
     t = np.zeros(samples)
     e = np.zeros((samples, 3))
@@ -270,7 +271,7 @@ def bench_build(clib=lib, n: int = 200_000, scenario_repeats: int = 5) -> dict:
     for _ in range(scenario_repeats):
         t0 = time.perf_counter()
         if clib.fop_loop_run(ctl, plant, cfg, log, written):
-            raise RuntimeError(ffi.string(clib.fop_last_error()).decode())
+            raise FoptsmcError(ffi.string(clib.fop_last_error()).decode())
         walls.append(time.perf_counter() - t0)
     return {"build": ffi.string(clib.fop_build_info()).decode(),
             "controller_step_ns": stats(c_ns), "plant_rk4_step_ns": stats(p_ns),

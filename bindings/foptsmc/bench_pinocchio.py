@@ -25,6 +25,7 @@ import tempfile
 import numpy as np
 
 from . import robot_build
+from .errors import FoptsmcError
 
 SOURCE = pathlib.Path(__file__).resolve().parent / "pinocchio_bench"
 ROBOTS = ("ur5", "panda")
@@ -62,7 +63,7 @@ def build(prefix, jobs: int = 2) -> pathlib.Path:
         return exe
     cmake = shutil.which("cmake")
     if cmake is None:
-        raise RuntimeError("cmake not found")
+        raise FoptsmcError("cmake not found")
     work = out.with_name(out.name + ".build")
     shutil.rmtree(work, ignore_errors=True)
     steps = ([cmake, "-S", str(SOURCE), "-B", str(work), "-DCMAKE_BUILD_TYPE=Release",
@@ -72,7 +73,7 @@ def build(prefix, jobs: int = 2) -> pathlib.Path:
     for cmd in steps:
         res = subprocess.run(cmd, capture_output=True, text=True)
         if res.returncode != 0:
-            raise RuntimeError(f"building the Pinocchio benchmark failed: {' '.join(cmd)}\n"
+            raise FoptsmcError(f"building the Pinocchio benchmark failed: {' '.join(cmd)}\n"
                                f"{res.stdout[-2000:]}\n{res.stderr[-2000:]}")
     out.mkdir(parents=True, exist_ok=True)
     shutil.copy2(work / "fop_pin_bench", exe)
@@ -125,13 +126,13 @@ def run_robot(exe: pathlib.Path, pinocchio, name: str, states: int = 1024,
         if pinocchio is not None:
             pmodel = pinocchio.buildModelFromUrdf(str(_urdf_path(name)))
             if pmodel.nq != robot.n or pmodel.nv != robot.n:
-                raise RuntimeError(f"{name}: Pinocchio's model has nq = {pmodel.nq}, nv = "
+                raise FoptsmcError(f"{name}: Pinocchio's model has nq = {pmodel.nq}, nv = "
                                    f"{pmodel.nv}, the robot {robot.n} joints")
             pmodel.saveToBinary(str(tmp / "model.bin"))
             cmd.append(str(tmp / "model.bin"))
         res = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
     if res.returncode != 0:
-        raise RuntimeError(f"fop_pin_bench failed for {name}: {res.stderr.strip()}")
+        raise FoptsmcError(f"fop_pin_bench failed for {name}: {res.stderr.strip()}")
     out = json.loads(res.stdout)
     med = out["median_ns"]
     out["ratios"] = {key: count * med[p] / med[g] for key, (p, count, g) in RATIOS.items()

@@ -15,6 +15,8 @@ import pathlib
 
 import numpy as np
 
+from .errors import InvalidInputError
+
 from . import _extras
 
 BAND = 1e-4
@@ -62,11 +64,11 @@ def errors_by_arm_law(rows, path, *, band: float = BAND, title: str | None = Non
     plt = _plt()
     rows = [_row(r) for r in rows]
     if not rows:
-        raise ValueError("errors_by_arm_law: no rows")
+        raise InvalidInputError("errors_by_arm_law: no rows")
     if panels is None:
         panels = "arm" if len({r["arm"] for r in rows}) <= 4 else "law"
     if panels not in ("arm", "law"):
-        raise ValueError(f"panels = {panels!r}: 'arm' or 'law'")
+        raise InvalidInputError(f"panels = {panels!r}: 'arm' or 'law'")
     if panels == "law":  # the same drawing with the roles swapped
         rows = [dict(r, arm=r["law"], law=r["arm"]) for r in rows]
     arms = list(dict.fromkeys(r["arm"] for r in rows))

@@ -73,6 +73,7 @@ import math
 import numpy as np
 
 from ._ffi import as_ptr, ffi, lib
+from .errors import InvalidInputError
 
 #: Default error band (rad) after T1 + T2 (tests/test_c_vs_python.py's behaviour bound).
 BAND = 1e-4
@@ -499,7 +500,7 @@ class Monitor:
     def __init__(self, controller, t0: float | None = None, torque_limit=None,
                  band: float = BAND):
         if not monitored(controller.law):
-            raise ValueError(reason_none(controller.law))
+            raise InvalidInputError(reason_none(controller.law))
         self.robot = controller.robot
         if t0 is None:
             t0 = task_start(controller.trajectory)
@@ -544,7 +545,7 @@ def realised_uncertainty(run, robot) -> dict:
     share of samples with |delta_i| > rho), ``peak`` (max |delta_i|) and ``phi1_needed``:
     the phi1 that would have covered every sample with phi2, phi3 unchanged."""
     if run.log_every != 1:
-        raise ValueError("realised_uncertainty needs every sample (log_every = 1)")
+        raise InvalidInputError("realised_uncertainty needs every sample (log_every = 1)")
     p = surface_params(run.params)
     dt = run.dt
     idx = np.arange(1, len(run.t) - 1)

@@ -17,6 +17,7 @@ import pathlib
 
 import numpy as np
 
+from .errors import InvalidInputError
 from .model import paper_trajectory
 from .params import BaselineParams, FoPtSMCParams, predefined_time_bound
 
@@ -46,9 +47,9 @@ def _loop(t_final, dt, options):
         return LoopOptions(t_final=T_FINAL if t_final is None else t_final,
                            dt=DT if dt is None else dt)
     if t_final is not None or dt is not None:
-        raise ValueError("give t_final / dt or options=LoopOptions(...), not both")
+        raise InvalidInputError("give t_final / dt or options=LoopOptions(...), not both")
     if not isinstance(options, LoopOptions):
-        raise ValueError(f"options must be a foptsmc.LoopOptions, got "
+        raise InvalidInputError(f"options must be a foptsmc.LoopOptions, got "
                          f"{type(options).__name__}")
     return options
 
