@@ -383,7 +383,16 @@ def _cmd_run_text(args) -> int:
         print(f"  plant: MuJoCo {mj['version']} ({mj['file']}), integrator {mj['integrator']}, "
               f"timestep {mj['timestep']:g} s ({mj['steps_per_sample']} mj_step per sample)")
         for note in mj.get("notes", ()):  # what the plant did with the file's elements
-            print(f"    {note}")
+            print(f"    {_names([note])}")
+    elif robot.mjcf_options and robot.mjcf_options.get("arm") is not None:
+        for note in robot.mjcf_options["arm"].summary():  # what the model did with them
+            if not note.startswith(("motor actuators", "servo actuators")):
+                print(f"    model: {_names([note])}")
+    if getattr(robot, "torque_limit_source", None) and robot.torque_limit is not None:
+        sources = sorted(set(robot.torque_limit_source) - {None})
+        print(f"  effort limits {_names([f'{v:g}' for v in robot.torque_limit])} N m from "
+              + "; ".join(_names([x]) for x in sources[:3])
+              + (" ..." if len(sources) > 3 else ""))
     print(f"  {n_run} samples" + (f" ({n_samples} logged)" if n_run != n_samples else "")
           + f", dt = {args.dt:g} s, t_final = {t_final:g} s, wall time {wall:.3f} s")
     print(f"  predefined-time bound T1 + T2 = {t1:.4f} + {t2:.4f} = {bound:.4f} s"
