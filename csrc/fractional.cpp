@@ -57,6 +57,38 @@ real dot(const real *__restrict a, const real *__restrict b, int n) {
 // load time on CPUs that have it, gcc's target_clones) holds the accumulators in two
 // 256-bit registers instead of four 128-bit ones.  No FMA in either: a fused multiply-add
 // would round differently.
+// On a Cortex-M core whose FPU has the real type (double: fpv5-d16, the M7; float: the
+// M4F's fpv4-sp), the loop is written in assembly (below); FOPTSMC_NO_TAIL_ASM: the C loop.
+#if defined(__arm__) && defined(__thumb2__) && defined(__GNUC__) && defined(__ARM_FP) && \
+    !defined(FOPTSMC_NO_TAIL_ASM) && \
+    ((defined(FOPTSMC_REAL_FLOAT) && (__ARM_FP & 4)) || (!defined(FOPTSMC_REAL_FLOAT) && (__ARM_FP & 8)))
+#define FOP_TAIL_ASM 1
+#if defined(FOPTSMC_REAL_FLOAT)
+#define FOP_R(n) "s" #n
+#define FOP_F ".f32"
+#define FOP_CLOBBERS "s0", "s1", "s2", "s3", "s4", "s5", "s6", "s7", "s8", "s9", "s10", "s11", \
+                     "s12", "s13", "s14"
+#else
+#define FOP_R(n) "d" #n
+#define FOP_F ".f64"
+#define FOP_CLOBBERS "d0", "d1", "d2", "d3", "d4", "d5", "d6", "d7", "d8", "d9", "d10", "d11", \
+                     "d12", "d13", "d14"
+#endif
+// Terms j + a and j + b (accumulators a, b): o in R8-R9, r in R10-R11, g in R12-R13, in R14.
+#define FOP_TAIL_PAIR(a, b)                                                         \
+    "vldmia %[o]!, {" FOP_R(8) "-" FOP_R(9) "}\n\t"                               \
+    "vldmia %[rp]!, {" FOP_R(10) "-" FOP_R(11) "}\n\t"                            \
+    "vldmia %[gp]!, {" FOP_R(12) "-" FOP_R(13) "}\n\t"                            \
+    "vmul" FOP_F " " FOP_R(8) ", " FOP_R(8) ", " FOP_R(10) "\n\t"                 \
+    "vmul" FOP_F " " FOP_R(9) ", " FOP_R(9) ", " FOP_R(11) "\n\t"                 \
+    "vmla" FOP_F " " FOP_R(8) ", " FOP_R(12) ", " FOP_R(14) "\n\t"                \
+    "vmla" FOP_F " " FOP_R(9) ", " FOP_R(13) ", " FOP_R(14) "\n\t"                \
+    "vstmia %[nx]!, {" FOP_R(8) "-" FOP_R(9) "}\n\t"                              \
+    "vadd" FOP_F " " FOP_R(a) ", " FOP_R(a) ", " FOP_R(8) "\n\t"                  \
+    "vadd" FOP_F " " FOP_R(b) ", " FOP_R(b) ", " FOP_R(9) "\n\t"
+#else
+#define FOP_TAIL_ASM 0
+#endif
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__) && \
     !defined(FOPTSMC_NO_CLONES)
 __attribute__((target_clones("avx2", "default")))
@@ -64,6 +96,43 @@ __attribute__((target_clones("avx2", "default")))
 void tail_update(const real *__restrict r, const real *__restrict g,
                  const real *__restrict old, real *__restrict next,
                  const real *__restrict leaving, int K, int channels, real *__restrict sum) {
+#if FOP_TAIL_ASM
+    // Cortex-M (the FPU of the real type): the same operations as the C loop below, in the
+    // same order and rounding -- nj = fl(fl(o_j r_j) + fl(g_j in)) (VMLA is the unfused
+    // multiply-accumulate: the product is rounded first), acc[j mod 8] += nj, the same
+    // final tree -- with block loads and stores that advance their pointers (VLDM/VSTM):
+    // 5 instructions per term and channel instead of 7.75 (GCC addresses every element
+    // with its own VLDR/VSTR and adds the four pointers per block).  docs/embedded.md.
+    static const real kZeros[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+    const real *o = old;
+    real *nx = next;
+    for (int c = 0; c < channels; ++c) {
+        const real *rp = r, *gp = g;
+        int blocks = K / 8;
+        if (blocks == 0) {
+            sum[c] = 0;
+            continue;
+        }
+        __asm__ volatile(
+            "vldmia %[z], {" FOP_R(0) "-" FOP_R(7) "}\n\t"
+            "vldr " FOP_R(14) ", [%[lp]]\n\t"
+            "1:\n\t"
+            FOP_TAIL_PAIR(0, 1) FOP_TAIL_PAIR(2, 3) FOP_TAIL_PAIR(4, 5) FOP_TAIL_PAIR(6, 7)
+            "subs %[n], %[n], #1\n\t"
+            "bne 1b\n\t"
+            "vadd" FOP_F " " FOP_R(0) ", " FOP_R(0) ", " FOP_R(4) "\n\t"
+            "vadd" FOP_F " " FOP_R(1) ", " FOP_R(1) ", " FOP_R(5) "\n\t"
+            "vadd" FOP_F " " FOP_R(2) ", " FOP_R(2) ", " FOP_R(6) "\n\t"
+            "vadd" FOP_F " " FOP_R(3) ", " FOP_R(3) ", " FOP_R(7) "\n\t"
+            "vadd" FOP_F " " FOP_R(0) ", " FOP_R(0) ", " FOP_R(1) "\n\t"
+            "vadd" FOP_F " " FOP_R(2) ", " FOP_R(2) ", " FOP_R(3) "\n\t"
+            "vadd" FOP_F " " FOP_R(0) ", " FOP_R(0) ", " FOP_R(2) "\n\t"
+            "vstr " FOP_R(0) ", [%[s]]\n\t"
+            : [o] "+r"(o), [nx] "+r"(nx), [rp] "+r"(rp), [gp] "+r"(gp), [n] "+r"(blocks)
+            : [z] "r"(kZeros), [lp] "r"(leaving + c), [s] "r"(sum + c)
+            : FOP_CLOBBERS, "cc", "memory");
+    }
+#else
     for (int c = 0; c < channels; ++c) {
         const real *__restrict o = old + static_cast<long long>(K) * c;
         real *__restrict nx = next + static_cast<long long>(K) * c;
@@ -78,6 +147,7 @@ void tail_update(const real *__restrict r, const real *__restrict g,
         }
         sum[c] = ((acc[0] + acc[4]) + (acc[1] + acc[5])) + ((acc[2] + acc[6]) + (acc[3] + acc[7]));
     }
+#endif
 }
 
 }  // namespace
