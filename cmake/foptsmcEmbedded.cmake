@@ -42,6 +42,14 @@ if(NOT FOPTSMC_REAL MATCHES "^(double|float)$")
   message(FATAL_ERROR "FOPTSMC_REAL must be double or float, not '${FOPTSMC_REAL}'")
 endif()
 option(FOPTSMC_MODEL_FUNCTIONS "Link the arms' model and plant functions (OFF: controller-only image)" ON)
+# One torque stage per law: the TDE laws (foptsmc_tde, foptsmc_tde_hybrid) have two, the
+# full one and torque_plain (run while their FOP_PARAM_PLAIN_ZERO rows -- tau_max, v_max --
+# are all 0: the same result without those options' arithmetic).  OFF forwards torque_plain
+# to the full stage at link time (-Wl,--wrap), so torque_plain's code is not linked: the
+# same torques (the tau hashes of step_count.elf and step_count_one_stage.elf are equal,
+# checked by scripts/embedded_ci.sh), a slower step for those laws, -22 kB of .text for the
+# Panda's hybrid.  The footprint images are built so.
+option(FOPTSMC_PLAIN_TORQUE "Link the TDE laws' torque_plain stage (OFF: the full stage only)" ON)
 option(FOPTSMC_EMBEDDED_IMAGES "Build the QEMU images of embedded/ (tests, counts, footprint)" ON)
 foreach(_a ${FOPTSMC_ARMS})
   if(NOT _a IN_LIST _fop_all_arms)
@@ -204,6 +212,54 @@ function(fop_model_wrap target scope arms)
 endfunction()
 if(NOT FOPTSMC_MODEL_FUNCTIONS)
   fop_model_wrap(foptsmc_static INTERFACE "${FOPTSMC_ARMS}")
+endif()
+
+# FOPTSMC_PLAIN_TORQUE=OFF for `target`: each linked TDE law's torque_plain (and its work
+# and signature functions) forwarded to the law's full torque stage (the same arguments).
+function(fop_plain_wrap target scope arms laws)
+  set(src "/* Written by cmake/foptsmcEmbedded.cmake (FOPTSMC_PLAIN_TORQUE=OFF): the TDE laws'\n * torque_plain forwarded to their full torque stage (-Wl,--wrap). */\n#include \"foptsmc.h\"\n")
+  set(opts "")
+  foreach(a ${arms})
+    foreach(l foptsmc_tde foptsmc_tde_hybrid)
+      if(NOT l IN_LIST laws)
+        continue()
+      endif()
+      if(a STREQUAL "puma560")
+        set(f fopgen_${l}_torque)
+      else()
+        set(f fopgen_${a}_${l}_torque)
+      endif()
+      string(APPEND src
+"int ${f}(const double **, double **, long long *, double *, int);
+int __wrap_${f}_plain(const double **a, double **r, long long *iw, double *w, int m) {
+    return ${f}(a, r, iw, w, m);
+}
+int ${f}_work(long long *, long long *, long long *, long long *);
+int __wrap_${f}_plain_work(long long *a, long long *r, long long *iw, long long *w) {
+    return ${f}_work(a, r, iw, w);
+}
+long long ${f}_n_in(void);
+long long __wrap_${f}_plain_n_in(void) { return ${f}_n_in(); }
+long long ${f}_n_out(void);
+long long __wrap_${f}_plain_n_out(void) { return ${f}_n_out(); }
+const long long *${f}_sparsity_in(long long);
+const long long *__wrap_${f}_plain_sparsity_in(long long i) { return ${f}_sparsity_in(i); }
+const long long *${f}_sparsity_out(long long);
+const long long *__wrap_${f}_plain_sparsity_out(long long i) { return ${f}_sparsity_out(i); }
+")
+      foreach(suffix "" _work _n_in _n_out _sparsity_in _sparsity_out)
+        list(APPEND opts "-Wl,--wrap=${f}_plain${suffix}")
+      endforeach()
+    endforeach()
+  endforeach()
+  set(file ${CMAKE_CURRENT_BINARY_DIR}/plain_forward_${target}.c)
+  file(WRITE ${file}.tmp "${src}")
+  configure_file(${file}.tmp ${file} COPYONLY)
+  target_sources(${target} PRIVATE ${file})
+  target_link_options(${target} ${scope} ${opts})
+endfunction()
+if(NOT FOPTSMC_PLAIN_TORQUE)
+  fop_plain_wrap(foptsmc_static INTERFACE "${FOPTSMC_ARMS}" "${FOPTSMC_LAWS}")
 endif()
 message(STATUS "foptsmc: embedded core for ${CMAKE_SYSTEM_PROCESSOR} (${FOPTSMC_REAL}): arms "
                "{${FOPTSMC_ARMS}} x laws {${FOPTSMC_LAWS}}")

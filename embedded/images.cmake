@@ -24,6 +24,16 @@ target_link_libraries(paper_loop PRIVATE foptsmc_static fop_board stdc++ m)
 fop_image(step_count ${_emb}/step_count.c)
 target_link_libraries(step_count PRIVATE foptsmc_static fop_board stdc++ m)
 
+# The counts with one torque stage per law (FOPTSMC_PLAIN_TORQUE=OFF, as in the footprint
+# images): embedded_ci.sh checks that every tau hash equals step_count.elf's.
+fop_image(step_count_one_stage ${_emb}/step_count.c)
+target_link_libraries(step_count_one_stage PRIVATE foptsmc_core fop_board stdc++ m)
+target_sources(step_count_one_stage PRIVATE ${_fop_tables})
+fop_plain_wrap(step_count_one_stage PRIVATE "${FOPTSMC_ARMS}" "${FOPTSMC_LAWS}")
+if(NOT FOPTSMC_MODEL_FUNCTIONS)
+  fop_model_wrap(step_count_one_stage PRIVATE "${FOPTSMC_ARMS}")
+endif()
+
 # The counts with a coarser SOE kernel (fop_frac_config.tolerance 1e-7 instead of 1e-10:
 # fewer exponential terms; float's own resolution is 6e-8).
 fop_image(step_count_tol7 ${_emb}/step_count.c)
@@ -41,7 +51,8 @@ target_link_libraries(frac_error PRIVATE foptsmc_static fop_board stdc++ m)
 
 # One image per linked arm x law: what a user's controller image with one arm and one law
 # takes (embedded/user_image.c: no plant, no trajectory; the model functions not linked,
-# as with FOPTSMC_MODEL_FUNCTIONS=OFF); step_count.elf has the counts of every pair.
+# as with FOPTSMC_MODEL_FUNCTIONS=OFF; one torque stage, as with FOPTSMC_PLAIN_TORQUE=OFF);
+# step_count.elf has the counts of every pair.
 set(_fop_footprint_images "")
 foreach(_a ${FOPTSMC_ARMS})
   foreach(_l ${FOPTSMC_LAWS})
@@ -51,6 +62,7 @@ foreach(_a ${FOPTSMC_ARMS})
     target_compile_definitions(image_${_a}_${_l} PRIVATE FOP_ONLY_ARM="${_a}" FOP_ONLY_LAW="${_l}")
     target_link_libraries(image_${_a}_${_l} PRIVATE foptsmc_core fop_board stdc++ m)
     fop_model_wrap(image_${_a}_${_l} PRIVATE "${_a}")
+    fop_plain_wrap(image_${_a}_${_l} PRIVATE "${_a}" "${_l}")
     list(APPEND _fop_footprint_images image_${_a}_${_l})
   endforeach()
 endforeach()

@@ -56,8 +56,30 @@ for target in m7 m4f; do
     echo "$target: step counts FAILED"; fail=1
   fi
   grep -E '^(calibration|count)' "$out/step_count_$target.txt" | sed "s/^/$target /"
+  # One torque stage per law (FOPTSMC_PLAIN_TORQUE=OFF, the footprint images' setting):
+  # the same torques, bit for bit.
+  if ! scripts/run_qemu.sh "$target" "$out/$target/step_count_one_stage.elf" > "$out/step_count_one_stage_$target.txt"; then
+    echo "$target: step counts with one torque stage FAILED"; fail=1
+  fi
+  if diff <(awk '/^count/ {print $2, $3, $NF}' "$out/step_count_$target.txt") \
+          <(awk '/^count/ {print $2, $3, $NF}' "$out/step_count_one_stage_$target.txt") >/dev/null; then
+    echo "$target one torque stage: every tau hash equal to the two-stage build's -> ok"
+  else
+    echo "$target one torque stage: tau hashes DIFFER"; fail=1
+  fi
   (cd "$out/$target" && arm-none-eabi-size image_*.elf) > "$out/footprint_$target.txt"
   sed "s/^/$target /" "$out/footprint_$target.txt"
+  # Issue 28's targets: a user's image with one arm and one law <= 128 KiB of .text; the
+  # Panda's foptsmc_tde step on the M7 (double) <= 8 000 instructions.
+  awk -v t="$target" '$NF ~ /^image_/ { if ($1 > 131072) { print t ": " $NF " .text " $1 " B > 128 KiB"; bad = 1 } }
+       END { exit bad }' "$out/footprint_$target.txt" \
+    && echo "$target footprint: every image's .text <= 128 KiB -> ok" || fail=1
+  if [ "$target" = m7 ]; then
+    awk '$1 == "count" && $2 == "panda" && $3 == "foptsmc_tde" { n = $5 }
+         END { if (n == "" || n > 8000) { print "m7 panda foptsmc_tde: " n " instructions > 8000"; exit 1 }
+               print "m7 panda foptsmc_tde: " n " instructions per step <= 8000 -> ok" }' \
+        "$out/step_count_$target.txt" || fail=1
+  fi
 done
 
 # The single-precision engine against the double one (the M7's), relative to each series'
