@@ -72,6 +72,13 @@ int main(void) {
     s = fop_plant_create(&p);
     if (s != FOP_OK) return fail(fop_last_error(), s);
     const fop_trajectory *tr = fop_trajectory_paper();
+    /* The guarantee monitor, as a user's loop on the board would run it (created with the
+     * controller, before the heap is sealed; fop_monitor_update allocates nothing). */
+    fop_monitor_config mcfg;
+    fop_monitor_config_default(&mcfg);
+    fop_monitor *mon = NULL;
+    s = fop_monitor_create_for(c, &mcfg, &mon);
+    if (s != FOP_OK) return fail(fop_last_error(), s);
     const size_t heap_create = board_heap_used();
     board_heap_seal(1);
 
@@ -97,6 +104,8 @@ int main(void) {
         if (k == 1) stack_step = board_stack_used();
         if (s != FOP_OK) return fail(fop_controller_error(c), s);
         h = fnv(fnv(fnv(fnv(h, q, 3), qd, 3), tau, 3), sigma, 3);
+        s = fop_monitor_update(mon, t, q, qd, qdes, qddes, sigma, tau, tau);
+        if (s != FOP_OK) return fail("fop_monitor_update", s);
         if (t >= t1 + t2)
             for (int i = 0; i < 3; ++i) {
                 const double e = fabs(q[i] - qdes[i]);
@@ -120,7 +129,13 @@ int main(void) {
     board_put_long((long long)heap_create);
     board_puts(" stack_step ");
     board_put_long((long long)stack_step);
-    board_puts("\n");
+    board_puts("\nmonitor held ");
+    board_put_long(fop_monitor_held(mon));
+    board_puts(" reasons ");
+    board_put_long(fop_monitor_reasons(mon));
+    board_puts(" (");
+    board_puts(fop_monitor_message(mon));
+    board_puts(")\n");
 #ifdef FOP_HOST_CHECK
     /* The host's own loop, fop_loop_run (loop.cpp, not part of the embedded core), over the
      * same run: the same hash, or this program fails. */
@@ -148,6 +163,7 @@ int main(void) {
         if (g != h) return 1;
     }
 #endif
+    fop_monitor_destroy(mon);
     fop_plant_destroy(p);
     fop_controller_destroy(c);
     board_puts("result ok\n");

@@ -52,6 +52,28 @@ for target in m7 m4f; do
   python3 embedded/compare_libm.py "$out/libm_probe_host.txt" "$out/libm_probe_$target.txt" \
           --label "$target" --max-ulp "$libm_ulp" || fail=1
   grep '^heap_create' "$out/paper_loop_$target.txt" | sed "s/^/$target paper loop: /"
+  # The guarantee monitor on the board (created with the controller, updated each sample
+  # with the heap sealed): its verdict must be the host's (over this 1 s run, shorter than
+  # T1 + T2: "too short" and nothing else).
+  mon_host=$(grep '^monitor' "$out/paper_loop_host.txt" || true)
+  mon_target=$(grep '^monitor' "$out/paper_loop_$target.txt" || true)
+  echo "$target $mon_target"
+  if [ -z "$mon_target" ] || [ "$mon_target" != "$mon_host" ]; then
+    echo "$target: the monitor's verdict differs from the host's ($mon_host)"; fail=1
+  fi
+  # The paper's whole 10 s scenario on the board (M7: double, M4F: float): the monitor must
+  # say held (the bound met in this precision); max |e| after T1 + T2 reported.
+  cmake --build "$out/$target" -j"$jobs" --target paper_loop_10s >/dev/null
+  if scripts/run_qemu.sh "$target" "$out/$target/paper_loop_10s.elf" \
+       > "$out/paper_loop_10s_$target.txt"; then
+    e10=$(python3 -c "import struct,sys; print('%.3e' % struct.unpack('>d', bytes.fromhex(sys.argv[1]))[0])" \
+          "$(awk '/^max_e_after/ {print $2}' "$out/paper_loop_10s_$target.txt")")
+    echo "$target-$real 10 s: max |e| after T1 + T2 $e10 rad; $(grep '^monitor' "$out/paper_loop_10s_$target.txt")"
+    grep -q "^monitor held 1 " "$out/paper_loop_10s_$target.txt" || {
+      echo "$target: the paper's 10 s scenario is not held on the board"; fail=1; }
+  else
+    echo "$target: the paper's 10 s loop FAILED on the emulated board"; fail=1
+  fi
   if ! scripts/run_qemu.sh "$target" "$out/$target/step_count.elf" > "$out/step_count_$target.txt"; then
     echo "$target: step counts FAILED"; fail=1
   fi
