@@ -20,6 +20,15 @@ after 20 missed 1 ms packets) has that ``simulate`` hides, written out in the us
 * the **guarantee monitor** (``Controller.monitor()``, ``fop_monitor`` in C) fed each
   sample, read at the end: did the predefined-time bound hold on this run?
 
+What it shows (measured 2026-12-25, 2-core VM, ``python examples/deploy_1khz.py 0.2``): |e|
+3e-5 to 6e-5 rad after 1 s + T1 + T2 on every joint, no deadline miss (the worst step
+57 us), and the monitor's verdict **not held (saturated)**: joint 2's command crosses its
+87 N m limit on 70 samples (1.23x), the measurement noise amplified by the time-delay
+estimate's differentiation; the bounded-reaching option (``tau_max``) does not remove it
+(it bounds the reaching terms, not the estimate).  On clean measurements the same law holds
+on this arm at 1 kHz (docs/zoo.md: 3.3e-6 rad with foptsmc_tde, held).  Knowing that a
+limit was crossed, on which joint and how often, is what the monitor is for on hardware.
+
 ``python examples/deploy_1khz.py [seconds]``; needs the ``mujoco`` and ``codegen`` extras.
 """
 import sys
@@ -42,7 +51,10 @@ NOISE_QD = 1e-4            # rad/s, white noise on the velocity
 MAX_MISSED_IN_A_ROW = 20   # Franka's FCI stops the arm after 20 missed packets
 
 
-def main(extra_time: float = 0.5, folder: str = "/tmp", seed: int = 0) -> dict:
+def main(extra_time: float = 0.5, folder: str = "/tmp", seed: int = 0,
+         budget: float = DT) -> dict:
+    """Run the loop for 1 s of smooth start + T1 + T2 + ``extra_time``; ``budget``: the
+    compute time a step may take before its packet counts as missed (the period)."""
     rng = np.random.default_rng(seed)
     arm_file = zoo.arms()["fr3"]
     robot = foptsmc.Robot.from_mjcf(arm_file)                 # the controller's model
@@ -83,7 +95,7 @@ def main(extra_time: float = 0.5, folder: str = "/tmp", seed: int = 0) -> dict:
         tau_cmd = ctl.step(t, q_meas, qd_meas)
         spent = time.perf_counter_ns() - start
         worst_ns = max(worst_ns, spent)
-        if spent > DT * 1e9:                                  # the packet came too late
+        if spent > budget * 1e9:                              # the packet came too late
             missed += 1
             missed_in_a_row += 1
             if missed_in_a_row >= MAX_MISSED_IN_A_ROW:
@@ -106,7 +118,7 @@ def main(extra_time: float = 0.5, folder: str = "/tmp", seed: int = 0) -> dict:
           else "") + "file friction + 1 N m, unknown 1 kg payload, measured state "
           f"({int(np.log2(COUNTS))}-bit encoders)")
     print(f"  {steps + 1} periods, {missed} deadline misses (worst step "
-          f"{worst_ns / 1e3:.0f} us of {DT * 1e6:.0f} us)")
+          f"{worst_ns / 1e3:.0f} us of {budget * 1e6:.0f} us)")
     for line in g.lines():
         print("  " + line)
     return out
