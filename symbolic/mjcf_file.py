@@ -302,6 +302,7 @@ def read_arm(mjcf, joints: Optional[Sequence[str]] = None, model=None) -> tuple:
 
     # -- tendons and equality constraints on chain joints: the model cannot hold them -----
     wrap_joint = int(mujoco.mjtWrap.mjWRAP_JOINT)
+    carrier = _carriers(m, in_chain)
     tendon_joints: dict[int, set] = {}
     for t in range(m.ntendon):
         adr, num = int(m.tendon_adr[t]), int(m.tendon_num[t])
@@ -309,10 +310,9 @@ def read_arm(mjcf, joints: Optional[Sequence[str]] = None, model=None) -> tuple:
                             if int(m.wrap_type[w]) == wrap_joint}
         tname = name_of(m, mujoco.mjtObj.mjOBJ_TENDON, t, f"tendon_{t}")
         spatial = any(int(m.wrap_type[w]) != wrap_joint for w in range(adr, adr + num))
-        if tendon_joints[t] & in_chain or (spatial and _tendon_moves_chain(m, t)):
+        if tendon_joints[t] & in_chain or (spatial and _tendon_spans_links(m, t, carrier)):
             raise MJCFError(f"tendon {tname!r} couples chain joints: not modelled (remove "
                             "it, or leave those joints out of the chain)")
-    carrier = _carriers(m, in_chain)
     eq_joint, eq_tendon = int(mujoco.mjtEq.mjEQ_JOINT), int(mujoco.mjtEq.mjEQ_TENDON)
     body_eq = {int(mujoco.mjtEq.mjEQ_CONNECT), int(mujoco.mjtEq.mjEQ_WELD)}
     dropped_eq: list[str] = []
@@ -443,16 +443,19 @@ def _carriers(m, in_chain: set) -> list:
     return out
 
 
-def _tendon_moves_chain(m, t: int) -> bool:
-    """Whether a spatial tendon's path runs over bodies that chain joints move (a spatial
-    tendon on the arm itself); conservatively true when it has sites on moving bodies."""
+def _tendon_spans_links(m, t: int, carrier: list) -> bool:
+    """Whether a spatial tendon's path (its sites and wrapping geoms) lies on bodies that
+    different chain joints move: then its length changes with q and its force acts on the
+    arm.  A tendon inside one rigid link once the joints outside the chain are welded (a
+    gripper's) has a constant length: nothing for the arm."""
     mujoco = mujoco_module()
     adr, num = int(m.tendon_adr[t]), int(m.tendon_num[t])
-    site = int(mujoco.mjtWrap.mjWRAP_SITE)
-    for w in range(adr, adr + num):
-        if int(m.wrap_type[w]) == site and int(m.site_bodyid[int(m.wrap_objid[w])]) != 0:
-            return True
-    return False
+    kinds = {int(mujoco.mjtWrap.mjWRAP_SITE): m.site_bodyid,
+             int(mujoco.mjtWrap.mjWRAP_SPHERE): m.geom_bodyid,
+             int(mujoco.mjtWrap.mjWRAP_CYLINDER): m.geom_bodyid}
+    links = {carrier[int(kinds[int(m.wrap_type[w])][int(m.wrap_objid[w])])]
+             for w in range(adr, adr + num) if int(m.wrap_type[w]) in kinds}
+    return len(links) > 1
 
 
 __all__ = ["Actuator", "ArmFile", "GRAVITY", "MJCFError", "check_numbers", "compile_model",

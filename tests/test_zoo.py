@@ -218,6 +218,30 @@ def test_refusals_name_the_element_and_the_remedy(tmp_path):
         foptsmc.Robot.from_mjcf(bad_step)
 
 
+def test_a_spatial_tendon_is_refused_only_when_it_spans_the_arms_links(tmp_path):
+    """Inside one rigid link once the fingers are welded (a gripper's): constant length,
+    removed with the fingers in the plant; across links moved by different chain joints:
+    refused, naming it."""
+    inside = GRAVCOMP_XML.replace(
+        '<body name="finger" pos="0.1 0 0">',
+        '<body name="finger" pos="0.1 0 0"><site name="a"/><site name="b" pos="0.01 0 0"/>'
+    ).replace("</actuator>", '</actuator><tendon><spatial name="tin"><site site="a"/>'
+              '<site site="b"/></spatial></tendon>')
+    _, arm = mjcf_file.read_arm(inside)
+    assert arm.welded == ("slide",)
+    path = tmp_path / "inside.xml"
+    path.write_text(inside)
+    model, *_ = plant_model(path)
+    assert model.ntendon == 0 and model.njnt == 3
+    across = inside.replace('<joint name="j1" axis="0 0 1" damping="0.1" armature="0.01"/>',
+                            '<joint name="j1" axis="0 0 1" damping="0.1" armature="0.01"/>'
+                            '<site name="c"/>').replace('<site site="b"/></spatial>',
+                                                        '<site site="b"/><site site="c"/>'
+                                                        '</spatial>')
+    with pytest.raises(mjcf_file.MJCFError, match="tendon 'tin' couples chain joints"):
+        mjcf_file.read_arm(across)
+
+
 def test_variant_adds_friction_and_puts_the_payload_on_the_chain(tmp_path):
     from foptsmc.mujoco_variant import write_variant
     path = ARMS["vx300s"]
